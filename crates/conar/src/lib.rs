@@ -1,1 +1,44 @@
-//! placeholder while the crate is being written
+//! CONAR: the hierarchical neural controller of Antonelo (2006), equation by equation.
+//!
+//! ```text
+//! distance sensors ─▶ PI (q columns × l neurons) ─┐ unit weights
+//!                                                 ├─▶ AR, RR (q neurons each) ─▶ actuator (r) ─▶ Δ direction
+//! colour sensors   ─▶ CI (q columns × l neurons) ─┘ learnable weights
+//! contact sensors  ─▶ innate repertoire: reflexes, learning events, monotony, punishment
+//!                     PI reasoning control: ϕ(n), Θ(n)
+//! ```
+//!
+//! Three generations: [`Variant::Original`] (ch. 3), [`Variant::Punishment`] (ch. 4) and
+//! [`Variant::Full`] (ch. 5). Every mechanism is also a switch in [`ConarParams`].
+//!
+//! ```
+//! use conar::{Conar, ConarParams};
+//! use sinar_proto::{Controller, SensorFrame};
+//! let mut brain = Conar::new(ConarParams::full(), 42).unwrap();
+//! let command = brain.step(&SensorFrame::empty(67));
+//! assert_eq!(command.direction_deg, 0.0); // an untrained network goes straight
+//! ```
+//!
+//! `docs/model.md` maps every equation to the function that implements it.
+
+#![forbid(unsafe_code)]
+
+pub mod actuator;
+pub mod association;
+pub mod color;
+pub mod controller;
+pub mod innate;
+pub mod introspection;
+pub mod monotony;
+pub mod param_file;
+pub mod params;
+pub mod proximity;
+pub mod reasoning_control;
+pub mod state;
+pub mod wiring;
+
+pub use controller::{Conar, ConarError, Diagnostics, LearningEvent, OutputSwitches};
+pub use introspection::Introspection;
+pub use param_file::ParamError;
+pub use params::{ConarParams, Variant};
+pub use state::{STATE_FORMAT, STATE_VERSION, StateError};

@@ -1,0 +1,196 @@
+//! Actuator network: r first-layer neurons, each tied to a fixed direction adjustment, and one
+//! output neuron (ch. 3.3, fig. 3.5).
+
+use crate::params::{ActuatorParams, OutputWeights};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActuatorNetwork {
+    neurons: usize,
+    inputs: usize,
+    /// w_ji: `[neuron j][input i]`, inputs being AR's q outputs then RR's q outputs.
+    weights: Vec<f64>,
+    /// The fixed direction w_j of each first-layer neuron (eq. 7), degrees.
+    directions: Vec<f64>,
+    /// y_j of the last reasoning (eq. 6), or the innate activation on a contact iteration.
+    activation: Vec<f64>,
+}
+
+/// Eq. (7)'s constant weights: w_j = 15(2j − r)/r as printed, or the symmetric reading
+/// 15(2j − r − 1)/(r − 1) (design §2), for j = 1..r, scaled to `max_turn`.
+pub fn direction_weights(neurons: usize, max_turn: f64, reading: OutputWeights) -> Vec<f64> {
+    let r = neurons as f64;
+    (1..=neurons)
+        .map(|j| {
+            let j = j as f64;
+            match reading {
+                OutputWeights::Printed => max_turn * (2.0 * j - r) / r,
+                OutputWeights::Symmetric => max_turn * (2.0 * j - r - 1.0) / (r - 1.0),
+            }
+        })
+        .collect()
+}
+
+/// Eq. (7): y = Σ w_j x̄_j with x̄_j = x_j / Σ_p x_p; zero when no neuron is active.
+pub fn normalised_direction(activation: &[f64], directions: &[f64]) -> f64 {
+    let total: f64 = activation.iter().sum();
+    if total <= f64::MIN_POSITIVE {
+        return 0.0;
+    }
+    activation
+        .iter()
+        .zip(directions)
+        .map(|(x, w)| w * x)
+        .sum::<f64>()
+        / total
+}
+
+/// The innate activation y_j = h(j, v) = exp(−(j − v)²/(2σ²)), σ = r/5, j = 1..r (ch. 3.5).
+pub fn innate_activation(v: f64, sigma: f64, out: &mut [f64]) {
+    for (index, y) in out.iter_mut().enumerate() {
+        let d = (index + 1) as f64 - v;
+        *y = (-(d * d) / (2.0 * sigma * sigma)).exp();
+    }
+}
+
+impl ActuatorNetwork {
+    pub fn new(inputs: usize, params: &ActuatorParams, rng: &mut impl Rng) -> Self {
+        let neurons = params.neurons;
+        Self {
+            neurons,
+            inputs,
+            weights: (0..neurons * inputs)
+                .map(|_| params.weight_init_max * rng.random::<f64>())
+                .collect(),
+            directions: direction_weights(neurons, params.max_turn_deg, params.output_weights),
+            activation: vec![0.0; neurons],
+        }
+    }
+
+    /// Eq. (6): y_j = g(Σ_i x_ji w_ji) with g(a) = tanh(slope · a); then eq. (7). `ar` and `rr`
+    /// are the second layer's outputs. Returns the direction adjustment in degrees.
+    pub fn reason(&mut self, ar: &[f64], rr: &[f64], slope: f64) -> f64 {
+        let q = ar.len();
+        for j in 0..self.neurons {
+            let w = &self.weights[j * self.inputs..(j + 1) * self.inputs];
+            let a: f64 = w[..q].iter().zip(ar).map(|(w, x)| w * x).sum::<f64>()
+                + w[q..].iter().zip(rr).map(|(w, x)| w * x).sum::<f64>();
+            self.activation[j] = (slope * a).tanh();
+        }
+        self.direction()
+    }
+
+    /// Eq. (7) on the current first-layer activation.
+    pub fn direction(&self) -> f64 {
+        normalised_direction(&self.activation, &self.directions)
+    }
+
+    /// Drives the first layer with the innate activation h(j, v) (a reflex) and returns the
+    /// direction it produces through eq. (7).
+    pub fn drive_innate(&mut self, v: f64, sigma: f64) -> f64 {
+        innate_activation(v, sigma, &mut self.activation);
+        self.direction()
+    }
+
+    /// Eq. (14): w_ji += η y_j x_i (1 − w_ji), with y_j the innate activation set by
+    /// [`ActuatorNetwork::drive_innate`] and x_i the recomputed AR/RR outputs.
+    pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64) {
+        let q = ar.len();
+        for j in 0..self.neurons {
+            let y = self.activation[j];
+            let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];
+            for (i, w) in w.iter_mut().enumerate() {
+                let x = if i < q { ar[i] } else { rr[i - q] };
+                *w += rate * y * x * (1.0 - *w);
+            }
+        }
+    }
+
+    /// Recomputes eq. (7)'s fixed directions after a parameter change.
+    pub fn set_directions(&mut self, params: &ActuatorParams) {
+        self.directions =
+            direction_weights(params.neurons, params.max_turn_deg, params.output_weights);
+    }
+
+    pub fn activation(&self) -> &[f64] {
+        &self.activation
+    }
+
+    pub fn directions(&self) -> &[f64] {
+        &self.directions
+    }
+
+    pub fn weights_of(&self, neuron: usize) -> &[f64] {
+        &self.weights[neuron * self.inputs..(neuron + 1) * self.inputs]
+    }
+
+    /// The mean of all first-layer weights: a saturation diagnostic (design §5: rule (14) only
+    /// ever strengthens, so a long run drives it towards 1).
+    pub fn mean_weight(&self) -> f64 {
+        self.weights.iter().sum::<f64>() / self.weights.len() as f64
+    }
+
+    pub fn neurons(&self) -> usize {
+        self.neurons
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn direction_weights_printed_and_symmetric() {
+        let printed = direction_weights(30, 15.0, OutputWeights::Printed);
+        assert_eq!(printed[0], -14.0);
+        assert_eq!(printed[29], 15.0);
+        assert!((printed.iter().sum::<f64>() / 30.0 - 0.5).abs() < 1e-12);
+        let symmetric = direction_weights(30, 15.0, OutputWeights::Symmetric);
+        assert_eq!(symmetric[0], -15.0);
+        assert_eq!(symmetric[29], 15.0);
+        assert!(symmetric.iter().sum::<f64>().abs() < 1e-12);
+    }
+
+    #[test]
+    fn eq7_is_a_normalised_sum_and_zero_without_input() {
+        let w = [-15.0, 0.0, 15.0];
+        assert_eq!(normalised_direction(&[0.0, 0.0, 0.0], &w), 0.0);
+        assert_eq!(normalised_direction(&[1.0, 0.0, 0.0], &w), -15.0);
+        assert!((normalised_direction(&[0.5, 0.5, 1.0], &w) - 3.75).abs() < 1e-12);
+        // Saturation: every neuron at 1 gives the mean of the w_j.
+        assert_eq!(normalised_direction(&[1.0, 1.0, 1.0], &w), 0.0);
+    }
+
+    #[test]
+    fn eq6_is_tanh_with_slope() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams {
+            neurons: 3,
+            ..ActuatorParams::default()
+        };
+        let mut net = ActuatorNetwork::new(4, &params, &mut rng);
+        assert_eq!(net.reason(&[0.0, 0.0], &[0.0, 0.0], 2.5), 0.0);
+        let a: f64 = net.weights_of(1)[1] * 0.5 + net.weights_of(1)[3] * 1.0;
+        net.reason(&[0.0, 0.5], &[0.0, 1.0], 2.5);
+        assert!((net.activation()[1] - (2.5 * a).tanh()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn innate_activation_peaks_at_v_and_learning_follows_eq14() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams::default();
+        let mut net = ActuatorNetwork::new(2, &params, &mut rng);
+        let turn = net.drive_innate(30.0, 6.0);
+        assert_eq!(net.activation()[29], 1.0);
+        assert!((net.activation()[23] - (-36.0f64 / 72.0).exp()).abs() < 1e-15);
+        assert!(turn > 5.0 && turn <= 15.0, "{turn}");
+        let before = net.weights_of(29).to_vec();
+        net.learn(&[0.0], &[0.5], 0.4);
+        let after = net.weights_of(29);
+        assert_eq!(after[0], before[0]);
+        assert!((after[1] - (before[1] + 0.4 * 1.0 * 0.5 * (1.0 - before[1]))).abs() < 1e-15);
+    }
+}

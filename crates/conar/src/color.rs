@@ -1,0 +1,181 @@
+//! Color Identifier repertoire (CI): q columns of l neurons reading colour sensors.
+//!
+//! Reasoning, eq. (4): the nearest neuron of each column outputs 1, the others 0.
+//! Learning, eqs. (11), (12): among the neurons whose acceptance m_j admits the pattern, the
+//! nearest moves towards it and its acceptance becomes the distance it had.
+
+use crate::params::{ColorParams, LearningRate};
+use crate::proximity::euclidean;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ColorIdentifier {
+    columns: usize,
+    neurons: usize,
+    inputs: usize,
+    /// `[column][neuron][input]`.
+    weights: Vec<f64>,
+    /// m_j, each neuron's acceptance (eq. 11).
+    acceptance: Vec<f64>,
+    /// η_j, the per-neuron learning rate when it decays (ch. 4.7: "like in (19)").
+    learning_rate: Vec<f64>,
+    distance: Vec<f64>,
+    /// The winner of each column: the neuron that outputs 1 in eq. (4).
+    winner: Vec<usize>,
+}
+
+impl ColorIdentifier {
+    pub fn new(
+        columns: usize,
+        neurons: usize,
+        inputs: usize,
+        params: &ColorParams,
+        rng: &mut impl Rng,
+    ) -> Self {
+        let [lo, hi] = params.weight_init;
+        let cells = columns * neurons;
+        let initial_rate = match params.learning_rate {
+            LearningRate::Fixed { rate } => rate,
+            LearningRate::Decaying { initial, .. } => initial,
+        };
+        Self {
+            columns,
+            neurons,
+            inputs,
+            weights: (0..cells * inputs)
+                .map(|_| lo + (hi - lo) * rng.random::<f64>())
+                .collect(),
+            acceptance: vec![params.initial_acceptance; cells],
+            learning_rate: vec![initial_rate; cells],
+            distance: vec![0.0; cells],
+            winner: vec![0; columns],
+        }
+    }
+
+    /// Eq. (4) with the winner of eq. (2): the nearest neuron of each column.
+    pub fn reason(&mut self, inputs: &[f64]) {
+        for k in 0..self.columns {
+            let x = &inputs[k * self.inputs..(k + 1) * self.inputs];
+            let mut best = 0;
+            for j in 0..self.neurons {
+                let cell = k * self.neurons + j;
+                self.distance[cell] = euclidean(
+                    x,
+                    &self.weights[cell * self.inputs..(cell + 1) * self.inputs],
+                );
+                if self.distance[cell] < self.distance[k * self.neurons + best] {
+                    best = j;
+                }
+            }
+            self.winner[k] = best;
+        }
+    }
+
+    /// Eqs. (11), (12) on `column`, with the distances of the last reasoning (same input).
+    /// Returns the neuron that learned, or `None` when no neuron's acceptance admits the
+    /// pattern (eq. 11's set is empty; docs/model.md).
+    pub fn learn(&mut self, column: usize, inputs: &[f64], params: &ColorParams) -> Option<usize> {
+        let base = column * self.neurons;
+        let winner = (0..self.neurons)
+            .filter(|&j| self.distance[base + j] < self.acceptance[base + j])
+            .min_by(|&a, &b| self.distance[base + a].total_cmp(&self.distance[base + b]))?;
+        let cell = base + winner;
+        let eta = self.learning_rate[cell];
+        let x = &inputs[column * self.inputs..(column + 1) * self.inputs];
+        for (w, &xi) in self.weights[cell * self.inputs..(cell + 1) * self.inputs]
+            .iter_mut()
+            .zip(x)
+        {
+            *w += eta * (xi - *w);
+        }
+        // Eq. (12): m_i(n) = ||x(n) − w_i||, read with the weights before the update.
+        self.acceptance[cell] = self.distance[cell];
+        if let LearningRate::Decaying { decay, .. } = params.learning_rate {
+            self.learning_rate[cell] = eta * decay;
+        }
+        Some(winner)
+    }
+
+    /// The neuron of each column that outputs 1.
+    pub fn winners(&self) -> &[usize] {
+        &self.winner
+    }
+
+    pub fn acceptances(&self, column: usize) -> &[f64] {
+        &self.acceptance[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    pub fn weights_of(&self, column: usize, neuron: usize) -> &[f64] {
+        let cell = column * self.neurons + neuron;
+        &self.weights[cell * self.inputs..(cell + 1) * self.inputs]
+    }
+
+    pub fn neurons(&self) -> usize {
+        self.neurons
+    }
+
+    #[cfg(test)]
+    pub(crate) fn set_weights(&mut self, column: usize, neuron: usize, w: &[f64]) {
+        let cell = column * self.neurons + neuron;
+        self.weights[cell * self.inputs..(cell + 1) * self.inputs].copy_from_slice(w);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn ci(params: &ColorParams) -> ColorIdentifier {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut ci = ColorIdentifier::new(1, 3, 1, params, &mut rng);
+        ci.set_weights(0, 0, &[0.1]);
+        ci.set_weights(0, 1, &[0.5]);
+        ci.set_weights(0, 2, &[0.9]);
+        ci
+    }
+
+    #[test]
+    fn the_nearest_neuron_outputs_one() {
+        let mut ci = ci(&ColorParams::default());
+        ci.reason(&[0.66]);
+        assert_eq!(ci.winners(), &[1]);
+        ci.reason(&[0.8]);
+        assert_eq!(ci.winners(), &[2]);
+    }
+
+    #[test]
+    fn learning_moves_the_winner_and_sets_its_acceptance() {
+        let params = ColorParams {
+            learning_rate: LearningRate::Fixed { rate: 0.4 },
+            ..ColorParams::default()
+        };
+        let mut ci = ci(&params);
+        ci.reason(&[0.66]);
+        assert_eq!(ci.learn(0, &[0.66], &params), Some(1));
+        assert!((ci.weights_of(0, 1)[0] - (0.5 + 0.4 * 0.16)).abs() < 1e-12);
+        assert!((ci.acceptances(0)[1] - 0.16).abs() < 1e-12);
+        // A pattern outside neuron 1's new acceptance goes to another neuron (eq. 11).
+        ci.reason(&[0.36]);
+        assert_eq!(ci.winners(), &[1]);
+        assert_eq!(ci.learn(0, &[0.36], &params), Some(0));
+    }
+
+    #[test]
+    fn decaying_rate_follows_eq_19_and_an_empty_set_learns_nothing() {
+        let params = ColorParams::default();
+        let mut ci = ci(&params);
+        for c in 0..3 {
+            ci.acceptance[c] = 0.01;
+        }
+        ci.reason(&[0.3]);
+        assert_eq!(ci.learn(0, &[0.3], &params), None);
+        ci.acceptance[1] = 50.0;
+        ci.reason(&[0.3]);
+        assert_eq!(ci.learn(0, &[0.3], &params), Some(1));
+        assert!((ci.weights_of(0, 1)[0] - (0.5 - 0.9 * 0.2)).abs() < 1e-12);
+        assert!((ci.learning_rate[1] - 0.54).abs() < 1e-12);
+    }
+}

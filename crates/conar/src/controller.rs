@@ -1,0 +1,527 @@
+//! The whole controller: one iteration of reasoning, learning and innate behaviour.
+
+use crate::actuator::ActuatorNetwork;
+use crate::association::{AssociationRepertoire, update_repulsion_activity};
+use crate::color::ColorIdentifier;
+use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
+use crate::monotony::{MonotonyDetector, recover_beta};
+use crate::params::ConarParams;
+use crate::proximity::ProximityIdentifier;
+use crate::reasoning_control::ReasoningControl;
+use crate::wiring::ColumnWiring;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use sinar_proto::{Command, Contact, ContactKind, Controller, SensorFrame};
+
+/// Why a controller could not be built or could not use a frame.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ConarError {
+    #[error("invalid parameters: {0}")]
+    Params(String),
+    #[error("frame has {got} sensors but the controller was built for {expected}")]
+    SensorCount { expected: usize, got: usize },
+    #[error("frame is malformed: {0}")]
+    Frame(String),
+    #[error("parameter `{0}` fixes the network's shape and cannot change after construction")]
+    Structural(&'static str),
+}
+
+/// Which repertoires send their outputs on (appendix B.3: PI, CI, RR and AR "can be disabled in
+/// real time (so that it outputs null (zero))"). Learning continues inside a silenced repertoire.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OutputSwitches {
+    pub proximity: bool,
+    pub color: bool,
+    pub attraction: bool,
+    pub repulsion: bool,
+}
+
+impl Default for OutputSwitches {
+    fn default() -> Self {
+        Self {
+            proximity: true,
+            color: true,
+            attraction: true,
+            repulsion: true,
+        }
+    }
+}
+
+/// What the last learning event was, for views and logs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum LearningEvent {
+    /// A contact at `sensor` taught column `column`; `pi_neuron`/`ci_neuron` are the neurons
+    /// that learned (None when the repertoire did not learn), `reflex_deg` the turn it fired.
+    Contact {
+        iteration: u64,
+        kind: ContactKind,
+        sensor: usize,
+        column: usize,
+        pi_neuron: Option<usize>,
+        ci_neuron: Option<usize>,
+        reflex_deg: f64,
+    },
+    /// A monotony punished `punished_columns` RR neurons (and their PI columns).
+    Monotony {
+        iteration: u64,
+        punished_columns: usize,
+        lambda_after: f64,
+    },
+}
+
+/// Running counts for diagnostics (design §5 asks for RR activity and control-branch shares).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    pub iterations: u64,
+    pub repulsive_contacts: u64,
+    pub attractive_contacts: u64,
+    pub rear_contacts: u64,
+    pub monotonies: u64,
+    /// Iterations in which at least one RR neuron output more than κ.
+    pub rr_active_iterations: u64,
+    /// Iterations in which at least one AR neuron output more than κ.
+    pub ar_active_iterations: u64,
+    /// How often each branch of the reasoning control ran: [ψ > ψ̄, v > v̄, otherwise].
+    pub control_branches: [u64; 3],
+}
+
+/// CONAR: the hierarchical neural controller of the thesis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Conar {
+    params: ConarParams,
+    pi_wiring: ColumnWiring,
+    ci_wiring: ColumnWiring,
+    pi: ProximityIdentifier,
+    ci: ColorIdentifier,
+    ar: AssociationRepertoire,
+    rr: AssociationRepertoire,
+    /// e_k of RR neurons, eq. (21).
+    rr_activity: Vec<f64>,
+    actuator: ActuatorNetwork,
+    monotony: MonotonyDetector,
+    control: ReasoningControl,
+    /// β(n) of RR: β0 normally, β1 right after a punishment.
+    rr_beta: f64,
+    switches: OutputSwitches,
+    rng: ChaCha8Rng,
+    steps: u64,
+    /// The direction the network itself proposed in the last step (eq. 7).
+    learned_direction: f64,
+    /// The direction actually sent (the reflex on a contact iteration).
+    direction: f64,
+    last_event: Option<LearningEvent>,
+    diagnostics: Diagnostics,
+    /// Scratch: every column's input vector.
+    pi_inputs: Vec<f64>,
+    ci_inputs: Vec<f64>,
+    /// Zero outputs fed downstream by a silenced PI.
+    zeros: Vec<f64>,
+}
+
+impl Conar {
+    /// Builds a controller: draws the wiring and the initial weights from `seed`.
+    pub fn new(params: ConarParams, seed: u64) -> Result<Self, ConarError> {
+        params.validate().map_err(ConarError::Params)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (m, q, l) = (params.sensors, params.columns, params.neurons_per_column);
+        let w = &params.wiring;
+        let pi_wiring = ColumnWiring::draw(m, q, w.sensors_per_column, w.spread, &mut rng);
+        let ci_wiring = if w.shared_between_pi_and_ci {
+            pi_wiring.clone()
+        } else {
+            ColumnWiring::draw(m, q, w.sensors_per_column, w.spread, &mut rng)
+        };
+        let g = pi_wiring.per_column();
+        let pi = ProximityIdentifier::new(q, l, g, &params.proximity, &mut rng);
+        let ci = ColorIdentifier::new(q, l, g, &params.color, &mut rng);
+        let ar = AssociationRepertoire::new(q, l, &params.attraction, &mut rng);
+        let rr = AssociationRepertoire::new(q, l, &params.repulsion, &mut rng);
+        let actuator = ActuatorNetwork::new(2 * q, &params.actuator, &mut rng);
+        Ok(Self {
+            rr_activity: vec![params.repulsion_activity.initial; q],
+            monotony: MonotonyDetector::new(&params.monotony),
+            control: ReasoningControl::new(&params.reasoning_control),
+            rr_beta: params.repulsion.beta,
+            switches: OutputSwitches::default(),
+            rng,
+            steps: 0,
+            learned_direction: 0.0,
+            direction: 0.0,
+            last_event: None,
+            diagnostics: Diagnostics::default(),
+            pi_inputs: vec![0.0; q * g],
+            ci_inputs: vec![0.0; q * g],
+            zeros: vec![0.0; q],
+            pi_wiring,
+            ci_wiring,
+            pi,
+            ci,
+            ar,
+            rr,
+            actuator,
+            params,
+        })
+    }
+
+    /// One iteration: reasoning, then the contact's learning events and reflex, or the monotony
+    /// check; then the PI reasoning control every `period` iterations. Allocation-free.
+    pub fn try_step(&mut self, frame: &SensorFrame) -> Result<Command, ConarError> {
+        self.check(frame)?;
+        self.steps += 1;
+        self.diagnostics.iterations += 1;
+        self.rr_beta = recover_beta(
+            self.rr_beta,
+            self.params.repulsion.beta,
+            &self.params.punishment,
+        );
+        self.pi_wiring.gather(&frame.distances, &mut self.pi_inputs);
+        self.ci_wiring.gather(&frame.colours, &mut self.ci_inputs);
+        self.reason(true);
+        self.learned_direction = self.actuator.direction();
+        let mut command = Command::turn(self.learned_direction);
+        match frame.contact {
+            Some(Contact {
+                kind,
+                sensor: Some(sensor),
+            }) => {
+                self.count_contact(kind);
+                self.monotony.contact();
+                command.direction_deg = self.learn_from_contact(kind, sensor, frame.iteration);
+            }
+            Some(Contact { sensor: None, .. }) => {
+                self.diagnostics.rear_contacts += 1;
+                if self.params.monotony.rear_contacts_reset {
+                    self.monotony.contact();
+                } else {
+                    command.monotony = self.check_monotony(frame.iteration);
+                }
+            }
+            None => command.monotony = self.check_monotony(frame.iteration),
+        }
+        if self.params.reasoning_control.enabled
+            && self
+                .steps
+                .is_multiple_of(u64::from(self.params.reasoning_control.period))
+        {
+            let outputs = if self.switches.proximity {
+                self.pi.outputs()
+            } else {
+                &self.zeros
+            };
+            let branch = self.control.update(outputs, &self.params.reasoning_control);
+            self.diagnostics.control_branches[branch.index()] += 1;
+        }
+        self.direction = command.direction_deg;
+        Ok(command)
+    }
+
+    fn check(&self, frame: &SensorFrame) -> Result<(), ConarError> {
+        let expected = self.params.sensors;
+        if frame.distances.len() != expected || frame.colours.len() != expected {
+            return Err(ConarError::SensorCount {
+                expected,
+                got: frame.distances.len().min(frame.colours.len()),
+            });
+        }
+        if let Some(Contact {
+            sensor: Some(sensor),
+            ..
+        }) = frame.contact
+            && sensor >= expected
+        {
+            return Err(ConarError::Frame(format!(
+                "contact sensor {sensor} does not exist ({expected} sensors)"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Reasoning of every repertoire on the gathered inputs (eqs. 1-7, 15-17, 21).
+    /// `new_iteration` applies the once-per-iteration updates of the degrees of activity.
+    fn reason(&mut self, new_iteration: bool) {
+        let p = &self.params;
+        let (acceptance, dispersion) = self.pi_acceptance_and_dispersion();
+        self.pi.reason(
+            &self.pi_inputs,
+            &p.proximity,
+            acceptance,
+            dispersion,
+            new_iteration,
+        );
+        self.ci.reason(&self.ci_inputs);
+        let pi_out = self.switches.proximity.then(|| self.pi.outputs());
+        let ci_out = self.switches.color.then(|| self.ci.winners());
+        self.ar
+            .reason(pi_out, ci_out, p.attraction.alpha, p.attraction.beta);
+        self.rr
+            .reason(pi_out, ci_out, p.repulsion.alpha, self.rr_beta);
+        if !self.switches.attraction {
+            self.ar.silence();
+        }
+        if !self.switches.repulsion {
+            self.rr.silence();
+        }
+        if new_iteration {
+            update_repulsion_activity(
+                &mut self.rr_activity,
+                self.rr.outputs(),
+                &p.repulsion_activity,
+            );
+            let kappa = p.repulsion_activity.kappa;
+            if self.rr.outputs().iter().any(|&y| y > kappa) {
+                self.diagnostics.rr_active_iterations += 1;
+            }
+            if self.ar.outputs().iter().any(|&y| y > kappa) {
+                self.diagnostics.ar_active_iterations += 1;
+            }
+        }
+        self.actuator
+            .reason(self.ar.outputs(), self.rr.outputs(), p.actuator.slope);
+    }
+
+    /// Θ(n) and ϕ(n): the reasoning control's when it runs, the fixed parameters otherwise.
+    fn pi_acceptance_and_dispersion(&self) -> (f64, f64) {
+        if self.params.reasoning_control.enabled {
+            (self.control.acceptance, self.control.dispersion)
+        } else {
+            (
+                self.params.proximity.acceptance_reasoning,
+                self.params.proximity.dispersion,
+            )
+        }
+    }
+
+    /// The learning events of a contact, in the order of design §2, and the reflex it fires:
+    /// CI learning (eqs. 11-12), PI learning (eqs. 8-10 or 18-20; repulsive only from ch. 4),
+    /// AR or RR learning (eq. 13), recomputed outputs, actuator learning (eq. 14) under the
+    /// innate activation h(j, v), and the reflex turn (with ch. 4's random extra).
+    fn learn_from_contact(&mut self, kind: ContactKind, sensor: usize, iteration: u64) -> f64 {
+        let column = self.pi_wiring.contact_column(sensor);
+        let p = &self.params;
+        let ci_neuron = self.ci.learn(column, &self.ci_inputs, &p.color);
+        let ci_winner = ci_neuron.unwrap_or(self.ci.winners()[column]);
+        let pi_neuron = if kind == ContactKind::Repulsive || p.proximity.learn_from_attractive {
+            self.pi.learn(column, &self.pi_inputs, &p.proximity)
+        } else {
+            None
+        };
+        match kind {
+            ContactKind::Attractive => self.ar.learn(column, ci_winner, p.attraction.learning_rate),
+            ContactKind::Repulsive => self.rr.learn(column, ci_winner, p.repulsion.learning_rate),
+        }
+        self.reason(false);
+        let p = &self.params;
+        let v = innate_neuron(kind, sensor, p.sensors, p.actuator.neurons);
+        let sigma = p.actuator.innate_sigma_fraction * p.actuator.neurons as f64;
+        let innate_turn = self.actuator.drive_innate(v, sigma);
+        self.actuator.learn(
+            self.ar.outputs(),
+            self.rr.outputs(),
+            p.actuator.learning_rate,
+        );
+        let reflex_deg = if p.reflex.random_extra {
+            let unit: f64 = self.rng.random();
+            reflex_with_extra(
+                innate_turn,
+                reflex_side(kind, sensor, p.sensors),
+                unit,
+                p.reflex.random_extra_max_deg,
+            )
+        } else {
+            innate_turn
+        };
+        self.last_event = Some(LearningEvent::Contact {
+            iteration,
+            kind,
+            sensor,
+            column,
+            pi_neuron,
+            ci_neuron,
+            reflex_deg,
+        });
+        reflex_deg
+    }
+
+    fn count_contact(&mut self, kind: ContactKind) {
+        match kind {
+            ContactKind::Attractive => self.diagnostics.attractive_contacts += 1,
+            ContactKind::Repulsive => self.diagnostics.repulsive_contacts += 1,
+        }
+    }
+
+    /// Ch. 4.2: an iteration without contact; on a monotony, punish (ch. 4.6).
+    fn check_monotony(&mut self, iteration: u64) -> bool {
+        if !self.params.monotony.enabled || !self.monotony.tick(&self.params.monotony) {
+            return false;
+        }
+        let punished_columns = self.punish();
+        self.diagnostics.monotonies += 1;
+        self.last_event = Some(LearningEvent::Monotony {
+            iteration,
+            punished_columns,
+            lambda_after: self.monotony.lambda(),
+        });
+        true
+    }
+
+    /// Learning by punishment (ch. 4.6): for each RR neuron k with e_k > τ, eq. (22, ch. 4) on
+    /// PI column k and eq. (23, ch. 4) on RR neuron k's CI weights, rate η e_k/5; then β = β1.
+    /// Returns how many neurons were punished.
+    fn punish(&mut self) -> usize {
+        let p = &self.params.punishment;
+        let mut punished = 0;
+        for (k, &e) in self.rr_activity.iter().enumerate() {
+            if e > p.tau {
+                let rate = p.learning_rate * e / p.activity_divisor;
+                self.pi.punish_column(k, rate);
+                self.rr.punish(k, rate);
+                punished += 1;
+            }
+        }
+        self.rr_beta = p.beta_punished;
+        punished
+    }
+
+    /// Replaces the parameters between two iterations. Parameters that fix the network's shape
+    /// (sensors, columns, neurons, wiring, actuator neurons) cannot change. A new λ(0) takes
+    /// effect at once (the test phases of ch. 6 set λ(0) = 8000); a newly enabled reasoning
+    /// control starts from ϕ̂ and Θ̂.
+    pub fn set_params(&mut self, params: ConarParams) -> Result<(), ConarError> {
+        params.validate().map_err(ConarError::Params)?;
+        let old = &self.params;
+        let structural = [
+            ("sensors", old.sensors != params.sensors),
+            ("columns", old.columns != params.columns),
+            (
+                "neurons_per_column",
+                old.neurons_per_column != params.neurons_per_column,
+            ),
+            ("wiring", old.wiring != params.wiring),
+            (
+                "actuator.neurons",
+                old.actuator.neurons != params.actuator.neurons,
+            ),
+        ];
+        if let Some((name, _)) = structural.iter().find(|(_, changed)| *changed) {
+            return Err(ConarError::Structural(name));
+        }
+        if old.monotony.lambda_initial != params.monotony.lambda_initial {
+            self.monotony.set_lambda(params.monotony.lambda_initial);
+        }
+        if !old.reasoning_control.enabled && params.reasoning_control.enabled {
+            self.control = ReasoningControl::new(&params.reasoning_control);
+        }
+        if old.actuator.output_weights != params.actuator.output_weights
+            || old.actuator.max_turn_deg != params.actuator.max_turn_deg
+        {
+            self.actuator.set_directions(&params.actuator);
+        }
+        if self.rr_beta < params.repulsion.beta {
+            self.rr_beta = params.repulsion.beta;
+        }
+        self.params = params;
+        Ok(())
+    }
+
+    pub fn params(&self) -> &ConarParams {
+        &self.params
+    }
+
+    pub fn switches(&self) -> OutputSwitches {
+        self.switches
+    }
+
+    /// Silences or restores repertoires' outputs from the next iteration on.
+    pub fn set_switches(&mut self, switches: OutputSwitches) {
+        self.switches = switches;
+    }
+
+    pub fn proximity(&self) -> &ProximityIdentifier {
+        &self.pi
+    }
+
+    pub fn color(&self) -> &ColorIdentifier {
+        &self.ci
+    }
+
+    pub fn attraction(&self) -> &AssociationRepertoire {
+        &self.ar
+    }
+
+    pub fn repulsion(&self) -> &AssociationRepertoire {
+        &self.rr
+    }
+
+    /// e_k of each RR neuron (eq. 21).
+    pub fn repulsion_activity(&self) -> &[f64] {
+        &self.rr_activity
+    }
+
+    pub fn actuator(&self) -> &ActuatorNetwork {
+        &self.actuator
+    }
+
+    pub fn pi_wiring(&self) -> &ColumnWiring {
+        &self.pi_wiring
+    }
+
+    pub fn ci_wiring(&self) -> &ColumnWiring {
+        &self.ci_wiring
+    }
+
+    /// ϕ(n) in use.
+    pub fn dispersion(&self) -> f64 {
+        self.pi_acceptance_and_dispersion().1
+    }
+
+    /// Θ(n) in use.
+    pub fn acceptance(&self) -> f64 {
+        self.pi_acceptance_and_dispersion().0
+    }
+
+    pub fn reasoning_control(&self) -> &ReasoningControl {
+        &self.control
+    }
+
+    /// β(n) of RR.
+    pub fn repulsion_beta(&self) -> f64 {
+        self.rr_beta
+    }
+
+    pub fn monotony(&self) -> &MonotonyDetector {
+        &self.monotony
+    }
+
+    pub fn last_event(&self) -> Option<LearningEvent> {
+        self.last_event
+    }
+
+    pub fn diagnostics(&self) -> &Diagnostics {
+        &self.diagnostics
+    }
+
+    /// The direction the network proposed in the last step (eq. 7), before any reflex.
+    pub fn learned_direction(&self) -> f64 {
+        self.learned_direction
+    }
+
+    /// The direction sent in the last step.
+    pub fn direction(&self) -> f64 {
+        self.direction
+    }
+
+    /// Iterations stepped so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+}
+
+impl Controller for Conar {
+    /// [`Conar::try_step`]; a frame the controller cannot use (wrong sensor count) makes it keep
+    /// its heading (a zero command) rather than panic. Callers that can report errors should
+    /// use `try_step`.
+    fn step(&mut self, frame: &SensorFrame) -> Command {
+        self.try_step(frame).unwrap_or_default()
+    }
+}

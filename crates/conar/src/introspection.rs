@@ -1,0 +1,82 @@
+//! A self-contained picture of the controller after a step, for plots, views and logs.
+//!
+//! The accessors of [`Conar`] read the live state without copying (for the hot path); an
+//! [`Introspection`] copies it all into one serialisable value (for the GUI and the lab).
+
+use crate::controller::{Conar, Diagnostics, LearningEvent, OutputSwitches};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Introspection {
+    pub steps: u64,
+    /// Each PI column's winner and its output (eq. 1 or 15).
+    pub pi_winners: Vec<Option<usize>>,
+    pub pi_outputs: Vec<f64>,
+    /// Per column, which neurons are proud (ch. 4.3).
+    pub pi_proud: Vec<Vec<bool>>,
+    /// Per column, every neuron's activation potential u_j.
+    pub pi_potentials: Vec<Vec<f64>>,
+    pub ci_winners: Vec<usize>,
+    pub ar_sums: Vec<f64>,
+    pub ar_outputs: Vec<f64>,
+    pub rr_sums: Vec<f64>,
+    pub rr_outputs: Vec<f64>,
+    /// RR degrees of activity (eq. 21).
+    pub rr_activity: Vec<f64>,
+    /// First-layer actuator activations (eq. 6, or h(j, v) on a contact iteration).
+    pub actuator_activation: Vec<f64>,
+    /// Eq. (7)'s output before any reflex, and the direction actually sent.
+    pub learned_direction_deg: f64,
+    pub direction_deg: f64,
+    /// ϕ(n), Θ(n), β(n) of RR and of AR.
+    pub dispersion: f64,
+    pub acceptance: f64,
+    pub rr_beta: f64,
+    pub ar_beta: f64,
+    /// λ(n) and the iterations since the last contact.
+    pub lambda: f64,
+    pub since_contact: u64,
+    /// ψ(n) and v(n) of the last reasoning-control iteration.
+    pub psi: usize,
+    pub v: usize,
+    pub actuator_mean_weight: f64,
+    pub switches: OutputSwitches,
+    pub last_event: Option<LearningEvent>,
+    pub diagnostics: Diagnostics,
+}
+
+impl Conar {
+    /// Copies the state that views and plots show. Allocates; not for the hot path.
+    pub fn introspect(&self) -> Introspection {
+        let pi = self.proximity();
+        let columns = pi.columns();
+        Introspection {
+            steps: self.steps(),
+            pi_winners: pi.winners().to_vec(),
+            pi_outputs: pi.outputs().to_vec(),
+            pi_proud: (0..columns).map(|k| pi.proud(k).to_vec()).collect(),
+            pi_potentials: (0..columns).map(|k| pi.potentials(k).to_vec()).collect(),
+            ci_winners: self.color().winners().to_vec(),
+            ar_sums: self.attraction().sums().to_vec(),
+            ar_outputs: self.attraction().outputs().to_vec(),
+            rr_sums: self.repulsion().sums().to_vec(),
+            rr_outputs: self.repulsion().outputs().to_vec(),
+            rr_activity: self.repulsion_activity().to_vec(),
+            actuator_activation: self.actuator().activation().to_vec(),
+            learned_direction_deg: self.learned_direction(),
+            direction_deg: self.direction(),
+            dispersion: self.dispersion(),
+            acceptance: self.acceptance(),
+            rr_beta: self.repulsion_beta(),
+            ar_beta: self.params().attraction.beta,
+            lambda: self.monotony().lambda(),
+            since_contact: self.monotony().since_contact(),
+            psi: self.reasoning_control().psi,
+            v: self.reasoning_control().v,
+            actuator_mean_weight: self.actuator().mean_weight(),
+            switches: self.switches(),
+            last_event: self.last_event(),
+            diagnostics: self.diagnostics().clone(),
+        }
+    }
+}

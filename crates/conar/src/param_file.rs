@@ -1,0 +1,305 @@
+//! Parameter files: a TOML document that names a variant and overrides any parameter.
+//!
+//! ```toml
+//! variant = "full"          # original | punishment | full (default full)
+//! columns = 22
+//! [monotony]
+//! lambda_initial = 8000
+//! [reasoning_control]
+//! psi_bar_fraction = 0.10
+//! ```
+//!
+//! Overrides are laid over the chosen variant's values, so a file only lists what it changes.
+//! An unknown key or a value of the wrong type is reported with the file, line and key path.
+
+use crate::params::{ConarParams, Variant};
+use toml::Value;
+use toml::de::{DeTable, DeValue};
+
+/// A parameter file that could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamError {
+    #[error("{source_name}:{line}:{column}: {message}")]
+    Syntax {
+        source_name: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{source_name}:{line}: field `{field}`: {message}")]
+    Field {
+        source_name: String,
+        line: usize,
+        field: String,
+        message: String,
+    },
+    #[error("{source_name}: {message}")]
+    Invalid {
+        source_name: String,
+        message: String,
+    },
+    #[error("{path}: {error}")]
+    Io { path: String, error: std::io::Error },
+}
+
+impl ConarParams {
+    /// Reads a parameter file from disk; see [`ConarParams::from_toml_str`].
+    pub fn load(path: &std::path::Path) -> Result<Self, ParamError> {
+        let text = std::fs::read_to_string(path).map_err(|error| ParamError::Io {
+            path: path.display().to_string(),
+            error,
+        })?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Parses a parameter file: `variant` (default `full`) picks the base values, every other key
+    /// overrides one of them. `source_name` is used in error messages.
+    pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, ParamError> {
+        let overrides: toml::Table =
+            toml::from_str(text).map_err(|e| syntax(e, text, source_name))?;
+        let variant = match overrides.get("variant") {
+            None => Variant::Full,
+            Some(Value::String(name)) => name.parse().map_err(|message| ParamError::Field {
+                source_name: source_name.into(),
+                line: locate(text, &["variant"]),
+                field: "variant".into(),
+                message,
+            })?,
+            Some(other) => {
+                return Err(ParamError::Field {
+                    source_name: source_name.into(),
+                    line: locate(text, &["variant"]),
+                    field: "variant".into(),
+                    message: format!("expected a string, found {}", other.type_str()),
+                });
+            }
+        };
+        Self::for_variant(variant)
+            .with_overrides(&overrides, text, source_name)
+            .map(|mut p| {
+                p.variant = variant;
+                p
+            })
+    }
+
+    /// Lays a table of overrides over these parameters. `text` and `source_name` locate errors;
+    /// pass `""` for text when the table did not come from a file.
+    pub fn with_overrides(
+        &self,
+        overrides: &toml::Table,
+        text: &str,
+        source_name: &str,
+    ) -> Result<Self, ParamError> {
+        let mut base = Value::try_from(self).map_err(|e| ParamError::Invalid {
+            source_name: source_name.into(),
+            message: e.to_string(),
+        })?;
+        let Value::Table(table) = &mut base else {
+            unreachable!("parameters serialise to a table")
+        };
+        let mut path = Vec::new();
+        merge(table, overrides, &mut path).map_err(|(path, message)| {
+            let keys: Vec<&str> = path.iter().map(String::as_str).collect();
+            ParamError::Field {
+                source_name: source_name.into(),
+                line: locate(text, &keys),
+                field: path.join("."),
+                message,
+            }
+        })?;
+        let params: ConarParams =
+            base.try_into()
+                .map_err(|e: toml::de::Error| ParamError::Invalid {
+                    source_name: source_name.into(),
+                    message: e.to_string(),
+                })?;
+        params.validate().map_err(|message| ParamError::Invalid {
+            source_name: source_name.into(),
+            message,
+        })?;
+        Ok(params)
+    }
+}
+
+type MergeError = (Vec<String>, String);
+
+/// Replaces every leaf of `base` named in `overrides`, refusing unknown keys and type changes.
+fn merge(
+    base: &mut toml::Table,
+    overrides: &toml::Table,
+    path: &mut Vec<String>,
+) -> Result<(), MergeError> {
+    for (key, new) in overrides {
+        path.push(key.clone());
+        let Some(old) = base.get_mut(key) else {
+            let known: Vec<&str> = base.keys().map(String::as_str).collect();
+            return Err((
+                path.clone(),
+                format!("unknown parameter (expected one of: {})", known.join(", ")),
+            ));
+        };
+        match (old, new) {
+            (Value::Table(old_table), Value::Table(new_table)) => {
+                // A tagged enum (e.g. a learning rate) is replaced whole when its tag changes.
+                if new_table.contains_key("kind") {
+                    *base.get_mut(key).expect("present") = new.clone();
+                } else {
+                    merge(old_table, new_table, path)?;
+                }
+            }
+            (old, new) if same_kind(old, new) => *old = coerce(old, new),
+            (old, new) => {
+                return Err((
+                    path.clone(),
+                    format!("expected {}, found {}", old.type_str(), new.type_str()),
+                ));
+            }
+        }
+        path.pop();
+    }
+    Ok(())
+}
+
+fn same_kind(old: &Value, new: &Value) -> bool {
+    matches!(
+        (old, new),
+        (Value::Float(_), Value::Float(_) | Value::Integer(_))
+            | (Value::Integer(_), Value::Integer(_))
+            | (Value::Boolean(_), Value::Boolean(_))
+            | (Value::String(_), Value::String(_))
+            | (Value::Array(_), Value::Array(_))
+    )
+}
+
+/// Integers are accepted where a float is expected (`lambda_initial = 8000`).
+fn coerce(old: &Value, new: &Value) -> Value {
+    match (old, new) {
+        (Value::Float(_), Value::Integer(i)) => Value::Float(*i as f64),
+        (Value::Array(_), Value::Array(items)) => Value::Array(
+            items
+                .iter()
+                .map(|v| match v {
+                    Value::Integer(i) => Value::Float(*i as f64),
+                    other => other.clone(),
+                })
+                .collect(),
+        ),
+        _ => new.clone(),
+    }
+}
+
+fn syntax(error: toml::de::Error, text: &str, source_name: &str) -> ParamError {
+    let offset = error.span().map(|s| s.start).unwrap_or(0);
+    let (line, column) = line_column(text, offset);
+    ParamError::Syntax {
+        source_name: source_name.into(),
+        line,
+        column,
+        message: error.message().to_string(),
+    }
+}
+
+/// 1-based line and column of a byte offset.
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// The line where a key path is written (0 when it cannot be found, e.g. no source text).
+fn locate(text: &str, keys: &[&str]) -> usize {
+    let Ok(document) = DeTable::parse(text) else {
+        return 0;
+    };
+    let mut table = document.get_ref();
+    let mut found = None;
+    for key in keys {
+        let Some((spanned_key, value)) = table.get_key_value(*key) else {
+            break;
+        };
+        found = Some(spanned_key.span().start);
+        match value.get_ref() {
+            DeValue::Table(inner) => table = inner,
+            _ => break,
+        }
+    }
+    found.map_or(0, |offset| line_column(text, offset).0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overrides_apply_over_the_named_variant() {
+        let text = "variant = \"punishment\"\ncolumns = 20\n[monotony]\nlambda_initial = 8000\n";
+        let p = ConarParams::from_toml_str(text, "p.toml").unwrap();
+        assert_eq!(p.variant, Variant::Punishment);
+        assert_eq!(p.columns, 20);
+        assert_eq!(p.monotony.lambda_initial, 8000.0);
+        assert!(!p.reasoning_control.enabled);
+        assert_eq!(p.repulsion.beta, 1.01);
+    }
+
+    #[test]
+    fn empty_file_is_the_full_variant() {
+        assert_eq!(
+            ConarParams::from_toml_str("", "p").unwrap(),
+            ConarParams::full()
+        );
+    }
+
+    #[test]
+    fn unknown_key_names_file_line_and_field() {
+        let text = "variant = \"full\"\n\n[monotony]\nlamda_initial = 8000\n";
+        let err = ConarParams::from_toml_str(text, "exp/p.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("exp/p.toml:4: field `monotony.lamda_initial`"),
+            "{err}"
+        );
+        assert!(err.contains("unknown parameter"), "{err}");
+    }
+
+    #[test]
+    fn wrong_type_names_file_line_and_field() {
+        let text = "[reasoning_control]\nenabled = \"yes\"\n";
+        let err = ConarParams::from_toml_str(text, "p.toml")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            err,
+            "p.toml:2: field `reasoning_control.enabled`: expected boolean, found string"
+        );
+    }
+
+    #[test]
+    fn syntax_errors_have_a_position() {
+        let err = ConarParams::from_toml_str("columns = = 3", "p.toml").unwrap_err();
+        assert!(matches!(err, ParamError::Syntax { line: 1, .. }), "{err}");
+    }
+
+    #[test]
+    fn bad_variant_and_invalid_values_are_refused() {
+        let err = ConarParams::from_toml_str("variant = \"fast\"", "p")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("unknown variant"), "{err}");
+        let err = ConarParams::from_toml_str("columns = 0", "p")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("columns must be at least 1"), "{err}");
+    }
+
+    #[test]
+    fn tagged_learning_rates_can_be_switched() {
+        let text = "[color.learning_rate]\nkind = \"fixed\"\nrate = 0.4\n";
+        let p = ConarParams::from_toml_str(text, "p").unwrap();
+        assert_eq!(
+            p.color.learning_rate,
+            crate::params::LearningRate::Fixed { rate: 0.4 }
+        );
+    }
+}

@@ -1,0 +1,655 @@
+//! Every number of the controller, in typed structs whose defaults are the thesis's values.
+//!
+//! Three generations share one parameter set: [`ConarParams::original`] (ch. 3, §3.6),
+//! [`ConarParams::punishment`] (ch. 4, §4.7) and [`ConarParams::full`] (ch. 5, §5.3, the
+//! default). A TOML parameter file names a variant and overrides any field; see
+//! [`ConarParams::from_toml_str`].
+
+use serde::{Deserialize, Serialize};
+
+/// The thesis's three generations of the controller.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Variant {
+    /// Ch. 3: the system of [28], classical conditioning only.
+    Original,
+    /// Ch. 4: proud neurons, monotony detection, learning by punishment, random reflexes.
+    Punishment,
+    /// Ch. 5: chapter 4 plus the PI Reasoning Control Repertoire.
+    #[default]
+    Full,
+}
+
+impl Variant {
+    pub const ALL: [Variant; 3] = [Variant::Original, Variant::Punishment, Variant::Full];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Original => "original",
+            Variant::Punishment => "punishment",
+            Variant::Full => "full",
+        }
+    }
+}
+
+impl std::str::FromStr for Variant {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Variant::ALL
+            .into_iter()
+            .find(|v| v.name() == s)
+            .ok_or_else(|| format!("unknown variant `{s}` (expected original, punishment or full)"))
+    }
+}
+
+impl std::fmt::Display for Variant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// All parameters of the controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConarParams {
+    /// The generation these parameters started from (informational once loaded).
+    pub variant: Variant,
+    /// Number of distance (and colour, and contact) sensors m; 67 in the thesis.
+    pub sensors: usize,
+    /// Number of columns q in PI and CI, and of neurons in AR and RR (25 in ch. 3, 22 from ch. 4).
+    pub columns: usize,
+    /// Neurons per PI/CI column, l (12).
+    pub neurons_per_column: usize,
+    pub wiring: WiringParams,
+    pub proximity: ProximityParams,
+    pub color: ColorParams,
+    /// AR: attraction repertoire (eq. 5, 13).
+    pub attraction: AssociationParams,
+    /// RR: repulsion repertoire (eq. 5, 13, 21).
+    pub repulsion: AssociationParams,
+    pub repulsion_activity: RepulsionActivityParams,
+    pub actuator: ActuatorParams,
+    pub reflex: ReflexParams,
+    pub monotony: MonotonyParams,
+    pub punishment: PunishmentParams,
+    pub reasoning_control: ReasoningControlParams,
+}
+
+impl Default for ConarParams {
+    fn default() -> Self {
+        Self::full()
+    }
+}
+
+/// How each PI/CI column is wired to the sensors (ch. 3.3, fig. 3.3; design §2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WiringParams {
+    /// Sensors per column group, g.
+    pub sensors_per_column: usize,
+    /// Spread of the Gaussian that draws a column's sensors, as a multiple of m/q.
+    pub spread: f64,
+    /// Whether PI and CI share one wiring draw (false: each repertoire draws its own).
+    pub shared_between_pi_and_ci: bool,
+}
+
+impl Default for WiringParams {
+    fn default() -> Self {
+        Self {
+            sensors_per_column: 7,
+            spread: 1.0,
+            shared_between_pi_and_ci: false,
+        }
+    }
+}
+
+/// Which reasoning and learning rules the Proximity Identifier follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProximityModel {
+    /// Ch. 3: eqs. (1)-(3) and (8)-(10): plain winner, degree of activity, neighbourhood learning.
+    Chapter3,
+    /// Ch. 4: eqs. (15)-(20): proud neurons, acceptance, modulator, per-neuron learning rates.
+    Chapter4,
+}
+
+/// Proximity Identifier repertoire (PI).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ProximityParams {
+    pub model: ProximityModel,
+    /// u_j(0), the initial activation potential (0.06).
+    pub initial_potential: f64,
+    /// Initial weights are drawn uniformly from [min, max] (the thesis says only "random").
+    pub weight_init: [f64; 2],
+    /// Ch. 3, eq. (3): gain factor φ of the degree of activity (0.028).
+    pub activity_gain: f64,
+    /// Ch. 3, eq. (3): loss factor σ of the degree of activity (0.013).
+    pub activity_loss: f64,
+    /// Ch. 3: e_j(n) ∈ [0, 2].
+    pub activity_bounds: [f64; 2],
+    /// Ch. 3: e_j(0) = 1.
+    pub initial_activity: f64,
+    /// Ch. 3, eqs. (9), (10): learning rate η (0.4).
+    pub learning_rate: f64,
+    /// Ch. 3, eq. (10): the divisor of e_j in the potential update (3).
+    pub activity_divisor: f64,
+    /// Ch. 4, eq. (17): proud neurons and acceptance; when false every neuron competes.
+    pub proud_neurons: bool,
+    /// Ch. 4, eq. (17): acceptance Θ of proud neurons in reasoning (0.63).
+    pub acceptance_reasoning: f64,
+    /// Ch. 4, eq. (18): acceptance O of proud neurons in learning (0.26).
+    pub acceptance_learning: f64,
+    /// Ch. 4, eq. (16): dispersion ϕ of the modulator (0.5; varied by the reasoning control).
+    pub dispersion: f64,
+    /// Ch. 4, eq. (19): η_j(0), each neuron's initial learning rate (0.7).
+    pub initial_learning_rate: f64,
+    /// Ch. 4, eq. (19): η_i(n) = 0.6 η_i(n−1).
+    pub learning_rate_decay: f64,
+    /// Ch. 4, eq. (20): η̂, the rate of the potential towards its target (0.7).
+    pub potential_rate: f64,
+    /// Ch. 4, eq. (20): the potential's target (0.6).
+    pub potential_target: f64,
+    /// Ch. 3 learns from every contact; ch. 4.3: "only repulsive contacts ... generate learning
+    /// events in PI repertoire".
+    pub learn_from_attractive: bool,
+}
+
+impl ProximityParams {
+    fn chapter3() -> Self {
+        Self {
+            model: ProximityModel::Chapter3,
+            proud_neurons: false,
+            learn_from_attractive: true,
+            ..Self::chapter4()
+        }
+    }
+
+    fn chapter4() -> Self {
+        Self {
+            model: ProximityModel::Chapter4,
+            initial_potential: 0.06,
+            weight_init: [0.0, 1.0],
+            activity_gain: 0.028,
+            activity_loss: 0.013,
+            activity_bounds: [0.0, 2.0],
+            initial_activity: 1.0,
+            learning_rate: 0.4,
+            activity_divisor: 3.0,
+            proud_neurons: true,
+            acceptance_reasoning: 0.63,
+            acceptance_learning: 0.26,
+            dispersion: 0.5,
+            initial_learning_rate: 0.7,
+            learning_rate_decay: 0.6,
+            potential_rate: 0.7,
+            potential_target: 0.6,
+            learn_from_attractive: false,
+        }
+    }
+}
+
+impl Default for ProximityParams {
+    fn default() -> Self {
+        Self::chapter4()
+    }
+}
+
+/// A learning rate that is either fixed (ch. 3) or per neuron and decaying (ch. 4, eq. 19).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum LearningRate {
+    Fixed {
+        rate: f64,
+    },
+    /// η_i(n) used once, then η_i ← decay · η_i.
+    Decaying {
+        initial: f64,
+        decay: f64,
+    },
+}
+
+/// Color Identifier repertoire (CI).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ColorParams {
+    /// m_j(0), the initial acceptance of each neuron (50).
+    pub initial_acceptance: f64,
+    /// Eq. (12): η = 0.4 in ch. 3; from ch. 4 "like in (19)" with η_j(0) = 0.9.
+    pub learning_rate: LearningRate,
+    pub weight_init: [f64; 2],
+}
+
+impl Default for ColorParams {
+    fn default() -> Self {
+        Self {
+            initial_acceptance: 50.0,
+            learning_rate: LearningRate::Decaying {
+                initial: 0.9,
+                decay: 0.6,
+            },
+            weight_init: [0.0, 1.0],
+        }
+    }
+}
+
+/// Attraction or repulsion repertoire (AR, RR), eqs. (5) and (13).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AssociationParams {
+    /// Eq. (5): slope α (1.3).
+    pub alpha: f64,
+    /// Eq. (5): threshold β (1.1 in ch. 3; β0 = 1.01 for RR from ch. 4).
+    pub beta: f64,
+    /// Eq. (13): learning rate (0.4 in ch. 3; η' = 0.8 for AR, η'' = 0.65 for RR in ch. 4).
+    pub learning_rate: f64,
+    /// Upper bound of the random initial CI weights ([0, 0.07]).
+    pub weight_init_max: f64,
+}
+
+impl AssociationParams {
+    fn chapter3() -> Self {
+        Self {
+            alpha: 1.3,
+            beta: 1.1,
+            learning_rate: 0.4,
+            weight_init_max: 0.07,
+        }
+    }
+}
+
+impl Default for AssociationParams {
+    fn default() -> Self {
+        Self::chapter3()
+    }
+}
+
+/// Degree of activity of RR neurons, eq. (21) (ch. 4.4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RepulsionActivityParams {
+    /// Gain φ (0.02).
+    pub gain: f64,
+    /// Loss σ (0.0005).
+    pub loss: f64,
+    /// κ: an RR output above it counts as active (0.001).
+    pub kappa: f64,
+    /// e_j(0) = 1.
+    pub initial: f64,
+    /// e_j(n) ∈ [0.1, 5].
+    pub bounds: [f64; 2],
+}
+
+impl Default for RepulsionActivityParams {
+    fn default() -> Self {
+        Self {
+            gain: 0.02,
+            loss: 0.0005,
+            kappa: 0.001,
+            initial: 1.0,
+            bounds: [0.1, 5.0],
+        }
+    }
+}
+
+/// How eq. (7)'s fixed output weights w_j are read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OutputWeights {
+    /// w_j = 15(2j − r − 1)/(r − 1): −15..+15, mean 0 (our default; design §2).
+    Symmetric,
+    /// w_j = 15(2j − r)/r as printed: −14..+15 for r = 30, mean +0.5.
+    Printed,
+}
+
+/// Actuator network, eqs. (6), (7), (14) and the innate activation h(j, v).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ActuatorParams {
+    /// r, neurons in the first layer (30; the thesis does not give it, design §2).
+    pub neurons: usize,
+    /// Slope of the hyperbolic tangent in eq. (6) (2.5).
+    pub slope: f64,
+    /// Eq. (14): learning rate (0.4; kept at 0.4 in ch. 4, design §2).
+    pub learning_rate: f64,
+    /// The largest learned direction adjustment, degrees (15).
+    pub max_turn_deg: f64,
+    pub output_weights: OutputWeights,
+    /// σ of h(j, v) as a fraction of r (σ = r/5).
+    pub innate_sigma_fraction: f64,
+    pub weight_init_max: f64,
+}
+
+impl Default for ActuatorParams {
+    fn default() -> Self {
+        Self {
+            neurons: 30,
+            slope: 2.5,
+            learning_rate: 0.4,
+            max_turn_deg: 15.0,
+            output_weights: OutputWeights::Symmetric,
+            innate_sigma_fraction: 0.2,
+            weight_init_max: 0.07,
+        }
+    }
+}
+
+/// Innate reflexes on contact (ch. 3.5, 4.5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReflexParams {
+    /// Ch. 4.5: "The direction adjustment can be 50° higher for reflexes (this additional factor
+    /// is randomly generated)". Off in ch. 3.
+    pub random_extra: bool,
+    /// The largest random extra, degrees (50).
+    pub random_extra_max_deg: f64,
+}
+
+impl Default for ReflexParams {
+    fn default() -> Self {
+        Self {
+            random_extra: true,
+            random_extra_max_deg: 50.0,
+        }
+    }
+}
+
+/// Monotony detection (ch. 4.2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MonotonyParams {
+    pub enabled: bool,
+    /// λ(0) (2300; 8000 in the test phases of ch. 6.4, 6.5).
+    pub lambda_initial: f64,
+    /// λ(n) ∈ [2300, 8000].
+    pub lambda_bounds: [f64; 2],
+    /// λ(n+1) = λ(n) + 0.2 λ(n).
+    pub lambda_growth: f64,
+    /// Whether a contact behind the robot (no contact sensor) also restarts the count.
+    pub rear_contacts_reset: bool,
+}
+
+impl Default for MonotonyParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            lambda_initial: 2300.0,
+            lambda_bounds: [2300.0, 8000.0],
+            lambda_growth: 0.2,
+            rear_contacts_reset: true,
+        }
+    }
+}
+
+/// Learning by punishment (ch. 4.6), eqs. (22), (23) of ch. 4 and β's excursion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PunishmentParams {
+    /// η (0.45).
+    pub learning_rate: f64,
+    /// τ: RR neurons with e_k > τ are punished (0.1).
+    pub tau: f64,
+    /// The divisor of e_k in eqs. (22), (23) (5).
+    pub activity_divisor: f64,
+    /// β1, RR's threshold right after punishment (2.5).
+    pub beta_punished: f64,
+    /// η_β, the rate at which β returns to β0 (0.002).
+    pub beta_recovery_rate: f64,
+}
+
+impl Default for PunishmentParams {
+    fn default() -> Self {
+        Self {
+            learning_rate: 0.45,
+            tau: 0.1,
+            activity_divisor: 5.0,
+            beta_punished: 2.5,
+            beta_recovery_rate: 0.002,
+        }
+    }
+}
+
+/// PI Reasoning Control Repertoire (ch. 5.2), eqs. (22)-(25) of ch. 5.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReasoningControlParams {
+    pub enabled: bool,
+    /// "For each three iterations in PI Repertoire, there is only one iteration" of the control.
+    pub period: u32,
+    /// φ̃, the bottom limit of φ(n) (0.007).
+    pub dispersion_low: f64,
+    /// φ̂, the top limit of φ(n) (0.4); φ(0) = φ̂.
+    pub dispersion_high: f64,
+    /// α1, α2, α3 (0.9, 0.03, 0.4).
+    pub alpha1: f64,
+    pub alpha2: f64,
+    pub alpha3: f64,
+    /// Θ̃ (0.2).
+    pub acceptance_low: f64,
+    /// Θ̂ (0.63); Θ(0) = Θ̂.
+    pub acceptance_high: f64,
+    /// β1 of eq. (25, ch. 5) (0.08).
+    pub beta1: f64,
+    /// ψ̄ as a fraction of the number of columns (printed "ȳ_a = 0.55 l", design §2).
+    pub psi_bar_fraction: f64,
+    /// v̄ as a fraction of the number of columns (printed "ȳ_b = 0.93 l").
+    pub v_bar_fraction: f64,
+    /// ȳ_a: a winner output above it counts in ψ (not given by the thesis: 0.3).
+    pub y_a: f64,
+    /// ȳ_b: a winner output below it counts in v (not given: 0.1).
+    pub y_b: f64,
+}
+
+impl Default for ReasoningControlParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            period: 3,
+            dispersion_low: 0.007,
+            dispersion_high: 0.4,
+            alpha1: 0.9,
+            alpha2: 0.03,
+            alpha3: 0.4,
+            acceptance_low: 0.2,
+            acceptance_high: 0.63,
+            beta1: 0.08,
+            psi_bar_fraction: 0.55,
+            v_bar_fraction: 0.93,
+            y_a: 0.3,
+            y_b: 0.1,
+        }
+    }
+}
+
+impl ConarParams {
+    /// Ch. 3 (§3.6): 25 columns, η = 0.4 everywhere, α = 1.3, β = 1.1, no innate extras.
+    pub fn original() -> Self {
+        Self {
+            variant: Variant::Original,
+            sensors: sinar_proto::THESIS_SENSOR_COUNT,
+            columns: 25,
+            neurons_per_column: 12,
+            wiring: WiringParams::default(),
+            proximity: ProximityParams::chapter3(),
+            color: ColorParams {
+                learning_rate: LearningRate::Fixed { rate: 0.4 },
+                ..ColorParams::default()
+            },
+            attraction: AssociationParams::chapter3(),
+            repulsion: AssociationParams::chapter3(),
+            repulsion_activity: RepulsionActivityParams::default(),
+            actuator: ActuatorParams::default(),
+            reflex: ReflexParams {
+                random_extra: false,
+                ..ReflexParams::default()
+            },
+            monotony: MonotonyParams {
+                enabled: false,
+                ..MonotonyParams::default()
+            },
+            punishment: PunishmentParams::default(),
+            reasoning_control: ReasoningControlParams {
+                enabled: false,
+                ..ReasoningControlParams::default()
+            },
+        }
+    }
+
+    /// Ch. 4 (§4.7): 22 columns, proud neurons, monotony and punishment, random reflexes.
+    pub fn punishment() -> Self {
+        Self {
+            variant: Variant::Punishment,
+            columns: 22,
+            proximity: ProximityParams::chapter4(),
+            color: ColorParams::default(),
+            attraction: AssociationParams {
+                learning_rate: 0.8,
+                ..AssociationParams::chapter3()
+            },
+            repulsion: AssociationParams {
+                beta: 1.01,
+                learning_rate: 0.65,
+                ..AssociationParams::chapter3()
+            },
+            reflex: ReflexParams::default(),
+            monotony: MonotonyParams::default(),
+            ..Self::original()
+        }
+    }
+
+    /// Ch. 5 (§5.3): chapter 4 plus the PI Reasoning Control Repertoire.
+    pub fn full() -> Self {
+        Self {
+            variant: Variant::Full,
+            reasoning_control: ReasoningControlParams::default(),
+            ..Self::punishment()
+        }
+    }
+
+    pub fn for_variant(variant: Variant) -> Self {
+        match variant {
+            Variant::Original => Self::original(),
+            Variant::Punishment => Self::punishment(),
+            Variant::Full => Self::full(),
+        }
+    }
+
+    /// Checks the values a controller cannot work with (sizes of zero, rates outside [0, 1], ...).
+    pub fn validate(&self) -> Result<(), String> {
+        let mut problems = Vec::new();
+        let mut need = |ok: bool, what: &str| {
+            if !ok {
+                problems.push(what.to_string());
+            }
+        };
+        need(self.sensors > 0, "sensors must be at least 1");
+        need(self.columns > 0, "columns must be at least 1");
+        need(
+            self.neurons_per_column > 0,
+            "neurons_per_column must be at least 1",
+        );
+        need(
+            self.wiring.sensors_per_column > 0 && self.wiring.sensors_per_column <= self.sensors,
+            "wiring.sensors_per_column must be between 1 and sensors",
+        );
+        need(self.wiring.spread > 0.0, "wiring.spread must be positive");
+        need(
+            self.actuator.neurons >= 2,
+            "actuator.neurons must be at least 2",
+        );
+        need(self.actuator.slope > 0.0, "actuator.slope must be positive");
+        need(
+            self.proximity.dispersion > 0.0,
+            "proximity.dispersion must be positive",
+        );
+        need(
+            self.reasoning_control.period > 0,
+            "reasoning_control.period must be at least 1",
+        );
+        need(
+            self.reasoning_control.dispersion_low > 0.0,
+            "reasoning_control.dispersion_low must be positive",
+        );
+        need(
+            self.monotony.lambda_bounds[0] <= self.monotony.lambda_bounds[1],
+            "monotony.lambda_bounds must be [low, high] with low <= high",
+        );
+        need(
+            self.attraction.alpha > 0.0 && self.repulsion.alpha > 0.0,
+            "alpha must be positive",
+        );
+        for (name, [lo, hi]) in [
+            ("proximity.weight_init", self.proximity.weight_init),
+            ("color.weight_init", self.color.weight_init),
+            ("proximity.activity_bounds", self.proximity.activity_bounds),
+            ("repulsion_activity.bounds", self.repulsion_activity.bounds),
+        ] {
+            need(
+                lo <= hi,
+                &format!("{name} must be [low, high] with low <= high"),
+            );
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems.join("; "))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn variants_carry_the_thesis_numbers() {
+        let original = ConarParams::original();
+        assert_eq!(original.columns, 25);
+        assert_eq!(original.attraction.beta, 1.1);
+        assert_eq!(original.repulsion.learning_rate, 0.4);
+        assert!(!original.monotony.enabled && !original.reflex.random_extra);
+
+        let punishment = ConarParams::punishment();
+        assert_eq!(punishment.columns, 22);
+        assert_eq!(punishment.repulsion.beta, 1.01);
+        assert_eq!(punishment.attraction.learning_rate, 0.8);
+        assert_eq!(punishment.repulsion.learning_rate, 0.65);
+        assert_eq!(punishment.proximity.acceptance_reasoning, 0.63);
+        assert_eq!(punishment.proximity.acceptance_learning, 0.26);
+        assert_eq!(punishment.monotony.lambda_initial, 2300.0);
+        assert!(!punishment.reasoning_control.enabled);
+
+        let full = ConarParams::full();
+        assert!(full.reasoning_control.enabled);
+        assert_eq!(full.reasoning_control.dispersion_low, 0.007);
+        assert_eq!(ConarParams::default(), full);
+        for v in Variant::ALL {
+            assert_eq!(ConarParams::for_variant(v).variant, v);
+            assert!(ConarParams::for_variant(v).validate().is_ok());
+            assert_eq!(v.name().parse::<Variant>().unwrap(), v);
+        }
+    }
+
+    #[test]
+    fn params_round_trip_through_json_and_toml() {
+        for v in Variant::ALL {
+            let p = ConarParams::for_variant(v);
+            let json = serde_json::to_string(&p).unwrap();
+            assert_eq!(serde_json::from_str::<ConarParams>(&json).unwrap(), p);
+            let text = toml::to_string(&p).unwrap();
+            assert_eq!(toml::from_str::<ConarParams>(&text).unwrap(), p);
+        }
+    }
+
+    #[test]
+    fn validate_lists_problems() {
+        let mut p = ConarParams::full();
+        p.columns = 0;
+        p.actuator.neurons = 1;
+        let err = p.validate().unwrap_err();
+        assert!(
+            err.contains("columns") && err.contains("actuator.neurons"),
+            "{err}"
+        );
+    }
+}

@@ -1,0 +1,452 @@
+//! Proximity Identifier repertoire (PI): q columns of l neurons reading distance sensors.
+//!
+//! Chapter 3 (eqs. 1-3, 8-10): the nearest neuron wins, outputs its activation potential, and
+//! learning pulls the whole column towards the contact's pattern with a neighbourhood.
+//! Chapter 4 (eqs. 15-20): neurons that have won a learning event become *proud*; they win again
+//! only within an acceptance radius, their output is modulated by how well they match, and
+//! each learns with its own decaying rate.
+
+use crate::params::{ProximityModel, ProximityParams};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// ||x − w||, the Euclidean distance between an input vector and a weight vector.
+#[inline]
+pub(crate) fn euclidean(x: &[f64], w: &[f64]) -> f64 {
+    x.iter()
+        .zip(w)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Eq. (16): the modulator f(ϕ, n, j) = exp(−||x − w_j||² / ϕ).
+///
+/// Printed as exp((0 − ||x − w||)² / ϕ), which exceeds 1 and grows with the mismatch, against the
+/// text ("outputs high values (close to 1) if the input pattern is very close"): the sign is read
+/// as negative (docs/model.md).
+#[inline]
+pub fn modulator(distance: f64, dispersion: f64) -> f64 {
+    (-(distance * distance) / dispersion).exp()
+}
+
+/// The PI repertoire's weights, inner parameters and the result of the last reasoning.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProximityIdentifier {
+    columns: usize,
+    neurons: usize,
+    inputs: usize,
+    /// w_j^k: `[column][neuron][input]`.
+    weights: Vec<f64>,
+    /// u_j^k, the activation potential: `[column][neuron]`.
+    potential: Vec<f64>,
+    /// e_j^k, the ch. 3 degree of activity.
+    activity: Vec<f64>,
+    /// η_j, the ch. 4 per-neuron learning rate.
+    learning_rate: Vec<f64>,
+    /// Membership of W^k, the proud neurons (ch. 4.3).
+    proud: Vec<bool>,
+    /// ||x^k − w_j^k|| of the last reasoning.
+    distance: Vec<f64>,
+    /// i^k, the winner of each column, if any neuron could win.
+    winner: Vec<Option<usize>>,
+    /// y^k of the winner (0 when there is none).
+    output: Vec<f64>,
+}
+
+impl ProximityIdentifier {
+    pub fn new(
+        columns: usize,
+        neurons: usize,
+        inputs: usize,
+        params: &ProximityParams,
+        rng: &mut impl Rng,
+    ) -> Self {
+        let [lo, hi] = params.weight_init;
+        let cells = columns * neurons;
+        Self {
+            columns,
+            neurons,
+            inputs,
+            weights: (0..cells * inputs)
+                .map(|_| lo + (hi - lo) * rng.random::<f64>())
+                .collect(),
+            potential: vec![params.initial_potential; cells],
+            activity: vec![params.initial_activity; cells],
+            learning_rate: vec![params.initial_learning_rate; cells],
+            proud: vec![false; cells],
+            distance: vec![0.0; cells],
+            winner: vec![None; columns],
+            output: vec![0.0; columns],
+        }
+    }
+
+    /// Reasoning of every column on `inputs` (q·g values): eqs. (1)-(3) or (15)-(17).
+    ///
+    /// `acceptance` is Θ(n) and `dispersion` ϕ(n) (ch. 4; varied by the reasoning control).
+    /// `update_activity` applies eq. (3) (once per iteration, not when re-evaluating after learning).
+    pub fn reason(
+        &mut self,
+        inputs: &[f64],
+        params: &ProximityParams,
+        acceptance: f64,
+        dispersion: f64,
+        update_activity: bool,
+    ) {
+        for k in 0..self.columns {
+            let x = &inputs[k * self.inputs..(k + 1) * self.inputs];
+            for j in 0..self.neurons {
+                let cell = k * self.neurons + j;
+                self.distance[cell] = euclidean(x, self.weight(cell));
+            }
+            let (winner, output) = match params.model {
+                ProximityModel::Chapter3 => {
+                    let winner = self.nearest(k, |_| true);
+                    (
+                        winner,
+                        winner.map_or(0.0, |j| self.potential[k * self.neurons + j]),
+                    )
+                }
+                ProximityModel::Chapter4 => {
+                    let winner = self.winner_with_acceptance(k, acceptance, params.proud_neurons);
+                    let output = winner.map_or(0.0, |j| {
+                        let cell = k * self.neurons + j;
+                        self.potential[cell] * modulator(self.distance[cell], dispersion)
+                    });
+                    (winner, output)
+                }
+            };
+            self.winner[k] = winner;
+            self.output[k] = output;
+            if update_activity && params.model == ProximityModel::Chapter3 {
+                self.update_activity(k, params);
+            }
+        }
+    }
+
+    /// Eq. (2) / (8): i^k = argmin_j ||x^k − w_j^k|| over the neurons `allowed` admits
+    /// (ties go to the lowest index).
+    fn nearest(&self, column: usize, allowed: impl Fn(usize) -> bool) -> Option<usize> {
+        let base = column * self.neurons;
+        (0..self.neurons)
+            .filter(|&j| allowed(base + j))
+            .min_by(|&a, &b| self.distance[base + a].total_cmp(&self.distance[base + b]))
+    }
+
+    /// Eq. (17) (reasoning, acceptance Θ) and eq. (18) (learning, acceptance O): the nearest
+    /// proud neuron within the acceptance, or else the nearest neuron that is not proud.
+    /// Without proud neurons (an ablation) every neuron competes as in eq. (2).
+    fn winner_with_acceptance(
+        &self,
+        column: usize,
+        acceptance: f64,
+        proud_neurons: bool,
+    ) -> Option<usize> {
+        if !proud_neurons {
+            return self.nearest(column, |_| true);
+        }
+        self.nearest(column, |cell| {
+            self.proud[cell] && self.distance[cell] < acceptance
+        })
+        .or_else(|| self.nearest(column, |cell| !self.proud[cell]))
+    }
+
+    /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
+    fn update_activity(&mut self, column: usize, params: &ProximityParams) {
+        let [lo, hi] = params.activity_bounds;
+        for j in 0..self.neurons {
+            let cell = column * self.neurons + j;
+            let e = self.activity[cell];
+            let e = if self.winner[column] == Some(j) {
+                e + params.activity_gain * e
+            } else {
+                e - params.activity_loss * e
+            };
+            self.activity[cell] = e.clamp(lo, hi);
+        }
+    }
+
+    /// A learning event on `column` (the column of the contact sensor): eqs. (8)-(10) or (18)-(20).
+    /// Uses the distances of the last reasoning, which saw the same input. Returns the neuron
+    /// that learned.
+    pub fn learn(
+        &mut self,
+        column: usize,
+        inputs: &[f64],
+        params: &ProximityParams,
+    ) -> Option<usize> {
+        let x_start = column * self.inputs;
+        let x = &inputs[x_start..x_start + self.inputs];
+        match params.model {
+            ProximityModel::Chapter3 => {
+                let winner = self.nearest(column, |_| true)?;
+                self.learn_with_neighbourhood(column, winner, x, params);
+                Some(winner)
+            }
+            ProximityModel::Chapter4 => {
+                // Ambiguity: a full column (every neuron proud) with no proud neuron within O has
+                // no candidate in eq. (18); the nearest proud neuron is refined (docs/model.md).
+                let winner = self
+                    .winner_with_acceptance(
+                        column,
+                        params.acceptance_learning,
+                        params.proud_neurons,
+                    )
+                    .or_else(|| self.nearest(column, |_| true))?;
+                self.learn_proud(column, winner, x, params);
+                Some(winner)
+            }
+        }
+    }
+
+    /// Eq. (9): w_j += η h(i, j)(x − w_j), h(i, j) = exp(−(i − j)²/l);
+    /// eq. (10): u_j += η h(i, j)(1 − u_j) e_j/3, then e_j = 1.
+    fn learn_with_neighbourhood(
+        &mut self,
+        column: usize,
+        winner: usize,
+        x: &[f64],
+        params: &ProximityParams,
+    ) {
+        let l = self.neurons as f64;
+        let eta = params.learning_rate;
+        for j in 0..self.neurons {
+            let cell = column * self.neurons + j;
+            let offset = winner as f64 - j as f64;
+            let h = (-(offset * offset) / l).exp();
+            for (w, &xi) in self.weight_mut(cell).iter_mut().zip(x) {
+                *w += eta * h * (xi - *w);
+            }
+            let u = self.potential[cell];
+            self.potential[cell] =
+                u + eta * h * (1.0 - u) * self.activity[cell] / params.activity_divisor;
+            self.activity[cell] = params.initial_activity;
+        }
+    }
+
+    /// Eq. (19): w_i += η_i (x − w_i), then η_i ← 0.6 η_i; eq. (20): u_i += η̂ (0.6 − u_i).
+    /// The neuron joins W^k.
+    fn learn_proud(&mut self, column: usize, winner: usize, x: &[f64], params: &ProximityParams) {
+        let cell = column * self.neurons + winner;
+        let eta = self.learning_rate[cell];
+        for (w, &xi) in self.weight_mut(cell).iter_mut().zip(x) {
+            *w += eta * (xi - *w);
+        }
+        self.learning_rate[cell] = eta * params.learning_rate_decay;
+        let u = self.potential[cell];
+        self.potential[cell] = u + params.potential_rate * (params.potential_target - u);
+        self.proud[cell] = true;
+    }
+
+    /// Eq. (22, ch. 4): u_j^k += η (e_k/5)(0 − u_j^k) for every neuron of column k.
+    pub fn punish_column(&mut self, column: usize, rate: f64) {
+        for u in &mut self.potential[column * self.neurons..(column + 1) * self.neurons] {
+            *u += rate * (0.0 - *u);
+        }
+    }
+
+    fn weight(&self, cell: usize) -> &[f64] {
+        &self.weights[cell * self.inputs..(cell + 1) * self.inputs]
+    }
+
+    fn weight_mut(&mut self, cell: usize) -> &mut [f64] {
+        &mut self.weights[cell * self.inputs..(cell + 1) * self.inputs]
+    }
+
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    pub fn neurons(&self) -> usize {
+        self.neurons
+    }
+
+    /// Winner of each column in the last reasoning.
+    pub fn winners(&self) -> &[Option<usize>] {
+        &self.winner
+    }
+
+    /// Output of each column's winner in the last reasoning (eq. 1 or 15).
+    pub fn outputs(&self) -> &[f64] {
+        &self.output
+    }
+
+    /// Whether each neuron of `column` is proud (has won a learning event).
+    pub fn proud(&self, column: usize) -> &[bool] {
+        &self.proud[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    /// Activation potentials u_j of `column`.
+    pub fn potentials(&self, column: usize) -> &[f64] {
+        &self.potential[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    /// Ch. 3 degrees of activity e_j of `column`.
+    pub fn activities(&self, column: usize) -> &[f64] {
+        &self.activity[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    /// Ch. 4 learning rates η_j of `column`.
+    pub fn learning_rates(&self, column: usize) -> &[f64] {
+        &self.learning_rate[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    /// Weight vector of neuron `neuron` in `column`.
+    pub fn weights_of(&self, column: usize, neuron: usize) -> &[f64] {
+        self.weight(column * self.neurons + neuron)
+    }
+
+    /// Distances ||x − w_j|| of `column` in the last reasoning.
+    pub fn distances(&self, column: usize) -> &[f64] {
+        &self.distance[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    /// Number of proud neurons over all columns.
+    pub fn proud_count(&self) -> usize {
+        self.proud.iter().filter(|&&p| p).count()
+    }
+
+    #[cfg(test)]
+    pub(crate) fn set_weights(&mut self, column: usize, neuron: usize, w: &[f64]) {
+        let cell = column * self.neurons + neuron;
+        self.weight_mut(cell).copy_from_slice(w);
+    }
+
+    #[cfg(test)]
+    pub(crate) fn set_proud(&mut self, column: usize, neuron: usize, proud: bool) {
+        self.proud[column * self.neurons + neuron] = proud;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn column(params: &ProximityParams, weights: &[[f64; 2]]) -> ProximityIdentifier {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut pi = ProximityIdentifier::new(1, weights.len(), 2, params, &mut rng);
+        for (j, w) in weights.iter().enumerate() {
+            pi.set_weights(0, j, w);
+        }
+        pi
+    }
+
+    #[test]
+    fn modulator_is_one_at_a_match_and_falls_with_distance() {
+        assert_eq!(modulator(0.0, 0.5), 1.0);
+        assert!((modulator(0.5, 0.5) - (-0.5f64).exp()).abs() < 1e-15);
+        assert!((modulator(0.1, 0.007) - (-0.01f64 / 0.007).exp()).abs() < 1e-15);
+        assert!(modulator(1.0, 0.007) < 1e-60);
+    }
+
+    #[test]
+    fn chapter3_winner_is_the_nearest_and_outputs_its_potential() {
+        let params = ProximityParams {
+            model: ProximityModel::Chapter3,
+            ..ProximityParams::default()
+        };
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        pi.reason(&[0.6, 0.6], &params, 0.63, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(1)]);
+        assert_eq!(pi.outputs(), &[0.06]);
+        // Eq. (3): winner gains φ = 0.028, the others lose σ = 0.013.
+        assert!((pi.activities(0)[1] - 1.028).abs() < 1e-12);
+        assert!((pi.activities(0)[0] - 0.987).abs() < 1e-12);
+    }
+
+    #[test]
+    fn chapter3_learning_uses_the_neighbourhood_and_resets_activity() {
+        let params = ProximityParams {
+            model: ProximityModel::Chapter3,
+            ..ProximityParams::default()
+        };
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        let x = [0.6, 0.6];
+        pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(pi.learn(0, &x, &params), Some(1));
+        // Winner: h = 1; w = 0.5 + 0.4·(0.1) = 0.54; u = 0.06 + 0.4·0.94·1.028/3.
+        assert!((pi.weights_of(0, 1)[0] - 0.54).abs() < 1e-12);
+        assert!((pi.potentials(0)[1] - (0.06 + 0.4 * 0.94 * 1.028 / 3.0)).abs() < 1e-12);
+        // Neighbour at distance 1 of l = 3 neurons: h = exp(−1/3).
+        let h = (-1.0f64 / 3.0).exp();
+        assert!((pi.weights_of(0, 0)[0] - 0.4 * h * 0.6).abs() < 1e-12);
+        assert!((pi.potentials(0)[0] - (0.06 + 0.4 * h * 0.94 * 0.987 / 3.0)).abs() < 1e-12);
+        assert!(pi.activities(0).iter().all(|&e| e == 1.0));
+    }
+
+    #[test]
+    fn chapter4_winner_without_proud_neurons_is_the_nearest() {
+        let params = ProximityParams::default();
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        pi.reason(&[0.6, 0.6], &params, 0.63, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(1)]);
+        let d2: f64 = 0.02;
+        assert!((pi.outputs()[0] - 0.06 * (-d2 / 0.5).exp()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn chapter4_proud_neurons_win_only_within_acceptance() {
+        let params = ProximityParams::default();
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        pi.set_proud(0, 2, true);
+        // ||x − w_2|| = 0.566 < Θ = 0.63: the proud neuron wins although neuron 1 is nearer.
+        pi.reason(&[0.6, 0.6], &params, 0.63, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(2)]);
+        // With Θ = 0.2 it is not accepted, and the nearest non-proud neuron wins.
+        pi.reason(&[0.6, 0.6], &params, 0.2, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(1)]);
+        // All neurons proud, none within Θ: no winner, the column outputs 0.
+        pi.set_proud(0, 0, true);
+        pi.set_proud(0, 1, true);
+        pi.reason(&[0.6, 0.6], &params, 0.05, 0.5, true);
+        assert_eq!(pi.winners(), &[None]);
+        assert_eq!(pi.outputs(), &[0.0]);
+        // Ablation: without proud neurons the nearest wins whatever Θ.
+        let flat = ProximityParams {
+            proud_neurons: false,
+            ..params
+        };
+        pi.reason(&[0.6, 0.6], &flat, 0.05, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(1)]);
+    }
+
+    #[test]
+    fn chapter4_learning_adds_a_proud_neuron_with_decaying_rate() {
+        let params = ProximityParams::default();
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        let x = [0.6, 0.6];
+        pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(pi.learn(0, &x, &params), Some(1));
+        // Eq. (19) with η_1 = 0.7: w = 0.5 + 0.7·0.1 = 0.57, then η_1 = 0.42.
+        assert!((pi.weights_of(0, 1)[0] - 0.57).abs() < 1e-12);
+        assert!((pi.learning_rates(0)[1] - 0.42).abs() < 1e-12);
+        // Eq. (20): u = 0.06 + 0.7·(0.6 − 0.06) = 0.438.
+        assert!((pi.potentials(0)[1] - 0.438).abs() < 1e-12);
+        assert_eq!(pi.proud(0), &[false, true, false]);
+        // Only the winner learns in chapter 4.
+        assert_eq!(pi.weights_of(0, 0), &[0.0, 0.0]);
+
+        // A second, far pattern (distance > O = 0.26 from the proud neuron) goes to a new neuron.
+        let far = [0.05, 0.1];
+        pi.reason(&far, &params, 0.63, 0.5, true);
+        assert_eq!(pi.learn(0, &far, &params), Some(0));
+        // A near pattern (within O) refines the proud neuron with its decayed rate.
+        let near = [0.6, 0.55];
+        pi.reason(&near, &params, 0.63, 0.5, true);
+        assert_eq!(pi.learn(0, &near, &params), Some(1));
+        assert!((pi.weights_of(0, 1)[0] - (0.57 + 0.42 * 0.03)).abs() < 1e-12);
+        assert!((pi.potentials(0)[1] - (0.438 + 0.7 * (0.6 - 0.438))).abs() < 1e-12);
+    }
+
+    #[test]
+    fn punishment_pulls_a_columns_potentials_towards_zero() {
+        let params = ProximityParams::default();
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5]]);
+        pi.punish_column(0, 0.45 * 2.0 / 5.0);
+        for &u in pi.potentials(0) {
+            assert!((u - 0.06 * (1.0 - 0.18)).abs() < 1e-15);
+        }
+    }
+}

@@ -1,0 +1,98 @@
+//! Save, load, continue: bit-identical to a controller that was never saved.
+
+mod common;
+
+use common::RandomFrames;
+use conar::{Conar, ConarParams, StateError, Variant};
+use sinar_proto::Controller;
+
+#[test]
+fn saved_and_loaded_controllers_continue_bit_identically() {
+    for variant in Variant::ALL {
+        let mut frames = RandomFrames::new(9);
+        let mut brain = Conar::new(ConarParams::for_variant(variant), 21).unwrap();
+        for _ in 0..3000 {
+            brain.step(&frames.next_frame());
+        }
+        let dir =
+            std::env::temp_dir().join(format!("conar-state-{}-{variant}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("controller.json");
+        brain.save(&path).unwrap();
+        let mut loaded = Conar::load(&path).unwrap();
+        assert_eq!(loaded, brain);
+        for n in 0..10_000 {
+            let frame = frames.next_frame();
+            let a = brain.step(&frame);
+            let b = loaded.step(&frame);
+            assert_eq!(
+                a.direction_deg.to_bits(),
+                b.direction_deg.to_bits(),
+                "{variant} iteration {n}"
+            );
+            assert_eq!(a.monotony, b.monotony);
+        }
+        assert_eq!(loaded, brain);
+        assert!(brain.diagnostics().repulsive_contacts > 100);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_controller_and_another_seed_differs() {
+    let a = Conar::new(ConarParams::full(), 1).unwrap();
+    let b = Conar::new(ConarParams::full(), 1).unwrap();
+    let c = Conar::new(ConarParams::full(), 2).unwrap();
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+}
+
+#[test]
+fn bad_state_files_are_refused_with_a_reason() {
+    let brain = Conar::new(ConarParams::full(), 1).unwrap();
+    let good = brain.to_json();
+    let newer = good.replacen("\"version\":1", "\"version\":99", 1);
+    assert!(matches!(
+        Conar::from_json(&newer, "s.json"),
+        Err(StateError::Version { found: 99, .. })
+    ));
+    let other = good.replacen("conar-state", "something-else", 1);
+    assert!(matches!(
+        Conar::from_json(&other, "s.json"),
+        Err(StateError::Format { .. })
+    ));
+    let err = Conar::from_json(
+        "{\"format\":\"conar-state\",\"version\":1,\"controller\":{}}",
+        "s.json",
+    )
+    .unwrap_err();
+    assert!(err.to_string().starts_with("s.json:1:"), "{err}");
+    assert!(Conar::from_json("not json", "s.json").is_err());
+    assert!(matches!(
+        Conar::load(std::path::Path::new("/nonexistent/x.json")),
+        Err(StateError::Io { .. })
+    ));
+}
+
+#[test]
+fn frames_of_the_wrong_shape_are_errors_not_panics() {
+    let mut brain = Conar::new(ConarParams::full(), 1).unwrap();
+    let short = sinar_proto::SensorFrame::empty(10);
+    assert!(matches!(
+        brain.try_step(&short),
+        Err(conar::ConarError::SensorCount {
+            expected: 67,
+            got: 10
+        })
+    ));
+    assert_eq!(brain.step(&short), sinar_proto::Command::default());
+    let mut bad = sinar_proto::SensorFrame::empty(67);
+    bad.contact = Some(sinar_proto::Contact {
+        kind: sinar_proto::ContactKind::Repulsive,
+        sensor: Some(67),
+    });
+    assert!(matches!(
+        brain.try_step(&bad),
+        Err(conar::ConarError::Frame(_))
+    ));
+}
