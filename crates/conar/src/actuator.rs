@@ -94,13 +94,17 @@ impl ActuatorNetwork {
     }
 
     /// Eq. (14): w_ji += η y_j x_i (1 − w_ji), with y_j the innate activation set by
-    /// [`ActuatorNetwork::drive_innate`] and x_i the recomputed AR/RR outputs.
-    pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64) {
+    /// [`ActuatorNetwork::drive_innate`] and x_i the recomputed AR/RR outputs. With `only`,
+    /// just that input (an index into AR's then RR's outputs) learns; the others count as zero.
+    pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
         let q = ar.len();
         for j in 0..self.neurons {
             let y = self.activation[j];
             let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];
             for (i, w) in w.iter_mut().enumerate() {
+                if only.is_some_and(|k| k != i) {
+                    continue;
+                }
                 let x = if i < q { ar[i] } else { rr[i - q] };
                 *w += rate * y * x * (1.0 - *w);
             }
@@ -188,7 +192,7 @@ mod tests {
         assert!((net.activation()[23] - (-36.0f64 / 72.0).exp()).abs() < 1e-15);
         assert!(turn > 5.0 && turn <= 15.0, "{turn}");
         let before = net.weights_of(29).to_vec();
-        net.learn(&[0.0], &[0.5], 0.4);
+        net.learn(&[0.0], &[0.5], 0.4, None);
         let after = net.weights_of(29);
         assert_eq!(after[0], before[0]);
         assert!((after[1] - (before[1] + 0.4 * 1.0 * 0.5 * (1.0 - before[1]))).abs() < 1e-15);

@@ -5,7 +5,7 @@ use crate::association::{AssociationRepertoire, update_repulsion_activity};
 use crate::color::ColorIdentifier;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
 use crate::monotony::{MonotonyDetector, recover_beta};
-use crate::params::ConarParams;
+use crate::params::{ActuatorLearningInputs, ConarParams};
 use crate::proximity::ProximityIdentifier;
 use crate::reasoning_control::ReasoningControl;
 use crate::wiring::ColumnWiring;
@@ -315,10 +315,18 @@ impl Conar {
         let v = innate_neuron(kind, sensor, p.sensors, p.actuator.neurons);
         let sigma = p.actuator.innate_sigma_fraction * p.actuator.neurons as f64;
         let innate_turn = self.actuator.drive_innate(v, sigma);
+        let only = match p.actuator.learning_inputs {
+            ActuatorLearningInputs::All => None,
+            ActuatorLearningInputs::ContactColumn => Some(match kind {
+                ContactKind::Attractive => column,
+                ContactKind::Repulsive => p.columns + column,
+            }),
+        };
         self.actuator.learn(
             self.ar.outputs(),
             self.rr.outputs(),
             p.actuator.learning_rate,
+            only,
         );
         let reflex_deg = if p.reflex.random_extra {
             let unit: f64 = self.rng.random();
@@ -386,7 +394,8 @@ impl Conar {
     /// Replaces the parameters between two iterations. Parameters that fix the network's shape
     /// (sensors, columns, neurons, wiring, actuator neurons) cannot change. A new λ(0) takes
     /// effect at once (the test phases of ch. 6 set λ(0) = 8000); a newly enabled reasoning
-    /// control starts from ϕ̂ and Θ̂.
+    /// control starts from ϕ̂ and Θ̂. Initial values (weights, potentials, acceptances, per-neuron
+    /// learning rates, degrees of activity) were used at construction and are not re-applied.
     pub fn set_params(&mut self, params: ConarParams) -> Result<(), ConarError> {
         params.validate().map_err(ConarError::Params)?;
         let old = &self.params;

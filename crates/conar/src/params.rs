@@ -302,6 +302,17 @@ pub enum OutputWeights {
     Printed,
 }
 
+/// Which AR/RR outputs eq. (14) associates with the innate activation on a contact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorLearningInputs {
+    /// As printed: every input x_i, i = 1..2q (every AR/RR neuron active at the contact).
+    All,
+    /// Only the AR or RR neuron of the contact's column (the one that has just learned), so the
+    /// association stays spatial. A reading to study design §5's non-spatial associations.
+    ContactColumn,
+}
+
 /// Actuator network, eqs. (6), (7), (14) and the innate activation h(j, v).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -315,6 +326,8 @@ pub struct ActuatorParams {
     /// The largest learned direction adjustment, degrees (15).
     pub max_turn_deg: f64,
     pub output_weights: OutputWeights,
+    /// Which inputs eq. (14) strengthens on a contact.
+    pub learning_inputs: ActuatorLearningInputs,
     /// σ of h(j, v) as a fraction of r (σ = r/5).
     pub innate_sigma_fraction: f64,
     pub weight_init_max: f64,
@@ -328,6 +341,7 @@ impl Default for ActuatorParams {
             learning_rate: 0.4,
             max_turn_deg: 15.0,
             output_weights: OutputWeights::Symmetric,
+            learning_inputs: ActuatorLearningInputs::All,
             innate_sigma_fraction: 0.2,
             weight_init_max: 0.07,
         }
@@ -534,9 +548,13 @@ impl ConarParams {
         }
     }
 
-    /// Checks the values a controller cannot work with (sizes of zero, rates outside [0, 1], ...).
+    /// Checks the values a controller cannot work with: sizes of zero, numbers that are not
+    /// finite, learning rates outside [0, 1], bounds given high before low.
     pub fn validate(&self) -> Result<(), String> {
         let mut problems = Vec::new();
+        if let Ok(toml::Value::Table(table)) = toml::Value::try_from(self) {
+            non_finite(&table, "", &mut problems);
+        }
         let mut need = |ok: bool, what: &str| {
             if !ok {
                 problems.push(what.to_string());
@@ -593,6 +611,31 @@ impl ConarParams {
             Ok(())
         } else {
             Err(problems.join("; "))
+        }
+    }
+}
+
+/// Lists every float of a serialised parameter table that is NaN or infinite.
+fn non_finite(table: &toml::Table, prefix: &str, problems: &mut Vec<String>) {
+    for (key, value) in table {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match value {
+            toml::Value::Float(f) if !f.is_finite() => {
+                problems.push(format!("{path} must be a finite number"))
+            }
+            toml::Value::Table(inner) => non_finite(inner, &path, problems),
+            toml::Value::Array(items)
+                if items
+                    .iter()
+                    .any(|v| matches!(v, toml::Value::Float(f) if !f.is_finite())) =>
+            {
+                problems.push(format!("{path} must hold finite numbers"))
+            }
+            _ => {}
         }
     }
 }

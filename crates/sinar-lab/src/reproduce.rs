@@ -1,0 +1,403 @@
+//! `sinar reproduce`: every experiment of the thesis, and `docs/reproduction.md`.
+//!
+//! Runs the scripts of `experiments/` in the thesis's order, then writes a report with each
+//! table beside ours, the pictures of the best and the worst run, and a plain verdict per claim
+//! of the issue ("what the reproduction must show"). The verdicts are computed, never typed.
+
+use crate::atomic::write_atomic;
+use crate::runner::{ExperimentOutcome, RunError, RunOptions, run_experiment};
+use crate::script::Script;
+use crate::stats::mann_whitney;
+use crate::summary::{ExperimentSummary, MetricSummary, PhaseSummary, resolved_figure};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The scripts, in the thesis's order.
+pub const EXPERIMENTS: [&str; 12] = [
+    "ch3.7-corridor",
+    "ch3.7-diverse",
+    "table-4.1",
+    "table-5.1",
+    "table-5.2",
+    "table-6.1",
+    "table-6.2",
+    "table-6.3",
+    "table-6.4",
+    "table-6.5",
+    "table-6.6",
+    "table-6.7",
+];
+
+/// What to reproduce and where the report goes.
+#[derive(Clone, Debug)]
+pub struct ReproduceOptions {
+    pub run: RunOptions,
+    pub experiments_dir: PathBuf,
+    /// Multiplies every phase's iterations (1 = the thesis's lengths).
+    pub scale: f64,
+    /// The report (`docs/reproduction.md`); its pictures go to a folder beside it.
+    pub report: PathBuf,
+    /// The command line, for the report's header.
+    pub command: String,
+    /// Only these experiments (all when empty).
+    pub only: Vec<String>,
+}
+
+/// One experiment's outcome in the report.
+pub struct Reproduced {
+    pub name: String,
+    pub script: Script,
+    pub outcome: ExperimentOutcome,
+}
+
+/// Runs the experiments and writes the report. Returns the outcomes in order.
+pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
+    let started = std::time::Instant::now();
+    let mut done = Vec::new();
+    for name in EXPERIMENTS {
+        if !options.only.is_empty() && !options.only.iter().any(|o| o == name) {
+            continue;
+        }
+        let path = options.experiments_dir.join(format!("{name}.toml"));
+        let script = Script::load(&path)?;
+        let script = if options.scale == 1.0 {
+            script
+        } else {
+            script.scaled(options.scale)
+        };
+        if !options.run.quiet {
+            eprintln!(
+                "{name}: {} runs x {} iterations",
+                script.replicates,
+                script.total_iterations()
+            );
+        }
+        let outcome = run_experiment(&script, &options.run)?;
+        done.push(Reproduced {
+            name: name.to_string(),
+            script,
+            outcome,
+        });
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let report = write_report(&done, options, wall)?;
+    write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
+        path: options.report.display().to_string(),
+        source,
+    })?;
+    Ok(done)
+}
+
+fn find<'a>(done: &'a [Reproduced], name: &str) -> Option<&'a Reproduced> {
+    done.iter().find(|r| r.name == name)
+}
+
+fn main_phase(r: &Reproduced) -> Option<&PhaseSummary> {
+    r.outcome.summary.main_phase()
+}
+
+fn metric<'a>(r: &'a Reproduced, name: &str) -> Option<&'a MetricSummary> {
+    main_phase(r)?.metric(name)
+}
+
+fn mean(r: &Reproduced, name: &str) -> Option<f64> {
+    metric(r, name)?.describe.mean
+}
+
+fn values(r: &Reproduced, name: &str) -> Vec<f64> {
+    metric(r, name)
+        .map(|m| m.values.clone())
+        .unwrap_or_default()
+}
+
+fn total(r: &Reproduced, name: &str) -> Option<f64> {
+    metric(r, name).map(|m| m.values.iter().sum())
+}
+
+/// A claim of the issue and whether our runs bear it out.
+pub struct Verdict {
+    pub claim: String,
+    pub holds: Option<bool>,
+    pub evidence: String,
+}
+
+/// The claims of issue 4, checked on the outcomes (None when an experiment was not run).
+pub fn verdicts(done: &[Reproduced]) -> Vec<Verdict> {
+    let mut out = Vec::new();
+    let corridor = find(done, "ch3.7-corridor");
+    let punished = find(done, "table-4.1");
+    out.push(match (corridor, punished) {
+        (Some(c), Some(p)) => {
+            let both = values(c, "captures").iter().filter(|&&v| v >= 2.0).count();
+            let runs = values(c, "captures").len();
+            let phase = main_phase(p).expect("a phase");
+            let good = good_runs(p);
+            let share = good as f64 / phase.runs.max(1) as f64;
+            let original_share = both as f64 / runs.max(1) as f64;
+            Verdict {
+                claim: "Punishment frees the robot from endless cycles: the original controller's corridor runs mostly end trapped, while with punishment at least 70% of runs end with captures continuing and collisions stabilised.".into(),
+                holds: Some(original_share <= 0.5 && share >= 0.7),
+                evidence: format!(
+                    "original: {both} of {runs} runs captured both targets (thesis: 1 of 38); punishment: {good} of {} runs ({:.0}%) ended with collisions stabilised and captures continuing",
+                    phase.runs,
+                    share * 100.0
+                ),
+            }
+        }
+        _ => missing("Punishment frees the robot from endless cycles"),
+    });
+    out.push(match (find(done, "table-5.1"), find(done, "table-5.2")) {
+        (Some(without), Some(with)) => {
+            let (c0, c1) = (mean(without, "collisions").unwrap_or(0.0), mean(with, "collisions").unwrap_or(0.0));
+            let (a0, a1) = (
+                mean(without, "attractive_contacts").unwrap_or(0.0),
+                mean(with, "attractive_contacts").unwrap_or(0.0),
+            );
+            let test = mann_whitney(&values(without, "collisions"), &values(with, "collisions"));
+            let p = test.as_ref().map_or(1.0, |t| t.p_value);
+            let ratio = if c1 > 0.0 { c0 / c1 } else { f64::INFINITY };
+            Verdict {
+                claim: "PI Reasoning Control cuts collisions in the diverse environment at least threefold (thesis: 445 → 72) without fewer attractive contacts, significant by Mann-Whitney at p < 0.01.".into(),
+                holds: Some(ratio >= 3.0 && a1 >= a0 && p < 0.01),
+                evidence: format!(
+                    "collisions {c0:.1} → {c1:.1} ({ratio:.2}×, Mann-Whitney p = {p:.3}); attractive contacts {a0:.1} → {a1:.1}"
+                ),
+            }
+        }
+        _ => missing("PI Reasoning Control cuts collisions threefold"),
+    });
+    out.push(match (find(done, "table-6.3"), find(done, "table-6.4")) {
+        (Some(full), Some(original)) => {
+            let (cf, co) = (mean(full, "collisions").unwrap_or(0.0), mean(original, "collisions").unwrap_or(0.0));
+            let (kf, ko) = (mean(full, "captures").unwrap_or(0.0), mean(original, "captures").unwrap_or(0.0));
+            Verdict {
+                claim: "In the maze, the full controller has fewer collisions and more captures than the original one (thesis: 70 vs 1222 collisions, 13.4 vs 3.8 captures).".into(),
+                holds: Some(cf < co && kf > ko),
+                evidence: format!("collisions {cf:.1} (full) vs {co:.1} (original); captures {kf:.1} vs {ko:.1}"),
+            }
+        }
+        _ => missing("In the maze, the full controller beats the original"),
+    });
+    out.push(match (find(done, "table-6.6"), find(done, "table-6.7")) {
+        (Some(two), Some(four)) => {
+            let (k2, k4) = (total(two, "captures").unwrap_or(0.0), total(four, "captures").unwrap_or(0.0));
+            let ratio = if k2 > 0.0 { k4 / k2 } else { f64::INFINITY };
+            Verdict {
+                claim: "Four robots capture at least 1.8 times as many targets in total as two (thesis: about 2.2).".into(),
+                holds: Some(ratio >= 1.8),
+                evidence: format!("captures over both simulations: {k2:.0} with 2 robots, {k4:.0} with 4 ({ratio:.2}×)"),
+            }
+        }
+        _ => missing("Four robots capture 1.8 times as many targets as two"),
+    });
+    out.push(match find(done, "table-6.1") {
+        Some(simple) => {
+            let c = mean(simple, "collisions").unwrap_or(f64::INFINITY);
+            let phase = main_phase(simple).expect("a phase");
+            let continued = phase.captures_continued.count;
+            Verdict {
+                claim: "The simple environment: mean collisions below 15 and targets captured all along.".into(),
+                holds: Some(c < 15.0 && continued == phase.runs),
+                evidence: format!(
+                    "mean collisions {c:.1} (thesis 8.33); captures continued to the end in {continued} of {} runs",
+                    phase.runs
+                ),
+            }
+        }
+        None => missing("The simple environment"),
+    });
+    out
+}
+
+/// Runs whose collisions stabilised and whose captures continued in the final part.
+fn good_runs(r: &Reproduced) -> usize {
+    let dir = &r.outcome.dir;
+    let phase = &main_phase(r).expect("a phase").phase;
+    crate::runner::finished_runs(dir)
+        .iter()
+        .filter(|run| {
+            run.phases
+                .iter()
+                .find(|p| &p.phase == phase)
+                .is_some_and(|p| p.collisions_stabilised && p.captures_continued)
+        })
+        .count()
+}
+
+fn missing(claim: &str) -> Verdict {
+    Verdict {
+        claim: claim.into(),
+        holds: None,
+        evidence: "not run".into(),
+    }
+}
+
+fn format_figure(mean: Option<f64>, sd: Option<f64>, min: Option<f64>, max: Option<f64>) -> String {
+    match mean {
+        None => "—".into(),
+        Some(m) => {
+            let mut s = format!("{m:.2}");
+            if let Some(sd) = sd {
+                let _ = write!(s, " ± {sd:.2}");
+            }
+            if let (Some(lo), Some(hi)) = (min, max) {
+                let _ = write!(s, " [{lo:.0}, {hi:.0}]");
+            }
+            s
+        }
+    }
+}
+
+fn table(r: &Reproduced) -> String {
+    let mut s = String::new();
+    let Some(phase) = main_phase(r) else {
+        return s;
+    };
+    let _ = writeln!(
+        s,
+        "| metric | ours: mean ± sd [min, max] | thesis: mean ± sd [min, max] |"
+    );
+    let _ = writeln!(s, "|---|---|---|");
+    for m in &phase.metrics {
+        let d = &m.describe;
+        let ours = format_figure(d.mean, d.sd, d.min, d.max);
+        let thesis = m
+            .reference
+            .as_ref()
+            .map(resolved_figure)
+            .map(|f| format_figure(f.mean, f.sd, f.min, f.max))
+            .unwrap_or_else(|| "—".into());
+        let _ = writeln!(s, "| {} | {ours} | {thesis} |", m.metric.replace('_', " "));
+    }
+    let share = |count: usize, of: usize| {
+        format!(
+            "{count}/{of} ({:.0}%)",
+            100.0 * count as f64 / of.max(1) as f64
+        )
+    };
+    let thesis_share = |x: Option<f64>| x.map_or("—".into(), |v| format!("{:.0}%", v * 100.0));
+    let _ = writeln!(
+        s,
+        "| runs with collisions stabilised | {} | {} |",
+        share(phase.stabilised.count, phase.stabilised.of),
+        thesis_share(phase.reference_stabilised_share)
+    );
+    let _ = writeln!(
+        s,
+        "| runs with captures continuing | {} | {} |",
+        share(phase.captures_continued.count, phase.captures_continued.of),
+        thesis_share(phase.reference_captures_continued_share)
+    );
+    s
+}
+
+/// Copies the best and the worst run's pictures (fewest and most collisions in the reference
+/// phase) next to the report; returns Markdown for them.
+fn pictures(r: &Reproduced, report: &Path) -> Result<String, RunError> {
+    let Some(m) = metric(r, "collisions") else {
+        return Ok(String::new());
+    };
+    if m.values.is_empty() {
+        return Ok(String::new());
+    }
+    let order: Vec<usize> = {
+        let mut idx: Vec<usize> = (0..m.values.len()).collect();
+        idx.sort_by(|&a, &b| m.values[a].total_cmp(&m.values[b]).then(a.cmp(&b)));
+        idx
+    };
+    let folder_name = report
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "reproduction".into());
+    let folder = report.parent().unwrap_or(Path::new(".")).join(&folder_name);
+    std::fs::create_dir_all(&folder).map_err(|source| RunError::Io {
+        path: folder.display().to_string(),
+        source,
+    })?;
+    let runs = &r.outcome.summary.runs;
+    let mut s = String::new();
+    for (label, index) in [
+        ("best", order[0]),
+        ("worst", *order.last().expect("non-empty")),
+    ] {
+        let run = runs
+            .get(index)
+            .cloned()
+            .unwrap_or_else(|| Script::run_name(index));
+        let _ = write!(s, "**{label}** ({run}, {} collisions): ", m.values[index]);
+        for picture in ["final.png", "learning.png"] {
+            let from = r.outcome.dir.join(&run).join(picture);
+            if let Ok(bytes) = std::fs::read(&from) {
+                let name = format!("{}-{label}-{picture}", r.name);
+                write_atomic(&folder.join(&name), &bytes).map_err(|source| RunError::Io {
+                    path: name.clone(),
+                    source,
+                })?;
+                let _ = write!(s, "![{} {label} {picture}]({folder_name}/{name}) ", r.name);
+            }
+        }
+        s.push_str("\n\n");
+    }
+    Ok(s)
+}
+
+fn write_report(
+    done: &[Reproduced],
+    options: &ReproduceOptions,
+    wall: f64,
+) -> Result<String, RunError> {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Reproduction of Antonelo (2006)\n");
+    let _ = writeln!(
+        s,
+        "Generated by `{}` (scale {}, {} parallel jobs) in {:.0} s of wall time on this project's 2-core machine. \
+         Every figure below comes from that run; the verdicts are computed from it. Seeds are fixed in the \
+         scripts of `experiments/`, so the same command reproduces this file byte for byte except for the wall time.\n",
+        options.command,
+        options.scale,
+        if options.run.jobs == 0 {
+            "all".to_string()
+        } else {
+            options.run.jobs.to_string()
+        },
+        wall
+    );
+    let _ = writeln!(s, "## Verdicts\n");
+    for v in verdicts(done) {
+        let mark = match v.holds {
+            Some(true) => "**holds**",
+            Some(false) => "**does not hold**",
+            None => "not checked",
+        };
+        let _ = writeln!(s, "- {mark}: {} ({})", v.claim, v.evidence);
+    }
+    let analysis = options.experiments_dir.join("analysis.md");
+    if let Ok(text) = std::fs::read_to_string(&analysis) {
+        let _ = writeln!(s, "\n{}", text.trim_end());
+    }
+    for r in done {
+        let summary: &ExperimentSummary = &r.outcome.summary;
+        let _ = writeln!(s, "\n## {}\n", r.name);
+        let _ = writeln!(s, "{}\n", summary.description);
+        let _ = writeln!(
+            s,
+            "`{}` variant, {} runs, phases: {}. Outputs: `{}`.\n",
+            summary.variant,
+            summary.runs.len(),
+            r.script
+                .phases
+                .iter()
+                .map(|p| format!(
+                    "{} ({} iterations in {})",
+                    p.name, p.iterations, p.environment
+                ))
+                .collect::<Vec<_>>()
+                .join(", "),
+            r.outcome.dir.display()
+        );
+        s.push_str(&table(r));
+        s.push('\n');
+        s.push_str(&pictures(r, &options.report)?);
+    }
+    Ok(s)
+}

@@ -1,0 +1,1017 @@
+//! Experiment scripts: the TOML files of `experiments/` that say what to run (the thesis's
+//! "sophisticated mode" C++ script, appendix B.2, as data). See `docs/experiments.md`.
+//!
+//! Every error names the file, the line (and column) and the field. Fields are spelt
+//! `phase[2].iterations` with 1-based array indices, as a person counts `[[phase]]` blocks.
+
+use crate::metrics::{MetricConfig, PhaseSpan};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// Which controller of the thesis a script runs (design §2 "Variants").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Variant {
+    /// Chapter 3: classical conditioning only.
+    Original,
+    /// Chapter 4: plus monotony detection and learning by punishment.
+    Punishment,
+    /// Chapter 5: plus the PI Reasoning Control repertoire.
+    Full,
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Variant::Original => "original",
+            Variant::Punishment => "punishment",
+            Variant::Full => "full",
+        })
+    }
+}
+
+/// How a phase's start poses are handed to replicates (and to robots within a world).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Assign {
+    /// Replicate r, robot i starts at pose (r + i) mod n: poses are used equally often.
+    RoundRobin,
+    /// A pose drawn from the replicate's seed (stream `pose/<phase>/<robot>`).
+    Random,
+    /// Robot i always starts at pose i mod n, whatever the replicate.
+    Fixed,
+}
+
+/// One figure of a thesis table: what it printed for one metric.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceFigure {
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+    pub max: Option<f64>,
+    pub min: Option<f64>,
+    /// Per-run values where the thesis lists them (Tables 6.6 and 6.7).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub values: Vec<f64>,
+}
+
+/// The thesis's figures for the table a script reproduces.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reference {
+    /// The table's number, e.g. `"4.1"`, or a section such as `"3.7"`.
+    pub table: String,
+    /// The phase the figures describe; the last phase if absent.
+    pub phase: Option<String>,
+    /// Runs and iterations per run as the thesis states them.
+    pub runs: Option<usize>,
+    pub iterations: Option<u64>,
+    pub notes: Option<String>,
+    /// Claims made in the text, in the thesis's words, for the report's verdicts.
+    #[serde(default)]
+    pub claims: Vec<String>,
+    pub collisions: Option<ReferenceFigure>,
+    pub collision_episodes: Option<ReferenceFigure>,
+    pub rear_contacts: Option<ReferenceFigure>,
+    pub attractive_contacts: Option<ReferenceFigure>,
+    pub captures: Option<ReferenceFigure>,
+    pub monotonies: Option<ReferenceFigure>,
+    /// Share of runs whose collisions stabilised / whose captures continued (e.g. 0.85).
+    pub stabilised_share: Option<f64>,
+    pub captures_continued_share: Option<f64>,
+}
+
+impl Reference {
+    /// The figure for a metric by its summary name (`collisions`, `captures`, ...).
+    pub fn figure(&self, metric: &str) -> Option<&ReferenceFigure> {
+        match metric {
+            "collisions" => self.collisions.as_ref(),
+            "collision_episodes" => self.collision_episodes.as_ref(),
+            "rear_contacts" => self.rear_contacts.as_ref(),
+            "attractive_contacts" => self.attractive_contacts.as_ref(),
+            "captures" => self.captures.as_ref(),
+            "monotonies" => self.monotonies.as_ref(),
+            _ => None,
+        }
+    }
+}
+
+/// One stage of a run: the same controllers, a new environment (ch. 6: train, then test).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Phase {
+    pub name: String,
+    /// As written in the script; see [`Script::resolve_environment`].
+    pub environment: String,
+    pub iterations: u64,
+    pub start_poses: Vec<String>,
+    pub assign: Assign,
+    /// Robots in one world. See [`Script::controllers`] for how robots map to controllers.
+    pub robots: usize,
+    /// Controller parameter overrides for this phase only (e.g. `monotony.lambda_initial = 8000`).
+    pub controller: toml::Table,
+    /// Line of the `environment` field, for errors raised after loading.
+    #[serde(skip)]
+    environment_line: usize,
+}
+
+/// A validated experiment script.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Script {
+    /// The file it came from (for messages, and to resolve environments).
+    pub source: PathBuf,
+    /// The experiment's name: its output directory, so only letters, digits, `-`, `_`, `.`.
+    pub name: String,
+    pub description: String,
+    pub seed: u64,
+    pub replicates: usize,
+    pub variant: Variant,
+    /// Controller parameter overrides for every phase, passed to the controller unchanged.
+    pub controller: toml::Table,
+    /// Keep every k-th iteration in `trajectory.csv`.
+    pub trajectory_stride: u64,
+    /// How metrics are counted (`[metrics]`: `episode_gap`, `tail_fraction`).
+    pub metrics: MetricConfig,
+    pub phases: Vec<Phase>,
+    pub reference: Option<Reference>,
+}
+
+/// Why a script could not be loaded or used.
+#[derive(Debug, thiserror::Error)]
+pub enum ScriptError {
+    #[error("{}: cannot read: {source}", file.display())]
+    Io {
+        file: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}:{line}:{column}: field `{field}`: {message}", file.display())]
+    Invalid {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        field: String,
+        message: String,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScript {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: String,
+    seed: u64,
+    replicates: Spanned<i64>,
+    variant: Variant,
+    #[serde(default)]
+    controller: toml::Table,
+    trajectory_stride: Option<Spanned<i64>>,
+    #[serde(default)]
+    metrics: MetricConfig,
+    #[serde(rename = "phase", default)]
+    phases: Vec<RawPhase>,
+    reference: Option<Spanned<Reference>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPhase {
+    name: Spanned<String>,
+    environment: Spanned<String>,
+    iterations: Spanned<i64>,
+    start_poses: Spanned<Vec<String>>,
+    #[serde(default = "default_assign")]
+    assign: Assign,
+    robots: Option<Spanned<i64>>,
+    #[serde(default)]
+    controller: toml::Table,
+}
+
+fn default_assign() -> Assign {
+    Assign::RoundRobin
+}
+
+/// Default for `trajectory_stride`.
+pub const DEFAULT_TRAJECTORY_STRIDE: u64 = 10;
+
+/// Turns byte spans into "file:line:column: field" errors.
+struct Locator<'a> {
+    file: &'a Path,
+    text: &'a str,
+}
+
+impl Locator<'_> {
+    fn line_column(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let before = &self.text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        (line, column)
+    }
+
+    fn error(
+        &self,
+        span: Range<usize>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> ScriptError {
+        let (line, column) = self.line_column(span.start);
+        ScriptError::Invalid {
+            file: self.file.to_path_buf(),
+            line,
+            column,
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// The dotted key path at `offset`, from the table headers above it and the key on its line.
+    fn field_at(&self, offset: usize) -> String {
+        let (table, key) = self.table_and_key_at(offset);
+        match (table.is_empty(), key) {
+            (true, Some(k)) => k,
+            (false, Some(k)) => format!("{table}.{k}"),
+            (true, None) => "(top level)".to_string(),
+            (false, None) => table,
+        }
+    }
+
+    /// The field a TOML error is about: for "missing field `x`", the table at `offset` plus `x`
+    /// (the span then covers the table, not a key); otherwise the key at `offset`.
+    fn field_for_error(&self, offset: usize, message: &str) -> String {
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|rest| rest.split('`').next());
+        match missing {
+            Some(name) => {
+                let (table, _) = self.table_and_key_at(offset);
+                if table.is_empty() {
+                    name.to_string()
+                } else {
+                    format!("{table}.{name}")
+                }
+            }
+            None => self.field_at(offset),
+        }
+    }
+
+    /// The table header in force at `offset` (`phase[2].controller`) and the key on its line.
+    fn table_and_key_at(&self, offset: usize) -> (String, Option<String>) {
+        let offset = offset.min(self.text.len());
+        let mut table = String::new();
+        let mut array_counts: Vec<(String, usize)> = Vec::new();
+        let mut line_start = 0;
+        for line in self.text.split_inclusive('\n') {
+            let line_end = line_start + line.len();
+            let trimmed = line.trim();
+            if let Some(name) = trimmed
+                .strip_prefix("[[")
+                .and_then(|r| r.split("]]").next())
+            {
+                let name = name.trim().to_string();
+                let count = match array_counts.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, c)) => {
+                        *c += 1;
+                        *c
+                    }
+                    None => {
+                        array_counts.push((name.clone(), 1));
+                        1
+                    }
+                };
+                table = format!("{name}[{count}]");
+            } else if let Some(name) = trimmed.strip_prefix('[').and_then(|r| r.split(']').next()) {
+                // `[phase.controller]` belongs to the latest `[[phase]]`.
+                let name = name.trim();
+                table = match array_counts
+                    .iter()
+                    .find(|(n, _)| name.starts_with(&format!("{n}.")))
+                {
+                    Some((n, c)) => format!("{n}[{c}]{}", &name[n.len()..]),
+                    None => name.to_string(),
+                };
+            }
+            if offset < line_end || line_end == self.text.len() {
+                let key = trimmed
+                    .split_once('=')
+                    .map(|(k, _)| k.trim().trim_matches('"').to_string())
+                    .filter(|k| !k.starts_with('['));
+                return (table, key);
+            }
+            line_start = line_end;
+        }
+        (table, None)
+    }
+}
+
+fn is_safe_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
+impl Script {
+    /// Reads and validates the script at `path`.
+    pub fn load(path: &Path) -> Result<Script, ScriptError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScriptError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Script::from_str(&text, path)
+    }
+
+    /// Parses and validates script text; `source` names it in errors and anchors relative
+    /// environment paths.
+    pub fn from_str(text: &str, source: &Path) -> Result<Script, ScriptError> {
+        let locator = Locator { file: source, text };
+        let raw: RawScript = toml::from_str(text).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            let message = e.message().trim().to_string();
+            // Missing fields have no span of their own: toml points at the table they are
+            // missing from, and the field is named from the message.
+            locator.error(
+                span.clone(),
+                locator.field_for_error(span.start, &message),
+                message,
+            )
+        })?;
+
+        let name = raw.name.get_ref().clone();
+        if !is_safe_name(&name) {
+            return Err(locator.error(
+                raw.name.span(),
+                "name",
+                format!("`{name}` must be letters, digits, `-`, `_` or `.` (it names the output directory)"),
+            ));
+        }
+        let replicates = positive(&locator, &raw.replicates, "replicates")? as usize;
+        let trajectory_stride = match &raw.trajectory_stride {
+            Some(stride) => positive(&locator, stride, "trajectory_stride")?,
+            None => DEFAULT_TRAJECTORY_STRIDE,
+        };
+        let metrics = raw.metrics;
+        let bad_metric = if metrics.episode_gap == 0 {
+            Some(("episode_gap", "must be at least 1"))
+        } else if !(0.0..=1.0).contains(&metrics.tail_fraction) {
+            Some(("tail_fraction", "must be within 0..=1"))
+        } else {
+            None
+        };
+        if let Some((key, message)) = bad_metric {
+            // MetricConfig is plain data shared with the runner, so find the key's line by text.
+            let table = text.find("[metrics]").unwrap_or(0);
+            let offset = text[table..].find(key).map_or(table, |o| table + o);
+            return Err(locator.error(offset..offset, format!("metrics.{key}"), message));
+        }
+        if raw.phases.is_empty() {
+            return Err(locator.error(0..0, "phase", "a script needs at least one [[phase]]"));
+        }
+
+        let mut phases: Vec<Phase> = Vec::new();
+        for (index, phase) in raw.phases.into_iter().enumerate() {
+            let field = |f: &str| format!("phase[{}].{f}", index + 1);
+            let phase_name = phase.name.get_ref().clone();
+            if !is_safe_name(&phase_name) {
+                return Err(locator.error(
+                    phase.name.span(),
+                    field("name"),
+                    format!(
+                        "`{phase_name}` must be letters, digits, `-`, `_` or `.` (it names files)"
+                    ),
+                ));
+            }
+            if phases.iter().any(|p| p.name == phase_name) {
+                return Err(locator.error(
+                    phase.name.span(),
+                    field("name"),
+                    format!("phase name `{phase_name}` is used twice"),
+                ));
+            }
+            if phase.environment.get_ref().trim().is_empty() {
+                return Err(locator.error(
+                    phase.environment.span(),
+                    field("environment"),
+                    "must not be empty",
+                ));
+            }
+            let iterations = positive(&locator, &phase.iterations, &field("iterations"))?;
+            let robots = match &phase.robots {
+                Some(r) => positive(&locator, r, &field("robots"))? as usize,
+                None => 1,
+            };
+            let poses = phase.start_poses.get_ref();
+            if poses.is_empty() {
+                return Err(locator.error(
+                    phase.start_poses.span(),
+                    field("start_poses"),
+                    "list at least one start pose of the environment",
+                ));
+            }
+            if poses.len() < robots {
+                return Err(locator.error(
+                    phase.start_poses.span(),
+                    field("start_poses"),
+                    format!(
+                        "{robots} robots share this world but only {} start poses are listed",
+                        poses.len()
+                    ),
+                ));
+            }
+            phases.push(Phase {
+                name: phase_name,
+                environment: phase.environment.get_ref().clone(),
+                iterations,
+                start_poses: poses.clone(),
+                assign: phase.assign,
+                robots,
+                controller: phase.controller,
+                environment_line: locator.line_column(phase.environment.span().start).0,
+            });
+        }
+
+        // Robots per world must be 1 or the run's controller count (see `controllers`).
+        let controllers = phases.iter().map(|p| p.robots).max().unwrap_or(1);
+        if let Some((index, phase)) = phases
+            .iter()
+            .enumerate()
+            .find(|(_, p)| p.robots != 1 && p.robots != controllers)
+        {
+            let offset = text
+                .match_indices("[[phase]]")
+                .nth(index)
+                .map_or(0, |(o, _)| o);
+            return Err(locator.error(
+                offset..offset,
+                format!("phase[{}].robots", index + 1),
+                format!(
+                    "{} robots: every phase must have 1 robot or the run's largest count ({controllers})",
+                    phase.robots
+                ),
+            ));
+        }
+
+        let reference = match raw.reference {
+            Some(spanned) => {
+                let span = spanned.span();
+                let reference = spanned.into_inner();
+                if let Some(phase) = &reference.phase
+                    && !phases.iter().any(|p| &p.name == phase)
+                {
+                    return Err(locator.error(
+                        span,
+                        "reference.phase",
+                        format!("no phase is named `{phase}`"),
+                    ));
+                }
+                Some(reference)
+            }
+            None => None,
+        };
+
+        Ok(Script {
+            source: source.to_path_buf(),
+            name,
+            description: raw.description,
+            seed: raw.seed,
+            replicates,
+            variant: raw.variant,
+            controller: raw.controller,
+            trajectory_stride,
+            metrics,
+            phases,
+            reference,
+        })
+    }
+
+    /// A copy with every phase shortened (or lengthened) by `factor`, at least 1 iteration each
+    /// (`sinar reproduce --scale F`).
+    pub fn scaled(&self, factor: f64) -> Script {
+        let mut script = self.clone();
+        for phase in &mut script.phases {
+            phase.iterations = ((phase.iterations as f64 * factor).round() as u64).max(1);
+        }
+        script
+    }
+
+    /// A copy with `replicates` runs (`--replicates N`; at least 1).
+    pub fn with_replicates(&self, replicates: usize) -> Script {
+        let mut script = self.clone();
+        script.replicates = replicates.max(1);
+        script
+    }
+
+    /// A copy where every phase lasts `iterations` (`--iterations N`; at least 1).
+    pub fn with_iterations(&self, iterations: u64) -> Script {
+        let mut script = self.clone();
+        for phase in &mut script.phases {
+            phase.iterations = iterations.max(1);
+        }
+        script
+    }
+
+    /// Controllers per run: the largest `robots` of any phase.
+    ///
+    /// A run keeps the same controllers through all its phases. In a phase with one robot per
+    /// world, each controller drives its own robot in its own copy of the environment (so each is
+    /// trained on its own); in a phase with `robots = N`, all N robots share one world. This is
+    /// ch. 6.6: "each robot is trained in a previous environment", then they are placed together.
+    pub fn controllers(&self) -> usize {
+        self.phases.iter().map(|p| p.robots).max().unwrap_or(1)
+    }
+
+    /// Total iterations of a run.
+    pub fn total_iterations(&self) -> u64 {
+        self.phases.iter().map(|p| p.iterations).sum()
+    }
+
+    /// The run-wide iteration ranges of the phases (iterations count on across phases).
+    pub fn phase_spans(&self) -> Vec<PhaseSpan> {
+        PhaseSpan::sequence(self.phases.iter().map(|p| (p.name.as_str(), p.iterations)))
+    }
+
+    /// Index of the phase the reference figures describe (the last phase by default).
+    pub fn reference_phase(&self) -> usize {
+        self.reference
+            .as_ref()
+            .and_then(|r| r.phase.as_ref())
+            .and_then(|name| self.phases.iter().position(|p| &p.name == name))
+            .unwrap_or(self.phases.len() - 1)
+    }
+
+    /// Directory name of a run: `run-000`, `run-001`, ... (sorts in order up to 1000 runs).
+    pub fn run_name(replicate: usize) -> String {
+        format!("run-{replicate:03}")
+    }
+
+    /// The seed of one stream (`"world/train"`, `"controller/0"`, ...) of one replicate.
+    pub fn seed_for(&self, replicate: usize, stream: &str) -> u64 {
+        derive_seed(self.seed, replicate as u64, stream)
+    }
+
+    /// The start pose of `robot` in phase `phase` of replicate `replicate` (see [`Assign`]).
+    pub fn start_pose(&self, phase: usize, replicate: usize, robot: usize) -> &str {
+        let p = &self.phases[phase];
+        let n = p.start_poses.len();
+        let index = match p.assign {
+            Assign::RoundRobin => (replicate + robot) % n,
+            Assign::Fixed => robot % n,
+            Assign::Random => {
+                let stream = format!("pose/{}/{robot}", p.name);
+                (self.seed_for(replicate, &stream) % n as u64) as usize
+            }
+        };
+        &p.start_poses[index]
+    }
+
+    /// The controller overrides of a phase: the script's `[controller]` with the phase's
+    /// `[phase.controller]` merged over it (nested tables merge key by key).
+    pub fn controller_overrides(&self, phase: usize) -> toml::Table {
+        let mut merged = self.controller.clone();
+        merge_tables(&mut merged, &self.phases[phase].controller);
+        merged
+    }
+
+    /// Finds a phase's environment file: relative to the script's directory first, then to
+    /// `environments_dir` (the repository's `environments/`); absolute paths are used as they are.
+    pub fn resolve_environment(
+        &self,
+        phase: usize,
+        environments_dir: &Path,
+    ) -> Result<PathBuf, ScriptError> {
+        let p = &self.phases[phase];
+        let written = Path::new(&p.environment);
+        let script_dir = self.source.parent().unwrap_or(Path::new("."));
+        let candidates: Vec<PathBuf> = if written.is_absolute() {
+            vec![written.to_path_buf()]
+        } else {
+            vec![script_dir.join(written), environments_dir.join(written)]
+        };
+        candidates
+            .iter()
+            .find(|c| c.is_file())
+            .cloned()
+            .ok_or_else(|| ScriptError::Invalid {
+                file: self.source.clone(),
+                line: p.environment_line,
+                column: 1,
+                field: format!("phase[{}].environment", phase + 1),
+                message: format!(
+                    "no such file; looked at {}",
+                    candidates
+                        .iter()
+                        .map(|c| c.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(" and ")
+                ),
+            })
+    }
+}
+
+fn positive(locator: &Locator, value: &Spanned<i64>, field: &str) -> Result<u64, ScriptError> {
+    let v = *value.get_ref();
+    if v < 1 {
+        return Err(locator.error(
+            value.span(),
+            field,
+            format!("must be at least 1, found {v}"),
+        ));
+    }
+    Ok(v as u64)
+}
+
+/// Merges `overlay` into `base`: scalars and arrays replace, tables merge recursively.
+fn merge_tables(base: &mut toml::Table, overlay: &toml::Table) {
+    for (key, value) in overlay {
+        match (base.get_mut(key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            _ => {
+                base.insert(key.clone(), value.clone());
+            }
+        }
+    }
+}
+
+/// SplitMix64's output function (Steele, Lea & Flood 2014): a bijective 64-bit mixer.
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// 64-bit FNV-1a of the bytes: a fixed, documented hash (std's `DefaultHasher` may change
+/// between Rust releases, which would silently change every seed).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut hash = 0xCBF2_9CE4_8422_2325u64;
+    for &b in bytes {
+        hash ^= u64::from(b);
+        hash = hash.wrapping_mul(0x0000_0100_0000_01B3);
+    }
+    hash
+}
+
+/// The seed of one random stream of one replicate:
+/// `splitmix64(seed ^ splitmix64(replicate ^ splitmix64(fnv1a64(stream))))`.
+/// Stable across platforms and Rust versions; distinct streams and replicates get unrelated seeds.
+pub fn derive_seed(experiment_seed: u64, replicate: u64, stream: &str) -> u64 {
+    splitmix64(experiment_seed ^ splitmix64(replicate ^ splitmix64(fnv1a64(stream.as_bytes()))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TABLE_4_1: &str = r#"
+name = "table-4.1"
+description = "Punishment variant in the large corridor"
+seed = 41
+replicates = 30
+variant = "punishment"
+trajectory_stride = 20
+
+[controller]
+columns = 22
+actuator = { weights = "symmetric" }
+
+[[phase]]
+name = "corridor"
+environment = "corridor.toml"
+iterations = 150000
+start_poses = ["left", "middle", "right"]
+assign = "round-robin"
+
+[phase.controller]
+lambda_initial = 8000
+actuator = { eta = 0.4 }
+
+[reference]
+table = "4.1"
+runs = 30
+iterations = 150000
+claims = ["punishment solves endless cyclic trajectories"]
+
+[reference.collisions]
+mean = 72.16
+sd = 40.14
+max = 168
+min = 15
+"#;
+
+    fn parse(text: &str) -> Result<Script, ScriptError> {
+        Script::from_str(text, Path::new("experiments/test.toml"))
+    }
+
+    fn error_of(text: &str) -> (usize, String, String) {
+        match parse(text).unwrap_err() {
+            ScriptError::Invalid {
+                line,
+                field,
+                message,
+                ..
+            } => (line, field, message),
+            other => panic!("unexpected {other}"),
+        }
+    }
+
+    #[test]
+    fn parses_a_full_script() {
+        let s = parse(TABLE_4_1).unwrap();
+        assert_eq!(s.name, "table-4.1");
+        assert_eq!(s.seed, 41);
+        assert_eq!(s.replicates, 30);
+        assert_eq!(s.variant, Variant::Punishment);
+        assert_eq!(s.trajectory_stride, 20);
+        assert_eq!(s.metrics, MetricConfig::default());
+        assert_eq!(s.phases.len(), 1);
+        let p = &s.phases[0];
+        assert_eq!(
+            (p.name.as_str(), p.iterations, p.robots),
+            ("corridor", 150_000, 1)
+        );
+        assert_eq!(p.assign, Assign::RoundRobin);
+        let r = s.reference.as_ref().unwrap();
+        assert_eq!(r.table, "4.1");
+        assert_eq!(r.collisions.as_ref().unwrap().mean, Some(72.16));
+        assert_eq!(r.figure("collisions").unwrap().min, Some(15.0));
+        assert!(r.figure("captures").is_none());
+        assert_eq!(s.reference_phase(), 0);
+        assert_eq!(s.controllers(), 1);
+        assert_eq!(s.total_iterations(), 150_000);
+    }
+
+    #[test]
+    fn controller_overrides_merge_phase_over_script() {
+        let s = parse(TABLE_4_1).unwrap();
+        let merged = s.controller_overrides(0);
+        assert_eq!(merged["columns"].as_integer(), Some(22));
+        assert_eq!(merged["lambda_initial"].as_integer(), Some(8000));
+        let actuator = merged["actuator"].as_table().unwrap();
+        assert_eq!(actuator["weights"].as_str(), Some("symmetric"));
+        assert_eq!(actuator["eta"].as_float(), Some(0.4));
+    }
+
+    #[test]
+    fn defaults_apply() {
+        let s = parse(
+            r#"name = "x"
+seed = 1
+replicates = 2
+variant = "full"
+[[phase]]
+name = "a"
+environment = "simple.toml"
+iterations = 10
+start_poses = ["p"]
+"#,
+        )
+        .unwrap();
+        assert_eq!(s.trajectory_stride, DEFAULT_TRAJECTORY_STRIDE);
+        assert_eq!(s.phases[0].assign, Assign::RoundRobin);
+        assert_eq!(s.phases[0].robots, 1);
+        assert!(s.controller.is_empty());
+        assert!(s.reference.is_none());
+        assert_eq!(s.description, "");
+    }
+
+    #[test]
+    fn errors_name_file_line_and_field() {
+        // Unknown field inside the second phase.
+        let text = TABLE_4_1.replace(
+            "[reference]",
+            "[[phase]]\nname = \"test\"\nenvironment = \"maze.toml\"\niterations = 5\nstart_poses = [\"a\"]\nrobtos = 2\n\n[reference]",
+        );
+        let (line, field, message) = error_of(&text);
+        assert_eq!(
+            line,
+            text.lines().position(|l| l.starts_with("robtos")).unwrap() + 1
+        );
+        assert_eq!(field, "phase[2].robtos");
+        assert!(message.contains("unknown field `robtos`"), "{message}");
+
+        // Wrong type.
+        let text = TABLE_4_1.replace("seed = 41", "seed = \"forty-one\"");
+        let (line, field, _) = error_of(&text);
+        assert_eq!((line, field.as_str()), (4, "seed"));
+
+        // Unknown variant.
+        let text = TABLE_4_1.replace("\"punishment\"", "\"punish\"");
+        let (line, field, message) = error_of(&text);
+        assert_eq!((line, field.as_str()), (6, "variant"));
+        assert!(message.contains("punish"), "{message}");
+
+        // Validation after parsing.
+        let text = TABLE_4_1.replace("iterations = 150000\nstart", "iterations = 0\nstart");
+        let (line, field, message) = error_of(&text);
+        assert_eq!(field, "phase[1].iterations");
+        assert_eq!(
+            line,
+            text.lines().position(|l| l == "iterations = 0").unwrap() + 1
+        );
+        assert_eq!(message, "must be at least 1, found 0");
+
+        let text = TABLE_4_1.replace("replicates = 30", "replicates = -1");
+        assert_eq!(error_of(&text).1, "replicates");
+
+        let text = TABLE_4_1.replace("[\"left\", \"middle\", \"right\"]", "[]");
+        assert_eq!(error_of(&text).1, "phase[1].start_poses");
+
+        let text = TABLE_4_1.replace("name = \"table-4.1\"", "name = \"../escape\"");
+        assert_eq!(error_of(&text).1, "name");
+
+        let text = TABLE_4_1.replace("table = \"4.1\"", "table = \"4.1\"\nphase = \"nope\"");
+        assert_eq!(error_of(&text).1, "reference.phase");
+
+        let text = TABLE_4_1.replace("mean = 72.16", "mena = 72.16");
+        let (_, field, _) = error_of(&text);
+        assert_eq!(field, "reference.collisions.mena");
+
+        // Missing fields are named with their table.
+        let (_, field, _) = error_of(&TABLE_4_1.replace("seed = 41\n", ""));
+        assert_eq!(field, "seed");
+        let (line, field, _) = error_of(&TABLE_4_1.replace("iterations = 150000\nstart", "start"));
+        assert_eq!((line, field.as_str()), (13, "phase[1].iterations"));
+
+        let text = TABLE_4_1.replace(
+            "[controller]",
+            "[metrics]\ntail_fraction = 1.5\n\n[controller]",
+        );
+        let (line, field, _) = error_of(&text);
+        assert_eq!((line, field.as_str()), (10, "metrics.tail_fraction"));
+
+        // The message reads as a whole.
+        let err = parse(&TABLE_4_1.replace("seed = 41", "seed = true"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("experiments/test.toml:4:8: field `seed`: "),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn missing_phase_and_robot_counts_are_checked() {
+        let head = "name = \"x\"\nseed = 1\nreplicates = 1\nvariant = \"full\"\n";
+        assert_eq!(error_of(head).1, "phase");
+        let phase = |name: &str, robots: usize, poses: &str| {
+            format!(
+                "[[phase]]\nname = \"{name}\"\nenvironment = \"e\"\niterations = 5\nstart_poses = {poses}\nrobots = {robots}\n"
+            )
+        };
+        let text = format!(
+            "{head}{}{}",
+            phase("a", 1, "[\"p\"]"),
+            phase("b", 2, "[\"p\"]")
+        );
+        let (_, field, message) = error_of(&text);
+        assert_eq!(field, "phase[2].start_poses");
+        assert!(message.contains("2 robots"));
+        let text = format!(
+            "{head}{}{}{}",
+            phase("a", 2, "[\"p\", \"q\"]"),
+            phase("b", 4, "[\"p\", \"q\", \"r\", \"s\"]"),
+            phase("c", 1, "[\"p\"]")
+        );
+        assert_eq!(error_of(&text).1, "phase[1].robots");
+        let text = format!(
+            "{head}{}{}",
+            phase("a", 1, "[\"p\"]"),
+            phase("a", 1, "[\"p\"]")
+        );
+        assert!(error_of(&text).2.contains("used twice"));
+        let text = format!(
+            "{head}{}{}",
+            phase("train", 1, "[\"p\"]"),
+            phase("multi", 4, "[\"p\", \"q\", \"r\", \"s\"]")
+        );
+        let s = parse(&text).unwrap();
+        assert_eq!(s.controllers(), 4);
+        let spans = s.phase_spans();
+        assert_eq!((spans[1].first, spans[1].last), (6, 10));
+    }
+
+    #[test]
+    fn scaling_and_overrides() {
+        let s = parse(TABLE_4_1).unwrap();
+        assert_eq!(s.scaled(0.1).phases[0].iterations, 15_000);
+        assert_eq!(s.scaled(1e-9).phases[0].iterations, 1);
+        assert_eq!(s.with_iterations(2000).phases[0].iterations, 2000);
+        assert_eq!(s.with_replicates(3).replicates, 3);
+        assert_eq!(s.with_replicates(0).replicates, 1);
+        // The original is untouched.
+        assert_eq!(s.phases[0].iterations, 150_000);
+    }
+
+    #[test]
+    fn start_poses_follow_the_assignment() {
+        let mut s = parse(TABLE_4_1).unwrap();
+        let poses: Vec<&str> = (0..4).map(|r| s.start_pose(0, r, 0)).collect();
+        assert_eq!(poses, ["left", "middle", "right", "left"]);
+        assert_eq!(s.start_pose(0, 0, 1), "middle");
+        s.phases[0].assign = Assign::Fixed;
+        assert_eq!(s.start_pose(0, 7, 0), "left");
+        assert_eq!(s.start_pose(0, 7, 2), "right");
+        s.phases[0].assign = Assign::Random;
+        let drawn: Vec<&str> = (0..30).map(|r| s.start_pose(0, r, 0)).collect();
+        assert_eq!(
+            drawn,
+            (0..30).map(|r| s.start_pose(0, r, 0)).collect::<Vec<_>>()
+        );
+        for pose in ["left", "middle", "right"] {
+            assert!(drawn.contains(&pose), "30 draws should use every pose");
+        }
+    }
+
+    #[test]
+    fn seeds_are_fixed_values() {
+        // Reference values from a Python transcription of the same three functions.
+        assert_eq!(splitmix64(0), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(fnv1a64(b""), 0xCBF2_9CE4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xAF63_DC4C_8601_EC8C);
+        assert_eq!(derive_seed(41, 0, "world"), DERIVED_41_0_WORLD);
+        assert_eq!(derive_seed(41, 1, "controller/0"), DERIVED_41_1_CONTROLLER0);
+        assert_ne!(derive_seed(41, 0, "world"), derive_seed(41, 1, "world"));
+        assert_ne!(derive_seed(41, 0, "world"), derive_seed(42, 0, "world"));
+        assert_ne!(
+            derive_seed(41, 0, "world"),
+            derive_seed(41, 0, "controller/0")
+        );
+    }
+
+    const DERIVED_41_0_WORLD: u64 = 0x3433_C2D5_5E14_718A;
+    const DERIVED_41_1_CONTROLLER0: u64 = 0xD2F8_813C_B1DC_79C8;
+
+    #[test]
+    fn resolves_environments_next_to_the_script_then_in_environments() {
+        let dir = crate::atomic::tests::scratch_dir("script-env");
+        std::fs::create_dir_all(dir.join("experiments")).unwrap();
+        std::fs::create_dir_all(dir.join("environments")).unwrap();
+        std::fs::write(dir.join("environments/corridor.toml"), "").unwrap();
+        let script_path = dir.join("experiments/t.toml");
+        std::fs::write(&script_path, TABLE_4_1).unwrap();
+        let s = Script::load(&script_path).unwrap();
+        let envs = dir.join("environments");
+        assert_eq!(
+            s.resolve_environment(0, &envs).unwrap(),
+            envs.join("corridor.toml")
+        );
+        std::fs::write(dir.join("experiments/corridor.toml"), "").unwrap();
+        assert_eq!(
+            s.resolve_environment(0, &envs).unwrap(),
+            dir.join("experiments/corridor.toml")
+        );
+        std::fs::remove_file(dir.join("experiments/corridor.toml")).unwrap();
+        let err = s
+            .resolve_environment(0, &dir.join("nowhere"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(":15:1: field `phase[1].environment`: no such file"),
+            "{err}"
+        );
+        assert!(matches!(
+            Script::load(&dir.join("missing.toml")),
+            Err(ScriptError::Io { .. })
+        ));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    /// The examples in docs/experiments.md must stay valid scripts.
+    #[test]
+    fn documented_examples_parse() {
+        let doc = include_str!("../../../docs/experiments.md");
+        let blocks: Vec<&str> = doc
+            .split("```toml\n")
+            .skip(1)
+            .map(|b| b.split("```").next().unwrap())
+            .collect();
+        assert_eq!(blocks.len(), 2);
+        let s = parse(blocks[0]).unwrap();
+        assert_eq!(s.name, "table-6.6");
+        assert_eq!(s.controllers(), 2);
+        assert_eq!(s.reference_phase(), 1);
+        assert_eq!(s.start_pose(1, 1, 1), "north-east");
+        assert_eq!(
+            s.controller_overrides(1)["lambda_initial"].as_integer(),
+            Some(8000)
+        );
+        assert!(s.controller_overrides(0).get("lambda_initial").is_none());
+        assert_eq!(
+            s.reference
+                .as_ref()
+                .unwrap()
+                .figure("captures")
+                .unwrap()
+                .values,
+            vec![115.0, 94.0]
+        );
+        // The second block is a [reference] fragment: it completes the first one's head.
+        let head = blocks[0].split("[reference]").next().unwrap();
+        let s = parse(&format!("{head}{}", blocks[1])).unwrap();
+        assert_eq!(s.reference.unwrap().monotonies.unwrap().mean, Some(5.66));
+    }
+}

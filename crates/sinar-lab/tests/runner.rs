@@ -1,0 +1,185 @@
+//! The batch runner end to end: every bundled script runs; results do not depend on the
+//! number of threads; `--resume` recomputes only unfinished runs.
+
+use sinar_lab::runner::{RunOptions, run_experiment};
+use sinar_lab::script::Script;
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sinar-lab-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn options(out: &Path, jobs: usize, resume: bool, pictures: bool) -> RunOptions {
+    RunOptions {
+        out_dir: out.to_path_buf(),
+        environments_dir: repo().join("environments"),
+        jobs,
+        resume,
+        quiet: true,
+        pictures,
+    }
+}
+
+fn script(name: &str) -> Script {
+    Script::load(&repo().join("experiments").join(format!("{name}.toml"))).unwrap()
+}
+
+/// Every file under `dir`, relative path → bytes.
+fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                out.push((
+                    path.strip_prefix(dir).unwrap().to_path_buf(),
+                    std::fs::read(&path).unwrap(),
+                ));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn every_bundled_script_runs_briefly() {
+    let out = scratch("all");
+    let mut names: Vec<PathBuf> = std::fs::read_dir(repo().join("experiments"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 12, "{names:?}");
+    for path in names {
+        let script = Script::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let script = script.with_replicates(3).with_iterations(2_000);
+        let outcome = run_experiment(&script, &options(&out, 2, false, true))
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(outcome.summary.runs.len(), 3);
+        for run in &outcome.summary.runs {
+            let dir = outcome.dir.join(run);
+            for file in [
+                "events.csv",
+                "trajectory.csv",
+                "final.png",
+                "learning.png",
+                "controller.json",
+                "summary.json",
+            ] {
+                assert!(
+                    dir.join(file).is_file(),
+                    "{}: missing {file}",
+                    dir.display()
+                );
+            }
+        }
+        for file in ["summary.md", "summary.csv", "summary.json"] {
+            assert!(
+                outcome.dir.join(file).is_file(),
+                "{}: missing {file}",
+                outcome.dir.display()
+            );
+        }
+    }
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn outputs_are_identical_with_one_or_two_threads() {
+    let one = scratch("jobs1");
+    let two = scratch("jobs2");
+    // Two robots trained apart, then together: every path of the runner.
+    let s = script("table-6.6")
+        .with_replicates(3)
+        .with_iterations(3_000);
+    run_experiment(&s, &options(&one, 1, false, true)).unwrap();
+    run_experiment(&s, &options(&two, 2, false, true)).unwrap();
+    let (a, b) = (tree(&one), tree(&two));
+    assert_eq!(a.len(), b.len());
+    for ((pa, ba), (pb, bb)) in a.iter().zip(&b) {
+        assert_eq!(pa, pb);
+        assert!(
+            ba == bb,
+            "{} differs between --jobs 1 and --jobs 2",
+            pa.display()
+        );
+    }
+    // And a different seed gives different events.
+    let mut other = s.clone();
+    other.seed += 1;
+    let three = scratch("seed");
+    run_experiment(&other, &options(&three, 2, false, false)).unwrap();
+    let events = |dir: &Path| std::fs::read(dir.join("table-6.6/run-000/events.csv")).unwrap();
+    assert_ne!(events(&one), events(&three));
+    for d in [one, two, three] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn resume_recomputes_only_unfinished_runs() {
+    let out = scratch("resume");
+    let s = script("table-4.1")
+        .with_replicates(3)
+        .with_iterations(4_000);
+    let first = run_experiment(&s, &options(&out, 2, false, false)).unwrap();
+    let dir = first.dir.clone();
+    let reference = tree(&dir);
+    // A killed invocation leaves run-001 without its summary.json (written last) and with a
+    // half-written events file; run-000 and run-002 are finished.
+    std::fs::remove_file(dir.join("run-001/summary.json")).unwrap();
+    std::fs::write(
+        dir.join("run-001/events.csv"),
+        b"iteration,robot,kind,x,y\n1,0,repul",
+    )
+    .unwrap();
+    let stamp = |p: &Path| std::fs::metadata(p).unwrap().modified().unwrap();
+    let finished = dir.join("run-000/events.csv");
+    let before = stamp(&finished);
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let again = run_experiment(&s, &options(&out, 2, true, false)).unwrap();
+    assert_eq!(again.resumed, 2, "two finished runs were kept");
+    assert_eq!(stamp(&finished), before, "a finished run was not rewritten");
+    assert_eq!(
+        tree(&dir),
+        reference,
+        "the resumed experiment equals the uninterrupted one"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn bad_scripts_fail_before_any_run_with_the_file_named() {
+    let out = scratch("bad");
+    let mut s = script("table-4.1");
+    s.phases[0].start_poses = vec!["nowhere".into()];
+    let err = run_experiment(&s, &options(&out, 1, false, false))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("nowhere") && err.contains("corridor"), "{err}");
+    let mut s = script("table-4.1");
+    let mut bad = toml::Table::new();
+    bad.insert("columns".into(), toml::Value::String("many".into()));
+    s.controller = bad;
+    let err = run_experiment(&s, &options(&out, 1, false, false))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("columns"), "{err}");
+    assert!(
+        std::fs::read_dir(&out).unwrap().next().is_none(),
+        "nothing was written"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -1,0 +1,203 @@
+//! A uniform grid over the static polygon edges, traversed cell by cell along a ray (DDA).
+//!
+//! Rays are short (range + radius, about 53 units) and rooms hold a few hundred edges, so a flat
+//! grid with cells of a few robot diameters touches only a handful of edges per ray.
+
+use crate::geometry::{Aabb, Vec2, ray_segment};
+
+/// One polygon edge, remembering which body it belongs to.
+#[derive(Clone, Copy, Debug)]
+pub struct GridEdge {
+    pub a: Vec2,
+    pub b: Vec2,
+    pub owner: u32,
+}
+
+/// Uniform grid of edge lists in compressed-row form.
+#[derive(Clone, Debug)]
+pub struct EdgeGrid {
+    origin: Vec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cell_start: Vec<u32>,
+    items: Vec<u32>,
+    edges: Vec<GridEdge>,
+}
+
+impl EdgeGrid {
+    /// Builds a grid over `edges`, with cells of about `cell_size` units (enlarged so that the
+    /// grid has at most 256 × 256 cells).
+    pub fn build(edges: Vec<GridEdge>, cell_size: f64) -> EdgeGrid {
+        let mut bounds = Aabb::EMPTY;
+        for e in &edges {
+            bounds = bounds.including(e.a).including(e.b);
+        }
+        if edges.is_empty() {
+            bounds = Aabb {
+                min: Vec2::ZERO,
+                max: Vec2::new(1.0, 1.0),
+            };
+        }
+        let extent = (bounds.max - bounds.min).x.max((bounds.max - bounds.min).y);
+        let cell = cell_size.max(extent / 256.0).max(1e-6);
+        let nx = (((bounds.max.x - bounds.min.x) / cell).floor() as usize + 1).max(1);
+        let ny = (((bounds.max.y - bounds.min.y) / cell).floor() as usize + 1).max(1);
+        let mut grid = EdgeGrid {
+            origin: bounds.min,
+            cell,
+            nx,
+            ny,
+            cell_start: vec![0; nx * ny + 1],
+            items: Vec::new(),
+            edges,
+        };
+        // Two passes: count, then fill, so each cell's list is contiguous.
+        let mut counts = vec![0u32; nx * ny];
+        for e in &grid.edges {
+            grid.for_cells_of(e, |c| counts[c] += 1);
+        }
+        let mut total = 0u32;
+        for (c, &n) in counts.iter().enumerate() {
+            grid.cell_start[c] = total;
+            total += n;
+        }
+        grid.cell_start[nx * ny] = total;
+        let mut items = vec![0; total as usize];
+        let mut fill = grid.cell_start.clone();
+        for (i, e) in grid.edges.iter().enumerate() {
+            grid.for_cells_of(e, |c| {
+                items[fill[c] as usize] = i as u32;
+                fill[c] += 1;
+            });
+        }
+        grid.items = items;
+        grid
+    }
+
+    fn cell_coords(&self, p: Vec2) -> (usize, usize) {
+        let cx = ((p.x - self.origin.x) / self.cell).floor();
+        let cy = ((p.y - self.origin.y) / self.cell).floor();
+        (
+            (cx.max(0.0) as usize).min(self.nx - 1),
+            (cy.max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+
+    /// Calls `f` with every cell the edge's bounding box covers (conservative, never misses).
+    fn for_cells_of(&self, e: &GridEdge, mut f: impl FnMut(usize)) {
+        let (x0, y0) = self.cell_coords(Vec2::new(e.a.x.min(e.b.x), e.a.y.min(e.b.y)));
+        let (x1, y1) = self.cell_coords(Vec2::new(e.a.x.max(e.b.x), e.a.y.max(e.b.y)));
+        for cy in y0..=y1 {
+            for cx in x0..=x1 {
+                f(cy * self.nx + cx);
+            }
+        }
+    }
+
+    /// Number of edges in the grid.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// The nearest edge hit along `origin + t·dir` (unit `dir`) with `t ≤ max_t`, skipping edges
+    /// whose owner `accept` rejects. Returns `(t, owner)`.
+    pub fn cast(
+        &self,
+        origin: Vec2,
+        dir: Vec2,
+        max_t: f64,
+        accept: impl Fn(u32) -> bool,
+    ) -> Option<(f64, u32)> {
+        if self.edges.is_empty() {
+            return None;
+        }
+        // Clip the ray to the grid's box (slab method).
+        let lo = self.origin;
+        let hi = self.origin + Vec2::new(self.nx as f64 * self.cell, self.ny as f64 * self.cell);
+        let mut t0 = 0.0f64;
+        let mut t1 = max_t;
+        for (o, d, l, h) in [(origin.x, dir.x, lo.x, hi.x), (origin.y, dir.y, lo.y, hi.y)] {
+            if d == 0.0 {
+                if o < l || o > h {
+                    return None;
+                }
+            } else {
+                let (mut a, mut b) = ((l - o) / d, (h - o) / d);
+                if a > b {
+                    std::mem::swap(&mut a, &mut b);
+                }
+                t0 = t0.max(a);
+                t1 = t1.min(b);
+            }
+        }
+        if t0 > t1 {
+            return None;
+        }
+        let start = origin + dir * t0;
+        let (mut cx, mut cy) = self.cell_coords(start);
+        let step_x: isize = if dir.x > 0.0 { 1 } else { -1 };
+        let step_y: isize = if dir.y > 0.0 { 1 } else { -1 };
+        let next_boundary = |c: usize, step: isize, o: f64, d: f64, base: f64| -> f64 {
+            if d == 0.0 {
+                return f64::INFINITY;
+            }
+            let edge = base + (c as f64 + if step > 0 { 1.0 } else { 0.0 }) * self.cell;
+            (edge - o) / d
+        };
+        let mut t_max_x = next_boundary(cx, step_x, origin.x, dir.x, lo.x);
+        let mut t_max_y = next_boundary(cy, step_y, origin.y, dir.y, lo.y);
+        let t_delta_x = if dir.x == 0.0 {
+            f64::INFINITY
+        } else {
+            self.cell / dir.x.abs()
+        };
+        let t_delta_y = if dir.y == 0.0 {
+            f64::INFINITY
+        } else {
+            self.cell / dir.y.abs()
+        };
+        let mut best: Option<(f64, u32)> = None;
+        loop {
+            let c = cy * self.nx + cx;
+            let (s, e) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+            for &i in &self.items[s..e] {
+                let edge = &self.edges[i as usize];
+                if !accept(edge.owner) {
+                    continue;
+                }
+                if let Some(t) = ray_segment(origin, dir, edge.a, edge.b)
+                    && t <= max_t
+                    && best.is_none_or(|(b, _)| t < b)
+                {
+                    best = Some((t, edge.owner));
+                }
+            }
+            // Every edge crossing the ray before this cell's exit lies in a visited cell.
+            let cell_exit = t_max_x.min(t_max_y);
+            if let Some((b, _)) = best
+                && b <= cell_exit
+            {
+                return best;
+            }
+            if cell_exit > t1 {
+                return best;
+            }
+            if t_max_x < t_max_y {
+                let nx = cx as isize + step_x;
+                if nx < 0 || nx >= self.nx as isize {
+                    return best;
+                }
+                cx = nx as usize;
+                t_max_x += t_delta_x;
+            } else {
+                let ny = cy as isize + step_y;
+                if ny < 0 || ny >= self.ny as isize {
+                    return best;
+                }
+                cy = ny as usize;
+                t_max_y += t_delta_y;
+            }
+        }
+    }
+}

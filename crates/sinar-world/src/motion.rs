@@ -1,0 +1,45 @@
+//! Where a moved disc or shape would collide: the deepest overlap among present objects and
+//! other robots.
+
+use crate::CONTACT_EPS;
+use crate::geometry::Vec2;
+use crate::world::{ObjectState, RobotState};
+
+/// What a blocked move ran into.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Blocker {
+    Body(usize),
+    Robot(usize),
+}
+
+/// The object or robot the disc (`centre`, `radius`) overlaps most deeply, if any; ties go to the
+/// lowest index, bodies before robots. Robot `me` is skipped.
+pub(crate) fn deepest_overlap(
+    bodies: &[ObjectState],
+    robots: &[RobotState],
+    me: Option<usize>,
+    centre: Vec2,
+    radius: f64,
+) -> Option<Blocker> {
+    let mut best: Option<(f64, Blocker)> = None;
+    let reach = radius + CONTACT_EPS;
+    for (b, body) in bodies.iter().enumerate() {
+        if !body.is_present() || !body.aabb().near_point(centre, reach) {
+            continue;
+        }
+        let gap = body.shape().disc_gap(centre, radius);
+        if gap < CONTACT_EPS && best.is_none_or(|(d, _)| -gap > d) {
+            best = Some((-gap, Blocker::Body(b)));
+        }
+    }
+    for (j, r) in robots.iter().enumerate() {
+        if Some(j) == me {
+            continue;
+        }
+        let gap = (r.pose.position() - centre).length() - radius - r.radius;
+        if gap < CONTACT_EPS && best.is_none_or(|(d, _)| -gap > d) {
+            best = Some((-gap, Blocker::Robot(j)));
+        }
+    }
+    best.map(|(_, b)| b)
+}

@@ -1,0 +1,188 @@
+//! The grid traversal agrees with brute force on random worlds; rays against hand-computed cases.
+
+mod common;
+
+use common::*;
+use proptest::prelude::*;
+use sinar_world::{Environment, ObjectRef, Pose, Vec2, World};
+
+/// A random room of rectangles, regular polygons, discs, concave polygons and one moving block,
+/// with a start pose kept free in the corner.
+fn random_env(seed: u64, n: usize) -> Environment {
+    let mut rng = Xs(seed | 1);
+    let mut text = String::from("size = [200, 150]\n[[start]]\nname = \"a\"\nx = 8\ny = 8\n");
+    for k in 0..n {
+        let (cx, cy) = (rng.range(40.0, 190.0), rng.range(40.0, 140.0));
+        let class = if rng.next_f64() < 0.3 {
+            "attractive"
+        } else {
+            "repulsive"
+        };
+        let body = match k % 4 {
+            0 => format!(
+                "shape = \"rectangle\"\ncentre = [{cx}, {cy}]\nsize = [{}, {}]\nrotation_deg = {}\n",
+                rng.range(1.0, 30.0),
+                rng.range(1.0, 30.0),
+                rng.range(0.0, 360.0)
+            ),
+            1 => format!(
+                "shape = \"regular\"\ncentre = [{cx}, {cy}]\nradius = {}\nsides = {}\nrotation_deg = {}\n",
+                rng.range(1.0, 15.0),
+                3 + (rng.next_f64() * 6.0) as usize,
+                rng.range(0.0, 360.0)
+            ),
+            2 => format!(
+                "shape = \"disc\"\ncentre = [{cx}, {cy}]\nradius = {}\n",
+                rng.range(0.5, 12.0)
+            ),
+            _ => {
+                // A concave arrow-head.
+                let s = rng.range(3.0, 12.0);
+                format!(
+                    "shape = \"polygon\"\nvertices = [[{}, {}], [{}, {}], [{}, {}], [{}, {}]]\n",
+                    cx - s,
+                    cy - s,
+                    cx + s,
+                    cy,
+                    cx - s,
+                    cy + s,
+                    cx - s * 0.3,
+                    cy
+                )
+            }
+        };
+        text.push_str(&format!("[[object]]\n{body}class = \"{class}\"\n"));
+    }
+    // Overlapping random objects are fine for rays; a moving one must start clear, so it gets a
+    // spot in the free corner.
+    text.push_str("[[object]]\nshape = \"rectangle\"\ncentre = [8, 140]\nsize = [6, 6]\nmotion = { velocity = [0.3, -0.2] }\n");
+    Environment::from_toml_str(&text, "random.toml").unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn grid_agrees_with_brute_force(seed in any::<u64>(), n in 0usize..40, steps in 0usize..30) {
+        let env = random_env(seed, n);
+        let mut w = World::new(&env, &[Pose::new(8.0, 8.0, 45.0)], seed).unwrap();
+        // Move the moving block a little so the dynamic list is exercised after motion.
+        for _ in 0..steps {
+            w.step(&[sinar_world::Command::turn(3.0)]);
+        }
+        let mut rng = Xs(seed ^ 0xABCDEF);
+        for _ in 0..200 {
+            let origin = Vec2::new(rng.range(-20.0, 220.0), rng.range(-20.0, 170.0));
+            let angle = rng.range(-180.0, 180.0);
+            let max = rng.range(1.0, 300.0);
+            let a = w.cast_ray(origin, angle, max, Some(0));
+            let b = w.cast_brute_force(origin, angle, max, Some(0));
+            match (a, b) {
+                (None, None) => {}
+                (Some(a), Some(b)) => prop_assert!((a.distance - b.distance).abs() < 1e-9, "{a:?} vs {b:?}"),
+                (a, b) => prop_assert!(false, "grid {a:?} vs brute {b:?} from {origin:?} at {angle}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn rays_hit_hand_computed_points() {
+    let text = r#"
+size = [100, 100]
+[robot]
+noise_sigma = 0
+[[start]]
+name = "a"
+x = 10
+y = 50
+[[object]]
+shape = "rectangle"
+centre = [50, 50]
+size = [10, 10]
+[[object]]
+shape = "disc"
+centre = [50, 80]
+radius = 5
+[[object]]
+shape = "polygon"
+vertices = [[70, 10], [90, 10], [90, 30], [85, 30], [85, 15], [75, 15], [75, 30], [70, 30]]
+"#;
+    let env = Environment::from_toml_str(text, "hand.toml").unwrap();
+    let w = World::new(&env, &[Pose::new(10.0, 50.0, 0.0)], 0).unwrap();
+    let o = Vec2::new(10.0, 50.0);
+    // Straight at the square's face x = 45.
+    let h = w.cast_ray(o, 0.0, 200.0, Some(0)).unwrap();
+    assert_eq!((h.distance, h.object), (35.0, ObjectRef::Object(0)));
+    // Grazing the square's corner (45, 55).
+    let corner = Vec2::new(45.0, 55.0) - o;
+    let h = w.cast_ray(o, corner.angle_deg(), 200.0, Some(0)).unwrap();
+    assert!((h.distance - corner.length()).abs() < 1e-9);
+    // The disc: from (10, 80) along +x, the circle's near point x = 45.
+    let h = w.cast_ray(Vec2::new(10.0, 80.0), 0.0, 200.0, None).unwrap();
+    assert!((h.distance - 35.0).abs() < 1e-12);
+    assert_eq!(h.object, ObjectRef::Object(1));
+    // From inside the square: the exit face.
+    let h = w
+        .cast_ray(Vec2::new(50.0, 50.0), 90.0, 200.0, None)
+        .unwrap();
+    assert!((h.distance - 5.0).abs() < 1e-12);
+    // Down into the U's notch (x 75..85): the notch floor y = 15, not the arms' tops.
+    let h = w
+        .cast_ray(Vec2::new(80.0, 60.0), -90.0, 200.0, None)
+        .unwrap();
+    assert!((h.distance - 45.0).abs() < 1e-12, "{h:?}");
+    let h = w
+        .cast_ray(Vec2::new(72.0, 60.0), -90.0, 200.0, None)
+        .unwrap();
+    assert!((h.distance - 30.0).abs() < 1e-12, "{h:?}");
+    // Nothing within range.
+    assert!(
+        w.cast_ray(Vec2::new(10.0, 20.0), 180.0, 5.0, None)
+            .is_none()
+    );
+    // The wall behind: the left wall's face x = 0.
+    let h = w
+        .cast_ray(Vec2::new(10.0, 20.0), 180.0, 50.0, None)
+        .unwrap();
+    assert_eq!((h.distance, h.object), (10.0, ObjectRef::Wall(3)));
+}
+
+/// Step cost of one robot in `diverse` (release: `cargo test --release -p sinar-world --test
+/// raycast -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn step_cost() {
+    let mut env = load("diverse");
+    for sigma in [3.0, 0.0] {
+        env.robot_params_mut().noise_sigma = sigma;
+        let mut w = World::new(&env, &[env.start_poses()[0].pose()], 1).unwrap();
+        let mut rng = Xs(99);
+        let commands: Vec<_> = (0..1024)
+            .map(|_| sinar_world::Command::turn(rng.range(-10.0, 10.0)))
+            .collect();
+        for c in &commands {
+            w.step(std::slice::from_ref(c));
+        }
+        let n = 200_000;
+        let t = std::time::Instant::now();
+        for i in 0..n {
+            w.step(std::slice::from_ref(&commands[i % commands.len()]));
+        }
+        let ns = t.elapsed().as_nanos() as f64 / n as f64;
+        println!("diverse, 1 robot, 67 rays, noise sigma {sigma}: {ns:.0} ns/step");
+        let p = w.robots()[0].pose;
+        let t = std::time::Instant::now();
+        let mut sink = 0.0;
+        for i in 0..20_000 {
+            for k in 0..67 {
+                let a = p.heading_deg + i as f64 * 0.01 - 90.0 + k as f64 * 180.0 / 66.0;
+                sink += w
+                    .cast_ray(p.position(), a, 53.0, Some(0))
+                    .map_or(0.0, |h| h.distance);
+            }
+        }
+        let ns = t.elapsed().as_nanos() as f64 / 20_000.0;
+        println!("  67 grid casts alone: {ns:.0} ns ({sink:.0})");
+    }
+}

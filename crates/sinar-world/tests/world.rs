@@ -1,0 +1,582 @@
+//! Behaviour of the world: sensors, motion, contacts, targets, moving obstacles, determinism.
+
+mod common;
+
+use common::*;
+use sinar_world::{
+    CONTACT_EPS, Command, ContactKind, Environment, Event, EventKind, ObjectRef, Pose, Presence,
+    Vec2, World,
+};
+
+fn env(text: &str) -> Environment {
+    Environment::from_toml_str(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+const EMPTY_ROOM: &str = r#"
+size = [150, 100]
+[robot]
+noise_sigma = 0
+[[start]]
+name = "a"
+x = 100
+y = 50
+[[object]]
+shape = "rectangle"
+centre = [138, 50]
+size = [8, 16]
+class = "attractive"
+"#;
+
+/// Stop the robot: speed 0.28 − 1 clamps to 0.
+fn stop() -> Command {
+    Command {
+        direction_deg: 0.0,
+        velocity_delta: -1.0,
+        monotony: false,
+    }
+}
+
+#[test]
+fn noise_free_readings_match_exact_distances() {
+    let e = env(EMPTY_ROOM);
+    let mut w = World::new(&e, &[Pose::new(100.0, 50.0, 0.0)], 7).unwrap();
+    let f = w.observe()[0].clone();
+    // Ray 33 looks straight ahead (+x) at the target's face at x = 134: 34 from the centre.
+    assert!((f.distances[33] - (34.0 - 3.0) / 50.0).abs() < 1e-12);
+    assert!((f.colours[33] - 60.0 / 360.0).abs() < 1e-12);
+    // Ray 0 looks right (−y) at the bottom wall: 50 from the centre.
+    assert!((f.distances[0] - (50.0 - 3.0) / 50.0).abs() < 1e-12);
+    assert!((f.colours[0] - 240.0 / 360.0).abs() < 1e-12);
+    // Every ray agrees with an independent slab computation against the room's walls.
+    let angles = w.sensor_angles_deg().to_vec();
+    for (i, a) in angles.iter().enumerate() {
+        let d = Vec2::from_angle_deg(*a);
+        let mut t = f64::INFINITY;
+        if d.x > 0.0 {
+            t = t.min((150.0 - 100.0) / d.x);
+        }
+        if d.x < 0.0 {
+            t = t.min(-100.0 / d.x);
+        }
+        if d.y > 0.0 {
+            t = t.min(50.0 / d.y);
+        }
+        if d.y < 0.0 {
+            t = t.min(-50.0 / d.y);
+        }
+        // The target (x 134..142, y 42..58) is in front for small angles.
+        let tx = 34.0 / d.x;
+        let y_at = 50.0 + tx * d.y;
+        if d.x > 0.0 && (42.0..=58.0).contains(&y_at) {
+            t = t.min(tx);
+        }
+        let expected = if t > 53.0 { 1.0 } else { (t - 3.0) / 50.0 };
+        assert!(
+            (f.distances[i] - expected).abs() < 1e-9,
+            "ray {i}: {} vs {expected}",
+            f.distances[i]
+        );
+        if t > 53.0 {
+            assert_eq!(f.colours[i], 0.0);
+        }
+    }
+}
+
+#[test]
+fn noise_has_the_configured_sigma() {
+    let text = EMPTY_ROOM.replace("noise_sigma = 0", "noise_sigma = 3");
+    let e = env(&text);
+    // Facing the left wall from 30 away: ray 33 reads (30 + noise − 3)/50, never clamped at 3σ.
+    let mut w = World::new(&e, &[Pose::new(30.0, 50.0, 180.0)], 11).unwrap();
+    w.step(&[stop()]);
+    let mut samples = Vec::new();
+    for _ in 0..4000 {
+        let f = &w.step(&[stop()])[0];
+        samples.push(f.distances[33] * 50.0 + 3.0 - 30.0);
+    }
+    let n = samples.len() as f64;
+    let mean = samples.iter().sum::<f64>() / n;
+    let sd = (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    assert!(mean.abs() < 0.25, "mean {mean}");
+    assert!((sd - 3.0).abs() < 0.25, "sd {sd}");
+}
+
+#[test]
+fn a_blocked_robot_stays_and_feels_one_contact_per_iteration() {
+    let e = env(EMPTY_ROOM);
+    // Heading straight at the left wall from 3.5 away: the second move would touch it.
+    let mut w = World::new(&e, &[Pose::new(3.5, 50.0, 180.0)], 1).unwrap();
+    let f = w.step(&[Command::default()])[0].clone();
+    assert_eq!(f.contact, None);
+    assert!((w.robots()[0].pose.x - 3.22).abs() < 1e-12);
+    for it in 2..10 {
+        let f = w.step(&[Command::default()])[0].clone();
+        let c = f.contact.expect("pressed against the wall");
+        assert_eq!(c.kind, ContactKind::Repulsive);
+        assert_eq!(c.sensor, Some(33), "head-on contact is the middle sensor");
+        assert_eq!(w.events().len(), 1);
+        let ev = w.events()[0];
+        assert_eq!(ev.iteration, it);
+        assert_eq!(ev.object, ObjectRef::Wall(3));
+        assert!(
+            (w.robots()[0].pose.x - 3.22).abs() < 1e-12,
+            "the robot does not move"
+        );
+    }
+    // Sliding along the wall at 95°: the touched point is the wall's point nearest the attempted
+    // centre, (0, y + 0.28 sin 95°), and its bearing is seen from where the robot stays.
+    let mut w = World::new(&e, &[Pose::new(3.1, 50.0, 95.0)], 1).unwrap();
+    let mut contact = None;
+    for _ in 0..20 {
+        let before = w.robots()[0].pose;
+        if let Some(c) = w.step(&[Command::default()])[0].contact {
+            contact = Some((c, before));
+            break;
+        }
+    }
+    let (c, at) = contact.expect("the wall blocks the move");
+    let touched_y = at.y + 0.28 * 95f64.to_radians().sin();
+    let bearing = (touched_y - at.y).atan2(-at.x).to_degrees() - 95.0;
+    let expected = ((bearing + 90.0) / (180.0 / 66.0)).round() as usize;
+    assert!(bearing > 75.0 && bearing < 85.0, "{bearing}");
+    assert_eq!(c.sensor, Some(expected));
+}
+
+#[test]
+fn rear_contacts_have_no_sensor() {
+    // A robot moving along a disc obstacle that it touches from behind is impossible with forward
+    // motion alone, but a moving obstacle can hit a robot from behind.
+    let text = r#"
+size = [100, 100]
+[robot]
+noise_sigma = 0
+speed = 0
+[[start]]
+name = "a"
+x = 50
+y = 50
+heading_deg = 0
+[[object]]
+shape = "rectangle"
+centre = [40, 50]
+size = [4, 4]
+motion = { velocity = [0.5, 0] }
+"#;
+    let e = env(text);
+    let mut w = World::new(&e, &[e.start_pose("a").unwrap()], 1).unwrap();
+    let mut found = None;
+    for _ in 0..40 {
+        w.step(&[Command::default()]);
+        if let Some(ev) = w.events().first() {
+            found = Some(*ev);
+            break;
+        }
+    }
+    let ev = found.expect("the moving block reaches the robot");
+    assert_eq!(ev.kind, EventKind::RepulsiveContact { sensor: None });
+    assert_eq!(ev.object, ObjectRef::Object(0));
+    // It bounced: now it moves away.
+    assert_eq!(w.objects()[0].motion().unwrap().velocity, [-0.5, 0.0]);
+}
+
+#[test]
+fn robots_never_overlap_anything_on_long_random_walks() {
+    for (name, e) in bundled() {
+        let poses = all_start_poses(&e);
+        let mut w = World::new(&e, &poses, 3).unwrap();
+        let mut rng = Xs(0x9E3779B97F4A7C15 ^ name.len() as u64);
+        let mut contacts = 0usize;
+        let mut captures = 0usize;
+        let commands_len = poses.len();
+        let mut commands = vec![Command::default(); commands_len];
+        for step in 0..20_000 {
+            for c in commands.iter_mut() {
+                c.direction_deg = if rng.next_f64() < 0.1 {
+                    rng.range(-40.0, 40.0)
+                } else {
+                    rng.range(-2.0, 2.0)
+                };
+                c.velocity_delta = if rng.next_f64() < 0.01 {
+                    rng.range(-0.3, 0.5)
+                } else {
+                    0.0
+                };
+            }
+            w.step(&commands);
+            for ev in w.events() {
+                match ev.kind {
+                    EventKind::Capture => captures += 1,
+                    _ => contacts += 1,
+                }
+            }
+            let robots = w.robots();
+            for (i, r) in robots.iter().enumerate() {
+                let c = r.pose.position();
+                for (k, o) in w
+                    .objects()
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, o)| o.is_present())
+                {
+                    let gap = o.shape().disc_gap(c, r.radius);
+                    assert!(
+                        gap >= CONTACT_EPS * 0.5,
+                        "{name}: step {step}: robot {i} overlaps object {k} (gap {gap})"
+                    );
+                }
+                for (k, o) in w.walls().iter().enumerate() {
+                    assert!(
+                        o.shape().disc_gap(c, r.radius) > 0.0,
+                        "{name}: step {step}: robot {i} in wall {k}"
+                    );
+                }
+                for (j, o) in robots.iter().enumerate().skip(i + 1) {
+                    let gap = (o.pose.position() - c).length() - r.radius - o.radius;
+                    assert!(gap > 0.0, "{name}: step {step}: robots {i} and {j} overlap");
+                }
+            }
+        }
+        assert!(
+            contacts > 10,
+            "{name}: a random walk should bump into things ({contacts})"
+        );
+        let _ = captures;
+    }
+}
+
+fn capture_order_world(n_targets: usize) -> World {
+    let mut text = String::from(
+        "size = [200, 100]\n[robot]\nnoise_sigma = 0\n[[start]]\nname = \"a\"\nx = 100\ny = 90\n",
+    );
+    for k in 0..n_targets {
+        text.push_str(&format!(
+            "[[object]]\nshape = \"rectangle\"\ncentre = [{}, 20]\nsize = [8, 8]\nclass = \"attractive\"\n",
+            20 + 35 * k
+        ));
+    }
+    let e = env(&text);
+    World::new(&e, &[Pose::new(100.0, 90.0, 0.0)], 1).unwrap()
+}
+
+/// Drives the robot into target `k` (teleporting next to it) until it is captured.
+fn capture(w: &mut World, k: usize) -> Vec<Event> {
+    let c = w.objects()[k].shape().centre();
+    // Just above the target, heading down: 4 (half size) + 3 (radius) + a little.
+    w.set_robot_pose(0, Pose::new(c.x, c.y + 7.1, -90.0))
+        .unwrap();
+    let mut events = Vec::new();
+    for _ in 0..10 {
+        // Make sure the robot has a speed (an earlier stop may have left it at 0).
+        w.step(&[Command {
+            direction_deg: 0.0,
+            velocity_delta: 0.28,
+            monotony: false,
+        }]);
+        events.extend_from_slice(w.events());
+        if events.iter().any(|e| e.kind == EventKind::Capture) {
+            break;
+        }
+    }
+    // Step back into the open so reappearing targets are free.
+    w.set_robot_pose(0, Pose::new(100.0, 90.0, 0.0)).unwrap();
+    w.step(&[stop()]);
+    events
+}
+
+fn present(w: &World) -> Vec<usize> {
+    w.objects()
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.is_present())
+        .map(|(i, _)| i)
+        .collect()
+}
+
+#[test]
+fn two_targets_alternate() {
+    let mut w = capture_order_world(2);
+    assert_eq!(present(&w), vec![0, 1]);
+    let ev = capture(&mut w, 0);
+    assert!(matches!(
+        ev[0].kind,
+        EventKind::AttractiveContact { sensor: Some(33) }
+    ));
+    assert_eq!(ev.last().unwrap().kind, EventKind::Capture);
+    assert_eq!(ev.last().unwrap().object, ObjectRef::Object(0));
+    assert_eq!(present(&w), vec![1]);
+    capture(&mut w, 1);
+    assert_eq!(
+        present(&w),
+        vec![0],
+        "the other reappears, not the one just captured"
+    );
+    capture(&mut w, 0);
+    assert_eq!(present(&w), vec![1]);
+}
+
+#[test]
+fn five_targets_reappear_except_the_last_captured() {
+    let mut w = capture_order_world(5);
+    for k in [2, 0, 4, 1] {
+        capture(&mut w, k);
+    }
+    assert_eq!(present(&w), vec![3]);
+    capture(&mut w, 3);
+    assert_eq!(present(&w), vec![0, 1, 2, 4], "all but the fifth come back");
+    for k in [4, 0, 2] {
+        capture(&mut w, k);
+    }
+    assert_eq!(present(&w), vec![1]);
+    capture(&mut w, 1);
+    assert_eq!(
+        present(&w),
+        vec![0, 2, 3, 4],
+        "the earlier last one returns; never more than four"
+    );
+}
+
+#[test]
+fn targets_need_their_touches() {
+    let text = r#"
+size = [200, 100]
+[robot]
+noise_sigma = 0
+[[start]]
+name = "a"
+x = 100
+y = 90
+[[object]]
+shape = "rectangle"
+centre = [30, 20]
+size = [8, 8]
+class = "attractive"
+touches_to_capture = 2
+[[object]]
+shape = "rectangle"
+centre = [150, 20]
+size = [8, 8]
+class = "attractive"
+"#;
+    let e = env(text);
+    let mut w = World::new(&e, &[Pose::new(100.0, 90.0, 0.0)], 1).unwrap();
+    let ev = capture(&mut w, 0);
+    let touches = ev
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::AttractiveContact { .. }))
+        .count();
+    assert_eq!(touches, 2, "captured on the second touch");
+    assert_eq!(w.objects()[0].presence(), Presence::Captured);
+    assert_eq!(w.objects()[0].touches(), 0);
+    // A captured target is neither seen nor touched.
+    let hit = w
+        .cast_ray(Vec2::new(30.0, 50.0), -90.0, 100.0, None)
+        .unwrap();
+    assert_eq!(hit.object, ObjectRef::Wall(0));
+    capture(&mut w, 1);
+    assert_eq!(present(&w), vec![0]);
+}
+
+#[test]
+fn a_waiting_target_appears_once_its_area_is_free() {
+    // Two robots: robot 1 stands where target 0 will reappear when robot 0 captures target 1.
+    let text = r#"
+size = [200, 100]
+[robot]
+noise_sigma = 0
+[[start]]
+name = "a"
+x = 100
+y = 90
+[[object]]
+shape = "rectangle"
+centre = [30, 20]
+size = [8, 8]
+class = "attractive"
+[[object]]
+shape = "rectangle"
+centre = [150, 20]
+size = [8, 8]
+class = "attractive"
+"#;
+    let e = env(text);
+    let mut w = World::new(
+        &e,
+        &[Pose::new(100.0, 90.0, 0.0), Pose::new(100.0, 60.0, 0.0)],
+        1,
+    )
+    .unwrap();
+    let halt = [stop(), stop()];
+    // Robot 0 captures target 0.
+    w.set_robot_pose(0, Pose::new(30.0, 27.1, -90.0)).unwrap();
+    let go = [Command::default(), stop()];
+    while w.objects()[0].is_present() {
+        w.step(&go);
+    }
+    // Robot 1 parks on target 0's area; robot 0 captures target 1.
+    w.set_robot_pose(1, Pose::new(30.0, 20.0, 0.0)).unwrap();
+    w.set_robot_pose(0, Pose::new(150.0, 27.1, -90.0)).unwrap();
+    let go = [Command::default(), stop()];
+    while w.objects()[1].is_present() {
+        w.step(&go);
+    }
+    assert_eq!(w.objects()[0].presence(), Presence::Waiting);
+    w.step(&halt);
+    assert_eq!(
+        w.objects()[0].presence(),
+        Presence::Waiting,
+        "still occupied"
+    );
+    w.set_robot_pose(1, Pose::new(100.0, 60.0, 0.0)).unwrap();
+    w.step(&halt);
+    assert_eq!(w.objects()[0].presence(), Presence::Present);
+    assert_eq!(w.objects()[1].presence(), Presence::Captured);
+}
+
+#[test]
+fn robot_robot_contacts_are_felt_by_both() {
+    let text = r#"
+size = [100, 100]
+[robot]
+noise_sigma = 0
+[[start]]
+name = "a"
+x = 50
+y = 50
+"#;
+    let e = env(text);
+    // Robot 0 heads east towards robot 1, 6.2 apart (gap 0.2 < speed 0.28).
+    let mut w = World::new(
+        &e,
+        &[Pose::new(50.0, 50.0, 0.0), Pose::new(56.2, 50.0, 90.0)],
+        1,
+    )
+    .unwrap();
+    let frames = w.step(&[Command::default(), stop()]).to_vec();
+    assert_eq!(frames[0].contact.unwrap().sensor, Some(33));
+    // Robot 1 faces north; the hit comes from its left (bearing +90°): sensor 66.
+    assert_eq!(frames[1].contact.unwrap().sensor, Some(66));
+    assert_eq!(w.events().len(), 2);
+    assert_eq!(w.events()[0].object, ObjectRef::Robot(1));
+    assert_eq!(w.events()[1].object, ObjectRef::Robot(0));
+    assert_eq!(w.events()[1].robot, 1);
+    // Robots see each other as green.
+    assert!((frames[0].colours[33] - 120.0 / 360.0).abs() < 1e-12);
+    assert!((frames[0].distances[33] - (3.2 - 3.0) / 50.0).abs() < 1e-12);
+}
+
+#[test]
+fn the_moving_obstacle_reverses_between_its_bounds() {
+    let e = load("dynamic");
+    let mut w = World::new(&e, &all_start_poses(&e), 5).unwrap();
+    let mover = w
+        .objects()
+        .iter()
+        .position(|o| o.motion().is_some())
+        .unwrap();
+    let y0 = w.objects()[mover].shape().centre().y;
+    assert!(
+        (y0 - 75.0).abs() < 1e-9,
+        "starts at the centre of the passage"
+    );
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut reversals = 0;
+    let mut last_vy = 0.14;
+    for _ in 0..2000 {
+        w.step(&[stop()]);
+        let o = &w.objects()[mover];
+        let y = o.shape().centre().y;
+        lo = lo.min(y);
+        hi = hi.max(y);
+        let vy = o.motion().unwrap().velocity[1];
+        assert!((vy.abs() - 0.14).abs() < 1e-12);
+        if vy != last_vy {
+            reversals += 1;
+            last_vy = vy;
+        }
+    }
+    // The dividers leave the 20-high obstacle 45..105: its centre lies in 55..95.
+    assert!((94.85..=95.0).contains(&hi), "top {hi}");
+    assert!((55.0..55.15).contains(&lo), "bottom {lo}");
+    assert!(reversals >= 6, "reversals {reversals}");
+}
+
+fn run_walk(
+    e: &Environment,
+    seed: u64,
+    steps: usize,
+) -> (Vec<sinar_world::SensorFrame>, Vec<Event>) {
+    let poses = all_start_poses(e);
+    let mut w = World::new(e, &poses, seed).unwrap();
+    let mut frames = w.observe().to_vec();
+    let mut events = Vec::new();
+    let mut rng = Xs(12345);
+    let mut commands = vec![Command::default(); poses.len()];
+    for _ in 0..steps {
+        for c in &mut commands {
+            c.direction_deg = rng.range(-20.0, 20.0);
+        }
+        frames.extend_from_slice(w.step(&commands));
+        events.extend(w.drain_events());
+    }
+    (frames, events)
+}
+
+#[test]
+fn same_seed_same_run_different_seed_different_readings() {
+    let e = load("diverse");
+    let (f1, e1) = run_walk(&e, 42, 3000);
+    let (f2, e2) = run_walk(&e, 42, 3000);
+    assert_eq!(f1, f2);
+    assert_eq!(e1, e2);
+    assert!(!e1.is_empty());
+    let (f3, _) = run_walk(&e, 43, 3000);
+    assert_ne!(f1, f3);
+}
+
+#[test]
+fn grid_edits_follow_dragged_objects() {
+    let e = env(EMPTY_ROOM);
+    let mut w = World::new(&e, &[Pose::new(100.0, 50.0, 0.0)], 1).unwrap();
+    let before = w
+        .cast_ray(Vec2::new(100.0, 50.0), 0.0, 100.0, Some(0))
+        .unwrap();
+    assert!((before.distance - 34.0).abs() < 1e-12);
+    w.set_object_position(0, 120.0, 50.0).unwrap();
+    let after = w
+        .cast_ray(Vec2::new(100.0, 50.0), 0.0, 100.0, Some(0))
+        .unwrap();
+    assert!((after.distance - 16.0).abs() < 1e-12);
+    assert!(
+        w.set_object_position(0, 100.0, 50.0).is_err(),
+        "cannot drop it on the robot"
+    );
+}
+
+#[test]
+fn world_new_rejects_overlapping_poses() {
+    let e = env(EMPTY_ROOM);
+    assert!(World::new(&e, &[Pose::new(136.0, 50.0, 0.0)], 1).is_err());
+    assert!(World::new(&e, &[Pose::new(1.0, 50.0, 0.0)], 1).is_err());
+    let err = World::new(
+        &e,
+        &[Pose::new(50.0, 50.0, 0.0), Pose::new(53.0, 50.0, 0.0)],
+        1,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("robot[0]"), "{err}");
+}
+
+#[test]
+fn a_vertex_passed_at_a_grazing_angle_is_felt_by_a_sensor() {
+    // Found in a batch run: a robot moving almost parallel to the hexagon's lower edge touched
+    // its vertex at a bearing just over 90° from the attempted centre. Measured from where the
+    // robot stays, the vertex is in front, so a contact sensor fires and a reflex can follow.
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../environments/diverse.toml");
+    let e = sinar_world::Environment::load(&path).unwrap();
+    let mut w = World::new(&e, &[Pose::new(138.454, 44.657, 353.64)], 1).unwrap();
+    let f = w.step(&[Command::default()])[0].clone();
+    let c = f.contact.expect("the hexagon blocks the move");
+    assert_eq!(c.kind, ContactKind::Repulsive);
+    assert!(c.sensor.is_some_and(|s| s > 60), "{c:?}");
+}

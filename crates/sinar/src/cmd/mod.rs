@@ -1,0 +1,17 @@
+//! One module per subcommand.
+
+pub mod compare;
+pub mod render;
+pub mod reproduce;
+pub mod run;
+pub mod sense;
+pub mod validate;
+
+use anyhow::Context;
+use sinar_world::Environment;
+use std::path::Path;
+
+/// Loads an environment file; the error names the file, line and field.
+pub fn load_environment(path: &Path) -> anyhow::Result<Environment> {
+    Environment::load(path).context("invalid environment file")
+}

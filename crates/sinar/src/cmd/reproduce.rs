@@ -1,0 +1,69 @@
+//! `sinar reproduce`: every experiment of the thesis, and the report beside its tables.
+
+use anyhow::{Context, Result};
+use sinar_lab::reproduce::{ReproduceOptions, reproduce};
+use sinar_lab::runner::RunOptions;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Multiply every phase's iterations by this factor (F < 1 for a quick look).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// Output directory for the runs.
+    #[arg(short, long, default_value = "out/reproduce")]
+    pub out: PathBuf,
+    /// Where the report is written; its pictures go to a folder of the same name beside it.
+    #[arg(long, default_value = "docs/reproduction.md")]
+    pub report: PathBuf,
+    /// The folder of experiment scripts.
+    #[arg(long, default_value = "experiments")]
+    pub experiments: PathBuf,
+    /// Where environment files are looked for after each script's folder.
+    #[arg(long)]
+    pub environments: Option<PathBuf>,
+    /// Replicates run at once (default: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Keep runs an interrupted invocation finished.
+    #[arg(long)]
+    pub resume: bool,
+    /// Only these experiments (names as in experiments/, e.g. table-4.1); all by default.
+    #[arg(long)]
+    pub only: Vec<String>,
+    /// No progress bars.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    anyhow::ensure!(args.scale > 0.0 && args.scale.is_finite(), "--scale must be a positive number");
+    let command = std::env::args().map(|a| if a.contains(' ') { format!("{a:?}") } else { a }).collect::<Vec<_>>();
+    let command = format!("sinar {}", command[1..].join(" "));
+    let options = ReproduceOptions {
+        run: RunOptions {
+            out_dir: args.out,
+            environments_dir: args.environments.unwrap_or_else(super::run::default_environments),
+            jobs: args.jobs,
+            resume: args.resume,
+            quiet: args.quiet,
+            pictures: true,
+        },
+        experiments_dir: args.experiments,
+        scale: args.scale,
+        report: args.report.clone(),
+        command,
+        only: args.only,
+    };
+    let done = reproduce(&options).context("reproducing the thesis")?;
+    for v in sinar_lab::reproduce::verdicts(&done) {
+        let mark = match v.holds {
+            Some(true) => "holds",
+            Some(false) => "DOES NOT HOLD",
+            None => "not checked",
+        };
+        println!("{mark}: {} ({})", v.claim, v.evidence);
+    }
+    eprintln!("report written to {}", args.report.display());
+    Ok(())
+}

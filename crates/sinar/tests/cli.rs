@@ -1,0 +1,205 @@
+//! The `sinar` binary: sense readings are exact, validate explains errors, render writes PNGs.
+
+use std::process::Command;
+
+fn sinar() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sinar"))
+}
+
+fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sinar-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const ROOM: &str = r#"
+size = [120, 80]
+[[start]]
+name = "a"
+x = 40
+y = 30
+heading_deg = 20
+[[object]]
+name = "box"
+shape = "rectangle"
+centre = [70, 40]
+size = [10, 20]
+[[object]]
+name = "ball"
+shape = "disc"
+centre = [40, 60]
+radius = 6
+class = "attractive"
+"#;
+
+/// True distance from `o` along angle `a` to the room's walls, the box and the ball, computed
+/// independently of the simulator (slabs and the quadratic formula).
+fn true_distance(o: (f64, f64), a: f64) -> f64 {
+    let (dx, dy) = (a.to_radians().cos(), a.to_radians().sin());
+    let mut best = f64::INFINITY;
+    // Room walls.
+    if dx > 0.0 {
+        best = best.min((120.0 - o.0) / dx);
+    }
+    if dx < 0.0 {
+        best = best.min(-o.0 / dx);
+    }
+    if dy > 0.0 {
+        best = best.min((80.0 - o.1) / dy);
+    }
+    if dy < 0.0 {
+        best = best.min(-o.1 / dy);
+    }
+    // Box x 65..75, y 30..50 (slab method).
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for (p, d, lo, hi) in [(o.0, dx, 65.0, 75.0), (o.1, dy, 30.0, 50.0)] {
+        if d.abs() < 1e-300 {
+            if p < lo || p > hi {
+                t0 = f64::INFINITY;
+            }
+        } else {
+            let (a, b) = ((lo - p) / d, (hi - p) / d);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
+        }
+    }
+    if t0 <= t1 {
+        best = best.min(t0);
+    }
+    // Ball centre (40, 60), radius 6.
+    let (ox, oy) = (o.0 - 40.0, o.1 - 60.0);
+    let b = ox * dx + oy * dy;
+    let c = ox * ox + oy * oy - 36.0;
+    let disc = b * b - c;
+    if disc >= 0.0 {
+        let t = -b - disc.sqrt();
+        if t >= 0.0 {
+            best = best.min(t);
+        }
+    }
+    best
+}
+
+#[test]
+fn sense_no_noise_json_is_exact() {
+    let path = write_temp("room.toml", ROOM);
+    for pose in ["40,30,20", "60,40,180", "20,70,-45", "100,10,135"] {
+        let out = sinar()
+            .args(["sense"])
+            .arg(&path)
+            .args(["--pose", pose, "--no-noise", "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let p: Vec<f64> = pose.split(',').map(|s| s.parse().unwrap()).collect();
+        let rays = v["rays"].as_array().unwrap();
+        assert_eq!(rays.len(), 67);
+        for (i, r) in rays.iter().enumerate() {
+            let angle = p[2] - 90.0 + i as f64 * 180.0 / 66.0;
+            assert!((r["angle_deg"].as_f64().unwrap() - (angle - p[2])).abs() < 1e-9);
+            let t = true_distance((p[0], p[1]), angle);
+            let distance = r["distance"].as_f64().unwrap();
+            if t <= 53.0 {
+                let range = r["range"].as_f64().unwrap();
+                assert!(
+                    (range - t).abs() < 1e-9,
+                    "pose {pose} ray {i}: {range} vs {t}"
+                );
+                assert!(
+                    (distance - (t - 3.0) / 50.0).abs() < 1e-9,
+                    "pose {pose} ray {i}"
+                );
+            } else {
+                assert!(r["range"].is_null());
+                assert_eq!(distance, 1.0);
+                assert_eq!(r["colour"].as_f64().unwrap(), 0.0);
+            }
+        }
+    }
+    // --robot N takes the start pose; a text table works too.
+    let out = sinar()
+        .arg("sense")
+        .arg(&path)
+        .args(["--robot", "0"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("object[0] (box)"));
+    let out = sinar()
+        .arg("sense")
+        .arg(&path)
+        .args(["--robot", "3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let out = sinar()
+        .arg("sense")
+        .arg(&path)
+        .args(["--pose", "70,40,0"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a pose inside the box is refused"
+    );
+}
+
+#[test]
+fn validate_explains_errors_and_prints_the_resolved_world() {
+    let path = write_temp("good.toml", ROOM);
+    let out = sinar()
+        .arg("validate")
+        .arg(&path)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let objects = v["objects"].as_array().unwrap();
+    assert_eq!(objects[0]["shape"]["vertices"].as_array().unwrap().len(), 4);
+    assert_eq!(objects[1]["shape"]["kind"], "disc");
+    assert_eq!(objects[1]["shape"]["radius"], 6.0);
+    assert_eq!(objects[1]["class"], "attractive");
+    assert_eq!(objects[1]["colour"], "yellow");
+    assert_eq!(v["start"][0]["name"], "a");
+    assert_eq!(v["robot"]["rays"], 67);
+
+    let bad = write_temp("bad.toml", &ROOM.replace("radius = 6", "radius = -6"));
+    let out = sinar().arg("validate").arg(&bad).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.toml:17:10") && err.contains("object[1].radius"),
+        "{err}"
+    );
+}
+
+#[test]
+fn render_writes_a_png_for_every_bundled_environment() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../environments");
+    let out_dir = std::env::temp_dir().join(format!("sinar-cli-render-{}", std::process::id()));
+    for name in ["simple", "corridor", "diverse", "maze", "dynamic", "multi"] {
+        let env = dir.join(format!("{name}.toml"));
+        let out = out_dir.join(format!("{name}.png"));
+        let status = sinar().arg("validate").arg(&env).status().unwrap();
+        assert!(status.success(), "{name} validates");
+        let status = sinar()
+            .arg("render")
+            .arg(&env)
+            .arg("-o")
+            .arg(&out)
+            .status()
+            .unwrap();
+        assert!(status.success(), "{name} renders");
+        assert_eq!(&std::fs::read(&out).unwrap()[1..4], b"PNG");
+    }
+    std::fs::remove_dir_all(&out_dir).ok();
+}
