@@ -25,6 +25,10 @@ enum Commands {
     Run(cmd::run::Args),
     /// Compare two experiments' metrics with Mann-Whitney U tests.
     Compare(cmd::compare::Args),
+    /// Networked mode: wait for remote controllers (one per robot) and run in lockstep with them.
+    Serve(cmd::serve::Args),
+    /// Drive one robot of a `sinar serve` run with a CONAR controller.
+    Connect(cmd::connect::Args),
     /// Run every experiment of the thesis and write docs/reproduction.md.
     Reproduce(cmd::reproduce::Args),
 }
@@ -37,6 +41,8 @@ fn main() -> std::process::ExitCode {
         Commands::Validate(args) => cmd::validate::run(args),
         Commands::Run(args) => cmd::run::run(args),
         Commands::Compare(args) => cmd::compare::run(args),
+        Commands::Serve(args) => cmd::serve::run(args),
+        Commands::Connect(args) => cmd::connect::run(args),
         Commands::Reproduce(args) => cmd::reproduce::run(args),
     };
     match result {

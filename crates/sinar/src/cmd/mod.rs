@@ -1,10 +1,12 @@
 //! One module per subcommand.
 
 pub mod compare;
+pub mod connect;
 pub mod render;
 pub mod reproduce;
 pub mod run;
 pub mod sense;
+pub mod serve;
 pub mod validate;
 
 use anyhow::Context;

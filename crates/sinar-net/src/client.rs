@@ -1,0 +1,331 @@
+//! The controller's side: connect, handshake, then answer frames with a wrapped
+//! [`Controller`] and control messages with its [`NetController`] hooks until the server
+//! shuts the session down.
+
+use crate::codec::{CodecError, DEFAULT_MAX_FRAME, Encoding};
+use crate::conn::Connection;
+use crate::messages::{
+    ClientMessage, Counters, Hello, PROTOCOL_VERSION, PhaseEvent, ServerMessage, Welcome,
+    decode_server, encode_client, encode_command, excerpt,
+};
+use crate::{Logger, NetError, stderr_logger};
+use sinar_proto::{Command, ContactKind, Controller, SensorFrame};
+use std::net::{TcpStream, ToSocketAddrs};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// A [`Controller`] that can also answer the protocol's control messages. Every method has a
+/// default, so a plain controller needs only an empty `impl` (or the [`Plain`] wrapper).
+pub trait NetController: Controller {
+    /// Saves the controller's state at `path`; the error text is sent to the server.
+    fn save_state(&mut self, _path: &Path) -> Result<(), String> {
+        Err("this controller cannot save its state".into())
+    }
+
+    /// Counters to report, merged over the session's own (frames, contacts, monotonies,
+    /// step time).
+    fn counters(&self) -> Counters {
+        Counters::new()
+    }
+
+    /// An episode or phase starts or ends.
+    fn on_phase(&mut self, _name: &str, _event: PhaseEvent) {}
+}
+
+/// Any [`Controller`], with the default answers to control messages.
+#[derive(Clone, Debug, Default)]
+pub struct Plain<C>(pub C);
+
+impl<C: Controller> Controller for Plain<C> {
+    fn step(&mut self, frame: &SensorFrame) -> Command {
+        self.0.step(frame)
+    }
+}
+
+impl<C: Controller> NetController for Plain<C> {}
+
+/// How the client behaves.
+#[derive(Clone)]
+pub struct ClientConfig {
+    /// Sent in the hello, shown in the server's logs.
+    pub name: String,
+    /// Asked for in the hello; the server's welcome decides.
+    pub encoding: Encoding,
+    pub max_message: usize,
+    /// How long to wait for the connection and the welcome.
+    pub handshake_timeout: Duration,
+    /// How long to wait for the server's next message (`None`: for ever). The server may wait
+    /// for other controllers before the first frame, so this should exceed its accept timeout.
+    pub idle_timeout: Option<Duration>,
+    pub log: Logger,
+}
+
+impl Default for ClientConfig {
+    fn default() -> Self {
+        Self {
+            name: format!("sinar-net {}", env!("CARGO_PKG_VERSION")),
+            encoding: Encoding::Json,
+            max_message: DEFAULT_MAX_FRAME,
+            handshake_timeout: Duration::from_secs(10),
+            idle_timeout: Some(Duration::from_secs(600)),
+            log: stderr_logger(""),
+        }
+    }
+}
+
+/// What a finished session did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Session {
+    /// Frames answered.
+    pub frames: u64,
+    /// The server's reason for the shutdown.
+    pub reason: String,
+    /// The counters as last computed (what a report would have said at the end).
+    pub counters: Counters,
+}
+
+/// The session's own counters, independent of the controller.
+#[derive(Clone, Debug, Default)]
+struct Tally {
+    frames: u64,
+    repulsive: u64,
+    attractive: u64,
+    rear: u64,
+    monotonies: u64,
+    step_time: Duration,
+}
+
+impl Tally {
+    fn record(&mut self, frame: &SensorFrame, command: &Command, took: Duration) {
+        self.frames += 1;
+        self.step_time += took;
+        match frame.contact {
+            Some(c) if c.kind == ContactKind::Attractive => self.attractive += 1,
+            Some(c) if c.sensor.is_none() => self.rear += 1,
+            Some(_) => self.repulsive += 1,
+            None => {}
+        }
+        self.monotonies += u64::from(command.monotony);
+    }
+
+    fn counters(&self, extra: Counters) -> Counters {
+        let mut out = Counters::new();
+        out.insert("frames".into(), self.frames.into());
+        out.insert("repulsive_contacts".into(), self.repulsive.into());
+        out.insert("attractive_contacts".into(), self.attractive.into());
+        out.insert("rear_contacts".into(), self.rear.into());
+        out.insert("monotonies".into(), self.monotonies.into());
+        let mean_us = if self.frames == 0 {
+            0.0
+        } else {
+            self.step_time.as_secs_f64() * 1e6 / self.frames as f64
+        };
+        out.insert("mean_step_us".into(), mean_us.into());
+        out.extend(extra);
+        out
+    }
+}
+
+/// A connected, welcomed controller session.
+pub struct Client {
+    conn: Connection,
+    welcome: Welcome,
+    idle_timeout: Option<Duration>,
+    log: Logger,
+}
+
+impl Client {
+    /// Connects and handshakes. A refusal is [`NetError::Refused`] with the server's reason.
+    pub fn connect(addr: impl ToSocketAddrs, config: &ClientConfig) -> Result<Client, NetError> {
+        let addrs: Vec<_> = addr
+            .to_socket_addrs()
+            .map_err(NetError::io("cannot resolve the address"))?
+            .collect();
+        let mut last = None;
+        let mut stream = None;
+        for a in &addrs {
+            match TcpStream::connect_timeout(a, config.handshake_timeout) {
+                Ok(s) => {
+                    stream = Some(s);
+                    break;
+                }
+                Err(e) => last = Some(NetError::io(format!("cannot connect to {a}"))(e)),
+            }
+        }
+        let stream = match stream {
+            Some(s) => s,
+            None => {
+                return Err(last.unwrap_or_else(|| {
+                    NetError::Protocol("the address resolved to nothing".into())
+                }));
+            }
+        };
+        let mut conn = Connection::new(stream, config.max_message)
+            .map_err(NetError::io("cannot set up the socket"))?;
+        let hello = ClientMessage::Hello(Hello {
+            protocol: PROTOCOL_VERSION,
+            client: config.name.clone(),
+            encoding: config.encoding,
+        });
+        encode_client(&hello, Encoding::Json, &mut conn.out);
+        conn.flush()
+            .map_err(NetError::io("cannot send the hello"))?;
+        conn.set_deadline(Some(config.handshake_timeout));
+        let welcome = loop {
+            let message = match conn.read() {
+                Ok(line) => decode_server(line, Encoding::Json).map_err(|e| {
+                    NetError::Protocol(format!(
+                        "bad answer to the hello: {e} in `{}`",
+                        excerpt(line)
+                    ))
+                })?,
+                Err(CodecError::Timeout) => {
+                    return Err(NetError::Timeout(format!(
+                        "no welcome within {} ms",
+                        config.handshake_timeout.as_millis()
+                    )));
+                }
+                Err(e) => return Err(NetError::Closed(format!("during the handshake: {e}"))),
+            };
+            match message {
+                ServerMessage::Welcome(welcome) => break welcome,
+                ServerMessage::Refused { reason } => return Err(NetError::Refused(reason)),
+                // The server explains a rejection before refusing; keep reading for the reason.
+                ServerMessage::Error { message } => (config.log)(&format!("server: {message}")),
+                other => {
+                    return Err(NetError::Protocol(format!(
+                        "expected a welcome, got {other:?}"
+                    )));
+                }
+            }
+        };
+        if welcome.protocol != PROTOCOL_VERSION {
+            return Err(NetError::Protocol(format!(
+                "the server speaks protocol version {}, this client {PROTOCOL_VERSION}",
+                welcome.protocol
+            )));
+        }
+        conn.encoding = welcome.encoding;
+        Ok(Client {
+            conn,
+            welcome,
+            idle_timeout: config.idle_timeout,
+            log: config.log.clone(),
+        })
+    }
+
+    /// What the server said about the run and this robot.
+    pub fn welcome(&self) -> &Welcome {
+        &self.welcome
+    }
+
+    fn send(&mut self, message: &ClientMessage) -> Result<(), NetError> {
+        encode_client(message, self.conn.encoding, &mut self.conn.out);
+        self.conn
+            .flush()
+            .map_err(|e| NetError::Closed(e.to_string()))
+    }
+
+    /// Drives `controller` until the server shuts the session down. A connection that closes
+    /// without a shutdown is an error ([`NetError::Closed`]); the controller's state is intact
+    /// either way, so the caller can still save it.
+    pub fn run<C: NetController + ?Sized>(
+        &mut self,
+        controller: &mut C,
+    ) -> Result<Session, NetError> {
+        let mut tally = Tally::default();
+        let sensors = self.welcome.sensors;
+        loop {
+            self.conn.set_deadline(self.idle_timeout);
+            let encoding = self.conn.encoding;
+            let message = match self.conn.read() {
+                Ok(payload) => match decode_server(payload, encoding) {
+                    Ok(message) => message,
+                    Err(e) => {
+                        let message = format!("{e} in `{}`", excerpt(payload));
+                        (self.log)(&format!("bad message from the server: {message}"));
+                        self.send(&ClientMessage::Error { message })?;
+                        continue;
+                    }
+                },
+                Err(e @ CodecError::TooLarge { .. }) => {
+                    (self.log)(&format!("bad message from the server: {e}"));
+                    self.send(&ClientMessage::Error {
+                        message: e.to_string(),
+                    })?;
+                    continue;
+                }
+                Err(CodecError::Timeout) => {
+                    return Err(NetError::Timeout(format!(
+                        "no message from the server within {} ms",
+                        self.idle_timeout.unwrap_or_default().as_millis()
+                    )));
+                }
+                Err(e) => {
+                    return Err(NetError::Closed(format!(
+                        "the server closed the connection without a shutdown after {} frames ({e})",
+                        tally.frames
+                    )));
+                }
+            };
+            match message {
+                ServerMessage::Frame { frame } => {
+                    let started = Instant::now();
+                    let command = match frame.validate() {
+                        Ok(()) if frame.sensor_count() == sensors => controller.step(&frame),
+                        // A malformed frame is not fed to the controller, but still answered so
+                        // that the lockstep goes on: no turn, same speed.
+                        invalid => {
+                            let message = match invalid {
+                                Err(e) => {
+                                    format!("invalid frame for iteration {}: {e}", frame.iteration)
+                                }
+                                Ok(()) => format!(
+                                    "frame for iteration {} has {} sensors, the welcome said {sensors}",
+                                    frame.iteration,
+                                    frame.sensor_count()
+                                ),
+                            };
+                            (self.log)(&message);
+                            self.send(&ClientMessage::Error { message })?;
+                            Command::default()
+                        }
+                    };
+                    tally.record(&frame, &command, started.elapsed());
+                    encode_command(&command, self.conn.encoding, &mut self.conn.out);
+                    self.conn
+                        .flush()
+                        .map_err(|e| NetError::Closed(e.to_string()))?;
+                }
+                ServerMessage::Save { path } => {
+                    let reply = match controller.save_state(Path::new(&path)) {
+                        Ok(()) => ClientMessage::Saved { path },
+                        Err(message) => ClientMessage::Error {
+                            message: format!("cannot save to {path}: {message}"),
+                        },
+                    };
+                    self.send(&reply)?;
+                }
+                ServerMessage::Report => {
+                    let counters = tally.counters(controller.counters());
+                    self.send(&ClientMessage::Counters { counters })?;
+                }
+                ServerMessage::Phase { name, event } => controller.on_phase(&name, event),
+                ServerMessage::Shutdown { reason } => {
+                    self.conn.close();
+                    return Ok(Session {
+                        frames: tally.frames,
+                        reason,
+                        counters: tally.counters(controller.counters()),
+                    });
+                }
+                ServerMessage::Error { message } => (self.log)(&format!("server: {message}")),
+                other @ (ServerMessage::Welcome(_) | ServerMessage::Refused { .. }) => {
+                    let message = format!("unexpected message after the handshake: {other:?}");
+                    (self.log)(&message);
+                    self.send(&ClientMessage::Error { message })?;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! SINAR's networked mode (appendix B: "The communication protocol is implemented using TCP/IP
+//! sockets. Thus, several controllers can run under distinct computers over a network").
+//!
+//! - [`codec`]: framing (newline-delimited JSON, or length-prefixed binary) within a size limit.
+//! - [`messages`]: the protocol's messages and their encodings; [`PROTOCOL_VERSION`].
+//! - [`server`]: the simulator's side. [`server::Server`] accepts controllers (bounded wait,
+//!   refusing extra, late or malformed ones) and hands out one [`server::RemoteController`] per
+//!   robot. A remote controller implements [`sinar_proto::Controller`], so the lockstep loop
+//!   that drives in-process brains drives remote ones unchanged.
+//! - [`client`]: the controller's side. [`client::Client`] wraps any [`sinar_proto::Controller`]
+//!   and answers the server's frames and control messages.
+//!
+//! The wire format is specified in `docs/protocol.md`. Plain `std::net` with one thread per
+//! connection during the handshake only: lockstep is sequential by nature, so an async runtime
+//! would add nothing but weight.
+
+#![forbid(unsafe_code)]
+
+pub mod client;
+pub mod codec;
+mod conn;
+pub mod messages;
+pub mod server;
+
+pub use codec::{CodecError, DEFAULT_MAX_FRAME, Encoding};
+pub use messages::{
+    ClientMessage, Counters, Hello, PROTOCOL_VERSION, PhaseEvent, ServerMessage, Welcome,
+};
+
+use std::sync::Arc;
+
+/// Where the library's log lines go (the `sinar` binary prints them to stderr).
+pub type Logger = Arc<dyn Fn(&str) + Send + Sync>;
+
+/// A logger printing to stderr with a prefix.
+pub fn stderr_logger(prefix: &'static str) -> Logger {
+    Arc::new(move |line| eprintln!("{prefix}{line}"))
+}
+
+/// A logger that drops everything (tests, benchmarks).
+pub fn silent_logger() -> Logger {
+    Arc::new(|_| {})
+}
+
+/// Errors of the networked mode.
+#[derive(Debug, thiserror::Error)]
+pub enum NetError {
+    #[error("{context}: {source}")]
+    Io {
+        context: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The server refused the connection; the reason is the server's.
+    #[error("the server refused the connection: {0}")]
+    Refused(String),
+    /// The peer sent something the protocol does not allow here.
+    #[error("protocol error: {0}")]
+    Protocol(String),
+    #[error("timed out: {0}")]
+    Timeout(String),
+    #[error("connection closed: {0}")]
+    Closed(String),
+    /// The peer answered a request with an error message.
+    #[error("the peer reported an error: {0}")]
+    Remote(String),
+    /// Fewer controllers connected than the run needs, within the accept timeout.
+    #[error("only {connected} of {wanted} controllers connected within {waited_ms} ms")]
+    NotEnoughControllers {
+        connected: usize,
+        wanted: usize,
+        waited_ms: u128,
+    },
+    /// The controller already failed (disconnected, timed out); its robot is stopped.
+    #[error("robot {0}'s controller is no longer connected")]
+    Stopped(usize),
+}
+
+impl NetError {
+    pub(crate) fn io(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> NetError {
+        let context = context.into();
+        move |source| NetError::Io { context, source }
+    }
+}
