@@ -183,6 +183,21 @@ mod tests {
     }
 
     #[test]
+    fn learning_can_be_limited_to_the_contact_columns_input() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut net = ActuatorNetwork::new(4, &ActuatorParams::default(), &mut rng);
+        net.drive_innate(10.0, 6.0);
+        let before: Vec<Vec<f64>> = (0..30).map(|j| net.weights_of(j).to_vec()).collect();
+        // AR outputs [0.5, 0.5], RR outputs [0.5, 0.5]; only RR neuron 1 (input 3) learns.
+        net.learn(&[0.5, 0.5], &[0.5, 0.5], 0.4, Some(3));
+        for (j, old) in before.iter().enumerate() {
+            let new = net.weights_of(j);
+            assert_eq!(&new[..3], &old[..3]);
+            assert!(new[3] > old[3]);
+        }
+    }
+
+    #[test]
     fn innate_activation_peaks_at_v_and_learning_follows_eq14() {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let params = ActuatorParams::default();

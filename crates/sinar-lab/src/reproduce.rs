@@ -79,13 +79,53 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
             outcome,
         });
     }
+    let mut readings = Vec::new();
+    for path in reading_scripts(&options.experiments_dir) {
+        let script = Script::load(&path)?;
+        let name = script.name.clone();
+        if !options.only.is_empty() && !options.only.iter().any(|o| *o == name) {
+            continue;
+        }
+        let script = if options.scale == 1.0 {
+            script
+        } else {
+            script.scaled(options.scale)
+        };
+        if !options.run.quiet {
+            eprintln!(
+                "{name} (reading): {} runs x {} iterations",
+                script.replicates,
+                script.total_iterations()
+            );
+        }
+        let outcome = run_experiment(&script, &options.run)?;
+        readings.push(Reproduced {
+            name,
+            script,
+            outcome,
+        });
+    }
     let wall = started.elapsed().as_secs_f64();
-    let report = write_report(&done, options, wall)?;
+    let report = write_report(&done, &readings, options, wall)?;
     write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
         path: options.report.display().to_string(),
         source,
     })?;
     Ok(done)
+}
+
+/// The scripts of `experiments/readings/`: the thesis's experiments under alternative readings
+/// of the text (docs/model.md), run after the main ones and reported beside them.
+pub fn reading_scripts(experiments_dir: &Path) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(experiments_dir.join("readings"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    paths
 }
 
 fn find<'a>(done: &'a [Reproduced], name: &str) -> Option<&'a Reproduced> {
@@ -343,6 +383,7 @@ fn pictures(r: &Reproduced, report: &Path) -> Result<String, RunError> {
 
 fn write_report(
     done: &[Reproduced],
+    readings: &[Reproduced],
     options: &ReproduceOptions,
     wall: f64,
 ) -> Result<String, RunError> {
@@ -362,6 +403,18 @@ fn write_report(
         },
         wall
     );
+    let resumed: usize = done.iter().chain(readings).map(|r| r.outcome.resumed).sum();
+    let runs: usize = done
+        .iter()
+        .chain(readings)
+        .map(|r| r.outcome.summary.runs.len())
+        .sum();
+    if resumed > 0 {
+        let _ = writeln!(
+            s,
+            "{resumed} of the {runs} runs were finished by an earlier invocation of the same command (`--resume`); the wall time above counts only this one.\n"
+        );
+    }
     let _ = writeln!(s, "## Verdicts\n");
     for v in verdicts(done) {
         let mark = match v.holds {
@@ -376,8 +429,30 @@ fn write_report(
         let _ = writeln!(s, "\n{}", text.trim_end());
     }
     for r in done {
+        experiment_section(&mut s, r, options, "##")?;
+    }
+    if !readings.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Alternative readings\n\nThe scripts of `experiments/readings/`: the thesis's experiments with one reading of the text changed (each script's description says which; docs/model.md explains them). They are not the defaults; they show which reading moves a result.\n"
+        );
+        for r in readings {
+            experiment_section(&mut s, r, options, "###")?;
+        }
+    }
+    Ok(s)
+}
+
+/// One experiment: what ran, its table beside the thesis's, its best and worst runs.
+fn experiment_section(
+    s: &mut String,
+    r: &Reproduced,
+    options: &ReproduceOptions,
+    level: &str,
+) -> Result<(), RunError> {
+    {
         let summary: &ExperimentSummary = &r.outcome.summary;
-        let _ = writeln!(s, "\n## {}\n", r.name);
+        let _ = writeln!(s, "\n{level} {}\n", r.name);
         let _ = writeln!(s, "{}\n", summary.description);
         let _ = writeln!(
             s,
@@ -399,5 +474,5 @@ fn write_report(
         s.push('\n');
         s.push_str(&pictures(r, &options.report)?);
     }
-    Ok(s)
+    Ok(())
 }

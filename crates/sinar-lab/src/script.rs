@@ -996,10 +996,10 @@ start_poses = ["p"]
         assert_eq!(s.reference_phase(), 1);
         assert_eq!(s.start_pose(1, 1, 1), "north-east");
         assert_eq!(
-            s.controller_overrides(1)["lambda_initial"].as_integer(),
+            s.controller_overrides(1)["monotony"]["lambda_initial"].as_integer(),
             Some(8000)
         );
-        assert!(s.controller_overrides(0).get("lambda_initial").is_none());
+        assert!(s.controller_overrides(0).get("monotony").is_none());
         assert_eq!(
             s.reference
                 .as_ref()

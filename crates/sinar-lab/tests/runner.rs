@@ -59,6 +59,9 @@ fn every_bundled_script_runs_briefly() {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .chain(sinar_lab::reproduce::reading_scripts(
+            &repo().join("experiments"),
+        ))
         .collect();
     names.sort();
     assert!(names.len() >= 12, "{names:?}");

@@ -13,8 +13,10 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let a = ExperimentSummary::read(&args.a).with_context(|| format!("reading {}", args.a.display()))?;
-    let b = ExperimentSummary::read(&args.b).with_context(|| format!("reading {}", args.b.display()))?;
+    let a = ExperimentSummary::read(&args.a)
+        .with_context(|| format!("reading {}", args.a.display()))?;
+    let b = ExperimentSummary::read(&args.b)
+        .with_context(|| format!("reading {}", args.b.display()))?;
     println!("{}", compare(&a, &b));
     Ok(())
 }

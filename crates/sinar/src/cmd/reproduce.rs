@@ -37,13 +37,20 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    anyhow::ensure!(args.scale > 0.0 && args.scale.is_finite(), "--scale must be a positive number");
-    let command = std::env::args().map(|a| if a.contains(' ') { format!("{a:?}") } else { a }).collect::<Vec<_>>();
+    anyhow::ensure!(
+        args.scale > 0.0 && args.scale.is_finite(),
+        "--scale must be a positive number"
+    );
+    let command = std::env::args()
+        .map(|a| if a.contains(' ') { format!("{a:?}") } else { a })
+        .collect::<Vec<_>>();
     let command = format!("sinar {}", command[1..].join(" "));
     let options = ReproduceOptions {
         run: RunOptions {
             out_dir: args.out,
-            environments_dir: args.environments.unwrap_or_else(super::run::default_environments),
+            environments_dir: args
+                .environments
+                .unwrap_or_else(super::run::default_environments),
             jobs: args.jobs,
             resume: args.resume,
             quiet: args.quiet,

@@ -58,10 +58,8 @@ pub fn default_environments() -> PathBuf {
 pub fn load_script(args: &Args) -> Result<Script> {
     let mut script = match &args.script {
         Some(path) => Script::load(path)?,
-        None => {
-            Script::from_str(DEFAULT_SCRIPT, Path::new("<embedded table-4.1.toml>"))?
-                .with_replicates(DEFAULT_REPLICATES)
-        }
+        None => Script::from_str(DEFAULT_SCRIPT, Path::new("<embedded table-4.1.toml>"))?
+            .with_replicates(DEFAULT_REPLICATES),
     };
     if let Some(n) = args.replicates {
         anyhow::ensure!(n >= 1, "--replicates must be at least 1");
@@ -72,7 +70,10 @@ pub fn load_script(args: &Args) -> Result<Script> {
         script = script.with_iterations(n);
     }
     if let Some(f) = args.scale {
-        anyhow::ensure!(f > 0.0 && f.is_finite(), "--scale must be a positive number");
+        anyhow::ensure!(
+            f > 0.0 && f.is_finite(),
+            "--scale must be a positive number"
+        );
         script = script.scaled(f);
     }
     Ok(script)
@@ -82,7 +83,10 @@ pub fn run(args: Args) -> Result<()> {
     let script = load_script(&args)?;
     let options = RunOptions {
         out_dir: args.out.clone(),
-        environments_dir: args.environments.clone().unwrap_or_else(default_environments),
+        environments_dir: args
+            .environments
+            .clone()
+            .unwrap_or_else(default_environments),
         jobs: args.jobs,
         resume: args.resume,
         quiet: args.quiet,
@@ -97,7 +101,8 @@ pub fn run(args: Args) -> Result<()> {
             script.variant
         );
     }
-    let outcome = run_experiment(&script, &options).with_context(|| format!("running {}", script.name))?;
+    let outcome =
+        run_experiment(&script, &options).with_context(|| format!("running {}", script.name))?;
     println!("{}", outcome.summary.to_markdown());
     if !args.quiet {
         let first = outcome.dir.join(Script::run_name(0));

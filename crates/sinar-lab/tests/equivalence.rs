@@ -1,0 +1,183 @@
+//! Bit-identity of world + controller across performance work (issue 7).
+//!
+//! Each case runs world + CONAR for a few thousand iterations in a bundled environment and hashes
+//! every frame's f64 bits, every contact, every event, every command and every pose. The expected
+//! fingerprints were recorded with the code before any optimisation: an optimisation that changes
+//! a single bit of any output fails here. If the *model* is changed on purpose, re-record them
+//! (`cargo test -p sinar-lab --test equivalence -- --nocapture` prints the new values) and say so
+//! in the commit.
+
+use conar::{Conar, ConarParams, Variant};
+use sinar_proto::{Command, Controller, SensorFrame};
+use sinar_world::{Environment, Event, EventKind, ObjectRef, Pose, World};
+use std::path::PathBuf;
+
+/// FNV-1a over 64-bit words: simple, stable across Rust versions.
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn u64(&mut self, v: u64) {
+        for b in v.to_le_bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn f64(&mut self, v: f64) {
+        self.u64(v.to_bits());
+    }
+    fn frame(&mut self, f: &SensorFrame) {
+        self.u64(f.iteration);
+        for &d in &f.distances {
+            self.f64(d);
+        }
+        for &c in &f.colours {
+            self.f64(c);
+        }
+        match f.contact {
+            None => self.u64(0),
+            Some(c) => {
+                self.u64(1 + c.kind as u64);
+                self.u64(c.sensor.map_or(u64::MAX, |s| s as u64));
+            }
+        }
+    }
+    fn object(&mut self, o: ObjectRef) {
+        let (tag, i) = match o {
+            ObjectRef::Object(i) => (0, i),
+            ObjectRef::Wall(i) => (1, i),
+            ObjectRef::Robot(i) => (2, i),
+        };
+        self.u64(tag);
+        self.u64(i as u64);
+    }
+    fn event(&mut self, e: &Event) {
+        self.u64(e.iteration);
+        self.u64(e.robot as u64);
+        let (tag, sensor) = match e.kind {
+            EventKind::RepulsiveContact { sensor } => (0, sensor),
+            EventKind::AttractiveContact { sensor } => (1, sensor),
+            EventKind::Capture => (2, None),
+        };
+        self.u64(tag);
+        self.u64(sensor.map_or(u64::MAX, |s| s as u64));
+        self.object(e.object);
+        self.f64(e.position.0);
+        self.f64(e.position.1);
+    }
+    fn command(&mut self, c: &Command) {
+        self.f64(c.direction_deg);
+        self.f64(c.velocity_delta);
+        self.u64(u64::from(c.monotony));
+    }
+    fn pose(&mut self, p: Pose) {
+        self.f64(p.x);
+        self.f64(p.y);
+        self.f64(p.heading_deg);
+    }
+}
+
+fn load(name: &str) -> Environment {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../environments")
+        .join(format!("{name}.toml"));
+    Environment::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Runs `iterations` of world + `variant` controllers (one per start pose used) and returns
+/// the fingerprint.
+fn fingerprint(env_name: &str, variant: Variant, robots: usize, iterations: u64, seed: u64) -> u64 {
+    let env = load(env_name);
+    let poses: Vec<Pose> = env
+        .start_poses()
+        .iter()
+        .take(robots)
+        .map(|s| s.pose())
+        .collect();
+    assert_eq!(poses.len(), robots, "{env_name} has too few start poses");
+    let mut world = World::new(&env, &poses, seed).unwrap();
+    let mut brains: Vec<Conar> = (0..robots)
+        .map(|r| Conar::new(ConarParams::for_variant(variant), seed * 1000 + r as u64).unwrap())
+        .collect();
+    let mut h = Fnv::new();
+    let mut events = 0usize;
+    let mut commands = vec![Command::default(); robots];
+    for f in world.observe() {
+        h.frame(f);
+    }
+    for _ in 0..iterations {
+        for (slot, brain) in brains.iter_mut().enumerate() {
+            commands[slot] = brain.step(&world.frames()[slot]);
+            h.command(&commands[slot]);
+        }
+        world.step(&commands);
+        for f in world.frames() {
+            h.frame(f);
+        }
+        for e in world.events() {
+            events += 1;
+            h.event(e);
+        }
+        for r in world.robots() {
+            h.pose(r.pose);
+            h.f64(r.speed);
+        }
+    }
+    for b in &brains {
+        h.f64(b.actuator().mean_weight());
+        h.f64(b.monotony().lambda());
+        h.u64(b.proximity().proud_count() as u64);
+        h.u64(b.diagnostics().monotonies);
+    }
+    println!("{env_name} {variant}: {events} events");
+    h.0
+}
+
+/// (environment, variant, robots, iterations, seed, expected fingerprint).
+const CASES: &[(&str, Variant, usize, u64, u64, u64)] = &[
+    ("simple", Variant::Full, 1, 4000, 1, 0xeb636ca0e1351708),
+    ("simple", Variant::Original, 1, 4000, 2, 0xc32e1f64a53c69a4),
+    (
+        "simple",
+        Variant::Punishment,
+        1,
+        4000,
+        3,
+        0xd576d90042d63be9,
+    ),
+    ("corridor", Variant::Full, 1, 4000, 4, 0xe69dbe8a650dd53c),
+    ("diverse", Variant::Full, 1, 4000, 5, 0x0b057a24196bb74b),
+    (
+        "diverse",
+        Variant::Punishment,
+        1,
+        4000,
+        6,
+        0xd84ecefa13ae1292,
+    ),
+    ("maze", Variant::Full, 1, 4000, 7, 0xacb130a6b17cac9d),
+    ("dynamic", Variant::Full, 1, 4000, 8, 0x89aa548c48628ead),
+    ("multi", Variant::Full, 4, 3000, 9, 0x39bff2c888ffbd7c),
+    ("multi", Variant::Original, 4, 2000, 10, 0xddc4c93ab5b4bf79),
+];
+
+#[test]
+fn world_and_controller_outputs_are_bit_identical_to_the_recorded_fingerprints() {
+    let mut failures = Vec::new();
+    for &(env, variant, robots, iterations, seed, expected) in CASES {
+        let got = fingerprint(env, variant, robots, iterations, seed);
+        println!("(\"{env}\", Variant::{variant:?}, {robots}, {iterations}, {seed}, {got:#018x}),");
+        if got != expected {
+            failures.push(format!(
+                "{env} {variant} x{robots}: got {got:#018x}, expected {expected:#018x}"
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "fingerprints changed:\n{}",
+        failures.join("\n")
+    );
+}
