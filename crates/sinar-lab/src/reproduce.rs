@@ -128,8 +128,27 @@ pub fn reading_scripts(experiments_dir: &Path) -> Vec<PathBuf> {
     paths
 }
 
-fn find<'a>(done: &'a [Reproduced], name: &str) -> Option<&'a Reproduced> {
-    done.iter().find(|r| r.name == name)
+fn find<'a>(done: &[&'a Reproduced], name: &str) -> Option<&'a Reproduced> {
+    done.iter().find(|r| r.name == name).copied()
+}
+
+/// The suffix of the reading scripts whose verdicts the report also gives.
+pub const STUDIED_READING: &str = "-contact-column";
+
+/// The experiments with each replaced by its `suffix` reading where `readings` has one.
+pub fn under_reading<'a>(
+    done: &'a [Reproduced],
+    readings: &'a [Reproduced],
+    suffix: &str,
+) -> Vec<&'a Reproduced> {
+    done.iter()
+        .map(|r| {
+            readings
+                .iter()
+                .find(|x| x.name == format!("{}{suffix}", r.name))
+                .unwrap_or(r)
+        })
+        .collect()
 }
 
 fn main_phase(r: &Reproduced) -> Option<&PhaseSummary> {
@@ -162,7 +181,7 @@ pub struct Verdict {
 }
 
 /// The claims of issue 4, checked on the outcomes (None when an experiment was not run).
-pub fn verdicts(done: &[Reproduced]) -> Vec<Verdict> {
+pub fn verdicts(done: &[&Reproduced]) -> Vec<Verdict> {
     let mut out = Vec::new();
     let corridor = find(done, "ch3.7-corridor");
     let punished = find(done, "table-4.1");
@@ -416,13 +435,15 @@ fn write_report(
         );
     }
     let _ = writeln!(s, "## Verdicts\n");
-    for v in verdicts(done) {
-        let mark = match v.holds {
-            Some(true) => "**holds**",
-            Some(false) => "**does not hold**",
-            None => "not checked",
-        };
-        let _ = writeln!(s, "- {mark}: {} ({})", v.claim, v.evidence);
+    let defaults: Vec<&Reproduced> = done.iter().collect();
+    write_verdicts(&mut s, &verdicts(&defaults));
+    let studied = under_reading(done, readings, STUDIED_READING);
+    if readings.iter().any(|r| r.name.ends_with(STUDIED_READING)) {
+        let _ = writeln!(
+            s,
+            "\nUnder the reading `actuator.learning_inputs = \"contact_column\"` (experiments/readings/; the original controller's runs are the same as above):\n"
+        );
+        write_verdicts(&mut s, &verdicts(&studied));
     }
     let analysis = options.experiments_dir.join("analysis.md");
     if let Ok(text) = std::fs::read_to_string(&analysis) {
@@ -441,6 +462,17 @@ fn write_report(
         }
     }
     Ok(s)
+}
+
+fn write_verdicts(s: &mut String, verdicts: &[Verdict]) {
+    for v in verdicts {
+        let mark = match v.holds {
+            Some(true) => "**holds**",
+            Some(false) => "**does not hold**",
+            None => "not checked",
+        };
+        let _ = writeln!(s, "- {mark}: {} ({})", v.claim, v.evidence);
+    }
 }
 
 /// One experiment: what ran, its table beside the thesis's, its best and worst runs.

@@ -63,7 +63,8 @@ pub fn run(args: Args) -> Result<()> {
         only: args.only,
     };
     let done = reproduce(&options).context("reproducing the thesis")?;
-    for v in sinar_lab::reproduce::verdicts(&done) {
+    let defaults: Vec<_> = done.iter().collect();
+    for v in sinar_lab::reproduce::verdicts(&defaults) {
         let mark = match v.holds {
             Some(true) => "holds",
             Some(false) => "DOES NOT HOLD",
