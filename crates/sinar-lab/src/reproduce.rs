@@ -128,8 +128,11 @@ pub fn reading_scripts(experiments_dir: &Path) -> Vec<PathBuf> {
     paths
 }
 
+/// The experiment `name`, or its studied reading when `done` holds that instead.
 fn find<'a>(done: &[&'a Reproduced], name: &str) -> Option<&'a Reproduced> {
-    done.iter().find(|r| r.name == name).copied()
+    done.iter()
+        .find(|r| r.name == name || r.name.strip_suffix(STUDIED_READING) == Some(name))
+        .copied()
 }
 
 /// The suffix of the reading scripts whose verdicts the report also gives.
