@@ -29,6 +29,8 @@ enum Commands {
     Serve(cmd::serve::Args),
     /// Drive one robot of a `sinar serve` run with a CONAR controller.
     Connect(cmd::connect::Args),
+    /// The desktop app: edit environments, watch the robot learn, look inside its controller.
+    Gui(cmd::gui::Args),
     /// Run every experiment of the thesis and write docs/reproduction.md.
     Reproduce(cmd::reproduce::Args),
 }
@@ -43,6 +45,7 @@ fn main() -> std::process::ExitCode {
         Commands::Compare(args) => cmd::compare::run(args),
         Commands::Serve(args) => cmd::serve::run(args),
         Commands::Connect(args) => cmd::connect::run(args),
+        Commands::Gui(args) => cmd::gui::run(args),
         Commands::Reproduce(args) => cmd::reproduce::run(args),
     };
     match result {

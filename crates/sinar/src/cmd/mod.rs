@@ -2,6 +2,7 @@
 
 pub mod compare;
 pub mod connect;
+pub mod gui;
 pub mod render;
 pub mod reproduce;
 pub mod run;

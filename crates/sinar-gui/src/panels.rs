@@ -1,0 +1,490 @@
+//! The controller panel (B.3, fig. B.4), the neural views (figs. B.5-B.7) and the plots (fig. B.3
+//! and the learning evolution graphic).
+
+use crate::app::{RobotConfig, SinarApp};
+use crate::sim::{Brain, RobotRun};
+use crate::view;
+use conar::{Conar, ConarParams, Variant};
+use egui::{Color32, Sense, Stroke};
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points, VLine};
+
+/// Variant, output switches, every parameter, controller state files.
+pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
+    let n = app.robot_count();
+    if n == 0 {
+        ui.label("No robot: add one with the Robot tool.");
+        return;
+    }
+    ui.horizontal(|ui| {
+        ui.label("Controller of");
+        egui::ComboBox::from_id_salt("robot")
+            .selected_text(format!("robot {}", app.selected_robot))
+            .show_ui(ui, |ui| {
+                for i in 0..n {
+                    ui.selectable_value(&mut app.selected_robot, i, format!("robot {i}"));
+                }
+            });
+    });
+    let i = app.selected_robot.min(n - 1);
+    let running = app.sim.is_some();
+    let brain_label = app
+        .sim
+        .as_ref()
+        .and_then(|s| s.robots.get(i))
+        .map(|r| r.brain.label());
+    if let Some(l) = &brain_label {
+        ui.label(format!("Driven by {l}"));
+    }
+    let external = app
+        .sim
+        .as_ref()
+        .and_then(|s| s.robots.get(i))
+        .is_some_and(|r| matches!(r.brain, Brain::External { .. }));
+    if external {
+        ui.label("An external controller: no parameters or neural views here.");
+        return;
+    }
+    if app.configs.len() <= i {
+        return;
+    }
+    let live: Option<&mut Conar> = app
+        .sim
+        .as_mut()
+        .and_then(|s| s.robots.get_mut(i))
+        .and_then(|r| r.brain.conar_mut());
+    let cfg = &mut app.configs[i];
+    controller_config(ui, cfg, live, running);
+}
+
+fn controller_config(
+    ui: &mut egui::Ui,
+    cfg: &mut RobotConfig,
+    mut live: Option<&mut Conar>,
+    running: bool,
+) {
+    // Variant and seed (take effect when the controller is built).
+    ui.horizontal(|ui| {
+        ui.label("Variant");
+        let current = cfg.params.variant;
+        egui::ComboBox::from_id_salt("variant")
+            .selected_text(current.name())
+            .show_ui(ui, |ui| {
+                for v in Variant::ALL {
+                    if ui.selectable_label(current == v, v.name()).clicked() && v != current {
+                        let p = ConarParams::for_variant(v);
+                        cfg.draft = serde_json::to_value(&p).expect("parameters serialise");
+                        if let Some(c) = live.as_deref_mut() {
+                            match c.set_params(p.clone()) {
+                                Ok(()) => cfg.message = Some(Ok(format!("variant {v} applied"))),
+                                Err(e) => {
+                                    cfg.message = Some(Err(format!(
+                                        "{e}; the new variant takes effect on Reset"
+                                    )))
+                                }
+                            }
+                        }
+                        cfg.params = p;
+                        cfg.loaded = None;
+                    }
+                }
+            });
+        ui.label("seed");
+        ui.add_enabled(!running, egui::DragValue::new(&mut cfg.seed));
+    });
+    // Output switches (applied at once to the live controller).
+    ui.horizontal(|ui| {
+        ui.label("Outputs:");
+        let mut s = live.as_deref().map_or(cfg.switches, Conar::switches);
+        let before = s;
+        ui.checkbox(&mut s.proximity, "PI");
+        ui.checkbox(&mut s.color, "CI");
+        ui.checkbox(&mut s.repulsion, "RR");
+        ui.checkbox(&mut s.attraction, "AR");
+        if s != before {
+            cfg.switches = s;
+            if let Some(c) = live.as_deref_mut() {
+                c.set_switches(s);
+            }
+        }
+    });
+    // Controller state.
+    ui.horizontal(|ui| {
+        ui.label("State file");
+        ui.add(egui::TextEdit::singleline(&mut cfg.state_path).desired_width(140.0));
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(live.is_some(), egui::Button::new("Save state"))
+            .clicked()
+            && let Some(c) = live.as_deref()
+        {
+            let path = std::path::PathBuf::from(cfg.state_path.trim());
+            cfg.message = Some(
+                c.save(&path)
+                    .map(|()| format!("saved {}", path.display()))
+                    .map_err(|e| e.to_string()),
+            );
+        }
+        if ui.button("Load state").clicked() {
+            let path = std::path::PathBuf::from(cfg.state_path.trim());
+            match Conar::load(&path) {
+                Ok(c) => {
+                    cfg.params = c.params().clone();
+                    cfg.draft = serde_json::to_value(c.params()).expect("parameters serialise");
+                    cfg.switches = c.switches();
+                    if let Some(l) = live.as_deref_mut() {
+                        if l.params().sensors == c.params().sensors {
+                            *l = c.clone();
+                            cfg.message = Some(Ok(format!(
+                                "loaded {} into the running robot",
+                                path.display()
+                            )));
+                        } else {
+                            cfg.message =
+                                Some(Err("the state has another number of sensors".into()));
+                        }
+                    } else {
+                        cfg.message = Some(Ok(format!("loaded {}; used on Start", path.display())));
+                    }
+                    cfg.loaded = Some(c);
+                }
+                Err(e) => cfg.message = Some(Err(e.to_string())),
+            }
+        }
+    });
+    if let Some(m) = &cfg.message {
+        match m {
+            Ok(t) => ui.label(t),
+            Err(e) => ui.colored_label(Color32::from_rgb(200, 0, 0), e),
+        };
+    }
+    if let Some(c) = live.as_deref() {
+        let d = c.introspect();
+        egui::Grid::new("diag").num_columns(4).show(ui, |ui| {
+            ui.label("lambda");
+            ui.label(format!("{:.0}", d.lambda));
+            ui.label("since contact");
+            ui.label(d.since_contact.to_string());
+            ui.end_row();
+            ui.label("phi");
+            ui.label(format!("{:.3}", d.dispersion));
+            ui.label("Theta");
+            ui.label(format!("{:.3}", d.acceptance));
+            ui.end_row();
+            ui.label("beta RR");
+            ui.label(format!("{:.3}", d.rr_beta));
+            ui.label("psi, v");
+            ui.label(format!("{}, {}", d.psi, d.v));
+            ui.end_row();
+            ui.label("turn");
+            ui.label(format!("{:.2}°", d.direction_deg));
+            ui.label("mean act. w");
+            ui.label(format!("{:.3}", d.actuator_mean_weight));
+            ui.end_row();
+        });
+    }
+    ui.separator();
+    ui.horizontal(|ui| {
+        ui.strong("Parameters");
+        if ui.button("Apply").clicked() {
+            cfg.message = Some(apply_draft(cfg, live.as_deref_mut()));
+        }
+        if ui.button("Revert").clicked() {
+            let p = live.as_deref().map_or(&cfg.params, Conar::params);
+            cfg.draft = serde_json::to_value(p).expect("parameters serialise");
+        }
+    });
+    ui.label(if running {
+        "Applied between iterations; the network's shape (sensors, columns, neurons, wiring, actuator neurons) is fixed."
+    } else {
+        "Used when the simulation starts."
+    });
+    value_tree(ui, "params", &mut cfg.draft);
+}
+
+/// Applies the parameter draft: validated, then `Conar::set_params` between iterations.
+pub fn apply_draft(cfg: &mut RobotConfig, live: Option<&mut Conar>) -> Result<String, String> {
+    let p: ConarParams = serde_json::from_value(cfg.draft.clone()).map_err(|e| e.to_string())?;
+    p.validate()?;
+    if let Some(c) = live {
+        c.set_params(p.clone()).map_err(|e| e.to_string())?;
+        cfg.params = p;
+        Ok("applied to the running controller".into())
+    } else {
+        cfg.params = p;
+        cfg.loaded = None;
+        Ok("parameters set".into())
+    }
+}
+
+/// An editor for a JSON tree: numbers, booleans, strings and arrays of them.
+fn value_tree(ui: &mut egui::Ui, id: &str, v: &mut serde_json::Value) {
+    use serde_json::Value;
+    match v {
+        Value::Object(map) => {
+            for (k, child) in map.iter_mut() {
+                let child_id = format!("{id}.{k}");
+                if matches!(child, Value::Object(_)) {
+                    egui::CollapsingHeader::new(k.as_str())
+                        .id_salt(&child_id)
+                        .show(ui, |ui| value_tree(ui, &child_id, child));
+                } else {
+                    ui.horizontal(|ui| {
+                        ui.label(k.as_str());
+                        leaf(ui, &child_id, child);
+                    });
+                }
+            }
+        }
+        other => leaf(ui, id, other),
+    }
+}
+
+fn leaf(ui: &mut egui::Ui, id: &str, v: &mut serde_json::Value) {
+    use serde_json::Value;
+    match v {
+        Value::Bool(b) => {
+            ui.checkbox(b, "");
+        }
+        Value::Number(n) => {
+            if let Some(i) = n.as_u64() {
+                let mut x = i;
+                if ui.add(egui::DragValue::new(&mut x)).changed() {
+                    *v = Value::from(x);
+                }
+            } else {
+                let mut x = n.as_f64().unwrap_or(0.0);
+                let speed = (x.abs() * 0.01).max(0.001);
+                if ui
+                    .add(egui::DragValue::new(&mut x).speed(speed).max_decimals(6))
+                    .changed()
+                    && let Some(num) = serde_json::Number::from_f64(x)
+                {
+                    *v = Value::Number(num);
+                }
+            }
+        }
+        Value::String(s) => {
+            ui.add(egui::TextEdit::singleline(s).desired_width(100.0));
+        }
+        Value::Array(items) => {
+            for (k, item) in items.iter_mut().enumerate() {
+                leaf(ui, &format!("{id}[{k}]"), item);
+            }
+        }
+        Value::Null => {
+            ui.label("none");
+        }
+        Value::Object(_) => value_tree(ui, id, v),
+    }
+}
+
+fn grey(output: f64) -> Color32 {
+    let g = (255.0 * (1.0 - output.clamp(0.0, 1.0))) as u8;
+    Color32::from_gray(g)
+}
+
+/// Figs. B.5-B.7: PI grid, AR/RR/actuator neurons, winners over time.
+pub fn neural_views(app: &mut SinarApp, ui: &mut egui::Ui) {
+    let i = app.selected_robot;
+    let Some(robot) = app.sim.as_ref().and_then(|s| s.robots.get(i)) else {
+        ui.label("Start or step the simulation to see the networks.");
+        return;
+    };
+    let Some(c) = robot.brain.conar() else {
+        ui.label("An external controller: no neural views.");
+        return;
+    };
+    let pi = c.proximity();
+    let (q, l) = (pi.columns(), pi.neurons());
+    ui.strong(format!(
+        "PI: {q} columns × {l} neurons (darker = stronger output, red = proud)"
+    ));
+    let cell = ((ui.available_width() - 8.0) / q as f32).clamp(6.0, 16.0);
+    let (rect, _) =
+        ui.allocate_exact_size(egui::vec2(cell * q as f32, cell * l as f32), Sense::hover());
+    let painter = ui.painter_at(rect);
+    for k in 0..q {
+        let winner = pi.winners()[k];
+        let out = pi.outputs()[k];
+        let proud = pi.proud(k);
+        for j in 0..l {
+            let centre = rect.min + egui::vec2((k as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
+            let o = if winner == Some(j) { out } else { 0.0 };
+            painter.circle(
+                centre,
+                cell * 0.42,
+                grey(o),
+                Stroke::new(0.5, Color32::DARK_GRAY),
+            );
+            if proud.get(j).copied().unwrap_or(false) {
+                painter.rect_filled(
+                    egui::Rect::from_center_size(centre, egui::vec2(cell * 0.3, cell * 0.3)),
+                    0.0,
+                    Color32::RED,
+                );
+            }
+        }
+    }
+    ui.add_space(6.0);
+    neuron_row(ui, "AR", c.attraction().outputs(), None);
+    let bounds = c.params().repulsion_activity.bounds;
+    neuron_row(
+        ui,
+        "RR",
+        c.repulsion().outputs(),
+        Some((c.repulsion_activity(), bounds)),
+    );
+    neuron_row(ui, "Actuator", c.actuator().activation(), None);
+    ui.add_space(6.0);
+    ui.strong("PI winner outputs per column over time (fig. B.7)");
+    winners_plot(ui, robot, q);
+}
+
+/// A row of neurons; with `activity`, a thick bar under each showing its degree of activity.
+fn neuron_row(
+    ui: &mut egui::Ui,
+    label: &str,
+    outputs: &[f64],
+    activity: Option<(&[f64], [f64; 2])>,
+) {
+    ui.label(label);
+    let n = outputs.len().max(1);
+    let cell = ((ui.available_width() - 8.0) / n as f32).clamp(5.0, 16.0);
+    let h = cell + if activity.is_some() { 8.0 } else { 0.0 };
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(cell * n as f32, h), Sense::hover());
+    let painter = ui.painter_at(rect);
+    for (k, &o) in outputs.iter().enumerate() {
+        let centre = rect.min + egui::vec2((k as f32 + 0.5) * cell, cell * 0.5);
+        painter.circle(
+            centre,
+            cell * 0.42,
+            grey(o),
+            Stroke::new(0.5, Color32::DARK_GRAY),
+        );
+        if let Some((act, [lo, hi])) = activity {
+            let e = act.get(k).copied().unwrap_or(0.0);
+            let f = if hi > lo {
+                ((e - lo) / (hi - lo)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            } as f32;
+            let y = rect.min.y + cell + 4.0;
+            let x0 = centre.x - cell * 0.45;
+            painter.line_segment(
+                [egui::pos2(x0, y), egui::pos2(x0 + cell * 0.9 * f, y)],
+                Stroke::new(3.0, Color32::from_rgb(200, 60, 0)),
+            );
+        }
+    }
+}
+
+fn winners_plot(ui: &mut egui::Ui, robot: &RobotRun, q: usize) {
+    let history = &robot.winners;
+    Plot::new("winners")
+        .height(220.0)
+        .show_axes([false, true])
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .include_y(0.0)
+        .include_y(q as f64)
+        .show(ui, |plot| {
+            for k in 0..q {
+                let pts: PlotPoints = history
+                    .iter()
+                    .enumerate()
+                    .map(|(t, outs)| {
+                        [
+                            t as f64,
+                            k as f64 + 0.9 * outs.get(k).copied().unwrap_or(0.0),
+                        ]
+                    })
+                    .collect();
+                plot.line(
+                    Line::new(format!("column {k}"), pts)
+                        .color(Color32::BLACK)
+                        .width(1.0),
+                );
+            }
+        });
+}
+
+/// Height of the bottom panel's plots.
+pub const PLOT_HEIGHT: f32 = 190.0;
+
+/// The bottom panel: learning evolution, distance and colour readings.
+pub fn plots(app: &mut SinarApp, ui: &mut egui::Ui) {
+    let i = app.selected_robot;
+    let Some(sim) = app.sim.as_ref() else {
+        ui.label("Learning evolution and sensor readings appear here when the simulation runs.");
+        return;
+    };
+    let Some(robot) = sim.robots.get(i) else {
+        return;
+    };
+    let frame = sim.world.frames().get(i);
+    let h = PLOT_HEIGHT;
+    let w = (ui.available_width() / 3.0 - 8.0).max(100.0);
+    let it = sim.iteration() as f64;
+    ui.horizontal(|ui| {
+        ui.vertical(|ui| {
+            ui.set_width(w);
+            ui.label(format!(
+                "Learning evolution, robot {i}: {} collisions, {} attractive, {} captures, {} monotonies",
+                robot.collisions + robot.rear_contacts,
+                robot.attractive,
+                robot.captures,
+                robot.monotonies
+            ));
+            Plot::new("evolution")
+                .height(h - 20.0)
+                .width(w)
+                .legend(Legend::default())
+                .include_x(0.0)
+                .include_x(it.max(1.0))
+                .include_y(0.0)
+                .show(ui, |plot| {
+                    let shown = 400;
+                    let skip = robot.monotony_iterations.len().saturating_sub(shown);
+                    for &m in &robot.monotony_iterations[skip..] {
+                        plot.vline(VLine::new("monotony", m).color(view::EVOLUTION_MONOTONY).width(1.0));
+                    }
+                    let mut rep = robot.evolution_repulsive.clone();
+                    rep.push(egui_plot::PlotPoint::new(it, rep.last().map_or(0.0, |p| p.y)));
+                    let mut att = robot.evolution_attractive.clone();
+                    att.push(egui_plot::PlotPoint::new(it, att.last().map_or(0.0, |p| p.y)));
+                    plot.line(Line::new("repulsive", PlotPoints::Owned(rep)).color(view::EVOLUTION_REPULSIVE)
+                            .allow_band(false).width(2.0));
+                    plot.line(Line::new("attractive", PlotPoints::Owned(att)).color(view::EVOLUTION_ATTRACTIVE)
+                            .allow_band(false).width(2.0));
+                });
+        });
+        if let Some(frame) = frame {
+            for (title, values, colour, id) in [
+                ("Distance readings", &frame.distances, Color32::from_rgb(40, 60, 200), "distances"),
+                ("Colour readings", &frame.colours, Color32::from_rgb(200, 120, 0), "colours"),
+            ] {
+                ui.vertical(|ui| {
+                    ui.set_width(w);
+                    ui.label(format!("{title} (sensor 0 = right)"));
+                    let pts: Vec<[f64; 2]> = values.iter().enumerate().map(|(k, &v)| [k as f64, v]).collect();
+                    Plot::new(id)
+                        .height(h - 20.0)
+                        .width(w)
+                        .include_y(0.0)
+                        .include_y(1.0)
+                        .include_x(0.0)
+                        .include_x(values.len().saturating_sub(1) as f64)
+                        .allow_drag(false)
+                        .allow_zoom(false)
+                        .allow_scroll(false)
+                        .show(ui, |plot| {
+                            plot.line(Line::new(title, PlotPoints::new(pts.clone())).color(colour));
+                            plot.points(Points::new(title, PlotPoints::new(pts)).color(colour).radius(1.5));
+                        });
+                });
+            }
+        }
+    });
+}
