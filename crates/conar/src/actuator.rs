@@ -72,6 +72,9 @@ impl ActuatorNetwork {
     /// are the second layer's outputs. Returns the direction adjustment in degrees.
     pub fn reason(&mut self, ar: &[f64], rr: &[f64], slope: f64) -> f64 {
         let q = ar.len();
+        if self.reason_sparse(ar, rr, slope) {
+            return self.direction();
+        }
         for j in 0..self.neurons {
             let w = &self.weights[j * self.inputs..(j + 1) * self.inputs];
             let a: f64 = w[..q].iter().zip(ar).map(|(w, x)| w * x).sum::<f64>()
@@ -79,6 +82,65 @@ impl ActuatorNetwork {
             self.activation[j] = (slope * a).tanh();
         }
         self.direction()
+    }
+
+    /// Eq. (6) over the non-zero inputs only, bit-identical to the dense sums: AR and RR outputs
+    /// are mostly exactly 0. When every weight and input is finite with its sign bit clear (the
+    /// model keeps them in [0, 1]), every term w·x is ≥ +0 and a skipped term (x = +0) is +0;
+    /// adding +0 to the running sum changes nothing except turning the fold's initial −0 into
+    /// +0, which the final `+ 0.0` restores. Returns false (nothing done) when the condition
+    /// does not hold, and the caller takes the dense path.
+    fn reason_sparse(&mut self, ar: &[f64], rr: &[f64], slope: f64) -> bool {
+        const MAX_INPUTS: usize = 256;
+        let q = ar.len();
+        if rr.len() != q || self.inputs != 2 * q || self.inputs > MAX_INPUTS {
+            return false;
+        }
+        // Sign bit clear (1 with the sign of v is +1) and finite (NaN fails `<=`), in a form the
+        // compiler vectorises.
+        let clear = |v: &[f64]| {
+            v.iter().fold(true, |ok, &x| {
+                ok & (1.0f64.copysign(x) > 0.0) & (x <= f64::MAX)
+            })
+        };
+        if !(clear(ar) && clear(rr) && clear(&self.weights)) {
+            return false;
+        }
+        let mut nz = [0u16; MAX_INPUTS];
+        let (mut n_ar, mut n) = (0, 0);
+        for (i, &x) in ar.iter().chain(rr).enumerate() {
+            if x != 0.0 {
+                nz[n] = i as u16;
+                n += 1;
+                if i < q {
+                    n_ar = n;
+                }
+            }
+        }
+        if n == 0 {
+            // Every sum is +0: y_j = tanh(slope · (+0 + +0)) for all j.
+            let y = (slope * (0.0f64 + 0.0f64)).tanh();
+            self.activation.fill(y);
+            return true;
+        }
+        let (nz_ar, nz_rr) = (&nz[..n_ar], &nz[n_ar..n]);
+        let inputs = self.inputs;
+        for j in 0..self.neurons {
+            let w = &self.weights[j * inputs..(j + 1) * inputs];
+            let mut s_ar = -0.0f64;
+            for &i in nz_ar {
+                s_ar += w[i as usize] * ar[i as usize];
+            }
+            let mut s_rr = -0.0f64;
+            for &i in nz_rr {
+                s_rr += w[i as usize] * rr[i as usize - q];
+            }
+            let a = (s_ar + 0.0) + (s_rr + 0.0);
+            let z = slope * a;
+            // tanh(±0) = ±0 exactly.
+            self.activation[j] = if z == 0.0 { z } else { z.tanh() };
+        }
+        true
     }
 
     /// Eq. (7) on the current first-layer activation.

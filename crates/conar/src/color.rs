@@ -56,16 +56,20 @@ impl ColorIdentifier {
     /// Eq. (4) with the winner of eq. (2): the nearest neuron of each column.
     pub fn reason(&mut self, inputs: &[f64]) {
         for k in 0..self.columns {
-            let x = &inputs[k * self.inputs..(k + 1) * self.inputs];
+            let (g, l) = (self.inputs, self.neurons);
+            let x = &inputs[k * g..(k + 1) * g];
             let mut best = 0;
-            for j in 0..self.neurons {
-                let cell = k * self.neurons + j;
-                self.distance[cell] = euclidean(
-                    x,
-                    &self.weights[cell * self.inputs..(cell + 1) * self.inputs],
-                );
-                if self.distance[cell] < self.distance[k * self.neurons + best] {
+            let mut best_d = f64::NAN;
+            for j in 0..l {
+                let cell = k * l + j;
+                let d = euclidean(x, &self.weights[cell * g..(cell + 1) * g]);
+                self.distance[cell] = d;
+                // Strictly nearer than the best so far (neuron 0 to start): ties keep the lowest.
+                if j == 0 {
+                    best_d = d;
+                } else if d < best_d {
                     best = j;
+                    best_d = d;
                 }
             }
             self.winner[k] = best;

@@ -13,6 +13,19 @@ use serde::{Deserialize, Serialize};
 /// ||x − w||, the Euclidean distance between an input vector and a weight vector.
 #[inline]
 pub(crate) fn euclidean(x: &[f64], w: &[f64]) -> f64 {
+    // The default group of 7 sensors gets a fully unrolled copy of the same sum (same terms,
+    // same order, so the same bits).
+    #[inline(always)]
+    fn fixed<const N: usize>(x: &[f64; N], w: &[f64; N]) -> f64 {
+        x.iter()
+            .zip(w)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt()
+    }
+    if let (Ok(x), Ok(w)) = (<&[f64; 7]>::try_from(x), <&[f64; 7]>::try_from(w)) {
+        return fixed(x, w);
+    }
     x.iter()
         .zip(w)
         .map(|(a, b)| (a - b) * (a - b))
@@ -94,10 +107,20 @@ impl ProximityIdentifier {
         update_activity: bool,
     ) {
         for k in 0..self.columns {
-            let x = &inputs[k * self.inputs..(k + 1) * self.inputs];
-            for j in 0..self.neurons {
-                let cell = k * self.neurons + j;
-                self.distance[cell] = euclidean(x, self.weight(cell));
+            let (g, l) = (self.inputs, self.neurons);
+            let x = &inputs[k * g..(k + 1) * g];
+            if g > 0 {
+                let w = &self.weights[k * l * g..(k + 1) * l * g];
+                for (d, w) in self.distance[k * l..(k + 1) * l]
+                    .iter_mut()
+                    .zip(w.chunks_exact(g))
+                {
+                    *d = euclidean(x, w);
+                }
+            } else {
+                for j in 0..l {
+                    self.distance[k * l + j] = euclidean(x, &[]);
+                }
             }
             let (winner, output) = match params.model {
                 ProximityModel::Chapter3 => {
@@ -128,9 +151,14 @@ impl ProximityIdentifier {
     /// (ties go to the lowest index).
     fn nearest(&self, column: usize, allowed: impl Fn(usize) -> bool) -> Option<usize> {
         let base = column * self.neurons;
-        (0..self.neurons)
-            .filter(|&j| allowed(base + j))
-            .min_by(|&a, &b| self.distance[base + a].total_cmp(&self.distance[base + b]))
+        // `min_by` with `total_cmp`, unrolled: the first of equal minima wins.
+        let mut best: Option<(usize, f64)> = None;
+        for (j, &d) in self.distance[base..base + self.neurons].iter().enumerate() {
+            if allowed(base + j) && best.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
+                best = Some((j, d));
+            }
+        }
+        best.map(|(j, _)| j)
     }
 
     /// Eq. (17) (reasoning, acceptance Θ) and eq. (18) (learning, acceptance O): the nearest
@@ -145,10 +173,28 @@ impl ProximityIdentifier {
         if !proud_neurons {
             return self.nearest(column, |_| true);
         }
-        self.nearest(column, |cell| {
-            self.proud[cell] && self.distance[cell] < acceptance
-        })
-        .or_else(|| self.nearest(column, |cell| !self.proud[cell]))
+        // Both of `nearest`'s searches (proud within the acceptance; not proud) in one pass.
+        let base = column * self.neurons;
+        let mut proud: Option<(usize, f64)> = None;
+        let mut free: Option<(usize, f64)> = None;
+        let cells = base..base + self.neurons;
+        for (j, (&d, &is_proud)) in self.distance[cells.clone()]
+            .iter()
+            .zip(&self.proud[cells])
+            .enumerate()
+        {
+            let slot = if !is_proud {
+                &mut free
+            } else if d < acceptance {
+                &mut proud
+            } else {
+                continue;
+            };
+            if slot.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
+                *slot = Some((j, d));
+            }
+        }
+        proud.or(free).map(|(j, _)| j)
     }
 
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.

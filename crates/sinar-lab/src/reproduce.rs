@@ -83,7 +83,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
     for path in reading_scripts(&options.experiments_dir) {
         let script = Script::load(&path)?;
         let name = script.name.clone();
-        if !options.only.is_empty() && !options.only.iter().any(|o| *o == name) {
+        if !options.only.is_empty() && !options.only.contains(&name) {
             continue;
         }
         let script = if options.scale == 1.0 {

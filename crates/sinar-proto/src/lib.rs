@@ -98,9 +98,19 @@ impl SensorFrame {
 /// Why a [`SensorFrame`] is not well formed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FrameError {
-    LengthMismatch { distances: usize, colours: usize },
-    OutOfRange { field: &'static str, index: usize, value: f64 },
-    ContactSensor { sensor: usize, sensors: usize },
+    LengthMismatch {
+        distances: usize,
+        colours: usize,
+    },
+    OutOfRange {
+        field: &'static str,
+        index: usize,
+        value: f64,
+    },
+    ContactSensor {
+        sensor: usize,
+        sensors: usize,
+    },
 }
 
 impl std::fmt::Display for FrameError {
@@ -245,7 +255,8 @@ mod tests {
         let text = serde_json::to_string(&command).unwrap();
         assert_eq!(serde_json::from_str::<Command>(&text).unwrap(), command);
         // `monotony` may be omitted by simple clients.
-        let bare: Command = serde_json::from_str(r#"{"direction_deg":3,"velocity_delta":0}"#).unwrap();
+        let bare: Command =
+            serde_json::from_str(r#"{"direction_deg":3,"velocity_delta":0}"#).unwrap();
         assert_eq!(bare, Command::turn(3.0));
     }
 

@@ -142,7 +142,12 @@ pub const SEGMENT_SLACK: f64 = 1e-12;
 /// (even collinear with it) does not hit it: the neighbouring edges of a polygon catch the
 /// endpoints, so a ray grazing along an edge still stops at the polygon.
 pub fn ray_segment(origin: Vec2, dir: Vec2, a: Vec2, b: Vec2) -> Option<f64> {
-    let e = b - a;
+    ray_edge(origin, dir, a, b - a)
+}
+
+/// [`ray_segment`] with the edge vector `e = b − a` precomputed (the grid stores it).
+#[inline]
+pub(crate) fn ray_edge(origin: Vec2, dir: Vec2, a: Vec2, e: Vec2) -> Option<f64> {
     let denom = dir.cross(e);
     if denom == 0.0 {
         return None;

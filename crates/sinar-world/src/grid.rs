@@ -3,7 +3,7 @@
 //! Rays are short (range + radius, about 53 units) and rooms hold a few hundred edges, so a flat
 //! grid with cells of a few robot diameters touches only a handful of edges per ray.
 
-use crate::geometry::{Aabb, Vec2, ray_segment};
+use crate::geometry::{Aabb, Vec2, ray_edge};
 
 /// One polygon edge, remembering which body it belongs to.
 #[derive(Clone, Copy, Debug)]
@@ -23,6 +23,8 @@ pub struct EdgeGrid {
     cell_start: Vec<u32>,
     items: Vec<u32>,
     edges: Vec<GridEdge>,
+    /// `b − a` of each edge, precomputed for [`ray_edge`].
+    vectors: Vec<Vec2>,
 }
 
 impl EdgeGrid {
@@ -50,6 +52,7 @@ impl EdgeGrid {
             ny,
             cell_start: vec![0; nx * ny + 1],
             items: Vec::new(),
+            vectors: edges.iter().map(|e| e.b - e.a).collect(),
             edges,
         };
         // Two passes: count, then fill, so each cell's list is contiguous.
@@ -76,8 +79,10 @@ impl EdgeGrid {
     }
 
     fn cell_coords(&self, p: Vec2) -> (usize, usize) {
-        let cx = ((p.x - self.origin.x) / self.cell).floor();
-        let cy = ((p.y - self.origin.y) / self.cell).floor();
+        // `floor(v).max(0) as usize` without the floor call: for v ≥ 0 truncation is the floor,
+        // and every v < 0 (and NaN) clamps to 0 either way.
+        let cx = (p.x - self.origin.x) / self.cell;
+        let cy = (p.y - self.origin.y) / self.cell;
         (
             (cx.max(0.0) as usize).min(self.nx - 1),
             (cy.max(0.0) as usize).min(self.ny - 1),
@@ -166,7 +171,7 @@ impl EdgeGrid {
                 if !accept(edge.owner) {
                     continue;
                 }
-                if let Some(t) = ray_segment(origin, dir, edge.a, edge.b)
+                if let Some(t) = ray_edge(origin, dir, edge.a, self.vectors[i as usize])
                     && t <= max_t
                     && best.is_none_or(|(b, _)| t < b)
                 {

@@ -48,6 +48,10 @@ pub(crate) struct Space<'a> {
     /// Bodies not in the grid: discs and moving objects.
     pub dynamic: &'a [usize],
     pub robots: &'a [RobotState],
+    /// If set, the only robots [`Space::cast`] tests, in increasing index order: a broad phase
+    /// that must contain every robot a ray could hit within its range (see
+    /// [`robots_within`]). `None` tests every robot.
+    pub near_robots: Option<&'a [usize]>,
     pub n_objects: usize,
     pub robot_hue: f64,
 }
@@ -92,12 +96,22 @@ impl Space<'_> {
                 consider(t, body_ref(b, self.n_objects), body.hue());
             }
         }
-        for (j, r) in self.robots.iter().enumerate() {
+        let mut robot = |j: usize, r: &RobotState| {
             if Some(j) != ignore
                 && let Some(t) = ray_circle(origin, dir, r.pose.position(), r.radius)
             {
                 consider(t, ObjectRef::Robot(j), self.robot_hue);
             }
+        };
+        match self.near_robots {
+            // Same robots in the same order as the full loop, minus those out of reach: the
+            // answer is bit-identical.
+            Some(near) => near.iter().for_each(|&j| robot(j, &self.robots[j])),
+            None => self
+                .robots
+                .iter()
+                .enumerate()
+                .for_each(|(j, r)| robot(j, r)),
         }
         best.map(|(distance, object, hue)| RayHit {
             distance,
@@ -139,6 +153,25 @@ impl Space<'_> {
             }
         }
         best
+    }
+}
+
+/// Fills `out` with the indices (increasing) of the robots other than `me` whose disc a ray from
+/// `origin` of length `max_t` could reach: centre within `max_t` + radius, plus one unit of margin
+/// so that rounding in [`ray_circle`] can never admit a robot this leaves out.
+pub(crate) fn robots_within(
+    robots: &[RobotState],
+    me: usize,
+    origin: Vec2,
+    max_t: f64,
+    out: &mut Vec<usize>,
+) {
+    out.clear();
+    for (j, r) in robots.iter().enumerate() {
+        let reach = max_t + r.radius + 1.0;
+        if j != me && (r.pose.position() - origin).length_sq() <= reach * reach {
+            out.push(j);
+        }
     }
 }
 

@@ -5,7 +5,9 @@ use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
 use crate::palette::{OBSTACLE_HUE, ROBOT_HUE};
-use crate::sensors::{RayHit, RayReport, Space, body_ref, distance_reading, sensor_for_bearing};
+use crate::sensors::{
+    RayHit, RayReport, Space, body_ref, distance_reading, robots_within, sensor_for_bearing,
+};
 use crate::shapes::Shape;
 use crate::{CONTACT_EPS, Event, EventKind, ObjectRef, Pose, targets};
 use rand::SeedableRng;
@@ -142,6 +144,8 @@ pub struct World {
     rng: ChaCha8Rng,
     noise: Option<Normal<f64>>,
     scratch: Shape,
+    /// Reused list of the robots within ray reach of the one sensing (no allocation per step).
+    near_scratch: Vec<usize>,
     observed: bool,
 }
 
@@ -211,6 +215,7 @@ impl World {
                 radius: params.radius,
             });
         }
+        let robots_len = robots.len();
         let noise = (params.noise_sigma > 0.0)
             .then(|| Normal::new(0.0, params.noise_sigma).expect("sigma validated"));
         let mut world = World {
@@ -235,6 +240,7 @@ impl World {
             scratch: Shape::Polygon {
                 vertices: Vec::new(),
             },
+            near_scratch: Vec::with_capacity(robots_len),
             observed: false,
         };
         world.rebuild_grid();
@@ -270,6 +276,7 @@ impl World {
             bodies: &self.bodies,
             dynamic: &self.dynamic,
             robots: &self.robots,
+            near_robots: None,
             n_objects: self.n_objects,
             robot_hue: ROBOT_HUE,
         }
@@ -696,9 +703,11 @@ impl World {
     fn sense_all(&mut self) {
         let max_t = self.params.radius + self.params.range;
         let (radius, range) = (self.params.radius, self.params.range);
+        let mut near = std::mem::take(&mut self.near_scratch);
         for i in 0..self.robots.len() {
             let r = self.robots[i];
             let origin = r.pose.position();
+            robots_within(&self.robots, i, origin, max_t, &mut near);
             let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
             for k in 0..self.ray_dirs.len() {
                 // Rotate the precomputed relative direction: one sin/cos per robot, not per ray.
@@ -709,6 +718,7 @@ impl World {
                     bodies: &self.bodies,
                     dynamic: &self.dynamic,
                     robots: &self.robots,
+                    near_robots: Some(&near),
                     n_objects: self.n_objects,
                     robot_hue: ROBOT_HUE,
                 }
@@ -727,5 +737,6 @@ impl World {
                 self.frames[i].colours[k] = c;
             }
         }
+        self.near_scratch = near;
     }
 }

@@ -33,6 +33,8 @@ enum Commands {
     Gui(cmd::gui::Args),
     /// Run every experiment of the thesis and write docs/reproduction.md.
     Reproduce(cmd::reproduce::Args),
+    /// Measure how fast the world and the controller run on this machine (table and JSON).
+    Bench(cmd::bench::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -47,6 +49,7 @@ fn main() -> std::process::ExitCode {
         Commands::Connect(args) => cmd::connect::run(args),
         Commands::Gui(args) => cmd::gui::run(args),
         Commands::Reproduce(args) => cmd::reproduce::run(args),
+        Commands::Bench(args) => cmd::bench::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,0 +1,37 @@
+//! A fixed workload for `valgrind --tool=callgrind` (instruction counts compare before/after
+//! without timing noise): `profile [loop|world|controller] [iterations] [robots]` in `diverse`.
+
+use sinar_bench::{load_env, loop_setup, run_loop, turning_pattern};
+use sinar_proto::{Command, Controller};
+use std::path::PathBuf;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let what = args.get(1).map_or("loop", |s| s.as_str());
+    let n: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5000);
+    let robots: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../environments");
+    let env = load_env(&dir, "diverse").unwrap();
+    let (mut world, mut brains) = loop_setup(&env, robots);
+    match what {
+        "world" => {
+            let commands = turning_pattern(1024);
+            for i in 0..n as usize {
+                world.step(std::slice::from_ref(&commands[i % commands.len()]));
+            }
+        }
+        "controller" => {
+            let frames = sinar_bench::record_frames(&env, 2000);
+            let mut sink = 0.0;
+            for i in 0..n as usize {
+                sink += brains[0].step(&frames[i % frames.len()]).direction_deg;
+            }
+            println!("{sink}");
+        }
+        _ => {
+            let mut commands = vec![Command::default(); robots];
+            run_loop(&mut world, &mut brains, &mut commands, n);
+        }
+    }
+    println!("{:?}", world.robots()[0].pose);
+}
