@@ -53,35 +53,31 @@ pub struct Reproduced {
 /// Runs the experiments and writes the report. Returns the outcomes in order.
 pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
     let started = std::time::Instant::now();
-    let mut done = Vec::new();
-    for name in EXPERIMENTS {
-        if !options.only.is_empty() && !options.only.iter().any(|o| o == name) {
-            continue;
-        }
-        let path = options.experiments_dir.join(format!("{name}.toml"));
-        let script = Script::load(&path)?;
-        let script = if options.scale == 1.0 {
-            script
-        } else {
-            script.scaled(options.scale)
-        };
-        if !options.run.quiet {
-            eprintln!(
-                "{name}: {} runs x {} iterations",
-                script.replicates,
-                script.total_iterations()
-            );
-        }
-        let outcome = run_experiment(&script, &options.run)?;
-        done.push(Reproduced {
-            name: name.to_string(),
-            script,
-            outcome,
-        });
-    }
-    let mut readings = Vec::new();
-    for path in reading_scripts(&options.experiments_dir) {
-        let script = Script::load(&path)?;
+    let main_scripts = EXPERIMENTS.map(|name| options.experiments_dir.join(format!("{name}.toml")));
+    let done = run_scripts(&main_scripts, options, "")?;
+    let readings = run_scripts(
+        &reading_scripts(&options.experiments_dir),
+        options,
+        " (reading)",
+    )?;
+    let wall = started.elapsed().as_secs_f64();
+    let report = write_report(&done, &readings, options, wall)?;
+    write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
+        path: options.report.display().to_string(),
+        source,
+    })?;
+    Ok(done)
+}
+
+/// Loads, scales and runs each script that `options.only` admits (all when it is empty).
+fn run_scripts(
+    paths: &[PathBuf],
+    options: &ReproduceOptions,
+    label: &str,
+) -> Result<Vec<Reproduced>, RunError> {
+    let mut out = Vec::new();
+    for path in paths {
+        let script = Script::load(path)?;
         let name = script.name.clone();
         if !options.only.is_empty() && !options.only.contains(&name) {
             continue;
@@ -93,25 +89,19 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
         };
         if !options.run.quiet {
             eprintln!(
-                "{name} (reading): {} runs x {} iterations",
+                "{name}{label}: {} runs x {} iterations",
                 script.replicates,
                 script.total_iterations()
             );
         }
         let outcome = run_experiment(&script, &options.run)?;
-        readings.push(Reproduced {
+        out.push(Reproduced {
             name,
             script,
             outcome,
         });
     }
-    let wall = started.elapsed().as_secs_f64();
-    let report = write_report(&done, &readings, options, wall)?;
-    write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
-        path: options.report.display().to_string(),
-        source,
-    })?;
-    Ok(done)
+    Ok(out)
 }
 
 /// The scripts of `experiments/readings/`: the thesis's experiments under alternative readings
