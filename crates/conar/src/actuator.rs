@@ -2,6 +2,7 @@
 //! output neuron (ch. 3.3, fig. 3.5).
 
 use crate::params::{ActuatorParams, OutputWeights};
+use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -60,9 +61,7 @@ impl ActuatorNetwork {
         Self {
             neurons,
             inputs,
-            weights: (0..neurons * inputs)
-                .map(|_| params.weight_init_max * rng.random::<f64>())
-                .collect(),
+            weights: uniform_weights(neurons * inputs, [0.0, params.weight_init_max], rng),
             directions: direction_weights(neurons, params.max_turn_deg, params.output_weights),
             activation: vec![0.0; neurons],
         }

@@ -4,6 +4,7 @@
 //! (ch. 3.5), so its inner product is s_k = y_PI^k + w_k[c_k], with c_k the CI winner.
 
 use crate::params::{AssociationParams, RepulsionActivityParams};
+use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -41,9 +42,11 @@ impl AssociationRepertoire {
         Self {
             columns,
             neurons_per_column,
-            color_weights: (0..columns * neurons_per_column)
-                .map(|_| params.weight_init_max * rng.random::<f64>())
-                .collect(),
+            color_weights: uniform_weights(
+                columns * neurons_per_column,
+                [0.0, params.weight_init_max],
+                rng,
+            ),
             sum: vec![0.0; columns],
             output: vec![0.0; columns],
         }

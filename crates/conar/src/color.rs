@@ -6,6 +6,7 @@
 
 use crate::params::{ColorParams, LearningRate};
 use crate::proximity::euclidean;
+use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -33,7 +34,6 @@ impl ColorIdentifier {
         params: &ColorParams,
         rng: &mut impl Rng,
     ) -> Self {
-        let [lo, hi] = params.weight_init;
         let cells = columns * neurons;
         let initial_rate = match params.learning_rate {
             LearningRate::Fixed { rate } => rate,
@@ -43,9 +43,7 @@ impl ColorIdentifier {
             columns,
             neurons,
             inputs,
-            weights: (0..cells * inputs)
-                .map(|_| lo + (hi - lo) * rng.random::<f64>())
-                .collect(),
+            weights: uniform_weights(cells * inputs, params.weight_init, rng),
             acceptance: vec![params.initial_acceptance; cells],
             learning_rate: vec![initial_rate; cells],
             distance: vec![0.0; cells],

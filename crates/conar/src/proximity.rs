@@ -7,6 +7,7 @@
 //! each learns with its own decaying rate.
 
 use crate::params::{ProximityModel, ProximityParams};
+use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -75,15 +76,12 @@ impl ProximityIdentifier {
         params: &ProximityParams,
         rng: &mut impl Rng,
     ) -> Self {
-        let [lo, hi] = params.weight_init;
         let cells = columns * neurons;
         Self {
             columns,
             neurons,
             inputs,
-            weights: (0..cells * inputs)
-                .map(|_| lo + (hi - lo) * rng.random::<f64>())
-                .collect(),
+            weights: uniform_weights(cells * inputs, params.weight_init, rng),
             potential: vec![params.initial_potential; cells],
             activity: vec![params.initial_activity; cells],
             learning_rate: vec![params.initial_learning_rate; cells],

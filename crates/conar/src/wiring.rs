@@ -86,6 +86,14 @@ pub fn column_centre(column: usize, sensors: usize, columns: usize) -> f64 {
     (column as f64 + 0.5) * sensors as f64 / columns as f64 - 0.5
 }
 
+/// `count` weights drawn uniformly from [lo, hi]: every repertoire's random initial weights
+/// (§3.6: PI and CI "random", AR, RR and actuator within [0, 0.07]).
+pub(crate) fn uniform_weights(count: usize, [lo, hi]: [f64; 2], rng: &mut impl Rng) -> Vec<f64> {
+    (0..count)
+        .map(|_| lo + (hi - lo) * rng.random::<f64>())
+        .collect()
+}
+
 fn weighted_pick(weights: &[f64], rng: &mut impl Rng) -> usize {
     let total: f64 = weights.iter().sum();
     let mut target = rng.random::<f64>() * total;

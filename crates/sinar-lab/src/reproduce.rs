@@ -475,29 +475,27 @@ fn experiment_section(
     options: &ReproduceOptions,
     level: &str,
 ) -> Result<(), RunError> {
-    {
-        let summary: &ExperimentSummary = &r.outcome.summary;
-        let _ = writeln!(s, "\n{level} {}\n", r.name);
-        let _ = writeln!(s, "{}\n", summary.description);
-        let _ = writeln!(
-            s,
-            "`{}` variant, {} runs, phases: {}. Outputs: `{}`.\n",
-            summary.variant,
-            summary.runs.len(),
-            r.script
-                .phases
-                .iter()
-                .map(|p| format!(
-                    "{} ({} iterations in {})",
-                    p.name, p.iterations, p.environment
-                ))
-                .collect::<Vec<_>>()
-                .join(", "),
-            r.outcome.dir.display()
-        );
-        s.push_str(&table(r));
-        s.push('\n');
-        s.push_str(&pictures(r, &options.report)?);
-    }
+    let summary: &ExperimentSummary = &r.outcome.summary;
+    let _ = writeln!(s, "\n{level} {}\n", r.name);
+    let _ = writeln!(s, "{}\n", summary.description);
+    let _ = writeln!(
+        s,
+        "`{}` variant, {} runs, phases: {}. Outputs: `{}`.\n",
+        summary.variant,
+        summary.runs.len(),
+        r.script
+            .phases
+            .iter()
+            .map(|p| format!(
+                "{} ({} iterations in {})",
+                p.name, p.iterations, p.environment
+            ))
+            .collect::<Vec<_>>()
+            .join(", "),
+        r.outcome.dir.display()
+    );
+    s.push_str(&table(r));
+    s.push('\n');
+    s.push_str(&pictures(r, &options.report)?);
     Ok(())
 }

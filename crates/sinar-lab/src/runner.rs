@@ -306,12 +306,12 @@ impl<'a> Plan<'a> {
                     } else {
                         phase.name.clone()
                     };
-                    let picture = dir.join(format!("final-{suffix}.png"));
-                    draw_final(&world, &log, marks_from, trail_from, &group, &picture)
-                        .map_err(run_error)?;
+                    let mut pictures = vec![dir.join(format!("final-{suffix}.png"))];
                     if index == script.reference_phase() && group[0] == 0 {
-                        copy(&picture, &dir.join("final.png"))?;
+                        pictures.push(dir.join("final.png"));
                     }
+                    draw_final(&world, &log, marks_from, trail_from, &group, &pictures)
+                        .map_err(run_error)?;
                 }
             }
             for (i, brain) in brains.iter().enumerate() {
@@ -399,11 +399,6 @@ impl<'a> Plan<'a> {
         }
         Ok(())
     }
-}
-
-fn copy(from: &Path, to: &Path) -> Result<(), RunError> {
-    let bytes = std::fs::read(from).map_err(io_error(from))?;
-    write_atomic(to, &bytes).map_err(io_error(to))
 }
 
 /// Events, the trajectory file being written, and the trail of positions for pictures.
@@ -535,14 +530,15 @@ fn lockstep<C: Controller + ?Sized>(
     Ok(iterations)
 }
 
-/// `final.png`: the world at the last iteration with this phase's trajectory and contact marks.
+/// `final.png`: the world at the last iteration with this phase's trajectory and contact marks,
+/// rendered once and written (atomically) to each of `paths`.
 fn draw_final(
     world: &World,
     log: &RunLog,
     marks_from: usize,
     trail_from: Vec<usize>,
     robots: &[usize],
-    path: &Path,
+    paths: &[PathBuf],
 ) -> Result<(), String> {
     let mut scene = Scene::for_world(world, RenderOptions::default()).map_err(|e| e.to_string())?;
     scene.draw_world(world);
@@ -561,7 +557,11 @@ fn draw_final(
         })
         .collect();
     scene.draw_contacts(&marks);
-    scene.save_png(path).map_err(|e| e.to_string())
+    let png = scene.encode_png().map_err(|e| e.to_string())?;
+    for path in paths {
+        write_atomic(path, &png).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
 }
 
 /// Reads the counts of every finished run of an experiment directory, in run order.
@@ -644,8 +644,15 @@ impl WorldRun {
         // A run aborted before its first iteration still gets a (one-iteration, empty) span.
         let spans = crate::metrics::PhaseSpan::sequence([(self.phase.as_str(), done.max(1))]);
         if self.pictures {
-            draw_final(world, &log, 0, Vec::new(), &robots, &dir.join("final.png"))
-                .map_err(run_error)?;
+            draw_final(
+                world,
+                &log,
+                0,
+                Vec::new(),
+                &robots,
+                &[dir.join("final.png")],
+            )
+            .map_err(run_error)?;
             let options =
                 LearningPlotOptions::new(self.title.clone(), 1, done.max(1), robots.len());
             write_learning_png(&dir.join("learning.png"), &log.events, &options)
