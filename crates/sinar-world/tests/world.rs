@@ -335,9 +335,11 @@ fn five_targets_reappear_except_the_last_captured() {
     );
 }
 
-#[test]
-fn targets_need_their_touches() {
-    let text = r#"
+/// A 200 × 100 room with two small targets low on the left and right; the left one needs
+/// `first_touches` touches.
+fn two_targets(first_touches: u32) -> Environment {
+    env(&format!(
+        r#"
 size = [200, 100]
 [robot]
 noise_sigma = 0
@@ -350,14 +352,19 @@ shape = "rectangle"
 centre = [30, 20]
 size = [8, 8]
 class = "attractive"
-touches_to_capture = 2
+touches_to_capture = {first_touches}
 [[object]]
 shape = "rectangle"
 centre = [150, 20]
 size = [8, 8]
 class = "attractive"
-"#;
-    let e = env(text);
+"#
+    ))
+}
+
+#[test]
+fn targets_need_their_touches() {
+    let e = two_targets(2);
     let mut w = World::new(&e, &[Pose::new(100.0, 90.0, 0.0)], 1).unwrap();
     let ev = capture(&mut w, 0);
     let touches = ev
@@ -379,26 +386,7 @@ class = "attractive"
 #[test]
 fn a_waiting_target_appears_once_its_area_is_free() {
     // Two robots: robot 1 stands where target 0 will reappear when robot 0 captures target 1.
-    let text = r#"
-size = [200, 100]
-[robot]
-noise_sigma = 0
-[[start]]
-name = "a"
-x = 100
-y = 90
-[[object]]
-shape = "rectangle"
-centre = [30, 20]
-size = [8, 8]
-class = "attractive"
-[[object]]
-shape = "rectangle"
-centre = [150, 20]
-size = [8, 8]
-class = "attractive"
-"#;
-    let e = env(text);
+    let e = two_targets(1);
     let mut w = World::new(
         &e,
         &[Pose::new(100.0, 90.0, 0.0), Pose::new(100.0, 60.0, 0.0)],
