@@ -1,6 +1,7 @@
 //! Actuator network: r first-layer neurons, each tied to a fixed direction adjustment, and one
 //! output neuron (ch. 3.3, fig. 3.5).
 
+use crate::derived::Derived;
 use crate::params::{ActuatorParams, OutputWeights};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -16,6 +17,10 @@ pub struct ActuatorNetwork {
     directions: Vec<f64>,
     /// y_j of the last reasoning (eq. 6), or the innate activation on a contact iteration.
     activation: Vec<f64>,
+    /// Whether every weight is finite with its sign bit clear ([`Self::reason_sparse`]'s
+    /// condition); `None` until checked, and again after each learning.
+    #[serde(skip)]
+    weights_clear: Derived<Option<bool>>,
 }
 
 /// Eq. (7)'s constant weights: w_j = 15(2j − r)/r as printed, or the symmetric reading
@@ -64,6 +69,7 @@ impl ActuatorNetwork {
             weights: uniform_weights(neurons * inputs, [0.0, params.weight_init_max], rng),
             directions: direction_weights(neurons, params.max_turn_deg, params.output_weights),
             activation: vec![0.0; neurons],
+            weights_clear: Derived(None),
         }
     }
 
@@ -102,7 +108,11 @@ impl ActuatorNetwork {
                 ok & (1.0f64.copysign(x) > 0.0) & (x <= f64::MAX)
             })
         };
-        if !(clear(ar) && clear(rr) && clear(&self.weights)) {
+        let weights_clear = *self
+            .weights_clear
+            .0
+            .get_or_insert_with(|| clear(&self.weights));
+        if !(weights_clear && clear(ar) && clear(rr)) {
             return false;
         }
         let mut nz = [0u16; MAX_INPUTS];
@@ -159,6 +169,7 @@ impl ActuatorNetwork {
     /// just that input (an index into AR's then RR's outputs) learns; the others count as zero.
     pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
         let q = ar.len();
+        self.weights_clear = Derived(None);
         for j in 0..self.neurons {
             let y = self.activation[j];
             let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];

@@ -4,8 +4,8 @@
 //! Learning, eqs. (11), (12): among the neurons whose acceptance m_j admits the pattern, the
 //! nearest moves towards it and its acceptance becomes the distance it had.
 
+use crate::column_weights::ColumnWeights;
 use crate::params::{ColorParams, LearningRate};
-use crate::proximity::euclidean;
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -15,8 +15,8 @@ pub struct ColorIdentifier {
     columns: usize,
     neurons: usize,
     inputs: usize,
-    /// `[column][neuron][input]`.
-    weights: Vec<f64>,
+    /// `[column][neuron][input]` (serialised as that one list).
+    weights: ColumnWeights,
     /// m_j, each neuron's acceptance (eq. 11).
     acceptance: Vec<f64>,
     /// η_j, the per-neuron learning rate when it decays (ch. 4.7: "like in (19)").
@@ -43,7 +43,12 @@ impl ColorIdentifier {
             columns,
             neurons,
             inputs,
-            weights: uniform_weights(cells * inputs, params.weight_init, rng),
+            weights: ColumnWeights::new(
+                uniform_weights(cells * inputs, params.weight_init, rng),
+                columns,
+                neurons,
+                inputs,
+            ),
             acceptance: vec![params.initial_acceptance; cells],
             learning_rate: vec![initial_rate; cells],
             distance: vec![0.0; cells],
@@ -56,16 +61,16 @@ impl ColorIdentifier {
         for k in 0..self.columns {
             let (g, l) = (self.inputs, self.neurons);
             let x = &inputs[k * g..(k + 1) * g];
+            let distances = &mut self.distance[k * l..(k + 1) * l];
+            if !self.weights.distances(k, l, g, x, distances) {
+                // The same distances as last time: the same winner.
+                continue;
+            }
+            // Strictly nearer than the best so far (neuron 0 to start): ties keep the lowest.
             let mut best = 0;
-            let mut best_d = f64::NAN;
-            for j in 0..l {
-                let cell = k * l + j;
-                let d = euclidean(x, &self.weights[cell * g..(cell + 1) * g]);
-                self.distance[cell] = d;
-                // Strictly nearer than the best so far (neuron 0 to start): ties keep the lowest.
-                if j == 0 {
-                    best_d = d;
-                } else if d < best_d {
+            let mut best_d = distances[0];
+            for (j, &d) in distances.iter().enumerate().skip(1) {
+                if d < best_d {
                     best = j;
                     best_d = d;
                 }
@@ -85,12 +90,10 @@ impl ColorIdentifier {
         let cell = base + winner;
         let eta = self.learning_rate[cell];
         let x = &inputs[column * self.inputs..(column + 1) * self.inputs];
-        for (w, &xi) in self.weights[cell * self.inputs..(cell + 1) * self.inputs]
-            .iter_mut()
-            .zip(x)
-        {
-            *w += eta * (xi - *w);
-        }
+        self.weights
+            .update_neuron(cell, self.neurons, self.inputs, |i, w| {
+                *w += eta * (x[i] - *w)
+            });
         // Eq. (12): m_i(n) = ||x(n) − w_i||, read with the weights before the update.
         self.acceptance[cell] = self.distance[cell];
         if let LearningRate::Decaying { decay, .. } = params.learning_rate {
@@ -109,8 +112,8 @@ impl ColorIdentifier {
     }
 
     pub fn weights_of(&self, column: usize, neuron: usize) -> &[f64] {
-        let cell = column * self.neurons + neuron;
-        &self.weights[cell * self.inputs..(cell + 1) * self.inputs]
+        self.weights
+            .neuron(column * self.neurons + neuron, self.inputs)
     }
 
     pub fn neurons(&self) -> usize {
@@ -120,7 +123,8 @@ impl ColorIdentifier {
     #[cfg(test)]
     pub(crate) fn set_weights(&mut self, column: usize, neuron: usize, w: &[f64]) {
         let cell = column * self.neurons + neuron;
-        self.weights[cell * self.inputs..(cell + 1) * self.inputs].copy_from_slice(w);
+        self.weights
+            .update_neuron(cell, self.neurons, self.inputs, |i, v| *v = w[i]);
     }
 }
 

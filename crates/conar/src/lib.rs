@@ -26,7 +26,9 @@
 pub mod actuator;
 pub mod association;
 pub mod color;
+mod column_weights;
 pub mod controller;
+mod derived;
 pub mod innate;
 pub mod introspection;
 pub mod monotony;

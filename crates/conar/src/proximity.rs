@@ -6,33 +6,11 @@
 //! only within an acceptance radius, their output is modulated by how well they match, and
 //! each learns with its own decaying rate.
 
+use crate::column_weights::ColumnWeights;
 use crate::params::{ProximityModel, ProximityParams};
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-
-/// ||x − w||, the Euclidean distance between an input vector and a weight vector.
-#[inline]
-pub(crate) fn euclidean(x: &[f64], w: &[f64]) -> f64 {
-    // The default group of 7 sensors gets a fully unrolled copy of the same sum (same terms,
-    // same order, so the same bits).
-    #[inline(always)]
-    fn fixed<const N: usize>(x: &[f64; N], w: &[f64; N]) -> f64 {
-        x.iter()
-            .zip(w)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt()
-    }
-    if let (Ok(x), Ok(w)) = (<&[f64; 7]>::try_from(x), <&[f64; 7]>::try_from(w)) {
-        return fixed(x, w);
-    }
-    x.iter()
-        .zip(w)
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt()
-}
 
 /// Eq. (16): the modulator f(ϕ, n, j) = exp(−||x − w_j||² / ϕ).
 ///
@@ -50,8 +28,8 @@ pub struct ProximityIdentifier {
     columns: usize,
     neurons: usize,
     inputs: usize,
-    /// w_j^k: `[column][neuron][input]`.
-    weights: Vec<f64>,
+    /// w_j^k: `[column][neuron][input]` (serialised as that one list).
+    weights: ColumnWeights,
     /// u_j^k, the activation potential: `[column][neuron]`.
     potential: Vec<f64>,
     /// e_j^k, the ch. 3 degree of activity.
@@ -81,7 +59,12 @@ impl ProximityIdentifier {
             columns,
             neurons,
             inputs,
-            weights: uniform_weights(cells * inputs, params.weight_init, rng),
+            weights: ColumnWeights::new(
+                uniform_weights(cells * inputs, params.weight_init, rng),
+                columns,
+                neurons,
+                inputs,
+            ),
             potential: vec![params.initial_potential; cells],
             activity: vec![params.initial_activity; cells],
             learning_rate: vec![params.initial_learning_rate; cells],
@@ -107,19 +90,8 @@ impl ProximityIdentifier {
         for k in 0..self.columns {
             let (g, l) = (self.inputs, self.neurons);
             let x = &inputs[k * g..(k + 1) * g];
-            if g > 0 {
-                let w = &self.weights[k * l * g..(k + 1) * l * g];
-                for (d, w) in self.distance[k * l..(k + 1) * l]
-                    .iter_mut()
-                    .zip(w.chunks_exact(g))
-                {
-                    *d = euclidean(x, w);
-                }
-            } else {
-                for j in 0..l {
-                    self.distance[k * l + j] = euclidean(x, &[]);
-                }
-            }
+            self.weights
+                .distances(k, l, g, x, &mut self.distance[k * l..(k + 1) * l]);
             let (winner, output) = match params.model {
                 ProximityModel::Chapter3 => {
                     let winner = self.nearest(k, |_| true);
@@ -172,27 +144,41 @@ impl ProximityIdentifier {
             return self.nearest(column, |_| true);
         }
         // Both of `nearest`'s searches (proud within the acceptance; not proud) in one pass.
-        let base = column * self.neurons;
-        let mut proud: Option<(usize, f64)> = None;
-        let mut free: Option<(usize, f64)> = None;
-        let cells = base..base + self.neurons;
-        for (j, (&d, &is_proud)) in self.distance[cells.clone()]
-            .iter()
-            .zip(&self.proud[cells])
-            .enumerate()
-        {
-            let slot = if !is_proud {
-                &mut free
-            } else if d < acceptance {
-                &mut proud
-            } else {
-                continue;
-            };
-            if slot.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
-                *slot = Some((j, d));
+        let cells = column * self.neurons..(column + 1) * self.neurons;
+        let (distances, proud) = (&self.distance[cells.clone()], &self.proud[cells]);
+        // Distances are square roots of sums of squares: ≥ +0, never −0, and NaN only from
+        // NaN inputs. Without NaN, `total_cmp(..).is_lt()` is `<`, which is cheaper; with one,
+        // the exact ordering decides.
+        if distances.iter().any(|d| d.is_nan()) {
+            return Self::proud_or_free(distances, proud, acceptance, |d, b| {
+                d.total_cmp(&b).is_lt()
+            });
+        }
+        Self::proud_or_free(distances, proud, acceptance, |d, b| d < b)
+    }
+
+    /// The first nearest proud neuron with distance < `acceptance`, else the first nearest
+    /// neuron that is not proud, under the order `less`.
+    #[inline(always)]
+    fn proud_or_free(
+        distances: &[f64],
+        proud: &[bool],
+        acceptance: f64,
+        less: impl Fn(f64, f64) -> bool,
+    ) -> Option<usize> {
+        const NONE: usize = usize::MAX;
+        let (mut best_proud, mut proud_d) = (NONE, 0.0);
+        let (mut best_free, mut free_d) = (NONE, 0.0);
+        for (j, (&d, &is_proud)) in distances.iter().zip(proud).enumerate() {
+            if !is_proud {
+                if best_free == NONE || less(d, free_d) {
+                    (best_free, free_d) = (j, d);
+                }
+            } else if d < acceptance && (best_proud == NONE || less(d, proud_d)) {
+                (best_proud, proud_d) = (j, d);
             }
         }
-        proud.or(free).map(|(j, _)| j)
+        [best_proud, best_free].into_iter().find(|&j| j != NONE)
     }
 
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
@@ -258,9 +244,10 @@ impl ProximityIdentifier {
             let cell = column * self.neurons + j;
             let offset = winner as f64 - j as f64;
             let h = (-(offset * offset) / l).exp();
-            for (w, &xi) in self.weight_mut(cell).iter_mut().zip(x) {
-                *w += eta * h * (xi - *w);
-            }
+            self.weights
+                .update_neuron(cell, self.neurons, self.inputs, |i, w| {
+                    *w += eta * h * (x[i] - *w)
+                });
             let u = self.potential[cell];
             self.potential[cell] =
                 u + eta * h * (1.0 - u) * self.activity[cell] / params.activity_divisor;
@@ -273,9 +260,10 @@ impl ProximityIdentifier {
     fn learn_proud(&mut self, column: usize, winner: usize, x: &[f64], params: &ProximityParams) {
         let cell = column * self.neurons + winner;
         let eta = self.learning_rate[cell];
-        for (w, &xi) in self.weight_mut(cell).iter_mut().zip(x) {
-            *w += eta * (xi - *w);
-        }
+        self.weights
+            .update_neuron(cell, self.neurons, self.inputs, |i, w| {
+                *w += eta * (x[i] - *w)
+            });
         self.learning_rate[cell] = eta * params.learning_rate_decay;
         let u = self.potential[cell];
         self.potential[cell] = u + params.potential_rate * (params.potential_target - u);
@@ -290,11 +278,7 @@ impl ProximityIdentifier {
     }
 
     fn weight(&self, cell: usize) -> &[f64] {
-        &self.weights[cell * self.inputs..(cell + 1) * self.inputs]
-    }
-
-    fn weight_mut(&mut self, cell: usize) -> &mut [f64] {
-        &mut self.weights[cell * self.inputs..(cell + 1) * self.inputs]
+        self.weights.neuron(cell, self.inputs)
     }
 
     pub fn columns(&self) -> usize {
@@ -353,7 +337,8 @@ impl ProximityIdentifier {
     #[cfg(test)]
     pub(crate) fn set_weights(&mut self, column: usize, neuron: usize, w: &[f64]) {
         let cell = column * self.neurons + neuron;
-        self.weight_mut(cell).copy_from_slice(w);
+        self.weights
+            .update_neuron(cell, self.neurons, self.inputs, |i, v| *v = w[i]);
     }
 
     #[cfg(test)]

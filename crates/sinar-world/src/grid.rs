@@ -13,69 +13,54 @@ pub struct GridEdge {
     pub owner: u32,
 }
 
-/// Uniform grid of edge lists in compressed-row form.
+/// Edge indices bucketed by uniform cells, in compressed-row form.
 #[derive(Clone, Debug)]
-pub struct EdgeGrid {
+struct CellLists {
     origin: Vec2,
     cell: f64,
     nx: usize,
     ny: usize,
     cell_start: Vec<u32>,
     items: Vec<u32>,
-    edges: Vec<GridEdge>,
-    /// `b − a` of each edge, precomputed for [`ray_edge`].
-    vectors: Vec<Vec2>,
 }
 
-impl EdgeGrid {
-    /// Builds a grid over `edges`, with cells of about `cell_size` units (enlarged so that the
-    /// grid has at most 256 × 256 cells).
-    pub fn build(edges: Vec<GridEdge>, cell_size: f64) -> EdgeGrid {
-        let mut bounds = Aabb::EMPTY;
-        for e in &edges {
-            bounds = bounds.including(e.a).including(e.b);
-        }
-        if edges.is_empty() {
-            bounds = Aabb {
-                min: Vec2::ZERO,
-                max: Vec2::new(1.0, 1.0),
-            };
-        }
+impl CellLists {
+    /// Cells of about `cell_size` units over `bounds` (enlarged so that there are at most
+    /// 256 × 256 cells), each listing the edges whose bounding box covers it.
+    fn build(edges: &[GridEdge], bounds: Aabb, cell_size: f64) -> CellLists {
         let extent = (bounds.max - bounds.min).x.max((bounds.max - bounds.min).y);
         let cell = cell_size.max(extent / 256.0).max(1e-6);
         let nx = (((bounds.max.x - bounds.min.x) / cell).floor() as usize + 1).max(1);
         let ny = (((bounds.max.y - bounds.min.y) / cell).floor() as usize + 1).max(1);
-        let mut grid = EdgeGrid {
+        let mut lists = CellLists {
             origin: bounds.min,
             cell,
             nx,
             ny,
             cell_start: vec![0; nx * ny + 1],
             items: Vec::new(),
-            vectors: edges.iter().map(|e| e.b - e.a).collect(),
-            edges,
         };
         // Two passes: count, then fill, so each cell's list is contiguous.
         let mut counts = vec![0u32; nx * ny];
-        for e in &grid.edges {
-            grid.for_cells_of(e, |c| counts[c] += 1);
+        for e in edges {
+            lists.for_cells_of(e, |c| counts[c] += 1);
         }
         let mut total = 0u32;
         for (c, &n) in counts.iter().enumerate() {
-            grid.cell_start[c] = total;
+            lists.cell_start[c] = total;
             total += n;
         }
-        grid.cell_start[nx * ny] = total;
+        lists.cell_start[nx * ny] = total;
         let mut items = vec![0; total as usize];
-        let mut fill = grid.cell_start.clone();
-        for (i, e) in grid.edges.iter().enumerate() {
-            grid.for_cells_of(e, |c| {
+        let mut fill = lists.cell_start.clone();
+        for (i, e) in edges.iter().enumerate() {
+            lists.for_cells_of(e, |c| {
                 items[fill[c] as usize] = i as u32;
                 fill[c] += 1;
             });
         }
-        grid.items = items;
-        grid
+        lists.items = items;
+        lists
     }
 
     fn cell_coords(&self, p: Vec2) -> (usize, usize) {
@@ -89,15 +74,81 @@ impl EdgeGrid {
         )
     }
 
-    /// Calls `f` with every cell the edge's bounding box covers (conservative, never misses).
-    fn for_cells_of(&self, e: &GridEdge, mut f: impl FnMut(usize)) {
-        let (x0, y0) = self.cell_coords(Vec2::new(e.a.x.min(e.b.x), e.a.y.min(e.b.y)));
-        let (x1, y1) = self.cell_coords(Vec2::new(e.a.x.max(e.b.x), e.a.y.max(e.b.y)));
+    /// Calls `f` with every cell the box from `lo` to `hi` covers (conservative, never misses).
+    fn for_cells_in(&self, lo: Vec2, hi: Vec2, mut f: impl FnMut(usize)) {
+        let (x0, y0) = self.cell_coords(lo);
+        let (x1, y1) = self.cell_coords(hi);
         for cy in y0..=y1 {
             for cx in x0..=x1 {
                 f(cy * self.nx + cx);
             }
         }
+    }
+
+    /// Calls `f` with every cell the edge's bounding box covers.
+    fn for_cells_of(&self, e: &GridEdge, f: impl FnMut(usize)) {
+        let lo = Vec2::new(e.a.x.min(e.b.x), e.a.y.min(e.b.y));
+        let hi = Vec2::new(e.a.x.max(e.b.x), e.a.y.max(e.b.y));
+        self.for_cells_in(lo, hi, f);
+    }
+
+    fn items_of(&self, c: usize) -> &[u32] {
+        &self.items[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
+    }
+}
+
+/// Uniform grid over the static edges: fine cells for traversing one ray (DDA), coarse cells for
+/// gathering every edge near a robot at once (the fan of [`crate::fan`]).
+#[derive(Clone, Debug)]
+pub struct EdgeGrid {
+    fine: CellLists,
+    coarse: CellLists,
+    edges: Vec<GridEdge>,
+    /// `b − a` of each edge, precomputed for [`ray_edge`].
+    vectors: Vec<Vec2>,
+}
+
+impl EdgeGrid {
+    /// Builds a grid over `edges`, with cells of about `cell_size` units (enlarged so that the
+    /// grid has at most 256 × 256 cells), and gathering cells of about `gather_cell_size`.
+    pub fn build(edges: Vec<GridEdge>, cell_size: f64, gather_cell_size: f64) -> EdgeGrid {
+        let mut bounds = Aabb::EMPTY;
+        for e in &edges {
+            bounds = bounds.including(e.a).including(e.b);
+        }
+        if edges.is_empty() {
+            bounds = Aabb {
+                min: Vec2::ZERO,
+                max: Vec2::new(1.0, 1.0),
+            };
+        }
+        EdgeGrid {
+            fine: CellLists::build(&edges, bounds, cell_size),
+            coarse: CellLists::build(&edges, bounds, gather_cell_size.max(cell_size)),
+            vectors: edges.iter().map(|e| e.b - e.a).collect(),
+            edges,
+        }
+    }
+
+    /// Calls `f(index, edge, b − a)` once or more for every edge whose bounding box meets the box
+    /// from `lo` to `hi` (and possibly for others nearby). Edges listed in several gathering
+    /// cells come once per cell: the caller deduplicates if it must.
+    #[inline]
+    pub(crate) fn for_edges_in(
+        &self,
+        lo: Vec2,
+        hi: Vec2,
+        mut f: impl FnMut(usize, &GridEdge, Vec2),
+    ) {
+        if self.edges.is_empty() {
+            return;
+        }
+        self.coarse.for_cells_in(lo, hi, |c| {
+            for &i in self.coarse.items_of(c) {
+                let i = i as usize;
+                f(i, &self.edges[i], self.vectors[i]);
+            }
+        });
     }
 
     /// Number of edges in the grid.
@@ -118,8 +169,9 @@ impl EdgeGrid {
             return None;
         }
         // Clip the ray to the grid's box (slab method).
-        let lo = self.origin;
-        let hi = self.origin + Vec2::new(self.nx as f64 * self.cell, self.ny as f64 * self.cell);
+        let g = &self.fine;
+        let lo = g.origin;
+        let hi = g.origin + Vec2::new(g.nx as f64 * g.cell, g.ny as f64 * g.cell);
         let mut t0 = 0.0f64;
         let mut t1 = max_t;
         for (o, d, l, h) in [(origin.x, dir.x, lo.x, hi.x), (origin.y, dir.y, lo.y, hi.y)] {
@@ -140,14 +192,14 @@ impl EdgeGrid {
             return None;
         }
         let start = origin + dir * t0;
-        let (mut cx, mut cy) = self.cell_coords(start);
+        let (mut cx, mut cy) = g.cell_coords(start);
         let step_x: isize = if dir.x > 0.0 { 1 } else { -1 };
         let step_y: isize = if dir.y > 0.0 { 1 } else { -1 };
         let next_boundary = |c: usize, step: isize, o: f64, d: f64, base: f64| -> f64 {
             if d == 0.0 {
                 return f64::INFINITY;
             }
-            let edge = base + (c as f64 + if step > 0 { 1.0 } else { 0.0 }) * self.cell;
+            let edge = base + (c as f64 + if step > 0 { 1.0 } else { 0.0 }) * g.cell;
             (edge - o) / d
         };
         let mut t_max_x = next_boundary(cx, step_x, origin.x, dir.x, lo.x);
@@ -155,18 +207,16 @@ impl EdgeGrid {
         let t_delta_x = if dir.x == 0.0 {
             f64::INFINITY
         } else {
-            self.cell / dir.x.abs()
+            g.cell / dir.x.abs()
         };
         let t_delta_y = if dir.y == 0.0 {
             f64::INFINITY
         } else {
-            self.cell / dir.y.abs()
+            g.cell / dir.y.abs()
         };
         let mut best: Option<(f64, u32)> = None;
         loop {
-            let c = cy * self.nx + cx;
-            let (s, e) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
-            for &i in &self.items[s..e] {
+            for &i in g.items_of(cy * g.nx + cx) {
                 let edge = &self.edges[i as usize];
                 if !accept(edge.owner) {
                     continue;
@@ -190,14 +240,14 @@ impl EdgeGrid {
             }
             if t_max_x < t_max_y {
                 let nx = cx as isize + step_x;
-                if nx < 0 || nx >= self.nx as isize {
+                if nx < 0 || nx >= g.nx as isize {
                     return best;
                 }
                 cx = nx as usize;
                 t_max_x += t_delta_x;
             } else {
                 let ny = cy as isize + step_y;
-                if ny < 0 || ny >= self.ny as isize {
+                if ny < 0 || ny >= g.ny as isize {
                     return best;
                 }
                 cy = ny as usize;

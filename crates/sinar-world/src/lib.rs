@@ -13,6 +13,7 @@
 #![forbid(unsafe_code)]
 
 pub mod environment;
+mod fan;
 pub mod geometry;
 pub mod grid;
 mod motion;

@@ -210,6 +210,14 @@ impl Shape {
         }
     }
 
+    /// Centre and radius, if this is a disc.
+    pub fn as_disc(&self) -> Option<(Vec2, f64)> {
+        match self {
+            Shape::Disc { centre, radius } => Some((*centre, *radius)),
+            Shape::Polygon { .. } => None,
+        }
+    }
+
     /// Whether this is a polygon.
     pub fn is_polygon(&self) -> bool {
         matches!(self, Shape::Polygon { .. })

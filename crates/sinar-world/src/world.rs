@@ -1,6 +1,7 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
 use crate::environment::{Environment, Motion, ObjectClass, RobotParams};
+use crate::fan::{FanScratch, RayFan};
 use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
@@ -137,8 +138,9 @@ pub struct World {
     events: Vec<Event>,
     iteration: u64,
     angles_deg: Vec<f64>,
-    /// Unit vectors of the rays relative to a heading of 0.
-    ray_dirs: Vec<Vec2>,
+    /// The rays relative to a heading of 0, cast together ([`crate::fan`]).
+    fan: RayFan,
+    fan_scratch: FanScratch,
     grid: EdgeGrid,
     dynamic: Vec<usize>,
     rng: ChaCha8Rng,
@@ -220,11 +222,15 @@ impl World {
             .then(|| Normal::new(0.0, params.noise_sigma).expect("sigma validated"));
         let mut world = World {
             angles_deg: params.sensor_angles_deg(),
-            ray_dirs: params
-                .sensor_angles_deg()
-                .into_iter()
-                .map(Vec2::from_angle_deg)
-                .collect(),
+            fan: RayFan::new(
+                &params.sensor_angles_deg(),
+                params
+                    .sensor_angles_deg()
+                    .into_iter()
+                    .map(Vec2::from_angle_deg)
+                    .collect(),
+            ),
+            fan_scratch: FanScratch::default(),
             frames: vec![SensorFrame::empty(params.rays); robots.len()],
             events: Vec::with_capacity(16 * robots.len().max(1)),
             params,
@@ -233,7 +239,7 @@ impl World {
             bodies,
             robots,
             iteration: 0,
-            grid: EdgeGrid::build(Vec::new(), GRID_CELL),
+            grid: EdgeGrid::build(Vec::new(), GRID_CELL, GRID_CELL),
             dynamic: Vec::new(),
             rng: ChaCha8Rng::seed_from_u64(seed),
             noise,
@@ -267,7 +273,9 @@ impl World {
                 _ => self.dynamic.push(b),
             }
         }
-        self.grid = EdgeGrid::build(edges, GRID_CELL);
+        // Gathering cells about one sensing reach wide: a robot's reach box covers 2-3 per axis.
+        let reach = self.params.radius + self.params.range;
+        self.grid = EdgeGrid::build(edges, GRID_CELL, reach);
     }
 
     fn space(&self) -> Space<'_> {
@@ -459,6 +467,53 @@ impl World {
             max_range,
             ignore_robot,
         )
+    }
+
+    /// The true (noise-free) hit of every ray of robot `robot`, cast together as sensing does
+    /// ([`crate::fan`]).
+    pub fn scan(&self, robot: usize) -> Result<Vec<Option<RayHit>>, WorldError> {
+        self.scan_with(robot, false)
+    }
+
+    /// [`World::scan`] with one grid traversal per ray along the same directions: the
+    /// reference the fan is tested against.
+    pub fn scan_per_ray(&self, robot: usize) -> Result<Vec<Option<RayHit>>, WorldError> {
+        self.scan_with(robot, true)
+    }
+
+    fn scan_with(&self, robot: usize, per_ray: bool) -> Result<Vec<Option<RayHit>>, WorldError> {
+        let r = self
+            .robots
+            .get(robot)
+            .ok_or(WorldError::NoSuchRobot(robot))?;
+        let max_t = r.radius + self.params.range;
+        let origin = r.pose.position();
+        let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
+        let mut near = Vec::new();
+        robots_within(&self.robots, robot, origin, max_t, &mut near);
+        let space = Space {
+            near_robots: Some(&near),
+            ..self.space()
+        };
+        let mut hits = vec![None; self.fan.len()];
+        if per_ray {
+            for (k, hit) in hits.iter_mut().enumerate() {
+                *hit = space.cast(origin, self.fan.direction(k, sin, cos), max_t, Some(robot));
+            }
+        } else {
+            let mut scratch = FanScratch::default();
+            self.fan.cast(
+                &space,
+                origin,
+                sin,
+                cos,
+                max_t,
+                Some(robot),
+                &mut scratch,
+                |k, hit| hits[k] = hit,
+            );
+        }
+        Ok(hits)
     }
 
     /// Every ray of robot `robot`: true geometry plus the readings of the latest frame.
@@ -704,39 +759,50 @@ impl World {
         let max_t = self.params.radius + self.params.range;
         let (radius, range) = (self.params.radius, self.params.range);
         let mut near = std::mem::take(&mut self.near_scratch);
+        let mut scratch = std::mem::take(&mut self.fan_scratch);
         for i in 0..self.robots.len() {
             let r = self.robots[i];
             let origin = r.pose.position();
             robots_within(&self.robots, i, origin, max_t, &mut near);
+            // One sin/cos per robot: the fan rotates its precomputed relative directions.
             let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
-            for k in 0..self.ray_dirs.len() {
-                // Rotate the precomputed relative direction: one sin/cos per robot, not per ray.
-                let rel = self.ray_dirs[k];
-                let dir = Vec2::new(rel.x * cos - rel.y * sin, rel.x * sin + rel.y * cos);
-                let hit = Space {
-                    grid: &self.grid,
-                    bodies: &self.bodies,
-                    dynamic: &self.dynamic,
-                    robots: &self.robots,
-                    near_robots: Some(&near),
-                    n_objects: self.n_objects,
-                    robot_hue: ROBOT_HUE,
-                }
-                .cast(origin, dir, max_t, Some(i));
-                let (d, c) = match hit {
-                    Some(h) => {
-                        let noise = self.noise.map_or(0.0, |n| n.sample(&mut self.rng));
-                        (
-                            distance_reading(h.distance, noise, radius, range),
-                            h.hue / 360.0,
-                        )
-                    }
-                    None => (1.0, 0.0),
-                };
-                self.frames[i].distances[k] = d;
-                self.frames[i].colours[k] = c;
-            }
+            let space = Space {
+                grid: &self.grid,
+                bodies: &self.bodies,
+                dynamic: &self.dynamic,
+                robots: &self.robots,
+                near_robots: Some(&near),
+                n_objects: self.n_objects,
+                robot_hue: ROBOT_HUE,
+            };
+            let frame = &mut self.frames[i];
+            let (noise, rng) = (self.noise, &mut self.rng);
+            self.fan.cast(
+                &space,
+                origin,
+                sin,
+                cos,
+                max_t,
+                Some(i),
+                &mut scratch,
+                |k, hit| {
+                    // One noise draw per ray that hits, in ray order.
+                    let (d, c) = match hit {
+                        Some(h) => {
+                            let noise = noise.map_or(0.0, |n| n.sample(rng));
+                            (
+                                distance_reading(h.distance, noise, radius, range),
+                                h.hue / 360.0,
+                            )
+                        }
+                        None => (1.0, 0.0),
+                    };
+                    frame.distances[k] = d;
+                    frame.colours[k] = c;
+                },
+            );
         }
         self.near_scratch = near;
+        self.fan_scratch = scratch;
     }
 }

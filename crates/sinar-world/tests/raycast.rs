@@ -9,8 +9,14 @@ use sinar_world::{Environment, ObjectRef, Pose, Vec2, World};
 /// A random room of rectangles, regular polygons, discs, concave polygons and one moving block,
 /// with a start pose kept free in the corner.
 fn random_env(seed: u64, n: usize) -> Environment {
+    random_env_with(seed, n, "")
+}
+
+/// [`random_env`] with extra `[robot]` settings.
+fn random_env_with(seed: u64, n: usize, robot: &str) -> Environment {
     let mut rng = Xs(seed | 1);
-    let mut text = String::from("size = [200, 150]\n[[start]]\nname = \"a\"\nx = 8\ny = 8\n");
+    let mut text =
+        format!("size = [200, 150]\n[robot]\n{robot}\n[[start]]\nname = \"a\"\nx = 8\ny = 8\n");
     for k in 0..n {
         let (cx, cy) = (rng.range(40.0, 190.0), rng.range(40.0, 140.0));
         let class = if rng.next_f64() < 0.3 {
@@ -82,6 +88,54 @@ proptest! {
                 (Some(a), Some(b)) => prop_assert!((a.distance - b.distance).abs() < 1e-9, "{a:?} vs {b:?}"),
                 (a, b) => prop_assert!(false, "grid {a:?} vs brute {b:?} from {origin:?} at {angle}"),
             }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Sensing casts a robot's rays together (the fan); every hit must be the one a grid
+    /// traversal per ray gives along the same direction, to the bit, for any field of view and
+    /// ray count, with other robots around, after motion.
+    #[test]
+    fn fan_agrees_with_one_cast_per_ray(
+        seed in any::<u64>(),
+        n in 0usize..40,
+        rays in 1usize..140,
+        fov in prop_oneof![Just(180.0), 1.0f64..360.0],
+        steps in 0usize..10,
+    ) {
+        let env = random_env_with(seed, n, &format!("rays = {rays}\nfov_deg = {fov}\nnoise_sigma = 0\n"));
+        let spots = [(8.0, 8.0), (8.0, 30.0), (30.0, 8.0), (26.0, 26.0)];
+        let poses: Vec<Pose> = spots.iter().map(|&(x, y)| Pose::new(x, y, 0.0)).collect();
+        let mut w = World::new(&env, &poses, seed).unwrap();
+        let mut rng = Xs(seed ^ 0x5EED);
+        for robot in 0..poses.len() {
+            // Random poses where free (refused ones keep the robot where it is).
+            for _ in 0..20 {
+                let pose = Pose::new(rng.range(4.0, 196.0), rng.range(4.0, 146.0), rng.range(-720.0, 720.0));
+                if w.set_robot_pose(robot, pose).is_ok() {
+                    break;
+                }
+            }
+        }
+        for step in 0..=steps {
+            for robot in 0..poses.len() {
+                let fan = w.scan(robot).unwrap();
+                let reference = w.scan_per_ray(robot).unwrap();
+                for (k, (a, b)) in fan.iter().zip(&reference).enumerate() {
+                    let same = match (a, b) {
+                        (None, None) => true,
+                        (Some(a), Some(b)) => a.distance.to_bits() == b.distance.to_bits()
+                            && a.object == b.object
+                            && a.hue.to_bits() == b.hue.to_bits(),
+                        _ => false,
+                    };
+                    prop_assert!(same, "step {step} robot {robot} ray {k}: fan {a:?} vs per-ray {b:?}");
+                }
+            }
+            w.step(&[sinar_world::Command::turn(7.0), sinar_world::Command::turn(-11.0)]);
         }
     }
 }
