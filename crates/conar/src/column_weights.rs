@@ -10,7 +10,8 @@
 //! as [`euclidean`]'s (tested below).
 //!
 //! A column whose input vector has the same bits as at its last reasoning, and whose weights
-//! have not changed since, has the same distances: they are copied instead of recomputed. Colour
+//! have not changed since, has the same distances: they are left as they are instead of
+//! recomputed. Colour
 //! readings only change when a ray's object changes, and a distance column in open space reads
 //! 1 on every sensor, so most CI columns and some PI columns are skipped in a typical iteration.
 
@@ -41,14 +42,12 @@ pub(crate) struct ColumnWeights {
     memo: Derived<Memo>,
 }
 
-/// The last input vector and distances of each column.
+/// The last input vector of each column.
 #[derive(Clone, Debug, Default)]
 struct Memo {
     /// `[column][input]`, as bits.
     inputs: Vec<u64>,
-    /// `[column][neuron]`.
-    distances: Vec<f64>,
-    /// Whether the column's entries hold a computation with its current weights.
+    /// Whether the column's distances were computed from these inputs and its current weights.
     valid: Vec<bool>,
 }
 
@@ -63,7 +62,6 @@ impl ColumnWeights {
             by_input: Derived(Vec::new()),
             memo: Derived(Memo {
                 inputs: vec![0; columns * inputs],
-                distances: vec![0.0; columns * neurons],
                 valid: vec![false; columns],
             }),
         };
@@ -116,8 +114,11 @@ impl ColumnWeights {
     }
 
     /// ||x − w_j^k|| of every neuron j of `column` into `out` (l values): eq. (2)'s distances.
-    /// Returns false when they were copied from the column's last computation (same input bits,
-    /// same weights), true when computed.
+    ///
+    /// `out` must be the column's slot of the repertoire's own distance buffer, holding what the
+    /// last call for the column wrote: when the inputs have the same bits as then and the
+    /// weights have not changed, it is left as it is and the call returns false. Returns true
+    /// when the distances were computed.
     pub fn distances(
         &mut self,
         column: usize,
@@ -130,13 +131,15 @@ impl ColumnWeights {
         let memo = &mut self.memo.0;
         if memo.valid.len() <= column {
             memo.inputs.resize((column + 1) * inputs, 0);
-            memo.distances.resize((column + 1) * neurons, 0.0);
             memo.valid.resize(column + 1, false);
         }
         let last_x = &mut memo.inputs[column * inputs..(column + 1) * inputs];
-        let last_d = &mut memo.distances[column * neurons..(column + 1) * neurons];
-        if memo.valid[column] && last_x.iter().zip(x).all(|(&a, b)| a == b.to_bits()) {
-            out.copy_from_slice(last_d);
+        // Compared in full, without an early exit: one branch instead of one per input.
+        let same = last_x
+            .iter()
+            .zip(x)
+            .fold(true, |same, (&a, b)| same & (a == b.to_bits()));
+        if memo.valid[column] && same {
             return false;
         }
         for (a, b) in last_x.iter_mut().zip(x) {
@@ -150,16 +153,22 @@ impl ColumnWeights {
                 &self.transposed(neurons, inputs)[column * inputs * neurons..][..inputs * neurons];
             compute_distances(block, x, out);
         }
-        let last_d = &mut self.memo.0.distances[column * neurons..(column + 1) * neurons];
-        last_d.copy_from_slice(out);
         true
     }
 }
 
 /// The distances of one column from its `[input][neuron]` block.
 fn compute_distances(block: &[f64], x: &[f64], out: &mut [f64]) {
-    // The thesis's column of 12 neurons gets a copy with the accumulators in registers.
+    // The thesis's column of 12 neurons gets a copy with the accumulators in registers, in
+    // 4-wide AVX registers where the processor has them.
     if let Ok(out) = <&mut [f64; 12]>::try_from(&mut *out) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the one requirement of calling an `avx` function is a processor with
+            // AVX, checked just above.
+            #[allow(unsafe_code)]
+            return unsafe { column_distances_avx::<12>(block, x, out) };
+        }
         return column_distances::<12>(block, x, out);
     }
     let neurons = out.len();
@@ -176,6 +185,15 @@ fn compute_distances(block: &[f64], x: &[f64], out: &mut [f64]) {
     for d in out.iter_mut() {
         *d = d.sqrt();
     }
+}
+
+/// [`column_distances`] compiled for AVX: the same operations in the same order on each lane
+/// (Rust never fuses a multiply and an add, and `vsqrtpd` rounds as `sqrtsd` does), so the same
+/// bits, four neurons per instruction instead of two.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn column_distances_avx<const L: usize>(block: &[f64], x: &[f64], out: &mut [f64; L]) {
+    column_distances::<L>(block, x, out)
 }
 
 /// [`ColumnWeights::distances`] for `L` neurons known at compile time.
@@ -203,6 +221,26 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    #[test]
+    fn portable_and_avx_kernels_agree_with_the_plain_sum() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for inputs in 1..10 {
+            let block: Vec<f64> = (0..12 * inputs).map(|_| rng.random::<f64>()).collect();
+            let x: Vec<f64> = (0..inputs).map(|_| rng.random::<f64>()).collect();
+            let mut portable = [0.0; 12];
+            column_distances::<12>(&block, &x, &mut portable);
+            let mut dispatched = [0.0; 12];
+            compute_distances(&block, &x, &mut dispatched);
+            for j in 0..12 {
+                let w: Vec<f64> = (0..inputs).map(|i| block[i * 12 + j]).collect();
+                let plain = euclidean(&x, &w);
+                assert_eq!(portable[j].to_bits(), plain.to_bits());
+                assert_eq!(dispatched[j].to_bits(), plain.to_bits());
+            }
+        }
+    }
+
     proptest! {
         /// The column kernel gives euclidean()'s bits, for the thesis's 12 neurons and others,
         /// before and after a learning update.
@@ -223,11 +261,12 @@ mod tests {
                 inputs,
             );
             let x: Vec<f64> = (0..columns * inputs).map(|_| rng.random::<f64>()).collect();
-            let mut out = vec![0.0; neurons];
+            // One buffer per column, as the repertoires keep them.
+            let mut out = vec![vec![0.0; neurons]; columns];
             for round in 0..2 {
                 for k in 0..columns {
-                    w.distances(k, neurons, inputs, &x[k * inputs..(k + 1) * inputs], &mut out);
-                    for (j, d) in out.iter().enumerate() {
+                    w.distances(k, neurons, inputs, &x[k * inputs..(k + 1) * inputs], &mut out[k]);
+                    for (j, d) in out[k].iter().enumerate() {
                         let plain = euclidean(
                             &x[k * inputs..(k + 1) * inputs],
                             w.neuron(k * neurons + j, inputs),
@@ -235,8 +274,8 @@ mod tests {
                         prop_assert_eq!(d.to_bits(), plain.to_bits(), "round {} column {} neuron {}", round, k, j);
                     }
                 }
-                // The same inputs again: copied, not recomputed.
-                let again = w.distances(0, neurons, inputs, &x[..inputs], &mut out);
+                // The same inputs again: left as they are, not recomputed.
+                let again = w.distances(0, neurons, inputs, &x[..inputs], &mut out[0]);
                 prop_assert!(!again);
                 if inputs > 0 {
                     w.update_neuron(neurons + neurons / 2, neurons, inputs, |i, w| *w += 0.1 * (x[i] - *w));

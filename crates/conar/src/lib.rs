@@ -21,7 +21,9 @@
 //!
 //! `docs/model.md` maps every equation to the function that implements it.
 
-#![forbid(unsafe_code)]
+// `deny`, not `forbid`: one call in `column_weights` is `unsafe` (an AVX kernel called after
+// checking that the processor has AVX), and says so where it is allowed.
+#![deny(unsafe_code)]
 
 pub mod actuator;
 pub mod association;

@@ -148,28 +148,30 @@ impl ProximityIdentifier {
         let (distances, proud) = (&self.distance[cells.clone()], &self.proud[cells]);
         // Distances are square roots of sums of squares: ≥ +0, never −0, and NaN only from
         // NaN inputs. Without NaN, `total_cmp(..).is_lt()` is `<`, which is cheaper; with one,
-        // the exact ordering decides.
-        if distances.iter().any(|d| d.is_nan()) {
-            return Self::proud_or_free(distances, proud, acceptance, |d, b| {
-                d.total_cmp(&b).is_lt()
-            });
+        // the search is redone with the exact ordering.
+        if let Some(winner) = Self::proud_or_free(distances, proud, acceptance, |d, b| d < b) {
+            return winner;
         }
-        Self::proud_or_free(distances, proud, acceptance, |d, b| d < b)
+        Self::proud_or_free(distances, proud, acceptance, |d, b| d.total_cmp(&b).is_lt())
+            .expect("total_cmp orders NaN")
     }
 
     /// The first nearest proud neuron with distance < `acceptance`, else the first nearest
-    /// neuron that is not proud, under the order `less`.
+    /// neuron that is not proud, under the order `less`; `None` if a distance is NaN and
+    /// `less` does not order NaN (as `<` does not).
     #[inline(always)]
     fn proud_or_free(
         distances: &[f64],
         proud: &[bool],
         acceptance: f64,
         less: impl Fn(f64, f64) -> bool,
-    ) -> Option<usize> {
+    ) -> Option<Option<usize>> {
         const NONE: usize = usize::MAX;
         let (mut best_proud, mut proud_d) = (NONE, 0.0);
         let (mut best_free, mut free_d) = (NONE, 0.0);
+        let mut saw_nan = false;
         for (j, (&d, &is_proud)) in distances.iter().zip(proud).enumerate() {
+            saw_nan |= d.is_nan();
             if !is_proud {
                 if best_free == NONE || less(d, free_d) {
                     (best_free, free_d) = (j, d);
@@ -178,7 +180,9 @@ impl ProximityIdentifier {
                 (best_proud, proud_d) = (j, d);
             }
         }
-        [best_proud, best_free].into_iter().find(|&j| j != NONE)
+        let winner = [best_proud, best_free].into_iter().find(|&j| j != NONE);
+        // An order that ranks NaN (`total_cmp` puts it above every number) is exact anyway.
+        (!saw_nan || less(0.0, f64::NAN)).then_some(winner)
     }
 
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
@@ -360,6 +364,33 @@ mod tests {
             pi.set_weights(0, j, w);
         }
         pi
+    }
+
+    proptest::proptest! {
+        /// The search with `<` picks what a sequential first-minimum scan under `total_cmp`
+        /// picks, ties and infinities included.
+        #[test]
+        fn branch_free_winner_search_is_the_sequential_one(
+            picks in proptest::collection::vec((0usize..5, proptest::bool::ANY), 1..16),
+            acceptance in proptest::sample::select(vec![0.0, 0.1, 0.3, 1.0, f64::INFINITY]),
+        ) {
+            let values = [0.0, 0.1, 0.3, 0.7, f64::INFINITY];
+            let distances: Vec<f64> = picks.iter().map(|&(v, _)| values[v]).collect();
+            let proud: Vec<bool> = picks.iter().map(|&(_, p)| p).collect();
+            let first_min = |allowed: &dyn Fn(usize) -> bool| {
+                let mut best: Option<(usize, f64)> = None;
+                for (j, &d) in distances.iter().enumerate() {
+                    if allowed(j) && best.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
+                        best = Some((j, d));
+                    }
+                }
+                best.map(|(j, _)| j)
+            };
+            let sequential = first_min(&|j| proud[j] && distances[j] < acceptance)
+                .or(first_min(&|j| !proud[j]));
+            let fast = ProximityIdentifier::proud_or_free(&distances, &proud, acceptance, |d, b| d < b);
+            proptest::prop_assert_eq!(fast, Some(sequential));
+        }
     }
 
     #[test]

@@ -54,6 +54,8 @@ pub(crate) struct RayFan {
     rel: Vec<Vec2>,
     /// Their pseudo-angles, increasing when `usable`.
     pseudo: Vec<f64>,
+    /// Whether every ray looks ahead (|angle| ≤ 90°), so nothing wholly behind can be hit.
+    front_only: bool,
     /// Whether the fan can be used: rays sorted by angle and clear of straight behind. When not
     /// (fields of view near 360°), every ray is cast on its own.
     usable: bool,
@@ -80,6 +82,7 @@ impl RayFan {
         RayFan {
             rel,
             usable: sorted && clear && !pseudo.is_empty(),
+            front_only: angles_deg.iter().all(|a| a.abs() <= 90.0),
             pseudo,
             first_at_or_above,
             end_at_or_below,
@@ -209,20 +212,22 @@ impl RayFan {
         mut out: impl FnMut(usize, Option<RayHit>),
     ) {
         let n = self.rel.len();
-        scratch.dirs.clear();
-        scratch
-            .dirs
-            .extend((0..n).map(|k| self.direction(k, sin, cos)));
+        if scratch.dirs.len() != n {
+            scratch.dirs = vec![Vec2::ZERO; n];
+            scratch.best_t = vec![f64::INFINITY; n];
+            scratch.best = vec![Nearest::Nothing; n];
+        }
+        for (k, dir) in scratch.dirs.iter_mut().enumerate() {
+            *dir = self.direction(k, sin, cos);
+        }
         if !self.usable {
             for (k, &dir) in scratch.dirs.iter().enumerate() {
                 out(k, space.cast(origin, dir, max_t, ignore));
             }
             return;
         }
-        scratch.best_t.clear();
-        scratch.best_t.resize(n, f64::INFINITY);
-        scratch.best.clear();
-        scratch.best.resize(n, Nearest::Nothing);
+        scratch.best_t.fill(f64::INFINITY);
+        scratch.best.fill(Nearest::Nothing);
         let to_robot_frame = |p: Vec2| Vec2::new(p.x * cos + p.y * sin, p.y * cos - p.x * sin);
 
         self.cast_edges(space, origin, max_t, &to_robot_frame, scratch);
@@ -252,8 +257,13 @@ impl RayFan {
             };
             match shape.as_disc() {
                 Some((centre, radius)) => {
-                    if let Some((a, b)) = disc_arc(centre - origin, radius, max_t, &to_robot_frame)
-                    {
+                    if let Some((a, b)) = disc_arc(
+                        centre - origin,
+                        radius,
+                        max_t,
+                        self.front_only,
+                        &to_robot_frame,
+                    ) {
                         self.rays_between(a, b, &mut test);
                     }
                 }
@@ -275,7 +285,13 @@ impl RayFan {
                     }
                 }
             };
-            if let Some((a, b)) = disc_arc(centre - origin, r.radius, max_t, &to_robot_frame) {
+            if let Some((a, b)) = disc_arc(
+                centre - origin,
+                r.radius,
+                max_t,
+                self.front_only,
+                &to_robot_frame,
+            ) {
                 self.rays_between(a, b, &mut test);
             }
         };
@@ -352,6 +368,10 @@ impl RayFan {
                     return;
                 }
                 let (ra, rb) = (to_robot_frame(a), to_robot_frame(a + e));
+                if self.front_only && ra.x < -1e-6 && rb.x < -1e-6 {
+                    // Wholly behind a fan that looks ahead.
+                    return;
+                }
                 let owner = Nearest::Body(edge.owner);
                 self.rays_between(ra, rb, |from, to| {
                     for k in from..to {
@@ -377,11 +397,17 @@ fn disc_arc(
     p: Vec2,
     radius: f64,
     max_t: f64,
+    front_only: bool,
     to_robot_frame: &impl Fn(Vec2) -> Vec2,
 ) -> Option<(Vec2, Vec2)> {
     let d_sq = p.length_sq();
     let far = max_t + radius + 1.0;
     if d_sq > far * far {
+        return None;
+    }
+    let pr = to_robot_frame(p);
+    if front_only && pr.x < -(radius + 1.0) {
+        // Wholly behind a fan that looks ahead.
         return None;
     }
     if d_sq <= 2.25 * radius * radius {
@@ -390,7 +416,6 @@ fn disc_arc(
     let d = d_sq.sqrt();
     // D·tan(asin(r/D)), widened a little for rounding.
     let half = radius * d / (d_sq - radius * radius).sqrt() * (1.0 + 1e-6) + 1e-9;
-    let pr = to_robot_frame(p);
     let normal = Vec2::new(-pr.y, pr.x) * (half / d);
     Some((pr - normal, pr + normal))
 }

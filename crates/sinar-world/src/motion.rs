@@ -36,7 +36,14 @@ pub(crate) fn deepest_overlap(
         if Some(j) == me {
             continue;
         }
-        let gap = (r.pose.position() - centre).length() - radius - r.radius;
+        // Broad phase: a centre farther than the radii plus a unit cannot give a gap below
+        // CONTACT_EPS, so skipping it leaves the answer as it was (and saves the `hypot`).
+        let offset = r.pose.position() - centre;
+        let near = radius + r.radius + CONTACT_EPS + 1.0;
+        if offset.length_sq() > near * near {
+            continue;
+        }
+        let gap = offset.length() - radius - r.radius;
         if gap < CONTACT_EPS && best.is_none_or(|(d, _)| -gap > d) {
             best = Some((-gap, Blocker::Robot(j)));
         }
