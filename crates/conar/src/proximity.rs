@@ -149,29 +149,14 @@ impl ProximityIdentifier {
         // Distances are square roots of sums of squares: ≥ +0, never −0, and NaN only from
         // NaN inputs. Without NaN, `total_cmp(..).is_lt()` is `<`, which is cheaper; with one,
         // the search is redone with the exact ordering.
-        if let Some(winner) = Self::proud_or_free(distances, proud, acceptance, |d, b| d < b) {
+        if let Some(winner) = Self::proud_or_free_without_nan(distances, proud, acceptance) {
             return winner;
         }
-        Self::proud_or_free(distances, proud, acceptance, |d, b| d.total_cmp(&b).is_lt())
-            .expect("total_cmp orders NaN")
-    }
-
-    /// The first nearest proud neuron with distance < `acceptance`, else the first nearest
-    /// neuron that is not proud, under the order `less`; `None` if a distance is NaN and
-    /// `less` does not order NaN (as `<` does not).
-    #[inline(always)]
-    fn proud_or_free(
-        distances: &[f64],
-        proud: &[bool],
-        acceptance: f64,
-        less: impl Fn(f64, f64) -> bool,
-    ) -> Option<Option<usize>> {
         const NONE: usize = usize::MAX;
         let (mut best_proud, mut proud_d) = (NONE, 0.0);
         let (mut best_free, mut free_d) = (NONE, 0.0);
-        let mut saw_nan = false;
+        let less = |d: f64, b: f64| d.total_cmp(&b).is_lt();
         for (j, (&d, &is_proud)) in distances.iter().zip(proud).enumerate() {
-            saw_nan |= d.is_nan();
             if !is_proud {
                 if best_free == NONE || less(d, free_d) {
                     (best_free, free_d) = (j, d);
@@ -180,9 +165,44 @@ impl ProximityIdentifier {
                 (best_proud, proud_d) = (j, d);
             }
         }
-        let winner = [best_proud, best_free].into_iter().find(|&j| j != NONE);
-        // An order that ranks NaN (`total_cmp` puts it above every number) is exact anyway.
-        (!saw_nan || less(0.0, f64::NAN)).then_some(winner)
+        [best_proud, best_free].into_iter().find(|&j| j != NONE)
+    }
+
+    /// [`Self::winner_with_acceptance`]'s search under `<`, or `None` when a distance is NaN
+    /// (which `<` does not order). The first strict minimum from +∞ is the first minimum,
+    /// except when every free distance is +∞: then, as in the plain scan, the first free neuron
+    /// wins. (A proud candidate is below the acceptance, so finite.)
+    #[inline]
+    fn proud_or_free_without_nan(
+        distances: &[f64],
+        proud: &[bool],
+        acceptance: f64,
+    ) -> Option<Option<usize>> {
+        const NONE: usize = usize::MAX;
+        let (mut best_proud, mut proud_d) = (NONE, f64::INFINITY);
+        let (mut best_free, mut free_d) = (NONE, f64::INFINITY);
+        let mut saw_nan = false;
+        for (j, (&d, &is_proud)) in distances.iter().zip(proud).enumerate() {
+            saw_nan |= d.is_nan();
+            if is_proud {
+                if d < acceptance && d < proud_d {
+                    (best_proud, proud_d) = (j, d);
+                }
+            } else if d < free_d {
+                (best_free, free_d) = (j, d);
+            }
+        }
+        if saw_nan {
+            return None;
+        }
+        if best_proud != NONE {
+            return Some(Some(best_proud));
+        }
+        if best_free == NONE {
+            // No free neuron, or all at +∞: the first free one, if any.
+            return Some(proud.iter().position(|&p| !p));
+        }
+        Some(Some(best_free))
     }
 
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
@@ -388,7 +408,7 @@ mod tests {
             };
             let sequential = first_min(&|j| proud[j] && distances[j] < acceptance)
                 .or(first_min(&|j| !proud[j]));
-            let fast = ProximityIdentifier::proud_or_free(&distances, &proud, acceptance, |d, b| d < b);
+            let fast = ProximityIdentifier::proud_or_free_without_nan(&distances, &proud, acceptance);
             proptest::prop_assert_eq!(fast, Some(sequential));
         }
     }
