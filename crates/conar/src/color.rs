@@ -58,14 +58,15 @@ impl ColorIdentifier {
 
     /// Eq. (4) with the winner of eq. (2): the nearest neuron of each column.
     pub fn reason(&mut self, inputs: &[f64]) {
+        let (g, l) = (self.inputs, self.neurons);
+        self.weights
+            .all_distances(l, g, &inputs[..self.columns * g], &mut self.distance);
         for k in 0..self.columns {
-            let (g, l) = (self.inputs, self.neurons);
-            let x = &inputs[k * g..(k + 1) * g];
-            let distances = &mut self.distance[k * l..(k + 1) * l];
-            if !self.weights.distances(k, l, g, x, distances) {
+            if !self.weights.recomputed(k) {
                 // The same distances as last time: the same winner.
                 continue;
             }
+            let distances = &self.distance[k * l..(k + 1) * l];
             // Strictly nearer than the best so far (neuron 0 to start): ties keep the lowest.
             let mut best = 0;
             let mut best_d = distances[0];

@@ -49,6 +49,8 @@ struct Memo {
     inputs: Vec<u64>,
     /// Whether the column's distances were computed from these inputs and its current weights.
     valid: Vec<bool>,
+    /// Whether the last call computed the column (rather than leaving it).
+    recomputed: Vec<bool>,
 }
 
 impl ColumnWeights {
@@ -60,10 +62,7 @@ impl ColumnWeights {
         let mut weights = Self {
             by_neuron,
             by_input: Derived(Vec::new()),
-            memo: Derived(Memo {
-                inputs: vec![0; columns * inputs],
-                valid: vec![false; columns],
-            }),
+            memo: Derived(Memo::new(columns, inputs)),
         };
         weights.transposed(neurons, inputs);
         weights
@@ -113,64 +112,115 @@ impl ColumnWeights {
         &self.by_input.0
     }
 
-    /// ||x − w_j^k|| of every neuron j of `column` into `out` (l values): eq. (2)'s distances.
+    /// ||x^k − w_j^k|| of every neuron j of every column k into `out` (`[column][neuron]`),
+    /// from the columns' input vectors `x` (`[column][input]`): eq. (2)'s distances.
     ///
-    /// `out` must be the column's slot of the repertoire's own distance buffer, holding what the
-    /// last call for the column wrote: when the inputs have the same bits as then and the
-    /// weights have not changed, it is left as it is and the call returns false. Returns true
-    /// when the distances were computed.
-    pub fn distances(
-        &mut self,
-        column: usize,
-        neurons: usize,
-        inputs: usize,
-        x: &[f64],
-        out: &mut [f64],
-    ) -> bool {
-        debug_assert_eq!(out.len(), neurons);
+    /// `out` must be the repertoire's own distance buffer, holding what the last call wrote: a
+    /// column whose inputs have the same bits as then, and whose weights have not changed, is
+    /// left as it is. [`ColumnWeights::recomputed`] tells which columns were computed.
+    pub fn all_distances(&mut self, neurons: usize, inputs: usize, x: &[f64], out: &mut [f64]) {
+        let columns = out.len() / neurons.max(1);
         let memo = &mut self.memo.0;
-        if memo.valid.len() <= column {
-            memo.inputs.resize((column + 1) * inputs, 0);
-            memo.valid.resize(column + 1, false);
+        if memo.valid.len() != columns || memo.inputs.len() != columns * inputs {
+            // Only after loading a state: the caches are built with the weights otherwise.
+            *memo = Memo::new(columns, inputs);
         }
-        let last_x = &mut memo.inputs[column * inputs..(column + 1) * inputs];
+        if inputs == 0 {
+            out.fill(euclidean(&[], &[]));
+            memo.recomputed.fill(true);
+            return;
+        }
+        self.transposed(neurons, inputs);
+        let (by_input, memo) = (&self.by_input.0, &mut self.memo.0);
+        // The thesis's columns of 12 neurons get a kernel with the accumulators in registers,
+        // in 4-wide AVX registers where the processor has them.
+        if neurons == 12 {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the one requirement of calling an `avx` function is a processor with
+                // AVX, checked just above.
+                #[allow(unsafe_code)]
+                return unsafe { columns_of_12_avx(by_input, memo, inputs, x, out) };
+            }
+            return columns_of_12(by_input, memo, inputs, x, out);
+        }
+        each_changed_column::<0>(by_input, memo, neurons, inputs, x, out);
+    }
+
+    /// Whether column `column`'s distances were computed by the last
+    /// [`ColumnWeights::all_distances`] (false: its inputs and weights were unchanged).
+    pub fn recomputed(&self, column: usize) -> bool {
+        self.memo.0.recomputed.get(column).copied().unwrap_or(true)
+    }
+}
+
+impl Memo {
+    fn new(columns: usize, inputs: usize) -> Memo {
+        Memo {
+            inputs: vec![0; columns * inputs],
+            valid: vec![false; columns],
+            recomputed: vec![true; columns],
+        }
+    }
+}
+
+/// Computes the distances of every column whose inputs changed, or whose weights did: with the
+/// kernel for `L` neurons, or for any number when `L` is 0. (No closure: everything here must
+/// inline into [`columns_of_12_avx`] to be compiled for AVX.)
+#[inline(always)]
+fn each_changed_column<const L: usize>(
+    by_input: &[f64],
+    memo: &mut Memo,
+    neurons: usize,
+    inputs: usize,
+    x: &[f64],
+    out: &mut [f64],
+) {
+    let columns = memo
+        .inputs
+        .chunks_exact_mut(inputs)
+        .zip(memo.valid.iter_mut().zip(memo.recomputed.iter_mut()));
+    let data = x
+        .chunks_exact(inputs)
+        .zip(out.chunks_exact_mut(neurons))
+        .zip(by_input.chunks_exact(inputs * neurons));
+    for ((last_x, (valid, recomputed)), ((x, out), block)) in columns.zip(data) {
         // Compared in full, without an early exit: one branch instead of one per input.
         let same = last_x
             .iter()
             .zip(x)
             .fold(true, |same, (&a, b)| same & (a == b.to_bits()));
-        if memo.valid[column] && same {
-            return false;
+        *recomputed = !(*valid && same);
+        if !*recomputed {
+            continue;
         }
         for (a, b) in last_x.iter_mut().zip(x) {
             *a = b.to_bits();
         }
-        memo.valid[column] = true;
-        if inputs == 0 {
-            out.fill(euclidean(&[], &[]));
-        } else {
-            let block =
-                &self.transposed(neurons, inputs)[column * inputs * neurons..][..inputs * neurons];
-            compute_distances(block, x, out);
+        *valid = true;
+        match <&mut [f64; L]>::try_from(&mut *out) {
+            Ok(out) if L > 0 => column_distances::<L>(block, x, out),
+            _ => column_distances_any(block, x, out),
         }
-        true
     }
 }
 
-/// The distances of one column from its `[input][neuron]` block.
-fn compute_distances(block: &[f64], x: &[f64], out: &mut [f64]) {
-    // The thesis's column of 12 neurons gets a copy with the accumulators in registers, in
-    // 4-wide AVX registers where the processor has them.
-    if let Ok(out) = <&mut [f64; 12]>::try_from(&mut *out) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the one requirement of calling an `avx` function is a processor with
-            // AVX, checked just above.
-            #[allow(unsafe_code)]
-            return unsafe { column_distances_avx::<12>(block, x, out) };
-        }
-        return column_distances::<12>(block, x, out);
-    }
+/// Inlined into [`columns_of_12_avx`], so compiled twice: for the baseline and for AVX.
+#[inline(always)]
+fn columns_of_12(by_input: &[f64], memo: &mut Memo, inputs: usize, x: &[f64], out: &mut [f64]) {
+    each_changed_column::<12>(by_input, memo, 12, inputs, x, out);
+}
+
+/// [`columns_of_12`] compiled for AVX (the whole loop, so that the kernel is inlined into it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn columns_of_12_avx(by_input: &[f64], memo: &mut Memo, inputs: usize, x: &[f64], out: &mut [f64]) {
+    columns_of_12(by_input, memo, inputs, x, out)
+}
+
+/// The distances of one column of any size from its `[input][neuron]` block.
+#[inline(always)]
+fn column_distances_any(block: &[f64], x: &[f64], out: &mut [f64]) {
     let neurons = out.len();
     let mut rows = block.chunks_exact(neurons);
     let first = rows.next().expect("inputs > 0");
@@ -187,16 +237,9 @@ fn compute_distances(block: &[f64], x: &[f64], out: &mut [f64]) {
     }
 }
 
-/// [`column_distances`] compiled for AVX: the same operations in the same order on each lane
-/// (Rust never fuses a multiply and an add, and `vsqrtpd` rounds as `sqrtsd` does), so the same
-/// bits, four neurons per instruction instead of two.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn column_distances_avx<const L: usize>(block: &[f64], x: &[f64], out: &mut [f64; L]) {
-    column_distances::<L>(block, x, out)
-}
-
-/// [`ColumnWeights::distances`] for `L` neurons known at compile time.
+/// The distances of one column of `L` neurons, `L` known at compile time: the accumulators stay
+/// in registers. Each neuron's sum runs over its inputs in order from the first term, as in
+/// [`euclidean`], so the same bits in any instruction set.
 #[inline(always)]
 fn column_distances<const L: usize>(block: &[f64], x: &[f64], out: &mut [f64; L]) {
     let mut acc = [0.0f64; L];
@@ -226,24 +269,64 @@ mod tests {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         for inputs in 1..10 {
-            let block: Vec<f64> = (0..12 * inputs).map(|_| rng.random::<f64>()).collect();
-            let x: Vec<f64> = (0..inputs).map(|_| rng.random::<f64>()).collect();
-            let mut portable = [0.0; 12];
-            column_distances::<12>(&block, &x, &mut portable);
-            let mut dispatched = [0.0; 12];
-            compute_distances(&block, &x, &mut dispatched);
-            for j in 0..12 {
-                let w: Vec<f64> = (0..inputs).map(|i| block[i * 12 + j]).collect();
-                let plain = euclidean(&x, &w);
-                assert_eq!(portable[j].to_bits(), plain.to_bits());
-                assert_eq!(dispatched[j].to_bits(), plain.to_bits());
+            let columns = 3;
+            let block: Vec<f64> = (0..columns * 12 * inputs)
+                .map(|_| rng.random::<f64>())
+                .collect();
+            let x: Vec<f64> = (0..columns * inputs).map(|_| rng.random::<f64>()).collect();
+            let mut portable = vec![0.0; columns * 12];
+            columns_of_12(
+                &block,
+                &mut Memo::new(columns, inputs),
+                inputs,
+                &x,
+                &mut portable,
+            );
+            let mut generic = vec![0.0; columns * 12];
+            each_changed_column::<0>(
+                &block,
+                &mut Memo::new(columns, inputs),
+                12,
+                inputs,
+                &x,
+                &mut generic,
+            );
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                let mut avx = vec![0.0; columns * 12];
+                #[allow(unsafe_code)]
+                // SAFETY: AVX is present (checked above).
+                unsafe {
+                    columns_of_12_avx(
+                        &block,
+                        &mut Memo::new(columns, inputs),
+                        inputs,
+                        &x,
+                        &mut avx,
+                    )
+                };
+                assert_eq!(bits(&avx), bits(&portable));
+            }
+            for k in 0..columns {
+                for j in 0..12 {
+                    let w: Vec<f64> = (0..inputs)
+                        .map(|i| block[(k * inputs + i) * 12 + j])
+                        .collect();
+                    let plain = euclidean(&x[k * inputs..(k + 1) * inputs], &w);
+                    assert_eq!(portable[k * 12 + j].to_bits(), plain.to_bits());
+                    assert_eq!(generic[k * 12 + j].to_bits(), plain.to_bits());
+                }
             }
         }
     }
 
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
     proptest! {
-        /// The column kernel gives euclidean()'s bits, for the thesis's 12 neurons and others,
-        /// before and after a learning update.
+        /// The distances are euclidean()'s bits, for the thesis's 12 neurons and others, before
+        /// and after a learning update; unchanged columns are left, changed ones recomputed.
         #[test]
         fn column_distances_equal_the_plain_sum(
             seed in any::<u64>(),
@@ -260,25 +343,30 @@ mod tests {
                 neurons,
                 inputs,
             );
-            let x: Vec<f64> = (0..columns * inputs).map(|_| rng.random::<f64>()).collect();
-            // One buffer per column, as the repertoires keep them.
-            let mut out = vec![vec![0.0; neurons]; columns];
-            for round in 0..2 {
+            let mut x: Vec<f64> = (0..columns * inputs).map(|_| rng.random::<f64>()).collect();
+            let mut out = vec![0.0; columns * neurons];
+            for round in 0..3 {
+                w.all_distances(neurons, inputs, &x, &mut out);
                 for k in 0..columns {
-                    w.distances(k, neurons, inputs, &x[k * inputs..(k + 1) * inputs], &mut out[k]);
-                    for (j, d) in out[k].iter().enumerate() {
+                    for j in 0..neurons {
                         let plain = euclidean(
                             &x[k * inputs..(k + 1) * inputs],
                             w.neuron(k * neurons + j, inputs),
                         );
-                        prop_assert_eq!(d.to_bits(), plain.to_bits(), "round {} column {} neuron {}", round, k, j);
+                        prop_assert_eq!(out[k * neurons + j].to_bits(), plain.to_bits(), "round {} column {} neuron {}", round, k, j);
                     }
                 }
-                // The same inputs again: left as they are, not recomputed.
-                let again = w.distances(0, neurons, inputs, &x[..inputs], &mut out[0]);
-                prop_assert!(!again);
                 if inputs > 0 {
-                    w.update_neuron(neurons + neurons / 2, neurons, inputs, |i, w| *w += 0.1 * (x[i] - *w));
+                    // Round 1: column 1 learns; round 2: column 2's input changes.
+                    let expected = [round == 0, round <= 1, round != 1];
+                    for (k, &e) in expected.iter().enumerate() {
+                        prop_assert_eq!(w.recomputed(k), e, "round {} column {}", round, k);
+                    }
+                    if round == 0 {
+                        w.update_neuron(neurons + neurons / 2, neurons, inputs, |i, w| *w += 0.1 * (x[inputs + i] - *w));
+                    } else {
+                        x[2 * inputs] += 0.25;
+                    }
                 }
             }
         }

@@ -87,11 +87,10 @@ impl ProximityIdentifier {
         dispersion: f64,
         update_activity: bool,
     ) {
+        let (g, l) = (self.inputs, self.neurons);
+        self.weights
+            .all_distances(l, g, &inputs[..self.columns * g], &mut self.distance);
         for k in 0..self.columns {
-            let (g, l) = (self.inputs, self.neurons);
-            let x = &inputs[k * g..(k + 1) * g];
-            self.weights
-                .distances(k, l, g, x, &mut self.distance[k * l..(k + 1) * l]);
             let (winner, output) = match params.model {
                 ProximityModel::Chapter3 => {
                     let winner = self.nearest(k, |_| true);

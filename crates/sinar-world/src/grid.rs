@@ -98,7 +98,7 @@ impl CellLists {
 }
 
 /// Uniform grid over the static edges: fine cells for traversing one ray (DDA), coarse cells for
-/// gathering every edge near a robot at once (the fan of [`crate::fan`]).
+/// gathering every edge near a robot at once (the fan of `fan.rs`).
 #[derive(Clone, Debug)]
 pub struct EdgeGrid {
     fine: CellLists,

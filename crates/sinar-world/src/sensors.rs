@@ -1,8 +1,9 @@
 //! Ray casting and sensor readings.
 //!
 //! Static polygon edges live in a uniform grid ([`crate::grid::EdgeGrid`]); discs, moving objects
-//! and robots are few and tested one by one. [`cast_brute_force`] tests everything and is the
-//! reference the grid is checked against.
+//! and robots are few and tested one by one. `Space::cast` casts one ray through the grid;
+//! sensing casts a robot's rays together (`fan.rs`), with the same answers.
+//! `Space::cast_brute_force` tests everything and is the reference the grid is checked against.
 
 use crate::ObjectRef;
 use crate::geometry::{Vec2, ray_circle};

@@ -138,7 +138,7 @@ pub struct World {
     events: Vec<Event>,
     iteration: u64,
     angles_deg: Vec<f64>,
-    /// The rays relative to a heading of 0, cast together ([`crate::fan`]).
+    /// The rays relative to a heading of 0, cast together (`fan.rs`).
     fan: RayFan,
     fan_scratch: FanScratch,
     grid: EdgeGrid,
@@ -470,7 +470,7 @@ impl World {
     }
 
     /// The true (noise-free) hit of every ray of robot `robot`, cast together as sensing does
-    /// ([`crate::fan`]).
+    /// (`fan.rs`).
     pub fn scan(&self, robot: usize) -> Result<Vec<Option<RayHit>>, WorldError> {
         self.scan_with(robot, false)
     }
