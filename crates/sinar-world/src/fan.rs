@@ -18,7 +18,7 @@
 //! check that this does not happen in random worlds nor in the bundled environments.
 
 use crate::ObjectRef;
-use crate::geometry::{Vec2, ray_circle, ray_edge};
+use crate::geometry::{EdgeFromOrigin, Vec2, ray_circle};
 use crate::sensors::{RayHit, Space, body_ref};
 
 /// Bins of the lookup from a pseudo-angle to the rays around it (over (−2, 2]).
@@ -373,15 +373,19 @@ impl RayFan {
                     return;
                 }
                 let owner = Nearest::Body(edge.owner);
+                let test = EdgeFromOrigin::new(origin, edge.a, e);
                 self.rays_between(ra, rb, |from, to| {
-                    for k in from..to {
-                        if let Some(t) = ray_edge(origin, dirs[k], edge.a, e)
-                            && t <= max_t
-                            && t < best_t[k]
-                        {
-                            best_t[k] = t;
-                            best[k] = owner;
-                        }
+                    let rays = dirs[from..to]
+                        .iter()
+                        .zip(&mut best_t[from..to])
+                        .zip(&mut best[from..to]);
+                    for ((&dir, best_t), best) in rays {
+                        // `ray_edge` then the nearest-hit rule, as selects: which rays hit
+                        // is data that branches would mispredict.
+                        let (hit, t) = test.hit(dir);
+                        let nearer = hit & (t <= max_t) & (t < *best_t);
+                        *best_t = if nearer { t } else { *best_t };
+                        *best = if nearer { owner } else { *best };
                     }
                 });
             });

@@ -166,6 +166,44 @@ pub(crate) fn ray_edge(origin: Vec2, dir: Vec2, a: Vec2, e: Vec2) -> Option<f64>
     Some(tn / d)
 }
 
+/// [`ray_edge`] for many rays from one origin against one edge, without branches: the parts
+/// that do not depend on the ray are computed once, and [`EdgeFromOrigin::hit`] returns what
+/// `ray_edge` returns as a flag and a value (the same bits), so that a caller can select the
+/// nearest hit without jumps that mispredict on such data.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct EdgeFromOrigin {
+    ao: Vec2,
+    e: Vec2,
+    tn: f64,
+}
+
+impl EdgeFromOrigin {
+    #[inline]
+    pub fn new(origin: Vec2, a: Vec2, e: Vec2) -> Self {
+        let ao = a - origin;
+        Self {
+            ao,
+            e,
+            tn: ao.cross(e),
+        }
+    }
+
+    /// `(hit, t)`: `hit` is whether [`ray_edge`] is `Some`, and then `t` is its value.
+    #[inline(always)]
+    pub fn hit(&self, dir: Vec2) -> (bool, f64) {
+        let denom = dir.cross(self.e);
+        let un = self.ao.cross(dir);
+        let flip = denom < 0.0;
+        let (tn, un, d) = if flip {
+            (-self.tn, -un, -denom)
+        } else {
+            (self.tn, un, denom)
+        };
+        let inside = !(tn < 0.0) & !(un < -SEGMENT_SLACK * d) & !(un > (1.0 + SEGMENT_SLACK) * d);
+        ((denom != 0.0) & inside, tn / d)
+    }
+}
+
 /// Distance `t ≥ 0` along the ray (unit `dir`) to the circle; from inside, the exit point.
 pub fn ray_circle(origin: Vec2, dir: Vec2, centre: Vec2, radius: f64) -> Option<f64> {
     let oc = origin - centre;
@@ -330,6 +368,29 @@ mod tests {
             ray_segment(v(0.0, 0.0), v(1.0, 0.0), v(1.0, 0.0), v(5.0, 0.0)),
             None
         );
+    }
+
+    #[test]
+    fn branch_free_edge_test_is_ray_edge() {
+        // A small deterministic generator (no dev-dependency needed here).
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            // Coarse values make ties, parallels and endpoint hits common.
+            ((state >> 11) % 41) as f64 / 4.0 - 5.0
+        };
+        for _ in 0..200_000 {
+            let (o, a, b) = (v(next(), next()), v(next(), next()), v(next(), next()));
+            let dir = v(next(), next());
+            let expected = ray_edge(o, dir, a, b - a);
+            let (hit, t) = EdgeFromOrigin::new(o, a, b - a).hit(dir);
+            assert_eq!(hit, expected.is_some(), "{o:?} {a:?} {b:?} {dir:?}");
+            if let Some(e) = expected {
+                assert_eq!(t.to_bits(), e.to_bits());
+            }
+        }
     }
 
     #[test]
