@@ -199,8 +199,8 @@ impl EdgeFromOrigin {
         } else {
             (self.tn, un, denom)
         };
-        let inside = !(tn < 0.0) & !(un < -SEGMENT_SLACK * d) & !(un > (1.0 + SEGMENT_SLACK) * d);
-        ((denom != 0.0) & inside, tn / d)
+        let outside = (tn < 0.0) | (un < -SEGMENT_SLACK * d) | (un > (1.0 + SEGMENT_SLACK) * d);
+        ((denom != 0.0) & !outside, tn / d)
     }
 }
 
