@@ -175,6 +175,17 @@ impl RayFan {
     }
 }
 
+/// Where a fan is cast from: a robot at `origin` whose heading has sine `sin` and cosine `cos`,
+/// seeing up to `max_t`, ignoring robot `ignore` (itself).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Viewpoint {
+    pub origin: Vec2,
+    pub sin: f64,
+    pub cos: f64,
+    pub max_t: f64,
+    pub ignore: Option<usize>,
+}
+
 /// What a ray has hit so far.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Nearest {
@@ -195,22 +206,23 @@ pub(crate) struct FanScratch {
 }
 
 impl RayFan {
-    /// The nearest hit of every ray of a robot at `origin` whose heading has sine `sin` and
-    /// cosine `cos`, within `max_t`, ignoring robot `ignore` (the caster): calls `out(k, hit)`
-    /// for each ray in order. The same answers as [`Space::cast`] on each ray direction
+    /// The nearest hit of every ray cast `from` a robot: calls `out(k, hit)` for each ray in
+    /// order. The same answers as [`Space::cast`] on each ray direction
     /// `(rel.x·cos − rel.y·sin, rel.x·sin + rel.y·cos)`.
-    #[allow(clippy::too_many_arguments)]
     pub fn cast(
         &self,
         space: &Space<'_>,
-        origin: Vec2,
-        sin: f64,
-        cos: f64,
-        max_t: f64,
-        ignore: Option<usize>,
+        from: &Viewpoint,
         scratch: &mut FanScratch,
         mut out: impl FnMut(usize, Option<RayHit>),
     ) {
+        let Viewpoint {
+            origin,
+            sin,
+            cos,
+            max_t,
+            ignore,
+        } = *from;
         let n = self.rel.len();
         if scratch.dirs.len() != n {
             scratch.dirs = vec![Vec2::ZERO; n];

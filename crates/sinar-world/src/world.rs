@@ -1,7 +1,7 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
 use crate::environment::{Environment, Motion, ObjectClass, RobotParams};
-use crate::fan::{FanScratch, RayFan};
+use crate::fan::{FanScratch, RayFan, Viewpoint};
 use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
@@ -501,17 +501,16 @@ impl World {
                 *hit = space.cast(origin, self.fan.direction(k, sin, cos), max_t, Some(robot));
             }
         } else {
-            let mut scratch = FanScratch::default();
-            self.fan.cast(
-                &space,
+            let from = Viewpoint {
                 origin,
                 sin,
                 cos,
                 max_t,
-                Some(robot),
-                &mut scratch,
-                |k, hit| hits[k] = hit,
-            );
+                ignore: Some(robot),
+            };
+            let mut scratch = FanScratch::default();
+            self.fan
+                .cast(&space, &from, &mut scratch, |k, hit| hits[k] = hit);
         }
         Ok(hits)
     }
@@ -777,30 +776,28 @@ impl World {
             };
             let frame = &mut self.frames[i];
             let (noise, rng) = (self.noise, &mut self.rng);
-            self.fan.cast(
-                &space,
+            let from = Viewpoint {
                 origin,
                 sin,
                 cos,
                 max_t,
-                Some(i),
-                &mut scratch,
-                |k, hit| {
-                    // One noise draw per ray that hits, in ray order.
-                    let (d, c) = match hit {
-                        Some(h) => {
-                            let noise = noise.map_or(0.0, |n| n.sample(rng));
-                            (
-                                distance_reading(h.distance, noise, radius, range),
-                                h.hue / 360.0,
-                            )
-                        }
-                        None => (1.0, 0.0),
-                    };
-                    frame.distances[k] = d;
-                    frame.colours[k] = c;
-                },
-            );
+                ignore: Some(i),
+            };
+            self.fan.cast(&space, &from, &mut scratch, |k, hit| {
+                // One noise draw per ray that hits, in ray order.
+                let (d, c) = match hit {
+                    Some(h) => {
+                        let noise = noise.map_or(0.0, |n| n.sample(rng));
+                        (
+                            distance_reading(h.distance, noise, radius, range),
+                            h.hue / 360.0,
+                        )
+                    }
+                    None => (1.0, 0.0),
+                };
+                frame.distances[k] = d;
+                frame.colours[k] = c;
+            });
         }
         self.near_scratch = near;
         self.fan_scratch = scratch;
