@@ -8,7 +8,7 @@
 # Installs xvfb and Mesa's OpenGL drivers with apt-get if they are missing (needs root).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${1:-12}"
+seconds="${1:-6}"
 out="${2:-docs/gui.png}"
 
 if ! command -v Xvfb >/dev/null; then

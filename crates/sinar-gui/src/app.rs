@@ -1,7 +1,10 @@
 //! The application: editor, simulation control, counters, plots and the controller panel.
 
+use crate::a11y::{self, Named};
 use crate::doc::{self, Doc, Selection};
+use crate::layer::TrailLayer;
 use crate::panels;
+use crate::remote::{self, Incoming, Listener, RemoteLink};
 use crate::script::ScriptRun;
 use crate::sim::{Brain, RunState, Sim, Speed};
 use crate::view::{self, ViewTransform};
@@ -158,6 +161,114 @@ pub struct Options {
     pub environments_dir: PathBuf,
     /// At `exit_after`, save a screenshot of the window here (PNG), then close.
     pub screenshot: Option<PathBuf>,
+    /// Listen for remote controllers on this address from the start (`127.0.0.1:7878`).
+    pub listen: Option<String>,
+    /// The window's inner size in points (default 1400 × 900).
+    pub window_size: Option<[f32; 2]>,
+    /// Measure redraws per second at full speed for this many seconds (after a 2 s warm-up),
+    /// print the figures and close (`sinar gui --measure-fps`).
+    pub measure_fps: Option<f64>,
+}
+
+/// The warm-up before `--measure-fps` starts counting (first frames compile shaders, upload
+/// the font atlas...).
+pub const MEASURE_WARMUP: f64 = 2.0;
+
+/// Frames of a `--measure-fps` run.
+#[derive(Default)]
+pub struct Measurement {
+    pub intervals: Vec<f64>,
+    pub work: Vec<f64>,
+    pub stepping: Vec<f64>,
+    pub iterations: u64,
+    pub done: bool,
+}
+
+impl Measurement {
+    /// The report `--measure-fps` prints.
+    pub fn report(&self, window: egui::Vec2, environment: &str) -> String {
+        if self.intervals.is_empty() {
+            return "measure-fps: no frames while running".into();
+        }
+        let median = |v: &[f64]| percentile(v, 0.5) * 1e3;
+        let p95 = |v: &[f64]| percentile(v, 0.95) * 1e3;
+        let total: f64 = self.intervals.iter().sum();
+        let ui: Vec<f64> = self
+            .work
+            .iter()
+            .zip(&self.stepping)
+            .map(|(w, s)| (w - s).max(0.0))
+            .collect();
+        let display: Vec<f64> = self
+            .intervals
+            .iter()
+            .zip(&self.work)
+            .map(|(i, w)| (i - w).max(0.0))
+            .collect();
+        format!(
+            "measure-fps: {environment}, {:.0}x{:.0} window, full speed, {:.1} s after a {MEASURE_WARMUP:.0} s warm-up\n\
+             redraws: {:.1}/s ({} frames; interval median {:.1} ms, p95 {:.1} ms, max {:.1} ms)\n\
+             app work per frame: median {:.1} ms, p95 {:.1} ms = stepping the world median {:.1} ms + building the UI median {:.1} ms (p95 {:.1} ms)\n\
+             outside the app (tessellation, rasterisation, present): median {:.1} ms, p95 {:.1} ms\n\
+             world: {} iterations, {:.0}/s\n\
+             load average: {}",
+            window.x,
+            window.y,
+            total,
+            self.intervals.len() as f64 / total.max(1e-9),
+            self.intervals.len(),
+            median(&self.intervals),
+            p95(&self.intervals),
+            percentile(&self.intervals, 1.0) * 1e3,
+            median(&self.work),
+            p95(&self.work),
+            median(&self.stepping),
+            median(&ui),
+            p95(&ui),
+            median(&display),
+            p95(&display),
+            self.iterations,
+            self.iterations as f64 / total.max(1e-9),
+            load_average(),
+        )
+    }
+}
+
+fn percentile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s[((s.len() - 1) as f64 * q).round() as usize]
+}
+
+/// `/proc/loadavg`'s first three fields, or "unknown".
+pub fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|t| t.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Remote robots: the listener, its log, and the controllers waiting for the next start.
+pub struct RemoteState {
+    pub listener: Option<Listener>,
+    /// The address the *Listen* button binds.
+    pub address: String,
+    /// Log lines of the networked mode, newest last.
+    pub log: VecDeque<String>,
+    /// Remote controllers of the document's robots while no simulation exists (by robot).
+    pub waiting: Vec<Option<Box<RemoteLink>>>,
+}
+
+impl RemoteState {
+    fn push_log(&mut self, line: String) {
+        if self.log.len() >= 50 {
+            self.log.pop_front();
+        }
+        self.log.push_back(line);
+    }
 }
 
 /// The whole app.
@@ -191,6 +302,13 @@ pub struct SinarApp {
     started_at: Instant,
     pub world_seed: u64,
     screenshot_requested: bool,
+    pub remote: RemoteState,
+    /// The trajectories and contact marks, cached as a raster layer.
+    pub layer: TrailLayer,
+    /// `--measure-fps` in progress.
+    pub measurement: Option<Measurement>,
+    /// Show the redraw rate in the status bar (snapshot tests turn it off: it varies).
+    pub show_frame_rate: bool,
 }
 
 impl SinarApp {
@@ -241,8 +359,28 @@ impl SinarApp {
             options,
             world_seed: 1,
             screenshot_requested: false,
+            remote: RemoteState {
+                listener: None,
+                address: "127.0.0.1:7878".into(),
+                log: VecDeque::new(),
+                waiting: Vec::new(),
+            },
+            layer: TrailLayer::default(),
+            measurement: None,
+            show_frame_rate: true,
         };
+        if app.options.measure_fps.is_some() {
+            app.measurement = Some(Measurement::default());
+            app.options.run = true;
+            app.speed_max = true;
+        }
         app.sync_configs();
+        if let Some(addr) = app.options.listen.clone() {
+            app.remote.address = addr.clone();
+            if let Err(e) = app.listen(&addr) {
+                app.error = Some(e);
+            }
+        }
         if let Some(p) = app.options.script.clone() {
             app.load_script(&p);
         }
@@ -260,6 +398,10 @@ impl SinarApp {
             self.configs.push(RobotConfig::new(Variant::Full, seed));
         }
         self.configs.truncate(n.max(1));
+        if self.sim.is_none() {
+            // Remote controllers of robots deleted from the document are let go.
+            self.remote.waiting.truncate(n);
+        }
         self.selected_robot = self
             .selected_robot
             .min(self.configs.len().saturating_sub(1));
@@ -284,32 +426,299 @@ impl SinarApp {
             let sim = script.build_phase(0)?;
             self.doc = Doc::new(script.environment(0).clone(), None);
             self.sim = Some(sim);
+            self.attach_waiting();
             return Ok(());
         }
         let env = self.doc.build()?;
         self.sync_configs();
         let poses: Vec<Pose> = env.start_poses().iter().map(StartPose::pose).collect();
         let mut brains = Vec::new();
-        for (i, cfg) in self.configs.iter().enumerate().take(poses.len()) {
-            let mut c = match &cfg.loaded {
-                Some(c) => c.clone(),
-                None => Conar::new(cfg.params.clone(), cfg.seed)
-                    .map_err(|e| format!("robot {i}: {e}"))?,
-            };
-            if c.params().sensors != env.robot_params().rays {
-                return Err(format!(
-                    "robot {i}: the controller reads {} sensors but the robots have {} rays",
-                    c.params().sensors,
-                    env.robot_params().rays
-                ));
-            }
-            c.set_switches(cfg.switches);
+        for i in 0..poses.len().min(self.configs.len()) {
+            let c = self.local_controller(i, env.robot_params().rays)?;
             brains.push(Brain::Conar(Box::new(c)));
         }
         let mut sim = Sim::new(&env, &poses, brains, self.world_seed)?;
         sim.limit = self.limit_text.trim().parse().ok();
         self.sim = Some(sim);
+        self.attach_waiting();
         Ok(())
+    }
+
+    /// Robot `i`'s local CONAR controller as its config says (a loaded state or a new network).
+    fn local_controller(&self, i: usize, rays: usize) -> Result<Conar, String> {
+        let cfg = self
+            .configs
+            .get(i)
+            .ok_or_else(|| format!("robot {i} has no controller set-up"))?;
+        let mut c = match &cfg.loaded {
+            Some(c) => c.clone(),
+            None => {
+                Conar::new(cfg.params.clone(), cfg.seed).map_err(|e| format!("robot {i}: {e}"))?
+            }
+        };
+        if c.params().sensors != rays {
+            return Err(format!(
+                "robot {i}: the controller reads {} sensors but the robots have {rays} rays",
+                c.params().sensors
+            ));
+        }
+        c.set_switches(cfg.switches);
+        Ok(c)
+    }
+
+    // ----- remote robots -----
+
+    /// Starts listening for remote controllers (in the background).
+    pub fn listen(&mut self, addr: &str) -> Result<std::net::SocketAddr, String> {
+        self.remote.listener = None;
+        let listener = Listener::bind(addr)?;
+        let bound = listener.local_addr();
+        self.remote.listener = Some(listener);
+        let line = format!(
+            "listening for remote controllers on {bound} (sinar connect {bound}); each drives the first robot without one"
+        );
+        self.remote.push_log(line.clone());
+        self.status = line;
+        Ok(bound)
+    }
+
+    /// Stops accepting connections (connected controllers stay).
+    pub fn stop_listening(&mut self) {
+        if self.remote.listener.take().is_some() {
+            self.remote.push_log("stopped listening".into());
+        }
+    }
+
+    /// Where the listener listens.
+    pub fn remote_addr(&self) -> Option<std::net::SocketAddr> {
+        self.remote.listener.as_ref().map(Listener::local_addr)
+    }
+
+    /// The remote controller of robot `i`, if it has one (running or waiting for the start).
+    pub fn remote_of(&self, i: usize) -> Option<&RemoteLink> {
+        match &self.sim {
+            Some(sim) => sim.robots.get(i).and_then(|r| r.brain.remote()),
+            None => self.remote.waiting.get(i).and_then(|w| w.as_deref()),
+        }
+    }
+
+    /// The first robot without a connected remote controller.
+    fn free_robot(&self) -> Result<usize, String> {
+        let n = self.robot_count();
+        (0..n)
+            .find(|&i| !self.remote_of(i).is_some_and(RemoteLink::is_connected))
+            .ok_or_else(|| {
+                if n == 0 {
+                    "full: this world has no robot yet".to_string()
+                } else {
+                    format!("full: all {n} robots of this world already have remote controllers")
+                }
+            })
+    }
+
+    /// What a welcome says: the world's sensor layout, a seed per robot.
+    fn remote_run_info(&self) -> Result<sinar_net::server::RunInfo, String> {
+        let n = self.robot_count();
+        let seeds = (0..n)
+            .map(|i| self.configs.get(i).map_or(1000 + i as u64, |c| c.seed))
+            .collect();
+        let limit = self.limit_text.trim().parse().unwrap_or(0);
+        Ok(match &self.sim {
+            Some(sim) => {
+                let p = sim.world.robot_params();
+                remote::run_info(
+                    sim.world.sensor_angles_deg().to_vec(),
+                    p.range,
+                    p.radius,
+                    seeds,
+                    sim.limit.unwrap_or(limit),
+                )
+            }
+            None => {
+                let env = self
+                    .doc
+                    .build()
+                    .map_err(|e| format!("the environment is not valid yet: {e}"))?;
+                let p = env.robot_params();
+                remote::run_info(p.sensor_angles_deg(), p.range, p.radius, seeds, limit)
+            }
+        })
+    }
+
+    /// Answers the connections that arrived: a welcome and a robot, or a refusal.
+    fn poll_remote(&mut self, ctx: &egui::Context) {
+        let Some(listener) = &self.remote.listener else {
+            return;
+        };
+        listener.set_waker(ctx);
+        for incoming in listener.poll() {
+            match incoming {
+                Incoming::Log(line) => self.remote.push_log(line),
+                Incoming::Hello(handshake) => {
+                    let decision = self
+                        .free_robot()
+                        .and_then(|i| Ok((i, self.remote_run_info()?)));
+                    let Some(listener) = &self.remote.listener else {
+                        return;
+                    };
+                    let (i, info) = match decision {
+                        Ok(d) => d,
+                        Err(reason) => {
+                            listener.refuse(handshake, reason);
+                            continue;
+                        }
+                    };
+                    let (client, peer) = (handshake.client(), handshake.peer());
+                    match handshake.welcome(i, &info, listener.config()) {
+                        Ok(c) => {
+                            let link = RemoteLink::new(c, info.sensors);
+                            self.attach_remote(i, Box::new(link));
+                            self.selected_robot = i;
+                            let line = format!(
+                                "robot {i}: remote controller `{client}` connected from {peer}"
+                            );
+                            self.remote.push_log(line.clone());
+                            self.status = line;
+                        }
+                        Err(e) => self
+                            .remote
+                            .push_log(format!("{peer} went away during the handshake: {e}")),
+                    }
+                }
+            }
+        }
+    }
+
+    /// Robot `i` is driven by `link` from now on (its local controller is set aside; a previous
+    /// remote controller is let go).
+    pub fn attach_remote(&mut self, i: usize, link: Box<RemoteLink>) {
+        match &mut self.sim {
+            Some(sim) => {
+                let Some(robot) = sim.robots.get_mut(i) else {
+                    return;
+                };
+                let old = std::mem::replace(&mut robot.brain, Brain::Remote(link));
+                if let Brain::Conar(c) = old
+                    && robot.local.is_none()
+                {
+                    robot.local = Some(c);
+                }
+                sim.restart_robot(i);
+            }
+            None => {
+                if self.remote.waiting.len() <= i {
+                    self.remote.waiting.resize_with(i + 1, || None);
+                }
+                self.remote.waiting[i] = Some(link);
+            }
+        }
+    }
+
+    /// Robot `i` goes back to its local CONAR controller; its remote controller is let go.
+    pub fn drive_locally(&mut self, i: usize) {
+        let Some(sim) = &self.sim else {
+            if let Some(w) = self.remote.waiting.get_mut(i) {
+                *w = None;
+            }
+            return;
+        };
+        let Some(robot) = sim.robots.get(i) else {
+            return;
+        };
+        // The controller set aside when the remote one took over, or a new one.
+        let fresh = match robot.local {
+            Some(_) => None,
+            None => match self.local_controller(i, sim.world.robot_params().rays) {
+                Ok(c) => Some(Box::new(c)),
+                Err(e) => {
+                    self.error = Some(e);
+                    return;
+                }
+            },
+        };
+        let Some(sim) = &mut self.sim else { return };
+        let robot = &mut sim.robots[i];
+        if let Some(c) = robot.local.take().or(fresh) {
+            // The remote controller is dropped here: it gets a shutdown.
+            robot.brain = Brain::Conar(c);
+            sim.restart_robot(i);
+            self.status = format!("robot {i}: driven by its local CONAR controller");
+        }
+    }
+
+    /// Swaps the controllers of robots `a` and `b` (to give a remote controller another robot).
+    pub fn swap_drivers(&mut self, a: usize, b: usize) {
+        match &mut self.sim {
+            Some(sim) => sim.swap_drivers(a, b),
+            None => {
+                let n = a.max(b) + 1;
+                if self.remote.waiting.len() < n {
+                    self.remote.waiting.resize_with(n, || None);
+                }
+                self.remote.waiting.swap(a, b);
+            }
+        }
+        self.selected_robot = b;
+    }
+
+    /// Remote controllers waiting in the editor take their robots in a new simulation.
+    fn attach_waiting(&mut self) {
+        let Some(sim) = &self.sim else { return };
+        let (n, rays) = (sim.robots.len(), sim.world.robot_params().rays);
+        for i in 0..n.min(self.remote.waiting.len()) {
+            let Some(link) = self.remote.waiting[i].take() else {
+                continue;
+            };
+            if link.sensors != rays {
+                let line = format!(
+                    "robot {i}: remote controller `{}` was welcomed with {} sensors but the robots now have {rays} rays; let go",
+                    link.client(),
+                    link.sensors
+                );
+                self.remote.push_log(line.clone());
+                self.status = line;
+                continue;
+            }
+            self.attach_remote(i, link);
+        }
+    }
+
+    /// Drops the simulation; connected remote controllers wait for the next start.
+    fn drop_sim(&mut self) {
+        let Some(sim) = self.sim.take() else { return };
+        for (i, robot) in sim.robots.into_iter().enumerate() {
+            if let Brain::Remote(link) = robot.brain
+                && link.is_connected()
+            {
+                if self.remote.waiting.len() <= i {
+                    self.remote.waiting.resize_with(i + 1, || None);
+                }
+                self.remote.waiting[i] = Some(link);
+            }
+        }
+    }
+
+    /// Says once, per robot, that its remote controller went away.
+    fn report_faults(&mut self) {
+        let Some(sim) = &mut self.sim else { return };
+        let mut lines = Vec::new();
+        for (i, robot) in sim.robots.iter_mut().enumerate() {
+            if let Some(link) = robot.brain.remote_mut()
+                && let Some(f) = link.take_new_fault()
+            {
+                lines.push(format!(
+                    "robot {i}: remote controller `{}` {} at iteration {} ({}); the robot stops. Give it a controller (Drive locally, a new connection) or Reset.",
+                    link.client(),
+                    f.kind,
+                    f.iteration,
+                    f.message
+                ));
+            }
+        }
+        for line in lines {
+            self.remote.push_log(line.clone());
+            self.status = line;
+        }
     }
 
     fn ensure_sim(&mut self) -> bool {
@@ -349,6 +758,7 @@ impl SinarApp {
             }
             s.step_once();
             self.after_steps();
+            self.report_faults();
         }
     }
 
@@ -360,7 +770,7 @@ impl SinarApp {
 
     /// Back to the editor: the world is rebuilt from the document on the next start.
     pub fn reset(&mut self) {
-        self.sim = None;
+        self.drop_sim();
         if let Some(script) = &mut self.script {
             script.phase = 0;
             self.doc = Doc::new(script.environment(0).clone(), None);
@@ -408,7 +818,7 @@ impl SinarApp {
                     run.script.phases.len()
                 );
                 self.script = Some(run);
-                self.sim = None;
+                self.drop_sim();
                 self.error = None;
             }
             Err(e) => self.error = Some(e),
@@ -435,25 +845,40 @@ impl SinarApp {
         }
         self.stats.intervals.push_back(dt);
 
+        self.poll_remote(ui.ctx());
         // Step the world ahead of the display.
         self.apply_speed();
         let mut ran = 0;
         if let Some(s) = &mut self.sim {
+            if s.speed == Speed::Max && running {
+                s.adapt_budget(Duration::from_secs_f64(dt));
+            }
             ran = s.advance(dt);
         }
         if ran > 0 {
             self.after_steps();
+            self.report_faults();
         }
 
         self.keyboard(ui.ctx());
-        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
-        egui::Panel::top("simbar").show(ui, |ui| self.simbar(ui));
+        // Panels are not filled: the window is cleared to the panel colour (see
+        // `eframe::App::clear_color` below), and a software rasteriser pays for every pixel
+        // painted, so a fill per panel would paint the whole window once more each frame.
+        let bare = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
+        egui::Panel::top("toolbar")
+            .frame(bare)
+            .show(ui, |ui| self.toolbar(ui));
+        egui::Panel::top("simbar")
+            .frame(bare)
+            .show(ui, |ui| self.simbar(ui));
         egui::Panel::left("inspector")
+            .frame(bare)
             .default_size(250.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.inspector(ui));
             });
         egui::Panel::right("controller")
+            .frame(bare)
             .default_size(330.0)
             .show(ui, |ui| {
                 ui.horizontal(|ui| {
@@ -467,10 +892,13 @@ impl SinarApp {
                 });
             });
         egui::Panel::bottom("plots")
+            .frame(bare)
             .exact_size(panels::PLOT_HEIGHT + 20.0)
             .resizable(false)
             .show(ui, |ui| panels::plots(self, ui));
-        egui::CentralPanel::default().show(ui, |ui| self.world_view(ui));
+        egui::CentralPanel::default()
+            .frame(egui::Frame::central_panel(ui.style()).fill(Color32::TRANSPARENT))
+            .show(ui, |ui| self.world_view(ui));
 
         let running_now = self
             .sim
@@ -494,6 +922,7 @@ impl SinarApp {
             self.stats.running_work.push(work);
             self.stats.iterations_running += ran;
         }
+        self.measure_frame(ui.ctx(), running && running_now, dt, work, ran);
         if let Some(t) = self.options.exit_after
             && self.started_at.elapsed().as_secs_f64() > t
         {
@@ -517,6 +946,34 @@ impl SinarApp {
         }
         if self.options.exit_after.is_some() {
             ui.ctx().request_repaint();
+        }
+    }
+
+    /// `--measure-fps`: counts frames after the warm-up, then prints the report and closes.
+    fn measure_frame(&mut self, ctx: &egui::Context, running: bool, dt: f64, work: f64, ran: u64) {
+        let (Some(m), Some(seconds)) = (&mut self.measurement, self.options.measure_fps) else {
+            return;
+        };
+        ctx.request_repaint();
+        if m.done {
+            return;
+        }
+        let t = self.started_at.elapsed().as_secs_f64();
+        if running && t > MEASURE_WARMUP {
+            m.intervals.push(dt);
+            m.work.push(work);
+            m.stepping.push(
+                self.sim
+                    .as_ref()
+                    .map_or(0.0, |s| s.last_advance.as_secs_f64()),
+            );
+            m.iterations += ran;
+        }
+        if t > MEASURE_WARMUP + seconds {
+            m.done = true;
+            let window = ctx.content_rect().size();
+            println!("{}", m.report(window, self.doc.name()));
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
     }
 
@@ -561,13 +1018,14 @@ impl SinarApp {
     fn toolbar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.label("File:");
-            ui.add(egui::TextEdit::singleline(&mut self.file_path).desired_width(200.0));
+            ui.add(egui::TextEdit::singleline(&mut self.file_path).desired_width(200.0))
+                .named("Environment file");
             if ui.button("Open").clicked() {
                 let p = PathBuf::from(self.file_path.trim());
                 match Doc::open(&p) {
                     Ok(d) => {
                         self.doc = d;
-                        self.sim = None;
+                        self.drop_sim();
                         self.script = None;
                         self.selection = None;
                         self.sync_configs();
@@ -630,7 +1088,8 @@ impl SinarApp {
                     .range(0.5..=50.0)
                     .speed(0.5)
                     .suffix(" grid"),
-            );
+            )
+            .named("Grid size");
             ui.checkbox(&mut self.show_rays, "Rays");
         });
     }
@@ -679,9 +1138,12 @@ impl SinarApp {
                 egui::Slider::new(&mut self.speed_rate, 0.5..=20000.0)
                     .logarithmic(true)
                     .text("it/s"),
-            );
+            )
+            .named("Iterations per second");
             ui.label("stop at");
-            let r = ui.add(egui::TextEdit::singleline(&mut self.limit_text).desired_width(60.0));
+            let r = ui
+                .add(egui::TextEdit::singleline(&mut self.limit_text).desired_width(60.0))
+                .named("Stop at iteration");
             if r.changed()
                 && let Some(s) = &mut self.sim
             {
@@ -708,11 +1170,15 @@ impl SinarApp {
                 Some(RunState::Paused) => "paused",
                 Some(RunState::Finished) => "finished",
             };
-            ui.label(format!(
-                "[{state_text}] {:.0} fps, {:.1} ms/frame",
-                self.stats.fps(),
-                self.stats.work.back().copied().unwrap_or(0.0) * 1000.0
-            ));
+            if self.show_frame_rate {
+                ui.label(format!(
+                    "[{state_text}] {:.0} fps, {:.1} ms/frame",
+                    self.stats.fps(),
+                    self.stats.work.back().copied().unwrap_or(0.0) * 1000.0
+                ));
+            } else {
+                ui.label(format!("[{state_text}]"));
+            }
             if let Some(script) = &self.script {
                 ui.label(format!(
                     "script {} phase {}/{} `{}`",
@@ -751,9 +1217,11 @@ impl SinarApp {
         let mut size = self.doc.size;
         ui.horizontal(|ui| {
             ui.label("Room");
-            ui.add(egui::DragValue::new(&mut size[0]).range(10.0..=5000.0));
+            ui.add(egui::DragValue::new(&mut size[0]).range(10.0..=5000.0))
+                .named("Room width");
             ui.label("×");
-            ui.add(egui::DragValue::new(&mut size[1]).range(10.0..=5000.0));
+            ui.add(egui::DragValue::new(&mut size[1]).range(10.0..=5000.0))
+                .named("Room height");
         });
         if size != self.doc.size && editing {
             self.begin_inspector_edit();
@@ -785,13 +1253,15 @@ impl SinarApp {
                 ui.add_enabled_ui(editing, |ui| {
                     ui.horizontal(|ui| {
                         ui.label("Name");
-                        ui.text_edit_singleline(&mut s.name);
+                        ui.text_edit_singleline(&mut s.name).named("Robot name");
                     });
                     ui.horizontal(|ui| {
                         ui.label("x");
-                        ui.add(egui::DragValue::new(&mut s.x).speed(0.5));
+                        ui.add(egui::DragValue::new(&mut s.x).speed(0.5))
+                            .named("Robot x");
                         ui.label("y");
-                        ui.add(egui::DragValue::new(&mut s.y).speed(0.5));
+                        ui.add(egui::DragValue::new(&mut s.y).speed(0.5))
+                            .named("Robot y");
                     });
                     ui.horizontal(|ui| {
                         ui.label("Heading");
@@ -799,7 +1269,8 @@ impl SinarApp {
                             egui::DragValue::new(&mut s.heading_deg)
                                 .speed(1.0)
                                 .suffix("°"),
-                        );
+                        )
+                        .named("Robot heading");
                     });
                 });
                 if s != self.doc.starts[i] && editing {
@@ -823,7 +1294,8 @@ impl SinarApp {
         ui.separator();
         ui.heading("Experiment script");
         ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.script_path).desired_width(150.0));
+            ui.add(egui::TextEdit::singleline(&mut self.script_path).desired_width(150.0))
+                .named("Script file");
             if ui.button("Load script").clicked() {
                 let p = PathBuf::from(self.script_path.trim());
                 self.load_script(&p);
@@ -833,9 +1305,11 @@ impl SinarApp {
             ui.label("Start runs replicate 0 phase by phase in the live view.");
             if ui.button("Close script").clicked() {
                 self.script = None;
-                self.sim = None;
+                self.drop_sim();
             }
         }
+        ui.separator();
+        panels::remote_section(self, ui);
     }
 
     fn begin_inspector_edit(&mut self) {
@@ -852,16 +1326,39 @@ impl SinarApp {
     fn world_view(&mut self, ui: &mut egui::Ui) {
         let size = ui.available_size();
         let (response, painter) = ui.allocate_painter(size, Sense::click_and_drag());
+        a11y::describe(&response, egui::Role::Canvas, "World view");
         let room = self.sim.as_ref().map_or(self.doc.size, |s| s.world.size());
         let t = ViewTransform::fit(response.rect, room, 6.0);
         self.view = t;
-        painter.rect_filled(response.rect, 0.0, Color32::from_gray(235));
         let room_rect = egui::Rect::from_two_pos(
             t.to_screen(Vec2::new(0.0, 0.0)),
             t.to_screen(Vec2::new(room[0], room[1])),
         );
-        painter.rect_filled(room_rect.expand(4.0 * t.scale), 0.0, view::OBSTACLE_BLUE);
-        painter.rect_filled(room_rect, 0.0, Color32::WHITE);
+        // Each pixel is painted as few times as possible: grey only around the walls, the walls
+        // as a stroke, the room's floor once (white, or the trail layer, which is white too).
+        let wall = 4.0 * t.scale;
+        view::fill_around(
+            &painter,
+            response.rect,
+            room_rect.expand(wall),
+            Color32::from_gray(235),
+        );
+        match &self.sim {
+            Some(sim) => {
+                let mark_r = (1.2 * t.scale).max(2.0);
+                self.layer
+                    .paint(ui.ctx(), &painter, &t, room_rect, mark_r, sim);
+            }
+            None => {
+                painter.rect_filled(room_rect, 0.0, Color32::WHITE);
+            }
+        }
+        painter.rect_stroke(
+            room_rect.expand(wall / 2.0),
+            0.0,
+            Stroke::new(wall, view::OBSTACLE_BLUE),
+            StrokeKind::Middle,
+        );
         let editing = self.sim.is_none();
         if editing && self.snap && self.grid * t.scale as f64 >= 4.0 {
             let stroke = Stroke::new(0.5, Color32::from_gray(225));
@@ -904,23 +1401,6 @@ impl SinarApp {
                     );
                 }
             }
-            for r in &sim.robots {
-                if r.trail.len() >= 2 {
-                    let pts: Vec<Pos2> = r.trail.iter().map(|&p| t.to_screen32(p)).collect();
-                    painter.add(egui::Shape::line(pts, Stroke::new(1.0, view::TRAJECTORY)));
-                }
-            }
-            let mark_r = (1.2 * t.scale).max(2.0);
-            for r in &sim.robots {
-                for m in &r.marks {
-                    let c = if m.repulsive {
-                        view::REPULSIVE_MARK
-                    } else {
-                        view::ATTRACTIVE_MARK
-                    };
-                    painter.circle_stroke(t.to_screen32(m.position), mark_r, Stroke::new(1.0, c));
-                }
-            }
             let params = sim.world.robot_params();
             for (i, rs) in sim.world.robots().iter().enumerate() {
                 if self.show_rays && i == self.selected_robot {
@@ -952,6 +1432,15 @@ impl SinarApp {
                     rs.radius,
                     i == self.selected_robot,
                 );
+                if let Some(link) = sim.robots.get(i).and_then(|r| r.brain.remote()) {
+                    view::paint_remote_label(
+                        &painter,
+                        &t,
+                        rs.pose.position(),
+                        rs.radius,
+                        link.is_connected(),
+                    );
+                }
             }
         } else {
             for o in &self.doc.objects {
@@ -974,6 +1463,15 @@ impl SinarApp {
                     radius,
                     i == self.selected_robot,
                 );
+                if let Some(link) = self.remote.waiting.get(i).and_then(|w| w.as_deref()) {
+                    view::paint_remote_label(
+                        &painter,
+                        &t,
+                        Vec2::new(s.x, s.y),
+                        radius,
+                        link.is_connected(),
+                    );
+                }
             }
         }
         self.selection_overlay(&painter, &t);
@@ -1419,7 +1917,7 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
     let mut name = obj.name.clone().unwrap_or_default();
     ui.horizontal(|ui| {
         ui.label("Name");
-        ui.text_edit_singleline(&mut name);
+        ui.text_edit_singleline(&mut name).named("Object name");
     });
     obj.name = (!name.is_empty()).then_some(name);
     ui.horizontal(|ui| {
@@ -1441,7 +1939,9 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
                         obj.colour = sinar_world::Colour::Named((*name).into());
                     }
                 }
-            });
+            })
+            .response
+            .named("Colour name");
         let mut hue = obj.hue();
         if ui
             .add(
@@ -1449,18 +1949,21 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
                     .range(0.0..=359.0)
                     .suffix("°"),
             )
+            .named("Hue")
             .changed()
         {
             obj.colour = sinar_world::Colour::Hue(hue.round());
         }
-        let (r, _) = ui.allocate_exact_size(egui::vec2(16.0, 16.0), Sense::hover());
+        let (r, swatch) = ui.allocate_exact_size(egui::vec2(16.0, 16.0), Sense::hover());
+        a11y::describe(&swatch, egui::Role::Image, "Colour swatch");
         ui.painter()
             .rect_filled(r, 2.0, view::hue_colour(obj.hue()));
     });
     ui.add_enabled_ui(obj.class == ObjectClass::Attractive, |ui| {
         ui.horizontal(|ui| {
             ui.label("Touches to capture");
-            ui.add(egui::DragValue::new(&mut obj.touches_to_capture).range(1..=100));
+            ui.add(egui::DragValue::new(&mut obj.touches_to_capture).range(1..=100))
+                .named("Touches to capture");
         });
     });
     if obj.class == ObjectClass::Repulsive {
@@ -1475,8 +1978,10 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
         });
         ui.horizontal(|ui| {
             ui.label("Velocity");
-            ui.add(egui::DragValue::new(&mut m.velocity[0]).speed(0.01));
-            ui.add(egui::DragValue::new(&mut m.velocity[1]).speed(0.01));
+            ui.add(egui::DragValue::new(&mut m.velocity[0]).speed(0.01))
+                .named("Velocity x");
+            ui.add(egui::DragValue::new(&mut m.velocity[1]).speed(0.01))
+                .named("Velocity y");
         });
         ui.checkbox(&mut m.bounce, "Bounce (else stop when blocked)");
     } else {
@@ -1494,7 +1999,8 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
             xy(ui, "Size", size);
             ui.horizontal(|ui| {
                 ui.label("Rotation");
-                ui.add(egui::DragValue::new(rotation_deg).speed(1.0).suffix("°"));
+                ui.add(egui::DragValue::new(rotation_deg).speed(1.0).suffix("°"))
+                    .named("Rotation");
             });
         }
         ShapeDef::Disc { centre, radius } => {
@@ -1502,7 +2008,8 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
             xy(ui, "Centre", centre);
             ui.horizontal(|ui| {
                 ui.label("Radius");
-                ui.add(egui::DragValue::new(radius).speed(0.2).range(0.1..=1000.0));
+                ui.add(egui::DragValue::new(radius).speed(0.2).range(0.1..=1000.0))
+                    .named("Radius");
             });
         }
         ShapeDef::Regular {
@@ -1515,13 +2022,16 @@ fn object_editor(ui: &mut egui::Ui, obj: &mut ObjectDef) {
             xy(ui, "Centre", centre);
             ui.horizontal(|ui| {
                 ui.label("Radius");
-                ui.add(egui::DragValue::new(radius).speed(0.2).range(0.1..=1000.0));
+                ui.add(egui::DragValue::new(radius).speed(0.2).range(0.1..=1000.0))
+                    .named("Radius");
                 ui.label("Sides");
-                ui.add(egui::DragValue::new(sides).range(3..=64));
+                ui.add(egui::DragValue::new(sides).range(3..=64))
+                    .named("Sides");
             });
             ui.horizontal(|ui| {
                 ui.label("Rotation");
-                ui.add(egui::DragValue::new(rotation_deg).speed(1.0).suffix("°"));
+                ui.add(egui::DragValue::new(rotation_deg).speed(1.0).suffix("°"))
+                    .named("Rotation");
             });
         }
         ShapeDef::Polygon { vertices } => {
@@ -1543,14 +2053,21 @@ pub fn save_png(image: &egui::ColorImage, path: &std::path::Path) -> Result<(), 
 fn xy(ui: &mut egui::Ui, label: &str, v: &mut [f64; 2]) {
     ui.horizontal(|ui| {
         ui.label(label);
-        ui.add(egui::DragValue::new(&mut v[0]).speed(0.5));
-        ui.add(egui::DragValue::new(&mut v[1]).speed(0.5));
+        ui.add(egui::DragValue::new(&mut v[0]).speed(0.5))
+            .named(&format!("{label} x"));
+        ui.add(egui::DragValue::new(&mut v[1]).speed(0.5))
+            .named(&format!("{label} y"));
     });
 }
 
 impl eframe::App for SinarApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.show(ui);
+    }
+
+    /// The panels' colour: the panels themselves are not filled (see [`SinarApp::show`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
     }
 
     fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {

@@ -1,12 +1,160 @@
 //! The controller panel (B.3, fig. B.4), the neural views (figs. B.5-B.7) and the plots (fig. B.3
 //! and the learning evolution graphic).
 
+use crate::a11y::{self, Named};
 use crate::app::{RobotConfig, SinarApp};
 use crate::sim::{Brain, RobotRun};
 use crate::view;
 use conar::{Conar, ConarParams, Variant};
 use egui::{Color32, Sense, Stroke};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points, VLine};
+
+/// The left panel's *Remote robots* section: listen / stop, the robots driven remotely, the log.
+pub fn remote_section(app: &mut SinarApp, ui: &mut egui::Ui) {
+    ui.heading("Remote robots");
+    match app.remote_addr() {
+        Some(addr) => {
+            ui.label(format!(
+                "Listening on {addr}: `sinar connect {addr}` (or any client of docs/protocol.md) drives the first robot without a remote controller."
+            ));
+            if ui.button("Stop listening").clicked() {
+                app.stop_listening();
+            }
+        }
+        None => {
+            ui.horizontal(|ui| {
+                ui.add(egui::TextEdit::singleline(&mut app.remote.address).desired_width(130.0))
+                    .named("Remote listen address");
+                if ui.button("Listen").clicked() {
+                    let addr = app.remote.address.clone();
+                    match app.listen(&addr) {
+                        Ok(_) => app.error = None,
+                        Err(e) => app.error = Some(e),
+                    }
+                }
+            });
+        }
+    }
+    for i in 0..app.robot_count() {
+        let Some(link) = app.remote_of(i) else {
+            continue;
+        };
+        let colour = if link.is_connected() {
+            Color32::from_rgb(0, 110, 0)
+        } else {
+            Color32::from_rgb(200, 0, 0)
+        };
+        let text = format!("robot {i}: `{}`: {}", link.client(), link.status());
+        if ui
+            .add(egui::Label::new(egui::RichText::new(text).color(colour)).sense(Sense::click()))
+            .clicked()
+        {
+            app.selected_robot = i;
+        }
+    }
+    if !app.remote.log.is_empty() {
+        egui::CollapsingHeader::new("Network log")
+            .default_open(false)
+            .show(ui, |ui| {
+                for line in app.remote.log.iter().rev().take(12) {
+                    ui.label(egui::RichText::new(line).small());
+                }
+            });
+    }
+}
+
+/// The controller panel of a robot driven by a remote controller.
+fn remote_panel(app: &mut SinarApp, ui: &mut egui::Ui, i: usize) {
+    let n = app.robot_count();
+    let Some(link) = app.remote_of(i) else {
+        return;
+    };
+    ui.label(format!(
+        "Client `{}` at {}, {} encoding",
+        link.client(),
+        link.peer(),
+        link.encoding()
+    ));
+    let (colour, status) = if link.is_connected() {
+        (Color32::from_rgb(0, 110, 0), link.status())
+    } else {
+        (
+            Color32::from_rgb(200, 0, 0),
+            format!("Disconnected: {}", link.status()),
+        )
+    };
+    ui.colored_label(colour, format!("Status: {status}"));
+    let connected = link.is_connected();
+    if let Some(r) = app.sim.as_ref().and_then(|s| s.robots.get(i)) {
+        ui.label(format!(
+            "Frames answered {}, collisions {}, attractive contacts {}, captures {}, monotonies {}; last turn {:.2}°",
+            r.brain.remote().map_or(0, |l| l.frames),
+            r.collisions + r.rear_contacts,
+            r.attractive,
+            r.captures,
+            r.monotonies,
+            r.last_command.direction_deg
+        ));
+    } else {
+        ui.label("Waiting for Start: it drives this robot when the simulation runs.");
+    }
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(
+                connected && app.sim.is_some(),
+                egui::Button::new("Ask for counters"),
+            )
+            .clicked()
+            && let Some(l) = app
+                .sim
+                .as_mut()
+                .and_then(|s| s.robots.get_mut(i))
+                .and_then(|r| r.brain.remote_mut())
+        {
+            l.ask_counters();
+        }
+        if ui.button("Drive locally").clicked() {
+            app.drive_locally(i);
+        }
+    });
+    if n > 1 {
+        let mut target = i;
+        ui.horizontal(|ui| {
+            ui.label("Move to");
+            egui::ComboBox::from_id_salt("remote-move")
+                .selected_text(format!("robot {i}"))
+                .show_ui(ui, |ui| {
+                    for k in 0..n {
+                        ui.selectable_value(&mut target, k, format!("robot {k}"));
+                    }
+                })
+                .response
+                .named("Move the remote controller to robot");
+        });
+        if target != i {
+            app.swap_drivers(i, target);
+            return;
+        }
+    }
+    let counters = app.remote_of(i).and_then(|l| l.counters.clone());
+    match counters {
+        Some(Ok(c)) => {
+            egui::Grid::new("remote-counters")
+                .num_columns(2)
+                .show(ui, |ui| {
+                    for (k, v) in &c {
+                        ui.label(k);
+                        ui.label(v.to_string());
+                        ui.end_row();
+                    }
+                });
+        }
+        Some(Err(e)) => {
+            ui.colored_label(Color32::from_rgb(200, 0, 0), e);
+        }
+        None => {}
+    }
+}
 
 /// Variant, output switches, every parameter, controller state files.
 pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
@@ -23,7 +171,9 @@ pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
                 for i in 0..n {
                     ui.selectable_value(&mut app.selected_robot, i, format!("robot {i}"));
                 }
-            });
+            })
+            .response
+            .named("Controller of robot");
     });
     let i = app.selected_robot.min(n - 1);
     let running = app.sim.is_some();
@@ -34,6 +184,10 @@ pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
         .map(|r| r.brain.label());
     if let Some(l) = &brain_label {
         ui.label(format!("Driven by {l}"));
+    }
+    if app.remote_of(i).is_some() {
+        remote_panel(app, ui, i);
+        return;
     }
     let external = app
         .sim
@@ -87,9 +241,12 @@ fn controller_config(
                         cfg.loaded = None;
                     }
                 }
-            });
+            })
+            .response
+            .named("Controller variant");
         ui.label("seed");
-        ui.add_enabled(!running, egui::DragValue::new(&mut cfg.seed));
+        ui.add_enabled(!running, egui::DragValue::new(&mut cfg.seed))
+            .named("Controller seed");
     });
     // Output switches (applied at once to the live controller).
     ui.horizontal(|ui| {
@@ -110,7 +267,8 @@ fn controller_config(
     // Controller state.
     ui.horizontal(|ui| {
         ui.label("State file");
-        ui.add(egui::TextEdit::singleline(&mut cfg.state_path).desired_width(140.0));
+        ui.add(egui::TextEdit::singleline(&mut cfg.state_path).desired_width(140.0))
+            .named("Controller state file");
     });
     ui.horizontal(|ui| {
         if ui
@@ -240,16 +398,18 @@ fn value_tree(ui: &mut egui::Ui, id: &str, v: &mut serde_json::Value) {
     }
 }
 
+/// One value of the parameter tree; its accessible name is its path (`monotony.lambda_initial`).
 fn leaf(ui: &mut egui::Ui, id: &str, v: &mut serde_json::Value) {
     use serde_json::Value;
+    let name = id.strip_prefix("params.").unwrap_or(id);
     match v {
         Value::Bool(b) => {
-            ui.checkbox(b, "");
+            ui.checkbox(b, "").named(name);
         }
         Value::Number(n) => {
             if let Some(i) = n.as_u64() {
                 let mut x = i;
-                if ui.add(egui::DragValue::new(&mut x)).changed() {
+                if ui.add(egui::DragValue::new(&mut x)).named(name).changed() {
                     *v = Value::from(x);
                 }
             } else {
@@ -257,6 +417,7 @@ fn leaf(ui: &mut egui::Ui, id: &str, v: &mut serde_json::Value) {
                 let speed = (x.abs() * 0.01).max(0.001);
                 if ui
                     .add(egui::DragValue::new(&mut x).speed(speed).max_decimals(6))
+                    .named(name)
                     .changed()
                     && let Some(num) = serde_json::Number::from_f64(x)
                 {
@@ -265,7 +426,8 @@ fn leaf(ui: &mut egui::Ui, id: &str, v: &mut serde_json::Value) {
             }
         }
         Value::String(s) => {
-            ui.add(egui::TextEdit::singleline(s).desired_width(100.0));
+            ui.add(egui::TextEdit::singleline(s).desired_width(100.0))
+                .named(name);
         }
         Value::Array(items) => {
             for (k, item) in items.iter_mut().enumerate() {
@@ -301,8 +463,13 @@ pub fn neural_views(app: &mut SinarApp, ui: &mut egui::Ui) {
         "PI: {q} columns × {l} neurons (darker = stronger output, red = proud)"
     ));
     let cell = ((ui.available_width() - 8.0) / q as f32).clamp(6.0, 16.0);
-    let (rect, _) =
+    let (rect, grid) =
         ui.allocate_exact_size(egui::vec2(cell * q as f32, cell * l as f32), Sense::hover());
+    a11y::describe(
+        &grid,
+        egui::Role::Image,
+        &format!("PI grid: {q} columns of {l} neurons"),
+    );
     let painter = ui.painter_at(rect);
     for k in 0..q {
         let winner = pi.winners()[k];
@@ -352,7 +519,8 @@ fn neuron_row(
     let n = outputs.len().max(1);
     let cell = ((ui.available_width() - 8.0) / n as f32).clamp(5.0, 16.0);
     let h = cell + if activity.is_some() { 8.0 } else { 0.0 };
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(cell * n as f32, h), Sense::hover());
+    let (rect, row) = ui.allocate_exact_size(egui::vec2(cell * n as f32, h), Sense::hover());
+    a11y::describe(&row, egui::Role::Image, &format!("{label} neurons"));
     let painter = ui.painter_at(rect);
     for (k, &o) in outputs.iter().enumerate() {
         let centre = rect.min + egui::vec2((k as f32 + 0.5) * cell, cell * 0.5);
@@ -381,7 +549,7 @@ fn neuron_row(
 
 fn winners_plot(ui: &mut egui::Ui, robot: &RobotRun, q: usize) {
     let history = &robot.winners;
-    Plot::new("winners")
+    let plot = Plot::new("winners")
         .height(220.0)
         .show_axes([false, true])
         .allow_drag(false)
@@ -408,6 +576,31 @@ fn winners_plot(ui: &mut egui::Ui, robot: &RobotRun, q: usize) {
                 );
             }
         });
+    a11y::describe(
+        &plot.response,
+        egui::Role::Figure,
+        "PI winner outputs over time",
+    );
+}
+
+/// Points drawn per learning-evolution curve: a few per horizontal pixel of the plot.
+pub const EVOLUTION_POINTS: usize = 1024;
+
+/// At most about `max` points of a curve: every k-th, the first and the last. The learning
+/// evolution curves are accumulated counts (monotone), so at the plot's resolution the thinned
+/// curve is the same line; it costs the same to draw however long the run.
+pub fn decimate(points: &[egui_plot::PlotPoint], max: usize) -> Vec<egui_plot::PlotPoint> {
+    if points.len() <= max {
+        return points.to_vec();
+    }
+    let step = points.len().div_ceil(max.max(2) - 1);
+    let mut out: Vec<_> = points.iter().step_by(step).copied().collect();
+    if let Some(&last) = points.last()
+        && out.last() != Some(&last)
+    {
+        out.push(last);
+    }
+    out
 }
 
 /// Height of the bottom panel's plots.
@@ -437,7 +630,7 @@ pub fn plots(app: &mut SinarApp, ui: &mut egui::Ui) {
                 robot.captures,
                 robot.monotonies
             ));
-            Plot::new("evolution")
+            let plot = Plot::new("evolution")
                 .height(h - 20.0)
                 .width(w)
                 .legend(Legend::default())
@@ -450,15 +643,16 @@ pub fn plots(app: &mut SinarApp, ui: &mut egui::Ui) {
                     for &m in &robot.monotony_iterations[skip..] {
                         plot.vline(VLine::new("monotony", m).color(view::EVOLUTION_MONOTONY).width(1.0));
                     }
-                    let mut rep = robot.evolution_repulsive.clone();
+                    let mut rep = decimate(&robot.evolution_repulsive, EVOLUTION_POINTS);
                     rep.push(egui_plot::PlotPoint::new(it, rep.last().map_or(0.0, |p| p.y)));
-                    let mut att = robot.evolution_attractive.clone();
+                    let mut att = decimate(&robot.evolution_attractive, EVOLUTION_POINTS);
                     att.push(egui_plot::PlotPoint::new(it, att.last().map_or(0.0, |p| p.y)));
                     plot.line(Line::new("repulsive", PlotPoints::Owned(rep)).color(view::EVOLUTION_REPULSIVE)
                             .allow_band(false).width(2.0));
                     plot.line(Line::new("attractive", PlotPoints::Owned(att)).color(view::EVOLUTION_ATTRACTIVE)
                             .allow_band(false).width(2.0));
                 });
+            a11y::describe(&plot.response, egui::Role::Figure, "Learning evolution plot");
         });
         if let Some(frame) = frame {
             for (title, values, colour, id) in [
@@ -469,7 +663,7 @@ pub fn plots(app: &mut SinarApp, ui: &mut egui::Ui) {
                     ui.set_width(w);
                     ui.label(format!("{title} (sensor 0 = right)"));
                     let pts: Vec<[f64; 2]> = values.iter().enumerate().map(|(k, &v)| [k as f64, v]).collect();
-                    Plot::new(id)
+                    let plot = Plot::new(id)
                         .height(h - 20.0)
                         .width(w)
                         .include_y(0.0)
@@ -483,6 +677,7 @@ pub fn plots(app: &mut SinarApp, ui: &mut egui::Ui) {
                             plot.line(Line::new(title, PlotPoints::new(pts.clone())).color(colour));
                             plot.points(Points::new(title, PlotPoints::new(pts)).color(colour).radius(1.5));
                         });
+                    a11y::describe(&plot.response, egui::Role::Figure, &format!("{title} plot"));
                 });
             }
         }

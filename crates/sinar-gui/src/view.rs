@@ -33,8 +33,10 @@ impl ViewTransform {
         let scale = (rect.width() / w).min(rect.height() / h).max(0.01);
         let used = egui::vec2(size[0] as f32 * scale, size[1] as f32 * scale);
         let min = rect.center() - used / 2.0;
+        // On whole points: when the layout shifts the view (a panel grows), the world moves by
+        // whole pixels and the trail layer is moved rather than repainted.
         Self {
-            origin: pos2(min.x, min.y + used.y),
+            origin: pos2(min.x.round(), (min.y + used.y).round()),
             scale,
         }
     }
@@ -76,6 +78,32 @@ pub const OBSTACLE_BLUE: Color32 = Color32::from_rgb(40, 60, 220);
 pub const EVOLUTION_REPULSIVE: Color32 = Color32::from_rgb(30, 60, 230);
 pub const EVOLUTION_ATTRACTIVE: Color32 = Color32::from_rgb(225, 190, 0);
 pub const EVOLUTION_MONOTONY: Color32 = Color32::from_rgb(220, 0, 0);
+
+/// Fills `outer` except `inner` (up to four bands), so that the pixels under `inner` are not
+/// painted twice.
+pub fn fill_around(painter: &Painter, outer: Rect, inner: Rect, fill: Color32) {
+    let inner = inner.intersect(outer);
+    if !inner.is_positive() {
+        painter.rect_filled(outer, 0.0, fill);
+        return;
+    }
+    for band in [
+        Rect::from_min_max(outer.min, pos2(outer.max.x, inner.min.y)),
+        Rect::from_min_max(pos2(outer.min.x, inner.max.y), outer.max),
+        Rect::from_min_max(
+            pos2(outer.min.x, inner.min.y),
+            pos2(inner.min.x, inner.max.y),
+        ),
+        Rect::from_min_max(
+            pos2(inner.max.x, inner.min.y),
+            pos2(outer.max.x, inner.max.y),
+        ),
+    ] {
+        if band.is_positive() {
+            painter.rect_filled(band, 0.0, fill);
+        }
+    }
+}
 
 /// Paints a world shape, filled (with `fill`) and outlined.
 pub fn paint_shape(
@@ -197,4 +225,29 @@ pub fn paint_robot(
     if highlight {
         painter.circle_stroke(c, r + 3.0, Stroke::new(1.5, Color32::from_rgb(255, 120, 0)));
     }
+}
+
+/// The tag over a robot driven by a remote controller: "remote", in red once it went away.
+pub fn paint_remote_label(
+    painter: &Painter,
+    t: &ViewTransform,
+    centre: Vec2,
+    radius: f64,
+    connected: bool,
+) {
+    let at = t.to_screen(centre) - egui::vec2(0.0, radius as f32 * t.scale + 4.0);
+    let (text, colour) = if connected {
+        ("remote", Color32::from_rgb(0, 90, 160))
+    } else {
+        ("remote: disconnected", Color32::from_rgb(200, 0, 0))
+    };
+    // On a white plate, to stay legible over the trajectories.
+    let galley = painter.layout_no_wrap(text.into(), egui::FontId::proportional(12.0), colour);
+    let rect = egui::Align2::CENTER_BOTTOM.anchor_size(at, galley.size());
+    painter.rect_filled(
+        rect.expand(1.0),
+        2.0,
+        Color32::from_rgba_unmultiplied(255, 255, 255, 220),
+    );
+    painter.galley(rect.min, galley, colour);
 }

@@ -279,124 +279,212 @@ fn send_and_close(conn: &mut Connection, messages: &[ServerMessage]) {
     conn.linger_close();
 }
 
-fn refuse(conn: &mut Connection, shared: &Shared, reason: String) {
-    shared.log(&format!("refused {}: {reason}", conn.peer));
+fn refuse(conn: &mut Connection, config: &ServerConfig, reason: String) {
+    (config.log)(&format!("refused {}: {reason}", conn.peer));
     send_and_close(conn, &[ServerMessage::Refused { reason }]);
 }
 
 fn handshake(stream: TcpStream, shared: &Shared, joined: &Sender<RemoteController>) {
     let config = &shared.config;
-    let mut conn = match Connection::new(stream, config.max_message) {
-        Ok(conn) => conn,
-        Err(e) => {
-            shared.log(&format!("dropped a connection: {e}"));
-            return;
-        }
-    };
-    // Even a full or finished server reads the hello before refusing: closing a socket with
-    // unread input makes TCP reset the connection, and the peer might lose the refusal.
-    conn.set_deadline(Some(config.handshake_timeout));
-    let hello = match conn.read() {
-        Ok(line) => match decode_client(line, Encoding::Json) {
-            Ok(ClientMessage::Hello(hello)) => hello,
-            Ok(other) => {
-                let message = format!("expected a hello, got a {} message", client_type(&other));
-                reject_hello(&mut conn, shared, message);
-                return;
-            }
-            Err(e) => {
-                let message = format!("{e} in `{}`", excerpt(line));
-                reject_hello(&mut conn, shared, message);
-                return;
-            }
-        },
-        Err(CodecError::Timeout) => {
-            let reason = format!(
-                "no hello within {} ms",
-                config.handshake_timeout.as_millis()
-            );
-            refuse(&mut conn, shared, reason);
-            return;
-        }
-        Err(e @ CodecError::TooLarge { .. }) => {
-            reject_hello(&mut conn, shared, e.to_string());
-            return;
-        }
-        Err(e) => {
-            shared.log(&format!("{} went away before its hello: {e}", conn.peer));
-            return;
-        }
-    };
-    if hello.protocol != PROTOCOL_VERSION {
-        let reason = format!(
-            "protocol version {} is not supported; this server speaks version {PROTOCOL_VERSION}",
-            hello.protocol
-        );
-        refuse(&mut conn, shared, reason);
+    // Errors are answered and logged by `Handshake::read`.
+    let Ok(pending) = Handshake::read(stream, config) else {
         return;
-    }
-    let encoding = if hello.encoding == Encoding::Binary && config.allow_binary {
-        Encoding::Binary
-    } else {
-        Encoding::Json
     };
     // The robot number is taken and the welcome sent under the lock, so that robots are
     // numbered in the order their welcomes went out and none is given twice.
     let mut lobby = shared.lobby.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(closed) = lobby.closed {
         drop(lobby);
-        refuse(&mut conn, shared, closed_reason(closed, config.robots));
+        pending.refuse(config, closed_reason(closed, config.robots));
         return;
     }
     if lobby.next_robot >= config.robots {
         drop(lobby);
-        refuse(
-            &mut conn,
-            shared,
-            closed_reason(Closed::Full, config.robots),
-        );
+        pending.refuse(config, closed_reason(Closed::Full, config.robots));
         return;
     }
     let robot = lobby.next_robot;
-    let info = &shared.info;
-    let welcome = ServerMessage::Welcome(Welcome {
-        protocol: PROTOCOL_VERSION,
+    let welcomed = pending.welcome_with(
         robot,
-        robots: config.robots,
-        sensors: info.sensors,
-        angles_deg: info.angles_deg.clone(),
-        range: info.range,
-        radius: info.radius,
-        encoding,
-        seed: info.seeds[robot],
-        iterations: info.iterations,
-    });
-    encode_server(&welcome, Encoding::Json, &mut conn.out);
-    if let Err(e) = conn.flush() {
-        shared.log(&format!(
-            "{} went away during the handshake: {e}",
-            conn.peer
-        ));
+        &shared.info,
+        config,
+        Arc::clone(&shared.abort),
+        Arc::clone(&shared.live),
+    );
+    let Ok(controller) = welcomed else {
         return;
-    }
+    };
     lobby.next_robot += 1;
     drop(lobby);
-    conn.encoding = encoding;
-    let controller = RemoteController {
-        robot,
-        client: hello_name(&hello),
-        conn,
-        step_timeout: config.step_timeout,
-        control_timeout: config.control_timeout,
-        policy: config.on_disconnect,
-        fault: None,
-        abort: Arc::clone(&shared.abort),
-        live: Arc::clone(&shared.live),
-        log: Arc::clone(&config.log),
-    };
     // The receiver is gone only if the server stopped waiting; the controller is then dropped,
     // which closes its connection.
     let _ = joined.send(controller);
+}
+
+/// The simulator's side of one handshake, in two steps, for simulators that assign robots
+/// themselves (the desktop app takes connections at any time and gives each a robot of its
+/// own choosing): [`Handshake::read`] reads and checks the hello, then the caller answers it
+/// with [`Handshake::welcome`] or [`Handshake::refuse`]. [`Server`] is built on the same steps.
+pub struct Handshake {
+    conn: Connection,
+    hello: Hello,
+    /// The encoding granted (binary only if asked for and allowed).
+    encoding: Encoding,
+}
+
+impl Handshake {
+    /// Reads a new connection's hello (within [`ServerConfig::handshake_timeout`]) and checks
+    /// it. A bad hello (malformed, of another type, oversized, none in time, another protocol
+    /// version) is answered as the protocol says, logged, and the connection closed; the error
+    /// says why. This blocks (up to the timeout): call it on a thread of its own.
+    pub fn read(stream: TcpStream, config: &ServerConfig) -> Result<Handshake, NetError> {
+        let log = |line: &str| (config.log)(line);
+        let mut conn = match Connection::new(stream, config.max_message) {
+            Ok(conn) => conn,
+            Err(e) => {
+                log(&format!("dropped a connection: {e}"));
+                return Err(NetError::Io {
+                    context: "cannot set up the socket".into(),
+                    source: e,
+                });
+            }
+        };
+        // Even a full or finished server reads the hello before refusing: closing a socket
+        // with unread input makes TCP reset the connection, and the peer might lose the
+        // refusal.
+        conn.set_deadline(Some(config.handshake_timeout));
+        let hello = match conn.read() {
+            Ok(line) => match decode_client(line, Encoding::Json) {
+                Ok(ClientMessage::Hello(hello)) => hello,
+                Ok(other) => {
+                    let message =
+                        format!("expected a hello, got a {} message", client_type(&other));
+                    return Err(reject_hello(&mut conn, config, message));
+                }
+                Err(e) => {
+                    let message = format!("{e} in `{}`", excerpt(line));
+                    return Err(reject_hello(&mut conn, config, message));
+                }
+            },
+            Err(CodecError::Timeout) => {
+                let reason = format!(
+                    "no hello within {} ms",
+                    config.handshake_timeout.as_millis()
+                );
+                refuse(&mut conn, config, reason.clone());
+                return Err(NetError::Timeout(reason));
+            }
+            Err(e @ CodecError::TooLarge { .. }) => {
+                return Err(reject_hello(&mut conn, config, e.to_string()));
+            }
+            Err(e) => {
+                log(&format!("{} went away before its hello: {e}", conn.peer));
+                return Err(NetError::Closed(format!("before its hello: {e}")));
+            }
+        };
+        if hello.protocol != PROTOCOL_VERSION {
+            let reason = format!(
+                "protocol version {} is not supported; this server speaks version {PROTOCOL_VERSION}",
+                hello.protocol
+            );
+            refuse(&mut conn, config, reason.clone());
+            return Err(NetError::Protocol(reason));
+        }
+        let encoding = if hello.encoding == Encoding::Binary && config.allow_binary {
+            Encoding::Binary
+        } else {
+            Encoding::Json
+        };
+        Ok(Handshake {
+            conn,
+            hello,
+            encoding,
+        })
+    }
+
+    /// The hello as received.
+    pub fn hello(&self) -> &Hello {
+        &self.hello
+    }
+
+    /// The client's name from its hello, made fit for logs (`unnamed` if it gave none).
+    pub fn client(&self) -> String {
+        hello_name(&self.hello)
+    }
+
+    pub fn peer(&self) -> SocketAddr {
+        self.conn.peer
+    }
+
+    /// Refuses the connection with `reason` (a `refused` message), then closes it. This may
+    /// block for up to 200 ms while the socket drains.
+    pub fn refuse(mut self, config: &ServerConfig, reason: String) {
+        refuse(&mut self.conn, config, reason);
+    }
+
+    /// Welcomes the client as the driver of `robot` (of `info.seeds.len()` robots, with
+    /// `info.seeds[robot]` as its suggested seed) and returns its controller. The welcome is one
+    /// small write, so this does not block. Timeouts and the disconnect policy come from
+    /// `config`; under [`DisconnectPolicy::EndRun`] a failure raises a flag of this controller's
+    /// own (there is no [`Server`] to end).
+    pub fn welcome(
+        self,
+        robot: usize,
+        info: &RunInfo,
+        config: &ServerConfig,
+    ) -> Result<RemoteController, NetError> {
+        let abort = Arc::new(AtomicBool::new(false));
+        let live = Arc::new(AtomicUsize::new(1));
+        self.welcome_with(robot, info, config, abort, live)
+    }
+
+    fn welcome_with(
+        mut self,
+        robot: usize,
+        info: &RunInfo,
+        config: &ServerConfig,
+        abort: Arc<AtomicBool>,
+        live: Arc<AtomicUsize>,
+    ) -> Result<RemoteController, NetError> {
+        let robots = info.seeds.len();
+        let Some(&seed) = info.seeds.get(robot) else {
+            let message = format!("robot {robot} is not one of the {robots} robots of this run");
+            return Err(NetError::Protocol(message));
+        };
+        let welcome = ServerMessage::Welcome(Welcome {
+            protocol: PROTOCOL_VERSION,
+            robot,
+            robots,
+            sensors: info.sensors,
+            angles_deg: info.angles_deg.clone(),
+            range: info.range,
+            radius: info.radius,
+            encoding: self.encoding,
+            seed,
+            iterations: info.iterations,
+        });
+        encode_server(&welcome, Encoding::Json, &mut self.conn.out);
+        if let Err(e) = self.conn.flush() {
+            (config.log)(&format!(
+                "{} went away during the handshake: {e}",
+                self.conn.peer
+            ));
+            return Err(NetError::Closed(format!("during the handshake: {e}")));
+        }
+        self.conn.encoding = self.encoding;
+        Ok(RemoteController {
+            robot,
+            client: hello_name(&self.hello),
+            conn: self.conn,
+            step_timeout: config.step_timeout,
+            control_timeout: config.control_timeout,
+            policy: config.on_disconnect,
+            fault: None,
+            abort,
+            live,
+            log: Arc::clone(&config.log),
+        })
+    }
 }
 
 fn hello_name(hello: &Hello) -> String {
@@ -412,8 +500,10 @@ fn hello_name(hello: &Hello) -> String {
     }
 }
 
-fn reject_hello(conn: &mut Connection, shared: &Shared, message: String) {
-    shared.log(&format!("{}: bad hello: {message}", conn.peer));
+/// Answers a bad hello (an error saying what was wrong, then a refusal) and closes.
+fn reject_hello(conn: &mut Connection, config: &ServerConfig, message: String) -> NetError {
+    (config.log)(&format!("{}: bad hello: {message}", conn.peer));
+    let error = NetError::Protocol(format!("bad hello: {message}"));
     send_and_close(
         conn,
         &[
@@ -423,6 +513,7 @@ fn reject_hello(conn: &mut Connection, shared: &Shared, message: String) {
             },
         ],
     );
+    error
 }
 
 fn closed_reason(closed: Closed, robots: usize) -> String {

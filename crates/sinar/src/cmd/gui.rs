@@ -24,16 +24,50 @@ pub struct Args {
     /// Where script phases look for environments.
     #[arg(long, default_value = "environments")]
     pub environments_dir: PathBuf,
+    /// Listen for remote controllers (`sinar connect ADDR`) on this address, e.g. 127.0.0.1:7878;
+    /// each drives the first robot without a remote controller.
+    #[arg(long, value_name = "ADDR")]
+    pub listen: Option<String>,
+    /// Run ENV (default environments/diverse.toml) at full speed, measure redraws per second
+    /// and per-frame work for this many seconds after a 2 s warm-up, print them and close.
+    #[arg(long, value_name = "SECONDS")]
+    pub measure_fps: Option<f64>,
+    /// The window's size in points, WIDTHxHEIGHT (default 1400x900).
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub window_size: Option<[f32; 2]>,
+}
+
+fn parse_size(text: &str) -> Result<[f32; 2], String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{text}`: expected WIDTHxHEIGHT, e.g. 1400x900"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| (200.0..=10000.0).contains(v))
+            .ok_or_else(|| format!("`{text}`: sizes are numbers from 200 to 10000"))
+    };
+    Ok([parse(w)?, parse(h)?])
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let environment = match (args.env, args.measure_fps) {
+        (None, Some(_)) if args.script.is_none() => {
+            Some(PathBuf::from("environments/diverse.toml"))
+        }
+        (env, _) => env,
+    };
     sinar_gui::run_native(sinar_gui::Options {
-        environment: args.env,
+        environment,
         script: args.script,
         run: args.run,
         exit_after: args.exit_after,
         frame_stats: args.frame_stats,
         environments_dir: args.environments_dir,
         screenshot: args.screenshot,
+        listen: args.listen,
+        window_size: args.window_size,
+        measure_fps: args.measure_fps,
     })
 }

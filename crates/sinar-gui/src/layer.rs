@@ -1,0 +1,429 @@
+//! The trajectories and contact marks of the live run as one cached raster layer.
+//!
+//! A long run leaves tens of thousands of trajectory points and contact marks. Drawn as egui
+//! shapes they were re-tessellated every frame (300,000 vertices after 100,000 iterations of
+//! the diverse environment, 11 ms of tessellation, and far more than that for a software
+//! rasteriser to set up). Here they are rasterised once, anti-aliased, into an image at the
+//! screen's pixel resolution; each frame draws only what is new (the trail's last segments, the
+//! new marks), uploads only the rectangles that changed, and the world view draws the layer
+//! as a single textured quad. The layer is opaque: it is also the room's white floor, drawn
+//! below the objects (trajectories and marks are robot centres, which never lie within an
+//! object's robot radius, so nothing is hidden that was visible), so the room's pixels are
+//! painted once rather than twice. Everything is redrawn from the run's histories only when the
+//! view's scale or size changes (a resize, another room) or a history was cleared (a new script
+//! phase, a new run); a trail halved at its cap is a subset of what is drawn and needs nothing,
+//! and a layout shift by whole pixels just moves the quad.
+//!
+//! The rasteriser is a few lines of its own ([`Canvas`]): line segments and rings with a
+//! one-pixel coverage ramp, the trajectory composited by "darken" (its joints and crossings do
+//! not pile up), written straight into egui's pixel type. A full redraw of 40,000 trail points
+//! and 5,000 marks takes milliseconds, where a general 2D library's per-span pipeline took half
+//! a second.
+
+use crate::sim::{RobotRun, Sim};
+use crate::view::{self, ViewTransform};
+use egui::{Color32, ColorImage, Rect, TextureHandle, TextureOptions, pos2};
+use sinar_world::Vec2;
+
+/// The largest layer side in pixels (the smallest maximum texture size GL guarantees is larger).
+const MAX_SIDE: u32 = 4096;
+
+/// What the pixels depend on: if any of it changes, the layer is repainted from scratch. Where
+/// the layer is drawn is not part of it: a layout shift by whole pixels just moves the quad.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Geometry {
+    size: [u32; 2],
+    /// The view transform in pixels.
+    transform: [f32; 3],
+    ppp: f32,
+    mark_radius: f32,
+    sim: u64,
+}
+
+/// What of one robot's histories is in the pixmap.
+#[derive(Clone, Copy, Debug, Default)]
+struct Drawn {
+    trail_generation: u64,
+    trail_halvings: u64,
+    trail_points: usize,
+    marks_pushed: u64,
+}
+
+/// An integer pixel rectangle, `[x0, y0, x1, y1)`.
+type PixelRect = [u32; 4];
+
+/// The cached trajectory-and-marks layer of the world view.
+#[derive(Default)]
+pub struct TrailLayer {
+    pixmap: Option<Canvas>,
+    texture: Option<TextureHandle>,
+    geometry: Option<Geometry>,
+    drawn: Vec<Drawn>,
+    /// Full repaints so far (tests check that incremental frames stay incremental).
+    pub full_repaints: u64,
+    /// How long the last full repaint took (painting and converting the whole pixmap).
+    pub last_full_repaint: std::time::Duration,
+    /// Pixels uploaded in the last frame.
+    pub uploaded_pixels: usize,
+}
+
+impl TrailLayer {
+    /// Brings the layer up to date with `sim` and draws it: the room's floor with the
+    /// trajectories and marks (below the objects and the robots).
+    pub fn paint(
+        &mut self,
+        ctx: &egui::Context,
+        painter: &egui::Painter,
+        t: &ViewTransform,
+        room: Rect,
+        mark_radius: f32,
+        sim: &Sim,
+    ) {
+        self.uploaded_pixels = 0;
+        let ppp = ctx.pixels_per_point();
+        // The room on the pixel grid (the walls, painted next, cover a rounded-out pixel).
+        let area = room.intersect(painter.clip_rect());
+        if area.width() < 1.0 || area.height() < 1.0 {
+            return;
+        }
+        let x0 = (area.min.x * ppp).floor();
+        let y0 = (area.min.y * ppp).floor();
+        let w = ((area.max.x * ppp).ceil() - x0).clamp(1.0, MAX_SIDE as f32) as u32;
+        let h = ((area.max.y * ppp).ceil() - y0).clamp(1.0, MAX_SIDE as f32) as u32;
+        let geometry = Geometry {
+            size: [w, h],
+            transform: [t.origin.x * ppp - x0, t.origin.y * ppp - y0, t.scale * ppp],
+            ppp,
+            mark_radius,
+            sim: sim.id(),
+        };
+        // A trail halved at its cap keeps the points at odd indices, all of them on the path
+        // already drawn: of `n` points drawn, the first `n / 2` are left, and drawing goes on from
+        // there (no repaint, which would stall a frame on a long run).
+        for (r, d) in sim.robots.iter().zip(&mut self.drawn) {
+            while d.trail_halvings < r.trail_halvings {
+                d.trail_points /= 2;
+                d.trail_halvings += 1;
+            }
+        }
+        let rewritten = self.drawn.len() != sim.robots.len()
+            || sim.robots.iter().zip(&self.drawn).any(|(r, d)| {
+                r.trail_generation != d.trail_generation || r.trail.len() < d.trail_points
+            });
+        let full = self.geometry != Some(geometry) || rewritten || self.pixmap.is_none();
+        let started = std::time::Instant::now();
+        if full {
+            self.full_repaints += 1;
+            let resized = self
+                .pixmap
+                .as_ref()
+                .is_none_or(|p| p.width != w || p.height != h);
+            if resized {
+                self.pixmap = Some(Canvas::new(w, h));
+            }
+            let Some(pixmap) = &mut self.pixmap else {
+                return;
+            };
+            pixmap.clear();
+            self.drawn = sim
+                .robots
+                .iter()
+                .map(|r| Drawn {
+                    trail_halvings: r.trail_halvings,
+                    ..Drawn::default()
+                })
+                .collect();
+            self.geometry = Some(geometry);
+        }
+        let Some(pixmap) = &mut self.pixmap else {
+            return;
+        };
+        let pen = Pen::new(geometry);
+        let mut dirty: Vec<PixelRect> = Vec::new();
+        for (robot, drawn) in sim.robots.iter().zip(&mut self.drawn) {
+            if let Some(r) = pen.update(pixmap, robot, drawn) {
+                dirty.push(r);
+            }
+        }
+        let image = |r: PixelRect| region(pixmap, r);
+        match &mut self.texture {
+            Some(texture) if !full => {
+                for r in merge(dirty) {
+                    self.uploaded_pixels += ((r[2] - r[0]) * (r[3] - r[1])) as usize;
+                    texture.set_partial([r[0] as usize, r[1] as usize], image(r), OPTIONS);
+                }
+            }
+            _ => {
+                self.uploaded_pixels = (w * h) as usize;
+                let all = image([0, 0, w, h]);
+                match &mut self.texture {
+                    Some(texture) => texture.set(all, OPTIONS),
+                    None => self.texture = Some(ctx.load_texture("trail layer", all, OPTIONS)),
+                }
+                self.last_full_repaint = started.elapsed();
+            }
+        }
+        if let Some(texture) = &self.texture {
+            let rect = Rect::from_min_size(
+                pos2(x0 / ppp, y0 / ppp),
+                egui::vec2(w as f32 / ppp, h as f32 / ppp),
+            );
+            let uv = Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0));
+            painter.image(texture.id(), rect, uv, Color32::WHITE);
+        }
+    }
+}
+
+/// One layer pixel is one screen pixel.
+const OPTIONS: TextureOptions = TextureOptions::NEAREST;
+
+/// Draws histories into the canvas, in its pixel coordinates.
+struct Pen {
+    geometry: Geometry,
+    /// Half the line width in pixels (lines are one point wide).
+    half: f32,
+}
+
+const fn rgb(c: Color32) -> [u8; 3] {
+    [c.r(), c.g(), c.b()]
+}
+
+impl Pen {
+    fn new(geometry: Geometry) -> Self {
+        Self {
+            geometry,
+            half: 0.5 * geometry.ppp,
+        }
+    }
+
+    fn at(&self, p: [f32; 2]) -> (f32, f32) {
+        let [ox, oy, s] = self.geometry.transform;
+        (ox + p[0] * s, oy - p[1] * s)
+    }
+
+    /// Draws what is new in `robot`'s histories; returns the pixels touched.
+    fn update(
+        &self,
+        canvas: &mut Canvas,
+        robot: &RobotRun,
+        drawn: &mut Drawn,
+    ) -> Option<PixelRect> {
+        let mut bounds = Bounds::default();
+        let pad = self.half + 1.5;
+        // The trail from the last point drawn (a segment joins old and new).
+        let from = drawn.trail_points.saturating_sub(1);
+        if robot.trail.len() >= 2 && robot.trail.len() > drawn.trail_points {
+            let mut last = self.at(robot.trail[from]);
+            bounds.add(last.0, last.1, pad);
+            for &p in &robot.trail[from + 1..] {
+                let next = self.at(p);
+                bounds.add(next.0, next.1, pad);
+                canvas.segment(last, next, self.half, rgb(view::TRAJECTORY));
+                last = next;
+            }
+            drawn.trail_points = robot.trail.len();
+        }
+        drawn.trail_generation = robot.trail_generation;
+        // Marks pushed since (the deque holds the newest ones).
+        let new = robot.marks_pushed.saturating_sub(drawn.marks_pushed) as usize;
+        let skip = robot.marks.len().saturating_sub(new);
+        let r = self.geometry.mark_radius * self.geometry.ppp;
+        for m in robot.marks.iter().skip(skip) {
+            let c = self.at(m.position);
+            bounds.add(c.0, c.1, r + pad);
+            let colour = if m.repulsive {
+                view::REPULSIVE_MARK
+            } else {
+                view::ATTRACTIVE_MARK
+            };
+            canvas.ring(c, r, self.half, rgb(colour));
+        }
+        drawn.marks_pushed = robot.marks_pushed;
+        bounds.clip(canvas.width, canvas.height)
+    }
+}
+
+/// An opaque image on a white floor, with anti-aliased segments and rings. A pixel's coverage
+/// is a one-pixel ramp across the shape's edge: `clamp(half + 0.5 - d, 0, 1)` for a pixel
+/// centre at distance `d` from the centre line.
+struct Canvas {
+    width: u32,
+    height: u32,
+    pixels: Vec<Color32>,
+}
+
+impl Canvas {
+    fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![Color32::WHITE; (width * height) as usize],
+        }
+    }
+
+    fn clear(&mut self) {
+        self.pixels.fill(Color32::WHITE);
+    }
+
+    /// The pixels within `reach` of the box `[x0, x1] × [y0, y1]`, clipped to the canvas.
+    fn span(&self, x0: f32, x1: f32, y0: f32, y1: f32, reach: f32) -> Option<[usize; 4]> {
+        let lo = |v: f32| (v - reach).floor().max(0.0) as usize;
+        let hi = |v: f32, n: u32| ((v + reach).ceil().max(0.0) as usize).min(n as usize);
+        let r = [lo(x0), hi(x1, self.width), lo(y0), hi(y1, self.height)];
+        (r[0] < r[1] && r[2] < r[3]).then_some(r)
+    }
+
+    /// A segment of the trajectory, composited by darken: each channel keeps the smaller of
+    /// what it was and the colour at this pixel's coverage over white.
+    fn segment(&mut self, a: (f32, f32), b: (f32, f32), half: f32, colour: [u8; 3]) {
+        let Some([x0, x1, y0, y1]) = self.span(
+            a.0.min(b.0),
+            a.0.max(b.0),
+            a.1.min(b.1),
+            a.1.max(b.1),
+            half + 1.0,
+        ) else {
+            return;
+        };
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len2 = (dx * dx + dy * dy).max(1e-12);
+        let w = self.width as usize;
+        for y in y0..y1 {
+            let py = y as f32 + 0.5;
+            for x in x0..x1 {
+                let px = x as f32 + 0.5;
+                let t = (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0);
+                let (ex, ey) = (px - a.0 - t * dx, py - a.1 - t * dy);
+                let cover = half + 0.5 - (ex * ex + ey * ey).sqrt();
+                if cover <= 0.0 {
+                    continue;
+                }
+                let cover = cover.min(1.0);
+                let p = &mut self.pixels[y * w + x];
+                let mix = |c: u8| (255.0 - (255.0 - c as f32) * cover).round() as u8;
+                *p = Color32::from_rgb(
+                    p.r().min(mix(colour[0])),
+                    p.g().min(mix(colour[1])),
+                    p.b().min(mix(colour[2])),
+                );
+            }
+        }
+    }
+
+    /// A contact mark: a ring of radius `r`, blended over what is there.
+    fn ring(&mut self, c: (f32, f32), r: f32, half: f32, colour: [u8; 3]) {
+        let Some([x0, x1, y0, y1]) = self.span(c.0 - r, c.0 + r, c.1 - r, c.1 + r, half + 1.0)
+        else {
+            return;
+        };
+        let w = self.width as usize;
+        for y in y0..y1 {
+            let dy = y as f32 + 0.5 - c.1;
+            for x in x0..x1 {
+                let dx = x as f32 + 0.5 - c.0;
+                let cover = half + 0.5 - ((dx * dx + dy * dy).sqrt() - r).abs();
+                if cover <= 0.0 {
+                    continue;
+                }
+                let cover = cover.min(1.0);
+                let p = &mut self.pixels[y * w + x];
+                let mix = |old: u8, new: u8| {
+                    (old as f32 + (new as f32 - old as f32) * cover).round() as u8
+                };
+                *p = Color32::from_rgb(
+                    mix(p.r(), colour[0]),
+                    mix(p.g(), colour[1]),
+                    mix(p.b(), colour[2]),
+                );
+            }
+        }
+    }
+
+    fn pixel(&self, x: u32, y: u32) -> Option<Color32> {
+        (x < self.width && y < self.height).then(|| self.pixels[(y * self.width + x) as usize])
+    }
+}
+
+/// A bounding box being grown, in float pixels.
+#[derive(Default)]
+struct Bounds(Option<[f32; 4]>);
+
+impl Bounds {
+    fn add(&mut self, x: f32, y: f32, pad: f32) {
+        let b = [x - pad, y - pad, x + pad, y + pad];
+        self.0 = Some(match self.0 {
+            None => b,
+            Some(a) => [
+                a[0].min(b[0]),
+                a[1].min(b[1]),
+                a[2].max(b[2]),
+                a[3].max(b[3]),
+            ],
+        });
+    }
+
+    fn clip(&self, w: u32, h: u32) -> Option<PixelRect> {
+        let [x0, y0, x1, y1] = self.0?;
+        let c = |v: f32, hi: u32| (v.max(0.0) as u32).min(hi);
+        let r = [
+            c(x0.floor(), w),
+            c(y0.floor(), h),
+            c(x1.ceil(), w),
+            c(y1.ceil(), h),
+        ];
+        (r[2] > r[0] && r[3] > r[1]).then_some(r)
+    }
+}
+
+/// Merges overlapping rectangles (a few per frame: one per robot).
+fn merge(mut rects: Vec<PixelRect>) -> Vec<PixelRect> {
+    let overlaps =
+        |a: &PixelRect, b: &PixelRect| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+    let mut out: Vec<PixelRect> = Vec::new();
+    while let Some(mut r) = rects.pop() {
+        while let Some(k) = out.iter().position(|o| overlaps(o, &r)) {
+            let o = out.swap_remove(k);
+            r = [
+                r[0].min(o[0]),
+                r[1].min(o[1]),
+                r[2].max(o[2]),
+                r[3].max(o[3]),
+            ];
+        }
+        out.push(r);
+    }
+    out
+}
+
+/// A region of the canvas as an egui image.
+fn region(canvas: &Canvas, r: PixelRect) -> ColorImage {
+    let [x0, y0, x1, y1] = r.map(|v| v as usize);
+    let width = canvas.width as usize;
+    let mut pixels = Vec::with_capacity((x1 - x0) * (y1 - y0));
+    for y in y0..y1 {
+        pixels.extend_from_slice(&canvas.pixels[y * width + x0..y * width + x1]);
+    }
+    ColorImage::new([x1 - x0, y1 - y0], pixels)
+}
+
+/// World → pixmap pixel position (tests use it to probe the layer).
+pub fn pixel_of(layer: &TrailLayer, p: Vec2) -> Option<(u32, u32)> {
+    let g = layer.geometry?;
+    let [ox, oy, s] = g.transform;
+    let (x, y) = (ox + p.x as f32 * s, oy - p.y as f32 * s);
+    (x >= 0.0 && y >= 0.0 && (x as u32) < g.size[0] && (y as u32) < g.size[1])
+        .then_some((x as u32, y as u32))
+}
+
+impl TrailLayer {
+    /// The layer's colour at world position `p` (white: the bare floor), as RGBA.
+    pub fn pixel_at(&self, p: Vec2) -> Option<[u8; 4]> {
+        let (x, y) = pixel_of(self, p)?;
+        Some(self.pixmap.as_ref()?.pixel(x, y)?.to_array())
+    }
+
+    /// The layer's size in pixels (0 × 0 before the first run is drawn).
+    pub fn size(&self) -> [u32; 2] {
+        self.geometry.map_or([0, 0], |g| g.size)
+    }
+}

@@ -1,0 +1,285 @@
+//! What a frame costs, headless (egui_kittest, no GPU): the app's own work per frame, the
+//! tessellation eframe would do next, and what a rasteriser would have to fill, after a long
+//! run of the diverse environment. `cargo test -p sinar-gui --test frame_cost -- --nocapture`
+//! prints the figures.
+
+use egui::vec2;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use sinar_gui::sim::{BUDGET_MAX, BUDGET_MIN, FRAME_TARGET, RunState};
+use sinar_gui::{Options, SinarApp};
+use sinar_world::Vec2;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+const SIZE: [f32; 2] = [1400.0, 900.0];
+
+fn diverse() -> Options {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    Options {
+        environment: Some(repo.join("environments/diverse.toml")),
+        environments_dir: repo.join("environments"),
+        ..Options::default()
+    }
+}
+
+fn harness() -> Harness<'static, SinarApp> {
+    Harness::builder()
+        .with_size(vec2(SIZE[0], SIZE[1]))
+        .with_max_steps(20)
+        .with_accessibility_check(false)
+        .build_ui_state(
+            |ui, app: &mut SinarApp| app.show(ui),
+            SinarApp::new(diverse()),
+        )
+}
+
+/// Vertices, and the area the triangles cover in windows (what a rasteriser fills), of the
+/// app's own primitives (kittest's frame around the whole UI, clipped to the screen, left out).
+fn raster_load(prims: &[egui::ClippedPrimitive], screen: egui::Rect) -> (usize, f64) {
+    let (mut vertices, mut area) = (0, 0.0);
+    for p in prims {
+        let egui::epaint::Primitive::Mesh(m) = &p.primitive else {
+            continue;
+        };
+        if p.clip_rect == screen {
+            continue;
+        }
+        vertices += m.vertices.len();
+        for t in m.indices.chunks(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| m.vertices[t[k] as usize].pos);
+            let bounds = egui::Rect::from_points(&[a, b, c]);
+            let inside = bounds.intersect(p.clip_rect);
+            if !inside.is_positive() || bounds.area() <= 0.0 {
+                continue;
+            }
+            let full = ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)).abs() as f64 / 2.0;
+            area += full * (inside.area() / bounds.area()) as f64;
+        }
+    }
+    (vertices, area / (SIZE[0] * SIZE[1]) as f64)
+}
+
+/// The darkest layer pixel around `p` (3 × 3 pixels): a trajectory is one pixel wide and
+/// anti-aliased, so it covers at least half of the pixel nearest to its centre line.
+fn darkest(app: &SinarApp, p: Vec2) -> [u8; 4] {
+    let px = 1.0 / app.view.scale as f64;
+    (-1..=1)
+        .flat_map(|i| (-1..=1).map(move |j| (i, j)))
+        .filter_map(|(i, j)| {
+            app.layer
+                .pixel_at(p + Vec2::new(i as f64 * px, j as f64 * px))
+        })
+        .min_by_key(|c| c[0])
+        .unwrap()
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+#[test]
+fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Start").click();
+    h.step();
+    // 200,000 iterations, a frame drawn every 10,000: the trails reach their cap and are halved
+    // between two frames; thousands of marks.
+    let pre = Instant::now();
+    let repaints = h.state().layer.full_repaints;
+    for _ in 0..20 {
+        let sim = h.state_mut().sim.as_mut().unwrap();
+        let until = sim.world.iteration() + 10_000;
+        while sim.world.iteration() < until {
+            sim.step_once();
+        }
+        h.step();
+    }
+    let pre = pre.elapsed();
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, vec2(SIZE[0], SIZE[1]));
+    let (mut work, mut ui, mut tess, mut uploads) = (vec![], vec![], vec![], vec![]);
+    let mut load = (0, 0.0);
+    for _ in 0..30 {
+        let t = Instant::now();
+        h.step();
+        let w = t.elapsed().as_secs_f64();
+        let stepping = h.state().sim.as_ref().unwrap().last_advance.as_secs_f64();
+        work.push(w);
+        ui.push(w - stepping);
+        uploads.push(h.state().layer.uploaded_pixels as f64);
+        let shapes = h.output().shapes.clone();
+        let t = Instant::now();
+        let prims = h.ctx.tessellate(shapes, h.ctx.pixels_per_point());
+        tess.push(t.elapsed().as_secs_f64());
+        load = raster_load(&prims, screen);
+    }
+    let app = h.state();
+    let sim = app.sim.as_ref().unwrap();
+    assert_eq!(sim.state, RunState::Running);
+    let trail: usize = sim.robots.iter().map(|r| r.trail.len()).sum();
+    let marks: usize = sim.robots.iter().map(|r| r.marks.len()).sum();
+    let [lw, lh] = app.layer.size();
+    let (ui_ms, tess_ms) = (median(&mut ui) * 1e3, median(&mut tess) * 1e3);
+    let repainted = app.layer.full_repaints - repaints;
+    // What a full repaint costs now (it happens on a resize): force one.
+    let full = {
+        h.state_mut().layer = Default::default();
+        h.step();
+        assert_eq!(h.state().layer.full_repaints, 1);
+        h.state().layer.last_full_repaint
+    };
+    let app = h.state();
+    let sim = app.sim.as_ref().unwrap();
+    let upload = median(&mut uploads) / (lw * lh) as f64;
+    eprintln!(
+        "headless 1400x900 after {} iterations (pre-run in {pre:.1?}; {trail} trail points, {marks} marks): \
+         app work median {:.1} ms of which UI {ui_ms:.1} ms (stepping budget {:?}); tessellation median {tess_ms:.2} ms; \
+         {} vertices; triangles cover {:.2} windows; layer {lw}x{lh}, median upload {:.1}% of it per frame, a full repaint {full:.1?}; load average {}",
+        sim.iteration(),
+        median(&mut work) * 1e3,
+        sim.budget,
+        load.0,
+        load.1,
+        upload * 100.0,
+        sinar_gui::app::load_average(),
+    );
+    // Before the trail layer: ~300,000 vertices and 11 ms of tessellation after 100,000
+    // iterations, and the room painted three times over.
+    assert!(load.0 < 25_000, "{} vertices per frame", load.0);
+    assert!(load.1 < 1.3, "the triangles cover {:.2} windows", load.1);
+    assert!(tess_ms < 8.0, "tessellation {tess_ms:.1} ms");
+    assert!(ui_ms < 30.0, "building the UI {ui_ms:.1} ms");
+    // Incremental: no full repaint (not even when a trail is halved at its cap), and only
+    // around what changed is uploaded (here some 500 iterations a frame per robot).
+    assert!(
+        sim.robots.iter().all(|r| r.trail_halvings >= 1),
+        "the trails were halved"
+    );
+    assert_eq!(repainted, 0, "no full repaint");
+    // The halved trails are still on the lines drawn.
+    for r in &sim.robots {
+        for p in r.trail.iter().step_by(97) {
+            let c = darkest(app, Vec2::new(p[0] as f64, p[1] as f64));
+            assert!(c[0] < 150, "trail pixel {c:?} at {p:?}");
+        }
+    }
+    assert!(
+        upload < 0.5,
+        "median upload {:.0}% of the layer",
+        upload * 100.0
+    );
+}
+
+#[test]
+fn the_layer_shows_the_trajectories_on_a_white_floor() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Start").click();
+    for _ in 0..40 {
+        h.step();
+    }
+    h.get_by_label("Pause").click();
+    h.step();
+    h.step();
+    let app = h.state();
+    let sim = app.sim.as_ref().unwrap();
+    assert!(sim.robots[0].trail.len() > 10, "the robot went somewhere");
+    // Every trail point is on the black line.
+    let px = 1.0 / app.view.scale as f64;
+    for r in &sim.robots {
+        for p in r.trail.iter().step_by(7) {
+            let c = darkest(app, Vec2::new(p[0] as f64, p[1] as f64));
+            assert!(c[0] < 150 && c[3] == 255, "trail pixel {c:?} at {p:?}");
+        }
+    }
+    // Inside an obstacle (the hexagon at (145, 58)) no robot ever went: bare white floor.
+    assert_eq!(
+        app.layer.pixel_at(Vec2::new(145.0, 58.0)),
+        Some([255, 255, 255, 255])
+    );
+    // A contact mark is a green or red ring around the robot's centre at the contact.
+    let m = sim.robots[0]
+        .marks
+        .front()
+        .expect("a contact within 40 frames");
+    let r = ((1.2 * app.view.scale).max(2.0) / app.view.scale) as f64;
+    let centre = Vec2::new(m.position[0] as f64, m.position[1] as f64);
+    let ringed = (0..16).any(|k| {
+        let on_ring = centre + Vec2::from_angle_deg(k as f64 * 22.5) * r;
+        (-1..=1)
+            .flat_map(|i| (-1..=1).map(move |j| (i, j)))
+            .any(|(i, j)| {
+                let c = app
+                    .layer
+                    .pixel_at(on_ring + Vec2::new(i as f64 * px, j as f64 * px))
+                    .unwrap()
+                    .map(i32::from);
+                if m.repulsive {
+                    c[1] > c[0] + 60 && c[1] > c[2] + 60
+                } else {
+                    c[0] > c[1] + 60 && c[0] > c[2] + 60
+                }
+            })
+    });
+    assert!(
+        ringed,
+        "a {} ring at {centre:?}",
+        if m.repulsive { "green" } else { "red" }
+    );
+}
+
+#[test]
+fn the_stepping_budget_yields_to_a_slow_display() {
+    let mut app = SinarApp::new(diverse());
+    app.start();
+    let sim = app.sim.as_mut().unwrap();
+    assert_eq!(sim.budget, BUDGET_MAX);
+    // A display costing 30 ms a frame (software rendering): the world gets the minimum.
+    for _ in 0..40 {
+        sim.last_advance = sim.budget;
+        sim.adapt_budget(sim.budget + Duration::from_millis(30));
+    }
+    assert!(
+        sim.budget <= BUDGET_MIN + Duration::from_micros(100),
+        "{:?}",
+        sim.budget
+    );
+    // 20 ms: what is left of the target.
+    for _ in 0..40 {
+        sim.last_advance = sim.budget;
+        sim.adapt_budget(sim.budget + Duration::from_millis(20));
+    }
+    let left = FRAME_TARGET - Duration::from_millis(20);
+    assert!(
+        sim.budget.abs_diff(left) < Duration::from_micros(200),
+        "{:?}",
+        sim.budget
+    );
+    // A fast display (5 ms): the full budget again.
+    for _ in 0..40 {
+        sim.last_advance = sim.budget;
+        sim.adapt_budget(sim.budget + Duration::from_millis(5));
+    }
+    assert!(
+        sim.budget >= BUDGET_MAX - Duration::from_micros(100),
+        "{:?}",
+        sim.budget
+    );
+}
+
+#[test]
+fn learning_curves_are_thinned_for_drawing() {
+    use egui_plot::PlotPoint;
+    let long: Vec<PlotPoint> = (0..100_000)
+        .map(|i| PlotPoint::new(i as f64, (i / 3) as f64))
+        .collect();
+    let thin = sinar_gui::panels::decimate(&long, 1024);
+    assert!(thin.len() <= 1025, "{}", thin.len());
+    assert_eq!(thin.first(), long.first());
+    assert_eq!(thin.last(), long.last());
+    assert!(thin.windows(2).all(|w| w[0].x < w[1].x));
+    let short = &long[..500];
+    assert_eq!(sinar_gui::panels::decimate(short, 1024), short.to_vec());
+}

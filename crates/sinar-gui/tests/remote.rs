@@ -1,0 +1,276 @@
+//! Remote robots over TCP: `sinar_net` clients drive robots of the app (headless, kittest).
+//!
+//! The main test runs a CONAR client in another process (this test binary again, running only
+//! `remote_controller_process`), so that it can really kill it.
+
+use conar::{Conar, ConarParams, Variant};
+use egui::vec2;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use sinar_gui::sim::RunState;
+use sinar_gui::{Options, SinarApp};
+use sinar_net::client::{Client, ClientConfig, Plain};
+use sinar_net::{NetError, silent_logger};
+use sinar_proto::{Command, Constant};
+use std::path::PathBuf;
+use std::process::Stdio;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+const CHILD_ADDR: &str = "SINAR_GUI_TEST_REMOTE_ADDR";
+const CLIENT_NAME: &str = "kittest conar";
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn harness(options: Options) -> Harness<'static, SinarApp> {
+    Harness::builder()
+        .with_size(vec2(1400.0, 900.0))
+        .with_max_steps(20)
+        .with_accessibility_check(false)
+        .build_ui_state(
+            |ui, app: &mut SinarApp| app.show(ui),
+            SinarApp::new(options),
+        )
+}
+
+fn listening_diverse() -> Options {
+    Options {
+        environment: Some(repo().join("environments/diverse.toml")),
+        environments_dir: repo().join("environments"),
+        listen: Some("127.0.0.1:0".into()),
+        ..Options::default()
+    }
+}
+
+fn client_config() -> ClientConfig {
+    ClientConfig {
+        name: CLIENT_NAME.into(),
+        log: silent_logger(),
+        ..ClientConfig::default()
+    }
+}
+
+/// Steps the app until `done` holds, at most `secs` seconds.
+fn step_until(
+    h: &mut Harness<'_, SinarApp>,
+    secs: u64,
+    what: &str,
+    done: impl Fn(&SinarApp) -> bool,
+) {
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    while !done(h.state()) {
+        assert!(
+            Instant::now() < deadline,
+            "{what}: not within {secs} s; status: {}; error: {:?}; log: {:?}",
+            h.state().status,
+            h.state().error,
+            h.state().remote.log
+        );
+        std::thread::sleep(Duration::from_millis(5));
+        h.step();
+    }
+}
+
+fn position(app: &SinarApp, robot: usize) -> sinar_world::Vec2 {
+    app.sim.as_ref().unwrap().world.robots()[robot]
+        .pose
+        .position()
+}
+
+/// Not a test by itself: the remote controller process of
+/// `a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot`, which runs this
+/// binary again with the address in `SINAR_GUI_TEST_REMOTE_ADDR`.
+#[test]
+#[ignore = "helper process of the remote-robot test"]
+fn remote_controller_process() {
+    let Ok(addr) = std::env::var(CHILD_ADDR) else {
+        return;
+    };
+    let mut client = Client::connect(addr.as_str(), &client_config()).expect("connects");
+    let seed = client.welcome().seed;
+    let conar = Conar::new(ConarParams::for_variant(Variant::Full), seed).unwrap();
+    let _ = client.run(&mut Plain(conar));
+}
+
+#[test]
+fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
+    let mut h = harness(listening_diverse());
+    h.step();
+    let addr = h.state().remote_addr().expect("listening");
+    let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "remote_controller_process",
+            "--exact",
+            "--ignored",
+            "--test-threads=1",
+        ])
+        .env(CHILD_ADDR, addr.to_string())
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("the client process starts");
+
+    // The connection takes the first robot without a remote, while the app is still editing.
+    step_until(&mut h, 60, "the remote controller connects", |app| {
+        app.remote_of(0).is_some()
+    });
+    assert!(h.state().remote_of(1).is_none(), "one robot taken");
+    h.get_by_label_contains(&format!("robot 0: `{CLIENT_NAME}`"));
+
+    h.get_by_label("Start").click();
+    h.step();
+    let start = position(h.state(), 0);
+    let other_start = position(h.state(), 1);
+    step_until(&mut h, 60, "200 remote frames", |app| {
+        app.remote_of(0).is_some_and(|l| l.frames >= 200)
+    });
+    {
+        let app = h.state();
+        let sim = app.sim.as_ref().unwrap();
+        let link = sim.robots[0].brain.remote().expect("robot 0 is remote");
+        assert!(link.is_connected(), "{}", link.status());
+        assert_eq!(link.client(), CLIENT_NAME);
+        assert!(sim.iteration() >= link.frames, "one frame per iteration");
+        assert!(sim.robots[1].brain.conar().is_some(), "robot 1 stays local");
+        let moved = (position(app, 0) - start).length();
+        assert!(moved > 5.0, "the remote robot moved {moved}");
+        assert!((position(app, 1) - other_start).length() > 5.0);
+    }
+    // Shown like a local robot, labelled as remote, with its counters.
+    h.get_by_label_contains(&format!("Driven by remote `{CLIENT_NAME}` at 127.0.0.1:"));
+    h.get_by_label_contains("Frames answered");
+    let unnamed = h.unnamed_widgets();
+    assert!(unnamed.is_empty(), "unnamed widgets: {unnamed:?}");
+
+    // Kill the client: the app goes on, robot 0 stops, the status says why.
+    child.kill().unwrap();
+    child.wait().unwrap();
+    step_until(&mut h, 30, "the disconnection is noticed", |app| {
+        app.remote_of(0).is_some_and(|l| !l.is_connected())
+    });
+    assert!(
+        h.state().status.starts_with(&format!(
+            "robot 0: remote controller `{CLIENT_NAME}` disconnected"
+        )),
+        "{}",
+        h.state().status
+    );
+    h.step();
+    h.get_by_label_contains("the robot stops");
+    h.get_by_label_contains("Status: Disconnected");
+    let (it, stopped, other) = (
+        h.state().iteration(),
+        position(h.state(), 0),
+        position(h.state(), 1),
+    );
+    for _ in 0..5 {
+        h.step();
+    }
+    let app = h.state();
+    assert_eq!(app.sim.as_ref().unwrap().state, RunState::Running);
+    assert!(app.iteration() > it + 10, "the world goes on");
+    assert_eq!(position(app, 0), stopped, "the orphaned robot stands still");
+    assert!(
+        (position(app, 1) - other).length() > 0.5,
+        "the other robot moves"
+    );
+
+    // Back to a local controller: the robot gets going again.
+    h.get_by_label("Drive locally").click();
+    h.step();
+    h.step();
+    for _ in 0..5 {
+        h.step();
+    }
+    let app = h.state();
+    assert!(app.sim.as_ref().unwrap().robots[0].brain.conar().is_some());
+    assert!(
+        (position(app, 0) - stopped).length() > 0.5,
+        "driven locally, the robot moves again"
+    );
+}
+
+#[test]
+fn connections_beyond_the_robots_are_refused_and_reset_keeps_remotes() {
+    let mut h = harness(listening_diverse());
+    h.step();
+    let addr = h.state().remote_addr().expect("listening");
+    let (tx, rx) = mpsc::channel();
+    for _ in 0..3 {
+        let tx = tx.clone();
+        std::thread::spawn(move || {
+            let r = Client::connect(addr, &client_config());
+            let _ = tx.send(r);
+        });
+    }
+    let mut results = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while results.len() < 3 {
+        assert!(Instant::now() < deadline, "three answers");
+        h.step();
+        results.extend(rx.try_iter());
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let mut robots: Vec<usize> = Vec::new();
+    let mut clients = Vec::new();
+    let mut refusals = Vec::new();
+    for r in results {
+        match r {
+            Ok(c) => {
+                assert_eq!(c.welcome().robots, 2);
+                assert_eq!(c.welcome().sensors, 67);
+                robots.push(c.welcome().robot);
+                clients.push(c);
+            }
+            Err(NetError::Refused(reason)) => refusals.push(reason),
+            Err(e) => panic!("unexpected {e}"),
+        }
+    }
+    robots.sort();
+    assert_eq!(robots, vec![0, 1], "one robot each");
+    assert_eq!(refusals.len(), 1);
+    assert!(
+        refusals[0].starts_with("full: all 2 robots"),
+        "{refusals:?}"
+    );
+
+    // Both wait for the start, run, and wait again after a reset (still connected).
+    h.state_mut().limit_text = "3".into();
+    h.get_by_label("Start").click();
+    h.step();
+    let sessions: Vec<_> = clients
+        .into_iter()
+        .map(|mut c| {
+            std::thread::spawn(move || {
+                let mut turn = Plain(Constant(Command {
+                    direction_deg: 5.0,
+                    velocity_delta: 0.0,
+                    monotony: false,
+                }));
+                c.run(&mut turn)
+            })
+        })
+        .collect();
+    step_until(&mut h, 30, "the run reaches its limit", |app| {
+        app.sim
+            .as_ref()
+            .is_some_and(|s| s.state == RunState::Finished)
+    });
+    assert_eq!(h.state().iteration(), 3);
+    for i in 0..2 {
+        assert_eq!(h.state().remote_of(i).unwrap().frames, 3);
+    }
+    h.get_by_label("Reset").click();
+    h.step();
+    assert!(h.state().sim.is_none());
+    assert!(h.state().remote_of(0).is_some_and(|l| l.is_connected()));
+    assert!(h.state().remote_of(1).is_some_and(|l| l.is_connected()));
+    // Closing the app lets them go with a shutdown: each session ends cleanly.
+    drop(h);
+    for s in sessions {
+        let session = s.join().unwrap().expect("a clean shutdown");
+        assert_eq!(session.frames, 3);
+        assert!(session.reason.contains("released"), "{}", session.reason);
+    }
+}

@@ -1,0 +1,89 @@
+//! Snapshot tests (feature `snapshots`): the app rendered with wgpu, headless, compared with the
+//! images in `tests/snapshots/`. Mesa's software adapters work (no GPU needed):
+//!
+//! ```sh
+//! cargo test -p sinar-gui --features snapshots --test snapshots
+//! UPDATE_SNAPSHOTS=1 cargo test -p sinar-gui --features snapshots --test snapshots  # rewrite
+//! ```
+//!
+//! The runs are deterministic: the world advances by `Step` (one iteration each), never by
+//! wall-clock time, and the redraw rate is hidden from the status bar.
+#![cfg(feature = "snapshots")]
+
+use egui::vec2;
+use egui_kittest::Harness;
+use sinar_gui::app::RightTab;
+use sinar_gui::{Options, SinarApp};
+use std::path::PathBuf;
+
+fn harness() -> Harness<'static, SinarApp> {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut app = SinarApp::new(Options {
+        environment: Some(repo.join("environments/diverse.toml")),
+        environments_dir: repo.join("environments"),
+        ..Options::default()
+    });
+    app.show_frame_rate = false;
+    // The file box shows the path as given; keep it the same on every machine.
+    app.file_path = "environments/diverse.toml".into();
+    let mut h = Harness::builder()
+        .with_size(vec2(1400.0, 900.0))
+        .with_max_steps(20)
+        .with_accessibility_check(false)
+        .wgpu()
+        .build_ui_state(|ui, app: &mut SinarApp| app.show(ui), app);
+    // The desktop app's look (`sinar gui` sets light visuals at start-up).
+    h.ctx.set_visuals(egui::Visuals::light());
+    h.step();
+    h.step();
+    h
+}
+
+/// Steps the world `n` iterations, as the Step button does.
+fn step_world(h: &mut Harness<'_, SinarApp>, n: usize) {
+    for _ in 0..n {
+        h.state_mut().step();
+    }
+    h.step();
+    h.step();
+}
+
+#[test]
+fn editor_with_the_diverse_environment() {
+    let mut h = harness();
+    h.snapshot("editor_diverse");
+}
+
+#[test]
+fn live_run_with_the_controller_panel() {
+    let mut h = harness();
+    step_world(&mut h, 3000);
+    assert_eq!(h.state().iteration(), 3000);
+    h.snapshot("run_diverse_controller_panel");
+}
+
+#[test]
+fn live_run_with_the_neural_views() {
+    let mut h = harness();
+    step_world(&mut h, 3000);
+    h.state_mut().right_tab = RightTab::Neural;
+    h.step();
+    h.step();
+    h.snapshot("run_diverse_neural_views");
+}
+
+/// Says which adapter rendered the snapshots (run with `--nocapture`): with no GPU, Mesa's
+/// llvmpipe through wgpu's GL backend (EGL), or lavapipe if Mesa's Vulkan drivers are installed.
+#[test]
+fn the_adapter_is_reported() {
+    let state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        Default::default(),
+    );
+    let info = state.adapter.get_info();
+    eprintln!(
+        "snapshot adapter: {} ({:?}, {:?}, driver {} {})",
+        info.name, info.backend, info.device_type, info.driver, info.driver_info
+    );
+    assert!(!info.name.is_empty());
+}
