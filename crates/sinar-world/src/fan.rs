@@ -20,6 +20,7 @@
 use crate::ObjectRef;
 use crate::geometry::{EdgeFromOrigin, Vec2, ray_circle};
 use crate::sensors::{RayHit, Space, body_ref};
+use std::ops::Range;
 
 /// Bins of the lookup from a pseudo-angle to the rays around it (over (−2, 2]).
 const BINS: usize = 1024;
@@ -133,12 +134,13 @@ impl RayFan {
         k
     }
 
-    /// Calls `f` with the index ranges of the rays that may cross the arc of directions from
-    /// robot-frame point `a` counter-clockwise to `b` (both seen from the origin; the arc is the
-    /// shorter one), widened by [`ARC_SLACK`].
+    /// The index ranges (one or two, the second possibly empty) of the rays that may cross the
+    /// arc of directions from robot-frame point `a` counter-clockwise to `b` (both seen from the
+    /// origin; the arc is the shorter one), widened by [`ARC_SLACK`].
     #[inline]
-    fn rays_between(&self, a: Vec2, b: Vec2, mut f: impl FnMut(usize, usize)) {
+    fn rays_between(&self, a: Vec2, b: Vec2) -> [Range<usize>; 2] {
         let n = self.rel.len();
+        let every = [0..n, 0..0];
         let cross = a.cross(b);
         let (lo, hi) = if cross > 0.0 {
             (pseudo_angle(a), pseudo_angle(b))
@@ -150,27 +152,18 @@ impl RayFan {
             (pa.min(pb), pa.max(pb))
         } else {
             // Through the origin (or degenerate): every ray.
-            f(0, n);
-            return;
+            return every;
         };
         if !(lo.is_finite() && hi.is_finite()) {
-            f(0, n);
-            return;
+            return every;
         }
         let start = self.first_ray_from(lo - ARC_SLACK);
         let end = self.end_of_rays_to(hi + ARC_SLACK);
         if lo <= hi {
-            if start < end {
-                f(start, end);
-            }
+            [start..end.max(start), 0..0]
         } else {
             // The arc passes straight behind (the pseudo-angle wraps from 2 to −2).
-            if start < n {
-                f(start, n);
-            }
-            if end > 0 {
-                f(0, end);
-            }
+            [start..n, 0..end]
         }
     }
 }
@@ -260,26 +253,21 @@ impl RayFan {
                 continue;
             }
             let shape = body.shape();
-            let mut test = |from: usize, to: usize| {
-                for (k, &dir) in dirs.iter().enumerate().take(to).skip(from) {
-                    if let Some(t) = shape.ray_hit(origin, dir) {
-                        consider(k, t, Nearest::Body(b as u32));
-                    }
-                }
+            let ranges = match shape.as_disc() {
+                Some((centre, radius)) => disc_arc(
+                    centre - origin,
+                    radius,
+                    max_t,
+                    self.front_only,
+                    &to_robot_frame,
+                )
+                .map_or([0..0, 0..0], |(a, b)| self.rays_between(a, b)),
+                None => [0..n, 0..0],
             };
-            match shape.as_disc() {
-                Some((centre, radius)) => {
-                    if let Some((a, b)) = disc_arc(
-                        centre - origin,
-                        radius,
-                        max_t,
-                        self.front_only,
-                        &to_robot_frame,
-                    ) {
-                        self.rays_between(a, b, &mut test);
-                    }
+            for k in ranges.into_iter().flatten() {
+                if let Some(t) = shape.ray_hit(origin, dirs[k]) {
+                    consider(k, t, Nearest::Body(b as u32));
                 }
-                None => test(0, n),
             }
         }
 
@@ -290,21 +278,19 @@ impl RayFan {
             }
             let r = &space.robots[j];
             let centre = r.pose.position();
-            let mut test = |from: usize, to: usize| {
-                for (k, &dir) in dirs.iter().enumerate().take(to).skip(from) {
-                    if let Some(t) = ray_circle(origin, dir, centre, r.radius) {
-                        consider(k, t, Nearest::Robot(j as u32));
-                    }
-                }
-            };
-            if let Some((a, b)) = disc_arc(
+            let Some((a, b)) = disc_arc(
                 centre - origin,
                 r.radius,
                 max_t,
                 self.front_only,
                 &to_robot_frame,
-            ) {
-                self.rays_between(a, b, &mut test);
+            ) else {
+                return;
+            };
+            for k in self.rays_between(a, b).into_iter().flatten() {
+                if let Some(t) = ray_circle(origin, dirs[k], centre, r.radius) {
+                    consider(k, t, Nearest::Robot(j as u32));
+                }
             }
         };
         match space.near_robots {
@@ -386,11 +372,11 @@ impl RayFan {
                 }
                 let owner = Nearest::Body(edge.owner);
                 let test = EdgeFromOrigin::new(origin, edge.a, e);
-                self.rays_between(ra, rb, |from, to| {
-                    let rays = dirs[from..to]
+                for range in self.rays_between(ra, rb) {
+                    let rays = dirs[range.clone()]
                         .iter()
-                        .zip(&mut best_t[from..to])
-                        .zip(&mut best[from..to]);
+                        .zip(&mut best_t[range.clone()])
+                        .zip(&mut best[range]);
                     for ((&dir, best_t), best) in rays {
                         // `ray_edge` then the nearest-hit rule, as selects: which rays hit
                         // is data that branches would mispredict.
@@ -399,7 +385,7 @@ impl RayFan {
                         *best_t = if nearer { t } else { *best_t };
                         *best = if nearer { owner } else { *best };
                     }
-                });
+                }
             });
     }
 }
