@@ -1,28 +1,16 @@
 //! Accessibility: every input widget has an accessible name (AccessKit), in every part of the
 //! app, and the key controls are found by theirs.
 
-use egui::vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
+use sinar_gui::SinarApp;
 use sinar_gui::app::RightTab;
 use sinar_gui::doc::Selection;
-use sinar_gui::{Options, SinarApp};
-use std::path::PathBuf;
+
+mod common;
 
 fn harness() -> Harness<'static, SinarApp> {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Harness::builder()
-        .with_size(vec2(1400.0, 900.0))
-        .with_max_steps(20)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, app: &mut SinarApp| app.show(ui),
-            SinarApp::new(Options {
-                environment: Some(repo.join("environments/diverse.toml")),
-                environments_dir: repo.join("environments"),
-                ..Options::default()
-            }),
-        )
+    common::harness(common::diverse())
 }
 
 fn settle(h: &mut Harness<'_, SinarApp>) {

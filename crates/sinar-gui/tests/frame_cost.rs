@@ -6,32 +6,16 @@
 use egui::vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use sinar_gui::SinarApp;
 use sinar_gui::sim::{BUDGET_MAX, BUDGET_MIN, FRAME_TARGET, RunState};
-use sinar_gui::{Options, SinarApp};
 use sinar_world::Vec2;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-const SIZE: [f32; 2] = [1400.0, 900.0];
-
-fn diverse() -> Options {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Options {
-        environment: Some(repo.join("environments/diverse.toml")),
-        environments_dir: repo.join("environments"),
-        ..Options::default()
-    }
-}
+mod common;
+use common::{SIZE, diverse};
 
 fn harness() -> Harness<'static, SinarApp> {
-    Harness::builder()
-        .with_size(vec2(SIZE[0], SIZE[1]))
-        .with_max_steps(20)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, app: &mut SinarApp| app.show(ui),
-            SinarApp::new(diverse()),
-        )
+    common::harness(diverse())
 }
 
 /// Vertices, and the area the triangles cover in windows (what a rasteriser fills), of the

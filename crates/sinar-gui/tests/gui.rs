@@ -1,7 +1,7 @@
 //! Headless tests of the app with egui_kittest: they click through the main paths with the
 //! mouse and the buttons, no GPU needed.
 
-use egui::{Pos2, vec2};
+use egui::Pos2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sinar_gui::app::{RightTab, Tool};
@@ -9,30 +9,9 @@ use sinar_gui::doc::Selection;
 use sinar_gui::sim::RunState;
 use sinar_gui::{Options, SinarApp};
 use sinar_world::{Environment, ShapeDef, Vec2};
-use std::path::PathBuf;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn harness(options: Options) -> Harness<'static, SinarApp> {
-    Harness::builder()
-        .with_size(vec2(1400.0, 900.0))
-        .with_max_steps(20)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, app: &mut SinarApp| app.show(ui),
-            SinarApp::new(options),
-        )
-}
-
-fn diverse() -> Options {
-    Options {
-        environment: Some(repo().join("environments/diverse.toml")),
-        environments_dir: repo().join("environments"),
-        ..Options::default()
-    }
-}
+mod common;
+use common::{diverse, harness, repo};
 
 fn screen(h: &Harness<'_, SinarApp>, x: f64, y: f64) -> Pos2 {
     h.state().view.to_screen(Vec2::new(x, y))

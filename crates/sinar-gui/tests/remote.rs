@@ -4,7 +4,6 @@
 //! `remote_controller_process`), so that it can really kill it.
 
 use conar::{Conar, ConarParams, Variant};
-use egui::vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sinar_gui::sim::RunState;
@@ -12,28 +11,15 @@ use sinar_gui::{Options, SinarApp};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::{NetError, silent_logger};
 use sinar_proto::{Command, Constant};
-use std::path::PathBuf;
 use std::process::Stdio;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
+mod common;
+use common::{harness, repo};
+
 const CHILD_ADDR: &str = "SINAR_GUI_TEST_REMOTE_ADDR";
 const CLIENT_NAME: &str = "kittest conar";
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn harness(options: Options) -> Harness<'static, SinarApp> {
-    Harness::builder()
-        .with_size(vec2(1400.0, 900.0))
-        .with_max_steps(20)
-        .with_accessibility_check(false)
-        .build_ui_state(
-            |ui, app: &mut SinarApp| app.show(ui),
-            SinarApp::new(options),
-        )
-}
 
 fn listening_diverse() -> Options {
     Options {

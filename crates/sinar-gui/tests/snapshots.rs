@@ -10,26 +10,18 @@
 //! wall-clock time, and the redraw rate is hidden from the status bar.
 #![cfg(feature = "snapshots")]
 
-use egui::vec2;
 use egui_kittest::Harness;
+use sinar_gui::SinarApp;
 use sinar_gui::app::RightTab;
-use sinar_gui::{Options, SinarApp};
-use std::path::PathBuf;
+
+mod common;
 
 fn harness() -> Harness<'static, SinarApp> {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let mut app = SinarApp::new(Options {
-        environment: Some(repo.join("environments/diverse.toml")),
-        environments_dir: repo.join("environments"),
-        ..Options::default()
-    });
+    let mut app = SinarApp::new(common::diverse());
     app.show_frame_rate = false;
     // The file box shows the path as given; keep it the same on every machine.
     app.file_path = "environments/diverse.toml".into();
-    let mut h = Harness::builder()
-        .with_size(vec2(1400.0, 900.0))
-        .with_max_steps(20)
-        .with_accessibility_check(false)
+    let mut h = common::builder()
         .wgpu()
         .build_ui_state(|ui, app: &mut SinarApp| app.show(ui), app);
     // The desktop app's look (`sinar gui` sets light visuals at start-up).
