@@ -151,20 +151,9 @@ impl ProximityIdentifier {
         if let Some(winner) = Self::proud_or_free_without_nan(distances, proud, acceptance) {
             return winner;
         }
-        const NONE: usize = usize::MAX;
-        let (mut best_proud, mut proud_d) = (NONE, 0.0);
-        let (mut best_free, mut free_d) = (NONE, 0.0);
-        let less = |d: f64, b: f64| d.total_cmp(&b).is_lt();
-        for (j, (&d, &is_proud)) in distances.iter().zip(proud).enumerate() {
-            if !is_proud {
-                if best_free == NONE || less(d, free_d) {
-                    (best_free, free_d) = (j, d);
-                }
-            } else if d < acceptance && (best_proud == NONE || less(d, proud_d)) {
-                (best_proud, proud_d) = (j, d);
-            }
-        }
-        [best_proud, best_free].into_iter().find(|&j| j != NONE)
+        // The two searches of eq. (17) as written, under the exact ordering.
+        self.nearest(column, |c| self.proud[c] && self.distance[c] < acceptance)
+            .or_else(|| self.nearest(column, |c| !self.proud[c]))
     }
 
     /// [`Self::winner_with_acceptance`]'s search under `<`, or `None` when a distance is NaN
