@@ -4,12 +4,13 @@ use crate::a11y::{self, Named};
 use crate::doc::{self, Doc, Selection};
 use crate::layer::TrailLayer;
 use crate::panels;
-use crate::remote::{self, Incoming, Listener, RemoteLink};
+use crate::remote::{Incoming, Listener, RemoteLink};
 use crate::script::ScriptRun;
 use crate::sim::{Brain, RunState, Sim, Speed};
 use crate::view::{self, ViewTransform};
 use conar::{Conar, ConarParams, OutputSwitches, Variant};
 use egui::{Color32, Key, Pos2, Sense, Stroke, StrokeKind};
+use sinar_net::server::RunInfo;
 use sinar_world::{Motion, ObjectClass, ObjectDef, Pose, ShapeDef, StartPose, Vec2};
 use std::collections::VecDeque;
 use std::path::PathBuf;
@@ -517,7 +518,7 @@ impl SinarApp {
     }
 
     /// What a welcome says: the world's sensor layout, a seed per robot.
-    fn remote_run_info(&self) -> Result<sinar_net::server::RunInfo, String> {
+    fn remote_run_info(&self) -> Result<RunInfo, String> {
         let n = self.robot_count();
         let seeds = (0..n)
             .map(|i| self.configs.get(i).map_or(1000 + i as u64, |c| c.seed))
@@ -526,13 +527,13 @@ impl SinarApp {
         Ok(match &self.sim {
             Some(sim) => {
                 let p = sim.world.robot_params();
-                remote::run_info(
-                    sim.world.sensor_angles_deg().to_vec(),
-                    p.range,
-                    p.radius,
+                RunInfo {
+                    angles_deg: sim.world.sensor_angles_deg().to_vec(),
+                    range: p.range,
+                    radius: p.radius,
                     seeds,
-                    sim.limit.unwrap_or(limit),
-                )
+                    iterations: sim.limit.unwrap_or(limit),
+                }
             }
             None => {
                 let env = self
@@ -540,7 +541,13 @@ impl SinarApp {
                     .build()
                     .map_err(|e| format!("the environment is not valid yet: {e}"))?;
                 let p = env.robot_params();
-                remote::run_info(p.sensor_angles_deg(), p.range, p.radius, seeds, limit)
+                RunInfo {
+                    angles_deg: p.sensor_angles_deg(),
+                    range: p.range,
+                    radius: p.radius,
+                    seeds,
+                    iterations: limit,
+                }
             }
         })
     }
@@ -571,7 +578,7 @@ impl SinarApp {
                     let (client, peer) = (handshake.client(), handshake.peer());
                     match handshake.welcome(i, &info, listener.config()) {
                         Ok(c) => {
-                            let link = RemoteLink::new(c, info.sensors);
+                            let link = RemoteLink::new(c, info.sensors());
                             self.attach_remote(i, Box::new(link));
                             self.selected_robot = i;
                             let line = format!(

@@ -9,9 +9,7 @@
 //! for the command (lockstep), within [`STEP_TIMEOUT`]. A controller that disconnects or times
 //! out leaves its robot stopped; the app goes on and says so.
 
-use sinar_net::server::{
-    DisconnectPolicy, Fault, Handshake, RemoteController, RunInfo, ServerConfig,
-};
+use sinar_net::server::{DisconnectPolicy, Fault, Handshake, RemoteController, ServerConfig};
 use sinar_net::{Counters, Encoding, Logger};
 use sinar_proto::{Command, Controller, SensorFrame};
 use std::net::{SocketAddr, TcpListener, TcpStream};
@@ -177,25 +175,6 @@ fn accept_loop(
                 std::thread::sleep(Duration::from_millis(50));
             }
         }
-    }
-}
-
-/// The welcome a new remote controller gets: the world's sensor layout and one suggested seed
-/// per robot (the seeds of the robots' local controllers).
-pub fn run_info(
-    angles_deg: Vec<f64>,
-    range: f64,
-    radius: f64,
-    seeds: Vec<u64>,
-    iterations: u64,
-) -> RunInfo {
-    RunInfo {
-        sensors: angles_deg.len(),
-        angles_deg,
-        range,
-        radius,
-        seeds,
-        iterations,
     }
 }
 

@@ -30,7 +30,6 @@ fn bench(encoding: Encoding, iterations: u64, with_world: bool) -> f64 {
     let mut world = world();
     let params = world.robot_params().clone();
     let info = RunInfo {
-        sensors: params.rays,
         angles_deg: world.sensor_angles_deg().to_vec(),
         range: params.range,
         radius: params.radius,

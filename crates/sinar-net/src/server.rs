@@ -81,13 +81,20 @@ impl Default for ServerConfig {
 /// What every welcome says about the run (the robot number and seed differ per robot).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunInfo {
-    pub sensors: usize,
+    /// The rays' angles from the heading, ray 0 first; their count is the number of sensors.
     pub angles_deg: Vec<f64>,
     pub range: f64,
     pub radius: f64,
     /// The suggested controller seed of each robot; its length is the number of robots.
     pub seeds: Vec<u64>,
     pub iterations: u64,
+}
+
+impl RunInfo {
+    /// Number of sensors of every robot.
+    pub fn sensors(&self) -> usize {
+        self.angles_deg.len()
+    }
 }
 
 /// Why a connection is no longer taken.
@@ -455,7 +462,7 @@ impl Handshake {
             protocol: PROTOCOL_VERSION,
             robot,
             robots,
-            sensors: info.sensors,
+            sensors: info.sensors(),
             angles_deg: info.angles_deg.clone(),
             range: info.range,
             radius: info.radius,

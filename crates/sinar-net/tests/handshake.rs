@@ -19,7 +19,6 @@ fn config() -> ServerConfig {
 
 fn info() -> RunInfo {
     RunInfo {
-        sensors: 3,
         angles_deg: vec![-90.0, 0.0, 90.0],
         range: 50.0,
         radius: 3.0,

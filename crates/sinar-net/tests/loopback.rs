@@ -31,7 +31,6 @@ fn config(robots: usize) -> ServerConfig {
 
 fn server(config: ServerConfig) -> Server {
     let info = RunInfo {
-        sensors: SENSORS,
         angles_deg: vec![-90.0, -45.0, 0.0, 45.0, 90.0],
         range: 50.0,
         radius: 3.0,

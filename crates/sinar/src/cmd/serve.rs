@@ -157,7 +157,6 @@ pub fn run(args: Args) -> Result<()> {
         World::new(&env, &poses, world_seed).with_context(|| format!("{}", args.env.display()))?;
     let params = world.robot_params().clone();
     let info = RunInfo {
-        sensors: params.rays,
         angles_deg: world.sensor_angles_deg().to_vec(),
         range: params.range,
         radius: params.radius,
