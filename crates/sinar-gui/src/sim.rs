@@ -401,10 +401,15 @@ impl Sim {
                 r.trail.push(p);
             }
             if let Some(c) = r.brain.conar() {
-                if r.winners.len() >= WINNER_HISTORY {
-                    r.winners.pop_front();
-                }
-                r.winners.push_back(c.proximity().outputs().to_vec());
+                // Once the history is full, the oldest row is reused: no allocation per step.
+                let mut row = if r.winners.len() >= WINNER_HISTORY {
+                    r.winners.pop_front().unwrap_or_default()
+                } else {
+                    Vec::new()
+                };
+                row.clear();
+                row.extend_from_slice(c.proximity().outputs());
+                r.winners.push_back(row);
             }
         }
         if self.limit.is_some_and(|l| self.iteration() >= l) {
