@@ -522,14 +522,15 @@ impl World {
             .get(robot)
             .ok_or(WorldError::NoSuchRobot(robot))?;
         let frame = &self.frames[robot];
-        let max_t = r.radius + self.params.range;
+        // The same casts as sensing, so the report shows what the readings came from.
+        let hits = self.scan(robot)?;
         Ok(self
             .angles_deg
             .iter()
+            .zip(hits)
             .enumerate()
-            .map(|(i, &a)| {
+            .map(|(i, (&a, hit))| {
                 let world_angle = r.pose.heading_deg + a;
-                let hit = self.cast_ray(r.pose.position(), world_angle, max_t, Some(robot));
                 RayReport {
                     index: i,
                     angle_deg: a,
