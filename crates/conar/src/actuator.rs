@@ -3,6 +3,7 @@
 
 use crate::derived::Derived;
 use crate::params::{ActuatorParams, OutputWeights};
+use crate::tanh::{tanh, tanh_in_place};
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -73,7 +74,8 @@ impl ActuatorNetwork {
         }
     }
 
-    /// Eq. (6): y_j = g(Σ_i x_ji w_ji) with g(a) = tanh(slope · a); then eq. (7). `ar` and `rr`
+    /// Eq. (6): y_j = g(Σ_i x_ji w_ji) with g(a) = tanh(slope · a) (glibc's tanh, computed by
+    /// [`crate::tanh`]); then eq. (7). `ar` and `rr`
     /// are the second layer's outputs. Returns the direction adjustment in degrees.
     pub fn reason(&mut self, ar: &[f64], rr: &[f64], slope: f64) -> f64 {
         let q = ar.len();
@@ -84,8 +86,9 @@ impl ActuatorNetwork {
             let w = &self.weights[j * self.inputs..(j + 1) * self.inputs];
             let a: f64 = w[..q].iter().zip(ar).map(|(w, x)| w * x).sum::<f64>()
                 + w[q..].iter().zip(rr).map(|(w, x)| w * x).sum::<f64>();
-            self.activation[j] = (slope * a).tanh();
+            self.activation[j] = slope * a;
         }
+        tanh_in_place(&mut self.activation);
         self.direction()
     }
 
@@ -128,7 +131,7 @@ impl ActuatorNetwork {
         }
         if n == 0 {
             // Every sum is +0: y_j = tanh(slope · (+0 + +0)) for all j.
-            let y = (slope * (0.0f64 + 0.0f64)).tanh();
+            let y = tanh(slope * (0.0f64 + 0.0f64));
             self.activation.fill(y);
             return true;
         }
@@ -145,10 +148,9 @@ impl ActuatorNetwork {
                 s_rr += w[i as usize] * rr[i as usize - q];
             }
             let a = (s_ar + 0.0) + (s_rr + 0.0);
-            let z = slope * a;
-            // tanh(±0) = ±0 exactly.
-            self.activation[j] = if z == 0.0 { z } else { z.tanh() };
+            self.activation[j] = slope * a;
         }
+        tanh_in_place(&mut self.activation);
         true
     }
 

@@ -5,6 +5,7 @@
 //! nearest moves towards it and its acceptance becomes the distance it had.
 
 use crate::column_weights::ColumnWeights;
+use crate::derived::Derived;
 use crate::params::{ColorParams, LearningRate};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -21,6 +22,10 @@ pub struct ColorIdentifier {
     acceptance: Vec<f64>,
     /// η_j, the per-neuron learning rate when it decays (ch. 4.7: "like in (19)").
     learning_rate: Vec<f64>,
+    /// ||x − w_j||² of the last reasoning, kept by the kernel's memo.
+    #[serde(skip)]
+    squared_distance: Derived<Vec<f64>>,
+    /// ||x − w_j|| of the last reasoning (eqs. 11, 12), the roots of the recomputed columns.
     distance: Vec<f64>,
     /// The winner of each column: the neuron that outputs 1 in eq. (4).
     winner: Vec<usize>,
@@ -51,6 +56,7 @@ impl ColorIdentifier {
             ),
             acceptance: vec![params.initial_acceptance; cells],
             learning_rate: vec![initial_rate; cells],
+            squared_distance: Derived(vec![0.0; cells]),
             distance: vec![0.0; cells],
             winner: vec![0; columns],
         }
@@ -59,14 +65,26 @@ impl ColorIdentifier {
     /// Eq. (4) with the winner of eq. (2): the nearest neuron of each column.
     pub fn reason(&mut self, inputs: &[f64]) {
         let (g, l) = (self.inputs, self.neurons);
+        let squares = &mut self.squared_distance.0;
+        if squares.len() != self.columns * l {
+            // After loading a state (the memo recomputes every column).
+            *squares = vec![0.0; self.columns * l];
+        }
         self.weights
-            .all_distances(l, g, &inputs[..self.columns * g], &mut self.distance);
+            .all_squared_distances(l, g, &inputs[..self.columns * g], squares);
         for k in 0..self.columns {
             if !self.weights.recomputed(k) {
                 // The same distances as last time: the same winner.
                 continue;
             }
-            let distances = &self.distance[k * l..(k + 1) * l];
+            let cells = k * l..(k + 1) * l;
+            for (d, s) in self.distance[cells.clone()]
+                .iter_mut()
+                .zip(&squares[cells.clone()])
+            {
+                *d = s.sqrt();
+            }
+            let distances = &self.distance[cells];
             // Strictly nearer than the best so far (neuron 0 to start): ties keep the lowest.
             let mut best = 0;
             let mut best_d = distances[0];

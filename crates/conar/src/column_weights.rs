@@ -1,13 +1,15 @@
 //! The weights of a competitive repertoire (PI, CI): q columns of l neurons of g inputs, and the
-//! distances ||x^k − w_j^k|| every reasoning computes (eqs. 2, 4, 15-17).
+//! squared distances ||x^k − w_j^k||² every reasoning computes (eqs. 2, 4, 15-17).
+//!
+//! The square root is left to the repertoires: a winner search needs it for one neuron, not
+//! twelve ([`crate::nearest`]), and `sqrt` is the slowest instruction of the kernel.
 //!
 //! The weights are kept in two layouts. `[column][neuron][input]` is the model's (and the state
 //! file's): learning reads and writes one neuron's vector. `[column][input][neuron]` is derived
 //! from it and serves the reasoning: with the l neurons of a column side by side, the l
 //! distances are computed together, input by input, in loops the compiler vectorises. Each
 //! neuron's sum still runs over its inputs in order, from the first term, with the same
-//! operations, and `sqrt` is correctly rounded in either form: the distances are the same bits
-//! as [`euclidean`]'s (tested below).
+//! operations: the sums are the same bits as [`squared_euclidean`]'s (tested below).
 //!
 //! A column whose input vector has the same bits as at its last reasoning, and whose weights
 //! have not changed since, has the same distances: they are left as they are instead of
@@ -18,15 +20,11 @@
 use crate::derived::Derived;
 use serde::{Deserialize, Serialize};
 
-/// ||x − w||, the Euclidean distance between an input vector and a weight vector: the terms
-/// (x_i − w_i)² summed in input order.
+/// ||x − w||², the squared Euclidean distance between an input vector and a weight vector: the
+/// terms (x_i − w_i)² summed in input order. (Its correctly rounded `sqrt` is the distance.)
 #[inline]
-pub(crate) fn euclidean(x: &[f64], w: &[f64]) -> f64 {
-    x.iter()
-        .zip(w)
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt()
+pub(crate) fn squared_euclidean(x: &[f64], w: &[f64]) -> f64 {
+    x.iter().zip(w).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
 }
 
 /// w_j^k of one repertoire.
@@ -112,13 +110,20 @@ impl ColumnWeights {
         &self.by_input.0
     }
 
-    /// ||x^k − w_j^k|| of every neuron j of every column k into `out` (`[column][neuron]`),
-    /// from the columns' input vectors `x` (`[column][input]`): eq. (2)'s distances.
+    /// ||x^k − w_j^k||² of every neuron j of every column k into `out` (`[column][neuron]`),
+    /// from the columns' input vectors `x` (`[column][input]`): the squares of eq. (2)'s
+    /// distances.
     ///
-    /// `out` must be the repertoire's own distance buffer, holding what the last call wrote: a
+    /// `out` must be the repertoire's own buffer, holding what the last call wrote: a
     /// column whose inputs have the same bits as then, and whose weights have not changed, is
     /// left as it is. [`ColumnWeights::recomputed`] tells which columns were computed.
-    pub fn all_distances(&mut self, neurons: usize, inputs: usize, x: &[f64], out: &mut [f64]) {
+    pub fn all_squared_distances(
+        &mut self,
+        neurons: usize,
+        inputs: usize,
+        x: &[f64],
+        out: &mut [f64],
+    ) {
         let columns = out.len() / neurons.max(1);
         let memo = &mut self.memo.0;
         if memo.valid.len() != columns || memo.inputs.len() != columns * inputs {
@@ -126,7 +131,7 @@ impl ColumnWeights {
             *memo = Memo::new(columns, inputs);
         }
         if inputs == 0 {
-            out.fill(euclidean(&[], &[]));
+            out.fill(squared_euclidean(&[], &[]));
             memo.recomputed.fill(true);
             return;
         }
@@ -148,7 +153,7 @@ impl ColumnWeights {
     }
 
     /// Whether column `column`'s distances were computed by the last
-    /// [`ColumnWeights::all_distances`] (false: its inputs and weights were unchanged).
+    /// [`ColumnWeights::all_squared_distances`] (false: its inputs and weights were unchanged).
     pub fn recomputed(&self, column: usize) -> bool {
         self.memo.0.recomputed.get(column).copied().unwrap_or(true)
     }
@@ -218,7 +223,7 @@ fn columns_of_12_avx(by_input: &[f64], memo: &mut Memo, inputs: usize, x: &[f64]
     columns_of_12(by_input, memo, inputs, x, out)
 }
 
-/// The distances of one column of any size from its `[input][neuron]` block.
+/// The squared distances of one column of any size from its `[input][neuron]` block.
 #[inline(always)]
 fn column_distances_any(block: &[f64], x: &[f64], out: &mut [f64]) {
     let neurons = out.len();
@@ -232,14 +237,11 @@ fn column_distances_any(block: &[f64], x: &[f64], out: &mut [f64]) {
             *d += (xi - w) * (xi - w);
         }
     }
-    for d in out.iter_mut() {
-        *d = d.sqrt();
-    }
 }
 
-/// The distances of one column of `L` neurons, `L` known at compile time: the accumulators stay
-/// in registers. Each neuron's sum runs over its inputs in order from the first term, as in
-/// [`euclidean`], so the same bits in any instruction set.
+/// The squared distances of one column of `L` neurons, `L` known at compile time: the
+/// accumulators stay in registers. Each neuron's sum runs over its inputs in order from the
+/// first term, as in [`squared_euclidean`], so the same bits in any instruction set.
 #[inline(always)]
 fn column_distances<const L: usize>(block: &[f64], x: &[f64], out: &mut [f64; L]) {
     let mut acc = [0.0f64; L];
@@ -254,9 +256,7 @@ fn column_distances<const L: usize>(block: &[f64], x: &[f64], out: &mut [f64; L]
             acc[j] += (xi - row[j]) * (xi - row[j]);
         }
     }
-    for j in 0..L {
-        out[j] = acc[j].sqrt();
-    }
+    *out = acc;
 }
 
 #[cfg(test)]
@@ -312,7 +312,7 @@ mod tests {
                     let w: Vec<f64> = (0..inputs)
                         .map(|i| block[(k * inputs + i) * 12 + j])
                         .collect();
-                    let plain = euclidean(&x[k * inputs..(k + 1) * inputs], &w);
+                    let plain = squared_euclidean(&x[k * inputs..(k + 1) * inputs], &w);
                     assert_eq!(portable[k * 12 + j].to_bits(), plain.to_bits());
                     assert_eq!(generic[k * 12 + j].to_bits(), plain.to_bits());
                 }
@@ -325,7 +325,7 @@ mod tests {
     }
 
     proptest! {
-        /// The distances are euclidean()'s bits, for the thesis's 12 neurons and others, before
+        /// The squared distances are squared_euclidean()'s bits, for the thesis's 12 neurons and others, before
         /// and after a learning update; unchanged columns are left, changed ones recomputed.
         #[test]
         fn column_distances_equal_the_plain_sum(
@@ -346,10 +346,10 @@ mod tests {
             let mut x: Vec<f64> = (0..columns * inputs).map(|_| rng.random::<f64>()).collect();
             let mut out = vec![0.0; columns * neurons];
             for round in 0..3 {
-                w.all_distances(neurons, inputs, &x, &mut out);
+                w.all_squared_distances(neurons, inputs, &x, &mut out);
                 for k in 0..columns {
                     for j in 0..neurons {
-                        let plain = euclidean(
+                        let plain = squared_euclidean(
                             &x[k * inputs..(k + 1) * inputs],
                             w.neuron(k * neurons + j, inputs),
                         );

@@ -21,8 +21,9 @@
 //!
 //! `docs/model.md` maps every equation to the function that implements it.
 
-// `deny`, not `forbid`: one call in `column_weights` is `unsafe` (an AVX kernel called after
-// checking that the processor has AVX), and says so where it is allowed.
+// `deny`, not `forbid`: two calls are `unsafe`, each of a function compiled for an instruction
+// set extension after checking that the processor has it (the AVX distance kernel in
+// `column_weights`, the FMA tanh in `tanh`), and say so where they are allowed.
 #![deny(unsafe_code)]
 
 pub mod actuator;
@@ -34,11 +35,13 @@ mod derived;
 pub mod innate;
 pub mod introspection;
 pub mod monotony;
+mod nearest;
 pub mod param_file;
 pub mod params;
 pub mod proximity;
 pub mod reasoning_control;
 pub mod state;
+pub mod tanh;
 pub mod wiring;
 
 pub use controller::{Conar, ConarError, Diagnostics, LearningEvent, OutputSwitches};

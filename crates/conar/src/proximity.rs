@@ -7,6 +7,8 @@
 //! each learns with its own decaying rate.
 
 use crate::column_weights::ColumnWeights;
+use crate::derived::Derived;
+use crate::nearest::{first_nearest, group_mask, proud_or_free};
 use crate::params::{ProximityModel, ProximityParams};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -38,8 +40,13 @@ pub struct ProximityIdentifier {
     learning_rate: Vec<f64>,
     /// Membership of W^k, the proud neurons (ch. 4.3).
     proud: Vec<bool>,
-    /// ||x^k − w_j^k|| of the last reasoning.
-    distance: Vec<f64>,
+    /// ||x^k − w_j^k||² of the last reasoning (the searches take the winner's root only).
+    /// Rebuilt by the first reasoning after loading a state, which always comes before learning.
+    #[serde(skip)]
+    squared_distance: Derived<Vec<f64>>,
+    /// W^k and its complement as additive masks ([`group_mask`]), for eq. (17)'s searches.
+    #[serde(skip)]
+    group_masks: Derived<[Vec<f64>; 2]>,
     /// i^k, the winner of each column, if any neuron could win.
     winner: Vec<Option<usize>>,
     /// y^k of the winner (0 when there is none).
@@ -69,7 +76,8 @@ impl ProximityIdentifier {
             activity: vec![params.initial_activity; cells],
             learning_rate: vec![params.initial_learning_rate; cells],
             proud: vec![false; cells],
-            distance: vec![0.0; cells],
+            squared_distance: Derived(vec![0.0; cells]),
+            group_masks: Derived([vec![f64::INFINITY; cells], vec![0.0; cells]]),
             winner: vec![None; columns],
             output: vec![0.0; columns],
         }
@@ -88,24 +96,32 @@ impl ProximityIdentifier {
         update_activity: bool,
     ) {
         let (g, l) = (self.inputs, self.neurons);
-        self.weights
-            .all_distances(l, g, &inputs[..self.columns * g], &mut self.distance);
+        if self.squared_distance.0.len() != self.columns * l {
+            // After loading a state (the distances are not saved; the memo recomputes them).
+            self.squared_distance.0 = vec![0.0; self.columns * l];
+            self.update_group_masks();
+        }
+        self.weights.all_squared_distances(
+            l,
+            g,
+            &inputs[..self.columns * g],
+            &mut self.squared_distance.0,
+        );
         for k in 0..self.columns {
             let (winner, output) = match params.model {
                 ProximityModel::Chapter3 => {
                     let winner = self.nearest(k, |_| true);
                     (
-                        winner,
-                        winner.map_or(0.0, |j| self.potential[k * self.neurons + j]),
+                        winner.map(|(j, _)| j),
+                        winner.map_or(0.0, |(j, _)| self.potential[k * self.neurons + j]),
                     )
                 }
                 ProximityModel::Chapter4 => {
                     let winner = self.winner_with_acceptance(k, acceptance, params.proud_neurons);
-                    let output = winner.map_or(0.0, |j| {
-                        let cell = k * self.neurons + j;
-                        self.potential[cell] * modulator(self.distance[cell], dispersion)
+                    let output = winner.map_or(0.0, |(j, distance)| {
+                        self.potential[k * self.neurons + j] * modulator(distance, dispersion)
                     });
-                    (winner, output)
+                    (winner.map(|(j, _)| j), output)
                 }
             };
             self.winner[k] = winner;
@@ -116,81 +132,48 @@ impl ProximityIdentifier {
         }
     }
 
-    /// Eq. (2) / (8): i^k = argmin_j ||x^k − w_j^k|| over the neurons `allowed` admits
-    /// (ties go to the lowest index).
-    fn nearest(&self, column: usize, allowed: impl Fn(usize) -> bool) -> Option<usize> {
-        let base = column * self.neurons;
-        // `min_by` with `total_cmp`, unrolled: the first of equal minima wins.
-        let mut best: Option<(usize, f64)> = None;
-        for (j, &d) in self.distance[base..base + self.neurons].iter().enumerate() {
-            if allowed(base + j) && best.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
-                best = Some((j, d));
-            }
-        }
-        best.map(|(j, _)| j)
+    /// Column `column`'s squared distances of the last reasoning.
+    fn squares(&self, column: usize) -> &[f64] {
+        &self.squared_distance.0[column * self.neurons..(column + 1) * self.neurons]
+    }
+
+    /// Eq. (2) / (8): i^k = argmin_j ||x^k − w_j^k|| over the neurons `allowed` admits (ties go
+    /// to the lowest index), with its distance.
+    fn nearest(
+        &self,
+        column: usize,
+        allowed: impl Fn(usize) -> bool + Copy,
+    ) -> Option<(usize, f64)> {
+        first_nearest(self.squares(column), allowed)
     }
 
     /// Eq. (17) (reasoning, acceptance Θ) and eq. (18) (learning, acceptance O): the nearest
-    /// proud neuron within the acceptance, or else the nearest neuron that is not proud.
-    /// Without proud neurons (an ablation) every neuron competes as in eq. (2).
+    /// proud neuron within the acceptance, or else the nearest neuron that is not proud, with
+    /// its distance. Without proud neurons (an ablation) every neuron competes as in eq. (2).
     fn winner_with_acceptance(
         &self,
         column: usize,
         acceptance: f64,
         proud_neurons: bool,
-    ) -> Option<usize> {
+    ) -> Option<(usize, f64)> {
         if !proud_neurons {
             return self.nearest(column, |_| true);
         }
-        // Both of `nearest`'s searches (proud within the acceptance; not proud) in one pass.
         let cells = column * self.neurons..(column + 1) * self.neurons;
-        let (distances, proud) = (&self.distance[cells.clone()], &self.proud[cells]);
-        // Distances are square roots of sums of squares: ≥ +0, never −0, and NaN only from
-        // NaN inputs. Without NaN, `total_cmp(..).is_lt()` is `<`, which is cheaper; with one,
-        // the search is redone with the exact ordering.
-        if let Some(winner) = Self::proud_or_free_without_nan(distances, proud, acceptance) {
-            return winner;
-        }
-        // The two searches of eq. (17) as written, under the exact ordering.
-        self.nearest(column, |c| self.proud[c] && self.distance[c] < acceptance)
-            .or_else(|| self.nearest(column, |c| !self.proud[c]))
+        let [proud_mask, free_mask] = &self.group_masks.0;
+        proud_or_free(
+            self.squares(column),
+            &self.proud[cells.clone()],
+            [&proud_mask[cells.clone()], &free_mask[cells]],
+            acceptance,
+        )
     }
 
-    /// [`Self::winner_with_acceptance`]'s search under `<`, or `None` when a distance is NaN
-    /// (which `<` does not order). The first strict minimum from +∞ is the first minimum,
-    /// except when every free distance is +∞: then, as in the plain scan, the first free neuron
-    /// wins. (A proud candidate is below the acceptance, so finite.)
-    #[inline]
-    fn proud_or_free_without_nan(
-        distances: &[f64],
-        proud: &[bool],
-        acceptance: f64,
-    ) -> Option<Option<usize>> {
-        const NONE: usize = usize::MAX;
-        let (mut best_proud, mut proud_d) = (NONE, f64::INFINITY);
-        let (mut best_free, mut free_d) = (NONE, f64::INFINITY);
-        let mut saw_nan = false;
-        for (j, (&d, &is_proud)) in distances.iter().zip(proud).enumerate() {
-            saw_nan |= d.is_nan();
-            if is_proud {
-                if d < acceptance && d < proud_d {
-                    (best_proud, proud_d) = (j, d);
-                }
-            } else if d < free_d {
-                (best_free, free_d) = (j, d);
-            }
-        }
-        if saw_nan {
-            return None;
-        }
-        if best_proud != NONE {
-            return Some(Some(best_proud));
-        }
-        if best_free == NONE {
-            // No free neuron, or all at +∞: the first free one, if any.
-            return Some(proud.iter().position(|&p| !p));
-        }
-        Some(Some(best_free))
+    /// Rebuilds the masks of W^k after it changed (or was loaded).
+    fn update_group_masks(&mut self) {
+        let [proud_mask, free_mask] = &mut self.group_masks.0;
+        group_mask(&self.proud, true, proud_mask);
+        group_mask(&self.proud, false, free_mask);
     }
 
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
@@ -221,14 +204,14 @@ impl ProximityIdentifier {
         let x = &inputs[x_start..x_start + self.inputs];
         match params.model {
             ProximityModel::Chapter3 => {
-                let winner = self.nearest(column, |_| true)?;
+                let (winner, _) = self.nearest(column, |_| true)?;
                 self.learn_with_neighbourhood(column, winner, x, params);
                 Some(winner)
             }
             ProximityModel::Chapter4 => {
                 // Ambiguity: a full column (every neuron proud) with no proud neuron within O has
                 // no candidate in eq. (18); the nearest proud neuron is refined (docs/model.md).
-                let winner = self
+                let (winner, _) = self
                     .winner_with_acceptance(
                         column,
                         params.acceptance_learning,
@@ -280,6 +263,7 @@ impl ProximityIdentifier {
         let u = self.potential[cell];
         self.potential[cell] = u + params.potential_rate * (params.potential_target - u);
         self.proud[cell] = true;
+        self.update_group_masks();
     }
 
     /// Eq. (22, ch. 4): u_j^k += η (e_k/5)(0 − u_j^k) for every neuron of column k.
@@ -337,8 +321,8 @@ impl ProximityIdentifier {
     }
 
     /// Distances ||x − w_j|| of `column` in the last reasoning.
-    pub fn distances(&self, column: usize) -> &[f64] {
-        &self.distance[column * self.neurons..(column + 1) * self.neurons]
+    pub fn distances(&self, column: usize) -> Vec<f64> {
+        self.squares(column).iter().map(|s| s.sqrt()).collect()
     }
 
     /// Number of proud neurons over all columns.
@@ -356,6 +340,7 @@ impl ProximityIdentifier {
     #[cfg(test)]
     pub(crate) fn set_proud(&mut self, column: usize, neuron: usize, proud: bool) {
         self.proud[column * self.neurons + neuron] = proud;
+        self.update_group_masks();
     }
 }
 
@@ -372,33 +357,6 @@ mod tests {
             pi.set_weights(0, j, w);
         }
         pi
-    }
-
-    proptest::proptest! {
-        /// The search with `<` picks what a sequential first-minimum scan under `total_cmp`
-        /// picks, ties and infinities included.
-        #[test]
-        fn branch_free_winner_search_is_the_sequential_one(
-            picks in proptest::collection::vec((0usize..5, proptest::bool::ANY), 1..16),
-            acceptance in proptest::sample::select(vec![0.0, 0.1, 0.3, 1.0, f64::INFINITY]),
-        ) {
-            let values = [0.0, 0.1, 0.3, 0.7, f64::INFINITY];
-            let distances: Vec<f64> = picks.iter().map(|&(v, _)| values[v]).collect();
-            let proud: Vec<bool> = picks.iter().map(|&(_, p)| p).collect();
-            let first_min = |allowed: &dyn Fn(usize) -> bool| {
-                let mut best: Option<(usize, f64)> = None;
-                for (j, &d) in distances.iter().enumerate() {
-                    if allowed(j) && best.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
-                        best = Some((j, d));
-                    }
-                }
-                best.map(|(j, _)| j)
-            };
-            let sequential = first_min(&|j| proud[j] && distances[j] < acceptance)
-                .or(first_min(&|j| !proud[j]));
-            let fast = ProximityIdentifier::proud_or_free_without_nan(&distances, &proud, acceptance);
-            proptest::prop_assert_eq!(fast, Some(sequential));
-        }
     }
 
     #[test]

@@ -1,0 +1,364 @@
+//! Winner searches of the competitive repertoires over *squared* distances: eq. (2)'s
+//! argmin_j ||x − w_j|| and eq. (17)'s proud-then-free rule, with the square root taken for the
+//! winner only.
+//!
+//! The searches are defined on the distances d_j = sqrt(s_j), in index order, the first of
+//! equal minima winning ([`first_nearest_reference`]). Since `sqrt` is correctly rounded it is
+//! monotone, so the least distance is sqrt(least s_j); but two different squares can round to
+//! the same distance, and then the first of them wins even if its square is the larger. The
+//! fast search therefore finds the least square, takes its root d, and returns the first
+//! allowed neuron whose square is within the band that can round to d and whose root is d:
+//! the same neuron and the same bits as the reference, for every input (tested below),
+//! with one or two square roots instead of one per neuron.
+
+/// Squares above `least · (1 + 1e-14)` have roots above sqrt(least) even after rounding (two
+/// roots that round together differ by about 2⁻⁵³ relatively, so their squares by 2⁻⁵²); the
+/// absolute term keeps the band wide enough among subnormal squares, whose precision is
+/// coarser. A wider band only costs a root per extra candidate.
+#[inline]
+fn rounding_band(least: f64) -> f64 {
+    least * (1.0 + 1e-14) + f64::MIN_POSITIVE
+}
+
+/// The least square among the `allowed` neurons (+∞ when none). Four running minima, for
+/// speed: the least of values without NaN is the same in any order. The thesis's columns of 12
+/// get a loop of known length, which the compiler unrolls.
+#[inline]
+fn least_square(squares: &[f64], allowed: impl Fn(usize) -> bool) -> f64 {
+    match <&[f64; 12]>::try_from(squares) {
+        Ok(twelve) => least_of_lanes(twelve, allowed),
+        Err(_) => least_of_lanes(squares, allowed),
+    }
+}
+
+#[inline(always)]
+fn least_of_lanes(squares: &[f64], allowed: impl Fn(usize) -> bool) -> f64 {
+    let mut lanes = [f64::INFINITY; 4];
+    for (j, &s) in squares.iter().enumerate() {
+        let lane = &mut lanes[j % 4];
+        *lane = if allowed(j) & (s < *lane) { s } else { *lane };
+    }
+    lanes[0].min(lanes[1]).min(lanes[2].min(lanes[3]))
+}
+
+/// The first allowed neuron whose distance is sqrt(`least`), with that distance; `least` is
+/// the least allowed square. `None` only when nothing is allowed.
+#[inline]
+fn first_at_distance_of(
+    squares: &[f64],
+    allowed: impl Fn(usize) -> bool,
+    least: f64,
+) -> Option<(usize, f64)> {
+    let distance = least.sqrt();
+    let band = rounding_band(least);
+    // The candidates as a bit set, without branches (which neuron is nearest is data).
+    let within_band = |squares: &[f64]| {
+        squares.iter().enumerate().fold(0u64, |set, (j, &s)| {
+            set | (u64::from(allowed(j) & (s <= band)) << j)
+        })
+    };
+    let mut candidates = match <&[f64; 12]>::try_from(squares) {
+        Ok(twelve) => within_band(twelve),
+        Err(_) if squares.len() <= 64 => within_band(squares),
+        Err(_) => {
+            return squares
+                .iter()
+                .enumerate()
+                .find(|&(j, &s)| allowed(j) && s <= band && s.sqrt() == distance)
+                .map(|(j, _)| (j, distance));
+        }
+    };
+    // Almost always the first candidate is the least square itself.
+    while candidates != 0 {
+        let j = candidates.trailing_zeros() as usize;
+        let s = squares[j];
+        if s == least || s.sqrt() == distance {
+            return Some((j, distance));
+        }
+        candidates &= candidates - 1;
+    }
+    None
+}
+
+/// Eq. (2) / (8): the first of the nearest `allowed` neurons and its distance, as
+/// [`first_nearest_reference`] finds them (ties to the lowest index, `total_cmp` order).
+pub(crate) fn first_nearest(
+    squares: &[f64],
+    allowed: impl Fn(usize) -> bool + Copy,
+) -> Option<(usize, f64)> {
+    if has_nan(squares) {
+        return first_nearest_reference(squares, allowed);
+    }
+    first_at_distance_of(squares, allowed, least_square(squares, allowed))
+}
+
+/// A group of neurons (the proud ones, or the others) as an additive mask: 0 for a member,
+/// +∞ for a neuron outside. s + 0 is s (squares are never −0) and s + ∞ is ∞, so the searches
+/// over a group are plain minima and comparisons, which compile without branches.
+pub(crate) fn group_mask(members: &[bool], member: bool, out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(
+        members
+            .iter()
+            .map(|&m| if m == member { 0.0 } else { f64::INFINITY }),
+    );
+}
+
+/// The least of `squares[j] + mask[j]`: the least square in the group (+∞ when empty). NaN
+/// squares are passed over (the callers have checked there are none).
+#[inline(always)]
+fn least_in_group(squares: &[f64], mask: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; 4];
+    let mut pairs = squares.chunks_exact(4).zip(mask.chunks_exact(4));
+    for (s, m) in pairs.by_ref() {
+        for i in 0..4 {
+            let v = s[i] + m[i];
+            lanes[i] = if v < lanes[i] { v } else { lanes[i] };
+        }
+    }
+    let done = squares.len() / 4 * 4;
+    for (i, (&s, &m)) in squares[done..].iter().zip(&mask[done..]).enumerate() {
+        let v = s + m;
+        lanes[i] = if v < lanes[i] { v } else { lanes[i] };
+    }
+    let (a, b) = (lanes[0].min(lanes[1]), lanes[2].min(lanes[3]));
+    a.min(b)
+}
+
+/// [`first_at_distance_of`] for a group given by its mask.
+#[inline(always)]
+fn first_in_group_at(squares: &[f64], mask: &[f64], least: f64) -> Option<(usize, f64)> {
+    if least == f64::INFINITY {
+        // Every member at +∞ (or no member): the first member, as in the scan.
+        return mask
+            .iter()
+            .position(|&m| m == 0.0)
+            .map(|j| (j, f64::INFINITY));
+    }
+    let distance = least.sqrt();
+    let band = rounding_band(least);
+    if squares.len() > 64 {
+        return squares
+            .iter()
+            .zip(mask)
+            .position(|(&s, &m)| s + m <= band && s.sqrt() == distance)
+            .map(|j| (j, distance));
+    }
+    // With `band` finite, s + m ≤ band says "a member within the band".
+    let mut candidates = squares
+        .iter()
+        .zip(mask)
+        .enumerate()
+        .fold(0u64, |set, (j, (&s, &m))| {
+            set | (u64::from(s + m <= band) << j)
+        });
+    // Almost always the first candidate is the least square itself.
+    while candidates != 0 {
+        let j = candidates.trailing_zeros() as usize;
+        let s = squares[j];
+        if s == least || s.sqrt() == distance {
+            return Some((j, distance));
+        }
+        candidates &= candidates - 1;
+    }
+    None
+}
+
+/// Eq. (17) (acceptance Θ) and eq. (18) (acceptance O): the nearest proud neuron whose distance
+/// is below `acceptance`, or else the nearest neuron that is not proud; as
+/// [`proud_or_free_reference`] decides. `proud_mask` and `free_mask` are [`group_mask`]s of
+/// `proud`.
+pub(crate) fn proud_or_free(
+    squares: &[f64],
+    proud: &[bool],
+    [proud_mask, free_mask]: [&[f64]; 2],
+    acceptance: f64,
+) -> Option<(usize, f64)> {
+    match (
+        <&[f64; 12]>::try_from(squares),
+        <&[f64; 12]>::try_from(proud_mask),
+        <&[f64; 12]>::try_from(free_mask),
+    ) {
+        // The thesis's columns: loops of known length, unrolled.
+        (Ok(s), Ok(p), Ok(f)) => proud_or_free_masked(s, proud, [p, f], acceptance),
+        _ => proud_or_free_masked(squares, proud, [proud_mask, free_mask], acceptance),
+    }
+}
+
+#[inline(always)]
+fn proud_or_free_masked(
+    squares: &[f64],
+    proud: &[bool],
+    [proud_mask, free_mask]: [&[f64]; 2],
+    acceptance: f64,
+) -> Option<(usize, f64)> {
+    if has_nan(squares) {
+        return proud_or_free_reference(squares, proud, acceptance);
+    }
+    let least_proud = least_in_group(squares, proud_mask);
+    // The nearest proud neuron's distance is below Θ exactly when some proud neuron's is.
+    if root_below(least_proud, acceptance) {
+        return first_in_group_at(squares, proud_mask, least_proud);
+    }
+    first_in_group_at(squares, free_mask, least_in_group(squares, free_mask))
+}
+
+/// `sqrt(square) < bound`, mostly without the root: a square clearly below or above the
+/// bound's square decides it (the relative band of 1e-14 is far wider than the rounding of the
+/// root and of the bound's square); only near the boundary is the root taken.
+#[inline]
+pub(crate) fn root_below(square: f64, bound: f64) -> bool {
+    if bound.is_nan() || bound <= 0.0 {
+        // A root is ≥ 0, never below 0 or below NaN.
+        return false;
+    }
+    let bound_sq = bound * bound;
+    if bound_sq.is_finite() && bound_sq > 1e-290 {
+        if square < bound_sq * (1.0 - 1e-14) {
+            return true;
+        }
+        if square > bound_sq * (1.0 + 1e-14) {
+            return false;
+        }
+    }
+    square.sqrt() < bound
+}
+
+/// Whether any square is NaN (only NaN inputs make one): then the searches take the
+/// reference path, whose `total_cmp` order places NaN.
+#[inline(always)]
+fn has_nan(squares: &[f64]) -> bool {
+    squares.iter().fold(false, |nan, s| nan | s.is_nan())
+}
+
+/// The definition: the distances' first minimum in index order under `total_cmp`.
+pub(crate) fn first_nearest_reference(
+    squares: &[f64],
+    allowed: impl Fn(usize) -> bool,
+) -> Option<(usize, f64)> {
+    let mut best: Option<(usize, f64)> = None;
+    for (j, &s) in squares.iter().enumerate() {
+        let d = s.sqrt();
+        if allowed(j) && best.is_none_or(|(_, b)| d.total_cmp(&b).is_lt()) {
+            best = Some((j, d));
+        }
+    }
+    best
+}
+
+/// The definition of eq. (17): the two searches as written.
+pub(crate) fn proud_or_free_reference(
+    squares: &[f64],
+    proud: &[bool],
+    acceptance: f64,
+) -> Option<(usize, f64)> {
+    first_nearest_reference(squares, |j| proud[j] && squares[j].sqrt() < acceptance)
+        .or_else(|| first_nearest_reference(squares, |j| !proud[j]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Squares built to collide: exact ties, neighbours a few ulps apart whose roots may round
+    /// together, zeros, subnormals, infinities and NaN.
+    fn square() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            (0usize..6).prop_map(|i| [0.0, 0.25, 0.5, 1.0, 2.0, f64::INFINITY][i]),
+            (0usize..4, 0u64..6).prop_map(|(base, ulps)| {
+                let b = [0.3f64, 1.7, 4.0, 1e-300][base];
+                f64::from_bits(b.to_bits() + ulps)
+            }),
+            (1u64..50).prop_map(f64::from_bits),
+            0.0f64..3.0,
+            Just(f64::NAN),
+        ]
+    }
+
+    /// [`proud_or_free`] with the masks built from `proud`.
+    fn masked(squares: &[f64], proud: &[bool], acceptance: f64) -> Option<(usize, f64)> {
+        let (mut p, mut f) = (Vec::new(), Vec::new());
+        group_mask(proud, true, &mut p);
+        group_mask(proud, false, &mut f);
+        proud_or_free(squares, proud, [&p, &f], acceptance)
+    }
+
+    fn bits(found: Option<(usize, f64)>) -> Option<(usize, u64)> {
+        found.map(|(j, d)| (j, d.to_bits()))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4000))]
+
+        #[test]
+        fn the_search_on_squares_is_the_search_on_distances(
+            cells in proptest::collection::vec((square(), any::<bool>(), any::<bool>()), 0..20),
+            acceptance in prop_oneof![
+                Just(0.0), Just(0.5), Just(1.0), Just(f64::INFINITY), Just(f64::NAN),
+                0.0f64..2.0,
+            ],
+        ) {
+            let squares: Vec<f64> = cells.iter().map(|c| c.0).collect();
+            let proud: Vec<bool> = cells.iter().map(|c| c.1).collect();
+            let allowed: Vec<bool> = cells.iter().map(|c| c.2).collect();
+            let allow = |j: usize| allowed[j];
+            prop_assert_eq!(
+                bits(first_nearest(&squares, allow)),
+                bits(first_nearest_reference(&squares, allow))
+            );
+            prop_assert_eq!(
+                bits(first_nearest(&squares, |_| true)),
+                bits(first_nearest_reference(&squares, |_| true))
+            );
+            prop_assert_eq!(
+                bits(masked(&squares, &proud, acceptance)),
+                bits(proud_or_free_reference(&squares, &proud, acceptance))
+            );
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn root_below_is_the_comparison_of_the_root(
+            square in prop_oneof![square(), 0.0f64..1e300],
+            bound in prop_oneof![
+                square().prop_map(f64::sqrt),
+                any::<f64>(),
+                0.0f64..3.0,
+            ],
+            nudge in -3i64..4,
+        ) {
+            prop_assert_eq!(root_below(square, bound), square.sqrt() < bound);
+            // Squares a few ulps around the bound's square.
+            let near = f64::from_bits((bound * bound).to_bits().wrapping_add_signed(nudge));
+            prop_assert_eq!(root_below(near, bound), near.sqrt() < bound);
+        }
+    }
+
+    #[test]
+    fn a_larger_square_with_the_same_root_and_a_lower_index_wins() {
+        // Two squares one ulp apart whose roots round to the same double.
+        let small = 1.0f64;
+        let large = f64::from_bits(small.to_bits() + 1);
+        assert_eq!(small.sqrt(), large.sqrt());
+        let squares = [large, small];
+        assert_eq!(first_nearest(&squares, |_| true), Some((0, small.sqrt())));
+        assert_eq!(
+            masked(&squares, &[true, true], 2.0),
+            Some((0, small.sqrt()))
+        );
+    }
+
+    #[test]
+    fn nothing_allowed_is_no_winner_and_all_infinite_is_the_first() {
+        let squares = [f64::INFINITY, f64::INFINITY, 1.0];
+        assert_eq!(first_nearest(&squares, |_| false), None);
+        assert_eq!(first_nearest(&squares, |j| j < 2), Some((0, f64::INFINITY)));
+        assert_eq!(masked(&squares, &[true, true, true], 0.5), None);
+        assert_eq!(
+            masked(&squares, &[false, false, true], 0.5),
+            Some((0, f64::INFINITY))
+        );
+    }
+}
