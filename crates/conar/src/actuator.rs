@@ -18,10 +18,23 @@ pub struct ActuatorNetwork {
     directions: Vec<f64>,
     /// y_j of the last reasoning (eq. 6), or the innate activation on a contact iteration.
     activation: Vec<f64>,
-    /// Whether every weight is finite with its sign bit clear ([`Self::reason_sparse`]'s
-    /// condition); `None` until checked, and again after each learning.
+    /// What [`Self::reason_sparse`] derives from the weights; `None` until built, and again
+    /// after each learning.
     #[serde(skip)]
-    weights_clear: Derived<Option<bool>>,
+    derived: Derived<Option<DerivedWeights>>,
+    /// The two partial sums of eq. (6) per neuron, AR's then RR's (reused buffers).
+    #[serde(skip)]
+    sums: Derived<Vec<f64>>,
+}
+
+/// The weights as the sparse reasoning reads them.
+#[derive(Clone, Debug)]
+struct DerivedWeights {
+    /// Whether every weight is finite with its sign bit clear (the sparse path's condition).
+    clear: bool,
+    /// w_ji transposed, `[input i][neuron j]`: one input's weights to every neuron side by
+    /// side, so that its terms are added to the r sums together.
+    by_input: Vec<f64>,
 }
 
 /// Eq. (7)'s constant weights: w_j = 15(2j − r)/r as printed, or the symmetric reading
@@ -70,7 +83,8 @@ impl ActuatorNetwork {
             weights: uniform_weights(neurons * inputs, [0.0, params.weight_init_max], rng),
             directions: direction_weights(neurons, params.max_turn_deg, params.output_weights),
             activation: vec![0.0; neurons],
-            weights_clear: Derived(None),
+            derived: Derived(None),
+            sums: Derived(Vec::new()),
         }
     }
 
@@ -111,11 +125,15 @@ impl ActuatorNetwork {
                 ok & (1.0f64.copysign(x) > 0.0) & (x <= f64::MAX)
             })
         };
-        let weights_clear = *self
-            .weights_clear
-            .0
-            .get_or_insert_with(|| clear(&self.weights));
-        if !(weights_clear && clear(ar) && clear(rr)) {
+        let (neurons, inputs) = (self.neurons, self.inputs);
+        let weights = &self.weights;
+        let derived = self.derived.0.get_or_insert_with(|| DerivedWeights {
+            clear: clear(weights),
+            by_input: (0..inputs * neurons)
+                .map(|c| weights[(c % neurons) * inputs + c / neurons])
+                .collect(),
+        });
+        if !(derived.clear && clear(ar) && clear(rr)) {
             return false;
         }
         let mut nz = [0u16; MAX_INPUTS];
@@ -135,20 +153,30 @@ impl ActuatorNetwork {
             self.activation.fill(y);
             return true;
         }
-        let (nz_ar, nz_rr) = (&nz[..n_ar], &nz[n_ar..n]);
-        let inputs = self.inputs;
-        for j in 0..self.neurons {
-            let w = &self.weights[j * inputs..(j + 1) * inputs];
-            let mut s_ar = -0.0f64;
-            for &i in nz_ar {
-                s_ar += w[i as usize] * ar[i as usize];
+        // Each neuron's two sums run over its non-zero inputs in input order, as the dense
+        // sums do; the neurons' sums advance together, one input at a time.
+        let sums = &mut self.sums.0;
+        sums.clear();
+        sums.resize(2 * neurons, -0.0);
+        let (s_ar, s_rr) = sums.split_at_mut(neurons);
+        let by_input = &derived.by_input;
+        for &i in &nz[..n_ar] {
+            let (row, x) = (&by_input[i as usize * neurons..][..neurons], ar[i as usize]);
+            for (s, &w) in s_ar.iter_mut().zip(row) {
+                *s += w * x;
             }
-            let mut s_rr = -0.0f64;
-            for &i in nz_rr {
-                s_rr += w[i as usize] * rr[i as usize - q];
+        }
+        for &i in &nz[n_ar..n] {
+            let (row, x) = (
+                &by_input[i as usize * neurons..][..neurons],
+                rr[i as usize - q],
+            );
+            for (s, &w) in s_rr.iter_mut().zip(row) {
+                *s += w * x;
             }
-            let a = (s_ar + 0.0) + (s_rr + 0.0);
-            self.activation[j] = slope * a;
+        }
+        for ((y, &a), &r) in self.activation.iter_mut().zip(&*s_ar).zip(&*s_rr) {
+            *y = slope * ((a + 0.0) + (r + 0.0));
         }
         tanh_in_place(&mut self.activation);
         true
@@ -171,7 +199,7 @@ impl ActuatorNetwork {
     /// just that input (an index into AR's then RR's outputs) learns; the others count as zero.
     pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
         let q = ar.len();
-        self.weights_clear = Derived(None);
+        self.derived = Derived(None);
         for j in 0..self.neurons {
             let y = self.activation[j];
             let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];
@@ -219,6 +247,42 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+
+    proptest::proptest! {
+        /// The sparse path (transposed weights, zero inputs skipped, sums advanced together)
+        /// gives the dense eq. (6)'s bits, before and after a learning event.
+        #[test]
+        fn sparse_reasoning_is_the_dense_sum(
+            seed in proptest::prelude::any::<u64>(),
+            q in 1usize..24,
+            neurons in 2usize..40,
+            zero_share in 0.0f64..1.0,
+        ) {
+            use rand::Rng;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let params = ActuatorParams { neurons, ..ActuatorParams::default() };
+            let mut net = ActuatorNetwork::new(2 * q, &params, &mut rng);
+            let input = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+                (0..q)
+                    .map(|_| if rng.random::<f64>() < zero_share { 0.0 } else { rng.random() })
+                    .collect()
+            };
+            for round in 0..3 {
+                let (ar, rr) = (input(&mut rng), input(&mut rng));
+                net.reason(&ar, &rr, 2.5);
+                for j in 0..neurons {
+                    let w = net.weights_of(j);
+                    let a: f64 = w[..q].iter().zip(&ar).map(|(w, x)| w * x).sum::<f64>()
+                        + w[q..].iter().zip(&rr).map(|(w, x)| w * x).sum::<f64>();
+                    let dense = tanh(2.5 * a);
+                    proptest::prop_assert_eq!(net.activation()[j].to_bits(), dense.to_bits(),
+                        "round {} neuron {}", round, j);
+                }
+                net.drive_innate(3.0, neurons as f64 / 5.0);
+                net.learn(&ar, &rr, 0.5, None);
+            }
+        }
+    }
 
     #[test]
     fn direction_weights_printed_and_symmetric() {
