@@ -2,8 +2,8 @@
 //! output neuron (ch. 3.3, fig. 3.5).
 
 use crate::derived::Derived;
+use crate::elementary::{exp, tanh, tanh_in_place};
 use crate::params::{ActuatorParams, OutputWeights};
-use crate::tanh::{tanh, tanh_in_place};
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -18,18 +18,19 @@ pub struct ActuatorNetwork {
     directions: Vec<f64>,
     /// y_j of the last reasoning (eq. 6), or the innate activation on a contact iteration.
     activation: Vec<f64>,
-    /// What [`Self::reason_sparse`] derives from the weights; `None` until built, and again
-    /// after each learning.
+    /// What [`Self::reason_sparse`] derives from the weights.
     #[serde(skip)]
-    derived: Derived<Option<DerivedWeights>>,
+    derived: Derived<DerivedWeights>,
     /// The two partial sums of eq. (6) per neuron, AR's then RR's (reused buffers).
     #[serde(skip)]
     sums: Derived<Vec<f64>>,
 }
 
-/// The weights as the sparse reasoning reads them.
-#[derive(Clone, Debug)]
+/// The weights as the sparse reasoning reads them, rebuilt in place after each learning.
+#[derive(Clone, Debug, Default)]
 struct DerivedWeights {
+    /// Whether the fields below describe the current weights.
+    valid: bool,
     /// Whether every weight is finite with its sign bit clear (the sparse path's condition).
     clear: bool,
     /// w_ji transposed, `[input i][neuron j]`: one input's weights to every neuron side by
@@ -70,7 +71,7 @@ pub fn normalised_direction(activation: &[f64], directions: &[f64]) -> f64 {
 pub fn innate_activation(v: f64, sigma: f64, out: &mut [f64]) {
     for (index, y) in out.iter_mut().enumerate() {
         let d = (index + 1) as f64 - v;
-        *y = (-(d * d) / (2.0 * sigma * sigma)).exp();
+        *y = exp(-(d * d) / (2.0 * sigma * sigma));
     }
 }
 
@@ -83,13 +84,18 @@ impl ActuatorNetwork {
             weights: uniform_weights(neurons * inputs, [0.0, params.weight_init_max], rng),
             directions: direction_weights(neurons, params.max_turn_deg, params.output_weights),
             activation: vec![0.0; neurons],
-            derived: Derived(None),
-            sums: Derived(Vec::new()),
+            // Sized now, so that reasoning allocates nothing (after loading a state, the first
+            // reasoning sizes them).
+            derived: Derived(DerivedWeights {
+                by_input: Vec::with_capacity(neurons * inputs),
+                ..DerivedWeights::default()
+            }),
+            sums: Derived(Vec::with_capacity(2 * neurons)),
         }
     }
 
     /// Eq. (6): y_j = g(Σ_i x_ji w_ji) with g(a) = tanh(slope · a) (glibc's tanh, computed by
-    /// [`crate::tanh`]); then eq. (7). `ar` and `rr`
+    /// [`crate::elementary`]); then eq. (7). `ar` and `rr`
     /// are the second layer's outputs. Returns the direction adjustment in degrees.
     pub fn reason(&mut self, ar: &[f64], rr: &[f64], slope: f64) -> f64 {
         let q = ar.len();
@@ -126,13 +132,16 @@ impl ActuatorNetwork {
             })
         };
         let (neurons, inputs) = (self.neurons, self.inputs);
-        let weights = &self.weights;
-        let derived = self.derived.0.get_or_insert_with(|| DerivedWeights {
-            clear: clear(weights),
-            by_input: (0..inputs * neurons)
-                .map(|c| weights[(c % neurons) * inputs + c / neurons])
-                .collect(),
-        });
+        let derived = &mut self.derived.0;
+        if !derived.valid {
+            let weights = &self.weights;
+            derived.clear = clear(weights);
+            derived.by_input.clear();
+            derived.by_input.extend(
+                (0..inputs * neurons).map(|c| weights[(c % neurons) * inputs + c / neurons]),
+            );
+            derived.valid = true;
+        }
         if !(derived.clear && clear(ar) && clear(rr)) {
             return false;
         }
@@ -199,7 +208,7 @@ impl ActuatorNetwork {
     /// just that input (an index into AR's then RR's outputs) learns; the others count as zero.
     pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
         let q = ar.len();
-        self.derived = Derived(None);
+        self.derived.0.valid = false;
         for j in 0..self.neurons {
             let y = self.activation[j];
             let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];

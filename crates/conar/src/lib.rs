@@ -23,7 +23,7 @@
 
 // `deny`, not `forbid`: two calls are `unsafe`, each of a function compiled for an instruction
 // set extension after checking that the processor has it (the AVX distance kernel in
-// `column_weights`, the FMA tanh in `tanh`), and say so where they are allowed.
+// `column_weights`, the FMA tanh in `elementary`), and say so where they are allowed.
 #![deny(unsafe_code)]
 
 pub mod actuator;
@@ -32,6 +32,7 @@ pub mod color;
 mod column_weights;
 pub mod controller;
 mod derived;
+pub mod elementary;
 pub mod innate;
 pub mod introspection;
 pub mod monotony;
@@ -41,7 +42,6 @@ pub mod params;
 pub mod proximity;
 pub mod reasoning_control;
 pub mod state;
-pub mod tanh;
 pub mod wiring;
 
 pub use controller::{Conar, ConarError, Diagnostics, LearningEvent, OutputSwitches};

@@ -8,6 +8,7 @@
 
 use crate::column_weights::ColumnWeights;
 use crate::derived::Derived;
+use crate::elementary::{exp, exp_in_place};
 use crate::nearest::{first_nearest, group_mask, proud_or_free};
 use crate::params::{ProximityModel, ProximityParams};
 use crate::wiring::uniform_weights;
@@ -21,7 +22,13 @@ use serde::{Deserialize, Serialize};
 /// as negative (docs/model.md).
 #[inline]
 pub fn modulator(distance: f64, dispersion: f64) -> f64 {
-    (-(distance * distance) / dispersion).exp()
+    exp(modulator_exponent(distance, dispersion))
+}
+
+/// −||x − w||² / ϕ, the exponent of eq. (16).
+#[inline]
+fn modulator_exponent(distance: f64, dispersion: f64) -> f64 {
+    -(distance * distance) / dispersion
 }
 
 /// The PI repertoire's weights, inner parameters and the result of the last reasoning.
@@ -107,27 +114,29 @@ impl ProximityIdentifier {
             &inputs[..self.columns * g],
             &mut self.squared_distance.0,
         );
-        for k in 0..self.columns {
-            let (winner, output) = match params.model {
-                ProximityModel::Chapter3 => {
-                    let winner = self.nearest(k, |_| true);
-                    (
-                        winner.map(|(j, _)| j),
-                        winner.map_or(0.0, |(j, _)| self.potential[k * self.neurons + j]),
-                    )
+        match params.model {
+            ProximityModel::Chapter3 => {
+                for k in 0..self.columns {
+                    let winner = self.nearest(k, |_| true).map(|(j, _)| j);
+                    self.winner[k] = winner;
+                    self.output[k] = winner.map_or(0.0, |j| self.potential[k * l + j]);
+                    if update_activity {
+                        self.update_activity(k, params);
+                    }
                 }
-                ProximityModel::Chapter4 => {
+            }
+            ProximityModel::Chapter4 => {
+                // The winners first, with the modulator's exponents; then every exponential in
+                // one call (compiled for FMA); then eq. (15)'s outputs.
+                for k in 0..self.columns {
                     let winner = self.winner_with_acceptance(k, acceptance, params.proud_neurons);
-                    let output = winner.map_or(0.0, |(j, distance)| {
-                        self.potential[k * self.neurons + j] * modulator(distance, dispersion)
-                    });
-                    (winner.map(|(j, _)| j), output)
+                    self.winner[k] = winner.map(|(j, _)| j);
+                    self.output[k] = winner.map_or(0.0, |(_, d)| modulator_exponent(d, dispersion));
                 }
-            };
-            self.winner[k] = winner;
-            self.output[k] = output;
-            if update_activity && params.model == ProximityModel::Chapter3 {
-                self.update_activity(k, params);
+                exp_in_place(&mut self.output);
+                for (k, (y, winner)) in self.output.iter_mut().zip(&self.winner).enumerate() {
+                    *y = winner.map_or(0.0, |j| self.potential[k * l + j] * *y);
+                }
             }
         }
     }
@@ -238,7 +247,7 @@ impl ProximityIdentifier {
         for j in 0..self.neurons {
             let cell = column * self.neurons + j;
             let offset = winner as f64 - j as f64;
-            let h = (-(offset * offset) / l).exp();
+            let h = exp(-(offset * offset) / l);
             self.weights
                 .update_neuron(cell, self.neurons, self.inputs, |i, w| {
                     *w += eta * h * (x[i] - *w)

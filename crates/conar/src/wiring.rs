@@ -6,6 +6,7 @@
 //! probability ∝ exp(−(i − c_k)² / (2 s²)), s = spread·m/q, once, at construction. All neurons of
 //! a column share the group, since eq. (2) compares one input vector with every neuron's weights.
 
+use crate::elementary::exp;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +36,7 @@ impl ColumnWiring {
             let centre = column_centre(k, sensors, columns);
             for (i, w) in weights.iter_mut().enumerate() {
                 let d = i as f64 - centre;
-                *w = (-d * d / (2.0 * s * s)).exp();
+                *w = exp(-d * d / (2.0 * s * s));
             }
             let start = groups.len();
             for _ in 0..per_column {
