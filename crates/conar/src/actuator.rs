@@ -26,6 +26,13 @@ pub struct ActuatorNetwork {
     sums: Derived<Vec<f64>>,
 }
 
+/// Finite with its sign bit clear (1 with the sign of v is +1; NaN fails `<=`): the sparse
+/// reasoning's condition on every weight and input.
+#[inline(always)]
+fn is_clear(v: f64) -> bool {
+    (1.0f64.copysign(v) > 0.0) & (v <= f64::MAX)
+}
+
 /// The weights as the sparse reasoning reads them, rebuilt in place after each learning.
 #[derive(Clone, Debug, Default)]
 struct DerivedWeights {
@@ -124,13 +131,8 @@ impl ActuatorNetwork {
         if rr.len() != q || self.inputs != 2 * q || self.inputs > MAX_INPUTS {
             return false;
         }
-        // Sign bit clear (1 with the sign of v is +1) and finite (NaN fails `<=`), in a form the
-        // compiler vectorises.
-        let clear = |v: &[f64]| {
-            v.iter().fold(true, |ok, &x| {
-                ok & (1.0f64.copysign(x) > 0.0) & (x <= f64::MAX)
-            })
-        };
+        // In a form the compiler vectorises.
+        let clear = |v: &[f64]| v.iter().fold(true, |ok, &x| ok & is_clear(x));
         let (neurons, inputs) = (self.neurons, self.inputs);
         let derived = &mut self.derived.0;
         if !derived.valid {
@@ -208,18 +210,27 @@ impl ActuatorNetwork {
     /// just that input (an index into AR's then RR's outputs) learns; the others count as zero.
     pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
         let q = ar.len();
-        self.derived.0.valid = false;
-        for j in 0..self.neurons {
+        let (neurons, inputs) = (self.neurons, self.inputs);
+        let derived = &mut self.derived.0;
+        // The transposed copy follows the weights it is built from; the "all clear" flag stays
+        // exact while every new weight is clear too, and is rebuilt otherwise.
+        let mut still_clear = derived.valid && derived.clear;
+        for j in 0..neurons {
             let y = self.activation[j];
-            let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];
+            let w = &mut self.weights[j * inputs..(j + 1) * inputs];
             for (i, w) in w.iter_mut().enumerate() {
                 if only.is_some_and(|k| k != i) {
                     continue;
                 }
                 let x = if i < q { ar[i] } else { rr[i - q] };
                 *w += rate * y * x * (1.0 - *w);
+                if still_clear {
+                    derived.by_input[i * neurons + j] = *w;
+                    still_clear = is_clear(*w);
+                }
             }
         }
+        derived.valid = still_clear;
     }
 
     /// Recomputes eq. (7)'s fixed directions after a parameter change.
@@ -266,6 +277,7 @@ mod tests {
             q in 1usize..24,
             neurons in 2usize..40,
             zero_share in 0.0f64..1.0,
+            only in proptest::option::of(0usize..48),
         ) {
             use rand::Rng;
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -288,7 +300,7 @@ mod tests {
                         "round {} neuron {}", round, j);
                 }
                 net.drive_innate(3.0, neurons as f64 / 5.0);
-                net.learn(&ar, &rr, 0.5, None);
+                net.learn(&ar, &rr, 0.5, only.map(|k| k % (2 * q)));
             }
         }
     }
