@@ -14,7 +14,9 @@
 /// e^x, bit for bit glibc's (see the module's documentation).
 #[inline]
 pub fn exp(x: f64) -> f64 {
-    exp_with(x, f64::mul_add)
+    let mut y = x;
+    exp_in_place(std::slice::from_mut(&mut y));
+    y
 }
 
 /// [`exp`] of every value, in place, compiled for FMA where the processor has it.
@@ -27,7 +29,7 @@ pub fn exp_in_place(values: &mut [f64]) {
         return unsafe { exp_in_place_fma(values) };
     }
     for y in values {
-        *y = exp(*y);
+        *y = exp_with(*y, f64::mul_add);
     }
 }
 
@@ -201,7 +203,9 @@ const TINY: f64 = 1e-300;
 /// tanh(x), bit for bit glibc's (see the module's documentation).
 #[inline]
 pub fn tanh(x: f64) -> f64 {
-    tanh_with(x, f64::mul_add)
+    let mut y = x;
+    tanh_in_place(std::slice::from_mut(&mut y));
+    y
 }
 
 /// [`tanh`] of every value, in place: compiled for FMA where the processor has it, so that each
@@ -215,7 +219,7 @@ pub fn tanh_in_place(values: &mut [f64]) {
         return unsafe { tanh_in_place_fma(values) };
     }
     for y in values {
-        *y = tanh(*y);
+        *y = tanh_with(*y, f64::mul_add);
     }
 }
 

@@ -80,6 +80,20 @@ fn first_at_distance_of(
     None
 }
 
+/// Eq. (2): the first of the nearest neurons of a column and its distance, as
+/// [`first_nearest_reference`] finds them over every neuron.
+pub(crate) fn first_nearest_of_all(squares: &[f64]) -> Option<(usize, f64)> {
+    const EVERY_ONE_OF_12: [f64; 12] = [0.0; 12];
+    match <&[f64; 12]>::try_from(squares) {
+        Ok(twelve) if !has_nan(twelve) => first_in_group_at(
+            twelve,
+            &EVERY_ONE_OF_12,
+            least_in_group(twelve, &EVERY_ONE_OF_12),
+        ),
+        _ => first_nearest(squares, |_| true),
+    }
+}
+
 /// Eq. (2) / (8): the first of the nearest `allowed` neurons and its distance, as
 /// [`first_nearest_reference`] finds them (ties to the lowest index, `total_cmp` order).
 pub(crate) fn first_nearest(
@@ -309,6 +323,10 @@ mod tests {
             );
             prop_assert_eq!(
                 bits(first_nearest(&squares, |_| true)),
+                bits(first_nearest_reference(&squares, |_| true))
+            );
+            prop_assert_eq!(
+                bits(first_nearest_of_all(&squares)),
                 bits(first_nearest_reference(&squares, |_| true))
             );
             prop_assert_eq!(

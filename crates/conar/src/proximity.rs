@@ -9,7 +9,7 @@
 use crate::column_weights::ColumnWeights;
 use crate::derived::Derived;
 use crate::elementary::{exp, exp_in_place};
-use crate::nearest::{first_nearest, group_mask, proud_or_free};
+use crate::nearest::{first_nearest, first_nearest_of_all, group_mask, proud_or_free};
 use crate::params::{ProximityModel, ProximityParams};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -117,7 +117,7 @@ impl ProximityIdentifier {
         match params.model {
             ProximityModel::Chapter3 => {
                 for k in 0..self.columns {
-                    let winner = self.nearest(k, |_| true).map(|(j, _)| j);
+                    let winner = first_nearest_of_all(self.squares(k)).map(|(j, _)| j);
                     self.winner[k] = winner;
                     self.output[k] = winner.map_or(0.0, |j| self.potential[k * l + j]);
                     if update_activity {
@@ -166,7 +166,7 @@ impl ProximityIdentifier {
         proud_neurons: bool,
     ) -> Option<(usize, f64)> {
         if !proud_neurons {
-            return self.nearest(column, |_| true);
+            return first_nearest_of_all(self.squares(column));
         }
         let cells = column * self.neurons..(column + 1) * self.neurons;
         let [proud_mask, free_mask] = &self.group_masks.0;
@@ -188,15 +188,12 @@ impl ProximityIdentifier {
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
     fn update_activity(&mut self, column: usize, params: &ProximityParams) {
         let [lo, hi] = params.activity_bounds;
-        for j in 0..self.neurons {
-            let cell = column * self.neurons + j;
-            let e = self.activity[cell];
-            let e = if self.winner[column] == Some(j) {
-                e + params.activity_gain * e
-            } else {
-                e - params.activity_loss * e
-            };
-            self.activity[cell] = e.clamp(lo, hi);
+        let winner = self.winner[column].unwrap_or(usize::MAX);
+        let cells = column * self.neurons..(column + 1) * self.neurons;
+        for (j, e) in self.activity[cells].iter_mut().enumerate() {
+            let grown = *e + params.activity_gain * *e;
+            let decayed = *e - params.activity_loss * *e;
+            *e = (if j == winner { grown } else { decayed }).clamp(lo, hi);
         }
     }
 

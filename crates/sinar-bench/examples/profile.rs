@@ -1,5 +1,6 @@
 //! A fixed workload for `valgrind --tool=callgrind` (instruction counts compare before/after
-//! without timing noise): `profile [loop|world|controller] [iterations] [robots]` in `diverse`.
+//! without timing noise): `profile [loop|world|controller] [iterations] [robots] [variant]` in
+//! `diverse` (the variant of the `controller` workload; `full` by default).
 
 use sinar_bench::{load_env, loop_setup, run_loop, turning_pattern};
 use sinar_proto::{Command, Controller};
@@ -22,9 +23,14 @@ fn main() {
         }
         "controller" => {
             let frames = sinar_bench::record_frames(&env, 2000);
+            let variant: conar::Variant = args
+                .get(4)
+                .map_or(Ok(conar::Variant::Full), |v| v.parse())
+                .expect("a variant: original, punishment or full");
+            let mut brain = conar::Conar::new(conar::ConarParams::for_variant(variant), 3).unwrap();
             let mut sink = 0.0;
             for i in 0..n as usize {
-                sink += brains[0].step(&frames[i % frames.len()]).direction_deg;
+                sink += brain.step(&frames[i % frames.len()]).direction_deg;
             }
             println!("{sink}");
         }
