@@ -208,26 +208,128 @@ pub fn tanh(x: f64) -> f64 {
     y
 }
 
-/// [`tanh`] of every value, in place: compiled for FMA where the processor has it, so that each
-/// fused multiply-add is one instruction rather than a call.
+/// [`tanh`] of every value, in place: compiled for AVX2 and FMA where the processor has them,
+/// so that each fused multiply-add is one instruction rather than a call and four values are
+/// computed at once.
 pub fn tanh_in_place(values: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the one requirement of calling an `fma` function is a processor with FMA,
-        // checked just above.
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the one requirement of calling an `avx2,fma` function is a processor with
+        // both, checked just above.
         #[allow(unsafe_code)]
-        return unsafe { tanh_in_place_fma(values) };
+        return unsafe { tanh_in_place_avx2_fma(values) };
     }
-    for y in values {
-        *y = tanh_with(*y, f64::mul_add);
-    }
+    tanh_all(values, f64::mul_add);
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-fn tanh_in_place_fma(values: &mut [f64]) {
-    for y in values {
-        *y = tanh_with(*y, f64::mul_add);
+#[target_feature(enable = "avx2,fma")]
+fn tanh_in_place_avx2_fma(values: &mut [f64]) {
+    tanh_all(values, f64::mul_add);
+}
+
+/// [`tanh_with`] of every value: without branches on the data when every value is finite (the
+/// loop then compiles to vector instructions), one by one otherwise.
+#[inline(always)]
+fn tanh_all(values: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64 + Copy) {
+    if values.iter().fold(true, |finite, y| finite & y.is_finite()) {
+        // Eight at a time: two vectors' dependency chains (long: divisions and a chain of
+        // fused multiply-adds) interleaved.
+        let mut eights = values.chunks_exact_mut(8);
+        for eight in eights.by_ref() {
+            for y in eight {
+                *y = tanh_of_finite(*y, fma);
+            }
+        }
+        for y in eights.into_remainder() {
+            *y = tanh_of_finite(*y, fma);
+        }
+    } else {
+        for y in values {
+            *y = tanh_with(*y, fma);
+        }
+    }
+}
+
+/// [`tanh_with`] for a finite `x`, every branch of it and of expm1 computed and the one that
+/// applies selected: the same operations on the same operands for the selected one, so the
+/// same bits (tested against [`tanh_with`] over every branch).
+#[inline(always)]
+fn tanh_of_finite(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
+    let ix = ((x.to_bits() >> 32) as u32) & 0x7fff_ffff;
+    let a = x.abs();
+    // tanh's branches: |x| ≥ 1 takes expm1(2|x|), below it expm1(−2|x|).
+    let large = ix >= 0x3ff0_0000;
+    let y = if large { 2.0 * a } else { -2.0 * a };
+    // expm1's reduction, y = k ln2 + r (c: r's rounding). |y| ≥ 2⁻⁵⁴ here, and y < 44.
+    let hy = ((y.to_bits() >> 32) as u32) & 0x7fff_ffff;
+    let negative_y = !large;
+    let half = if negative_y { -0.5 } else { 0.5 };
+    let k_general = (INV_LN2 * y + half) as i32;
+    let k_one = if negative_y { -1 } else { 1 };
+    let reduced = hy > 0x3fd6_2e42;
+    let k = if !reduced {
+        0
+    } else if hy <= 0x3ff0_a2b1 {
+        k_one
+    } else {
+        k_general
+    };
+    // For k = ±1 glibc's x ∓ ln2_hi and ±ln2_lo are what these give with t = ±1, exactly.
+    let t = f64::from(k);
+    let hi = fma(-t, LN2_HI, y);
+    let lo = t * LN2_LO;
+    let r_reduced = hi - lo;
+    let c_reduced = (hi - r_reduced) - lo;
+    let (r, c) = if reduced {
+        (r_reduced, c_reduced)
+    } else {
+        (y, 0.0)
+    };
+    // The rational approximation, as in `expm1`.
+    let hfx = 0.5 * r;
+    let hxs = r * hfx;
+    let r2 = fma(hxs, Q3, Q2);
+    let r3 = fma(hxs, Q5, Q4);
+    let h2 = hxs * hxs;
+    let r1 = fma(hxs, Q1, 1.0);
+    let h4 = h2 * h2;
+    let r1 = fma(h4, r3, fma(h2, r2, r1));
+    let tt = fma(-r1, hfx, 3.0);
+    let e = ((r1 - tt) / fma(-r, tt, 6.0)) * hxs;
+    // expm1's reconstructions; k = 1 does not occur (y ≥ 2 when y > 0).
+    let at_zero = r - fma(e, r, -hxs);
+    let e = fma(e - c, r, -c) - hxs;
+    let at_minus_one = fma(r - e, 0.5, -0.5);
+    let far = scale(1.0 - (e - r), k) - 1.0;
+    let near_power = f64::from_bits(
+        u64::from(0x3ff0_0000u32.wrapping_sub(0x0020_0000u32.wrapping_shr(k as u32))) << 32,
+    );
+    let below_20 = scale(near_power - (e - r), k);
+    let power = f64::from_bits(u64::from(0x3ffu32.wrapping_sub(k as u32).wrapping_shl(20)) << 32);
+    let from_20 = scale((r - (e + power)) + 1.0, k);
+    let expm1 = if k == 0 {
+        at_zero
+    } else if k == -1 {
+        at_minus_one
+    } else if !(-1..=56).contains(&k) {
+        far
+    } else if k < 20 {
+        below_20
+    } else {
+        from_20
+    };
+    // 1 − 2/(t + 2) or −t/(t + 2): one division for either.
+    let quotient = (if large { 2.0 } else { -expm1 }) / (expm1 + 2.0);
+    let z = if large { 1.0 - quotient } else { quotient };
+    // tanh's own special cases.
+    let z = if ix >= 0x4036_0000 { 1.0 - TINY } else { z };
+    let z = if x.is_sign_negative() { -z } else { z };
+    if ix < 0x3c80_0000 {
+        // |x| < 2⁻⁵⁵, ±0 included: x(1 + x) is x at ±0.
+        x * (1.0 + x)
+    } else {
+        z
     }
 }
 
@@ -655,6 +757,14 @@ mod tests {
             check(uniform);
             check(sign * magnitude);
             batch.extend([uniform, sign * magnitude]);
+        }
+        // The branch-free form gives the scalar form's bits, everywhere (±0 included).
+        for &x in batch
+            .iter()
+            .chain(&[0.0, -0.0, 21.99, 22.0, -22.5, 1e300, -1e-320])
+        {
+            let (lanes, scalar) = (tanh_of_finite(x, f64::mul_add), tanh_with(x, f64::mul_add));
+            assert_eq!(lanes.to_bits(), scalar.to_bits(), "tanh_of_finite({x:e})");
         }
         // The batch form (compiled for FMA where there is FMA) gives the same bits.
         let mut ours = batch.clone();
