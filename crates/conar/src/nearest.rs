@@ -178,6 +178,184 @@ fn first_in_group_at(squares: &[f64], mask: &[f64], least: f64) -> Option<(usize
     None
 }
 
+/// Eq. (17) for every column of `neurons` neurons at once: `winners[k]` is [`proud_or_free`] of
+/// column k, and `distances[k]` its winner's distance (0 without a winner). The thesis's columns
+/// of 12 are searched in 4-wide AVX registers where the processor has them: the same search
+/// (the least square of the group, the band, the first candidate whose root is the distance),
+/// so the same answer, without the scalar code's branches on the data.
+pub(crate) fn proud_or_free_columns(
+    squares: &[f64],
+    proud: &[bool],
+    masks: [&[f64]; 2],
+    neurons: usize,
+    acceptance: f64,
+    winners: &mut [Option<usize>],
+    distances: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if neurons == 12 && std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the one requirement of calling an `avx` function is a processor with AVX,
+        // checked just above.
+        #[allow(unsafe_code)]
+        return unsafe {
+            avx::proud_or_free_columns_of_12(squares, proud, masks, acceptance, winners, distances)
+        };
+    }
+    let [proud_mask, free_mask] = masks;
+    for (k, (winner, distance)) in winners.iter_mut().zip(distances.iter_mut()).enumerate() {
+        let cells = k * neurons..(k + 1) * neurons;
+        let found = proud_or_free(
+            &squares[cells.clone()],
+            &proud[cells.clone()],
+            [&proud_mask[cells.clone()], &free_mask[cells]],
+            acceptance,
+        );
+        *winner = found.map(|(j, _)| j);
+        *distance = found.map_or(0.0, |(_, d)| d);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{proud_or_free_reference, root_below, rounding_band};
+    use std::arch::x86_64::{
+        __m256d, _CMP_EQ_OQ, _CMP_LE_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_cmp_pd,
+        _mm256_cvtsd_f64, _mm256_min_pd, _mm256_movemask_pd, _mm256_permute_pd,
+        _mm256_permute2f128_pd, _mm256_set_pd, _mm256_set1_pd,
+    };
+
+    /// A column of 12 in three registers of four.
+    type Column = [__m256d; 3];
+
+    #[target_feature(enable = "avx")]
+    pub(super) fn proud_or_free_columns_of_12(
+        squares: &[f64],
+        proud: &[bool],
+        [proud_mask, free_mask]: [&[f64]; 2],
+        acceptance: f64,
+        winners: &mut [Option<usize>],
+        distances: &mut [f64],
+    ) {
+        let columns = squares
+            .chunks_exact(12)
+            .zip(proud.chunks_exact(12))
+            .zip(proud_mask.chunks_exact(12).zip(free_mask.chunks_exact(12)));
+        for (((s, p), (pm, fm)), (winner, distance)) in
+            columns.zip(winners.iter_mut().zip(distances.iter_mut()))
+        {
+            // References, not copies: a copy on the stack read back in pieces stalls.
+            let as_12 = |v| <&[f64; 12]>::try_from(v).expect("chunks of 12");
+            let found = column(as_12(s), p, as_12(pm), as_12(fm), acceptance);
+            *winner = found.map(|(j, _)| j);
+            *distance = found.map_or(0.0, |(_, d)| d);
+        }
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn load(v: &[f64; 12]) -> Column {
+        [
+            _mm256_set_pd(v[3], v[2], v[1], v[0]),
+            _mm256_set_pd(v[7], v[6], v[5], v[4]),
+            _mm256_set_pd(v[11], v[10], v[9], v[8]),
+        ]
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn add(a: Column, b: Column) -> Column {
+        [
+            _mm256_add_pd(a[0], b[0]),
+            _mm256_add_pd(a[1], b[1]),
+            _mm256_add_pd(a[2], b[2]),
+        ]
+    }
+
+    /// The least of the twelve (no NaN among them: any order gives it).
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn least(v: Column) -> f64 {
+        let m = _mm256_min_pd(_mm256_min_pd(v[0], v[1]), v[2]);
+        let m = _mm256_min_pd(m, _mm256_permute2f128_pd::<1>(m, m));
+        _mm256_cvtsd_f64(_mm256_min_pd(m, _mm256_permute_pd::<0b0101>(m)))
+    }
+
+    /// Bit j set where lane j is at most `bound` (ordered compare).
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn at_most(v: Column, bound: f64) -> u32 {
+        let b = _mm256_set1_pd(bound);
+        let m0 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(v[0], b)) as u32;
+        let m1 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(v[1], b)) as u32;
+        let m2 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(v[2], b)) as u32;
+        m0 | (m1 << 4) | (m2 << 8)
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn any_nan(v: Column) -> bool {
+        let n0 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_UNORD_Q>(v[0], v[0]));
+        let n1 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_UNORD_Q>(v[1], v[1]));
+        let n2 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_UNORD_Q>(v[2], v[2]));
+        (n0 | n1 | n2) != 0
+    }
+
+    /// [`super::proud_or_free`] of one column of 12.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn column(
+        squares: &[f64; 12],
+        proud: &[bool],
+        proud_mask: &[f64; 12],
+        free_mask: &[f64; 12],
+        acceptance: f64,
+    ) -> Option<(usize, f64)> {
+        let s = load(squares);
+        if any_nan(s) {
+            return proud_or_free_reference(squares, proud, acceptance);
+        }
+        let (in_proud, proud_mask) = (add(s, load(proud_mask)), load(proud_mask));
+        let least_proud = least(in_proud);
+        if root_below(least_proud, acceptance) {
+            return first_at(squares, in_proud, proud_mask, least_proud);
+        }
+        let (in_free, free_mask) = (add(s, load(free_mask)), load(free_mask));
+        first_at(squares, in_free, free_mask, least(in_free))
+    }
+
+    /// The first member whose distance is sqrt(`least`) (`masked`: squares plus the group's
+    /// mask), as [`super::first_in_group_at`] finds it.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn first_at(
+        squares: &[f64; 12],
+        masked: Column,
+        mask: Column,
+        least: f64,
+    ) -> Option<(usize, f64)> {
+        if least == f64::INFINITY {
+            // Every member at +∞ (or no member): the first member.
+            let zero = _mm256_set1_pd(0.0);
+            let m0 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(mask[0], zero)) as u32;
+            let m1 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(mask[1], zero)) as u32;
+            let m2 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(mask[2], zero)) as u32;
+            let members = m0 | (m1 << 4) | (m2 << 8);
+            return (members != 0).then(|| (members.trailing_zeros() as usize, f64::INFINITY));
+        }
+        let distance = least.sqrt();
+        let mut candidates = at_most(masked, rounding_band(least));
+        while candidates != 0 {
+            let j = candidates.trailing_zeros() as usize;
+            let s = squares[j];
+            if s == least || s.sqrt() == distance {
+                return Some((j, distance));
+            }
+            candidates &= candidates - 1;
+        }
+        None
+    }
+}
+
 /// Eq. (17) (acceptance Θ) and eq. (18) (acceptance O): the nearest proud neuron whose distance
 /// is below `acceptance`, or else the nearest neuron that is not proud; as
 /// [`proud_or_free_reference`] decides. `proud_mask` and `free_mask` are [`group_mask`]s of
@@ -333,6 +511,29 @@ mod tests {
                 bits(masked(&squares, &proud, acceptance)),
                 bits(proud_or_free_reference(&squares, &proud, acceptance))
             );
+        }
+
+        /// The search of every column at once (AVX for columns of 12) is the search of each.
+        #[test]
+        fn the_search_of_all_columns_is_the_search_of_each(
+            cells in proptest::collection::vec((square(), any::<bool>()), 36),
+            neurons in prop_oneof![Just(12usize), Just(6), Just(4)],
+            acceptance in prop_oneof![Just(0.0), Just(0.5), Just(f64::INFINITY), 0.0f64..2.0],
+        ) {
+            let squares: Vec<f64> = cells.iter().map(|c| c.0).collect();
+            let proud: Vec<bool> = cells.iter().map(|c| c.1).collect();
+            let (mut p, mut f) = (Vec::new(), Vec::new());
+            group_mask(&proud, true, &mut p);
+            group_mask(&proud, false, &mut f);
+            let columns = 36 / neurons;
+            let (mut winners, mut distances) = (vec![None; columns], vec![0.0; columns]);
+            proud_or_free_columns(&squares, &proud, [&p, &f], neurons, acceptance, &mut winners, &mut distances);
+            for k in 0..columns {
+                let cells = k * neurons..(k + 1) * neurons;
+                let each = proud_or_free_reference(&squares[cells.clone()], &proud[cells], acceptance);
+                prop_assert_eq!(winners[k], each.map(|(j, _)| j), "column {}", k);
+                prop_assert_eq!(distances[k].to_bits(), each.map_or(0.0, |(_, d)| d).to_bits());
+            }
         }
     }
 

@@ -9,7 +9,9 @@
 use crate::column_weights::ColumnWeights;
 use crate::derived::Derived;
 use crate::elementary::{exp, exp_in_place};
-use crate::nearest::{first_nearest, first_nearest_of_all, group_mask, proud_or_free};
+use crate::nearest::{
+    first_nearest, first_nearest_of_all, group_mask, proud_or_free, proud_or_free_columns,
+};
 use crate::params::{ProximityModel, ProximityParams};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -126,12 +128,29 @@ impl ProximityIdentifier {
                 }
             }
             ProximityModel::Chapter4 => {
-                // The winners first, with the modulator's exponents; then every exponential in
-                // one call (compiled for FMA); then eq. (15)'s outputs.
-                for k in 0..self.columns {
-                    let winner = self.winner_with_acceptance(k, acceptance, params.proud_neurons);
-                    self.winner[k] = winner.map(|(j, _)| j);
-                    self.output[k] = winner.map_or(0.0, |(_, d)| modulator_exponent(d, dispersion));
+                // Every column's winner and its distance first (the distances in `output`);
+                // then the modulator's exponents, every exponential in one call (compiled for
+                // FMA), and eq. (15)'s outputs.
+                if params.proud_neurons {
+                    let [proud_mask, free_mask] = &self.group_masks.0;
+                    proud_or_free_columns(
+                        &self.squared_distance.0,
+                        &self.proud,
+                        [proud_mask, free_mask],
+                        l,
+                        acceptance,
+                        &mut self.winner,
+                        &mut self.output,
+                    );
+                } else {
+                    for k in 0..self.columns {
+                        let winner = first_nearest_of_all(self.squares(k));
+                        self.winner[k] = winner.map(|(j, _)| j);
+                        self.output[k] = winner.map_or(0.0, |(_, d)| d);
+                    }
+                }
+                for y in &mut self.output {
+                    *y = modulator_exponent(*y, dispersion);
                 }
                 exp_in_place(&mut self.output);
                 for (k, (y, winner)) in self.output.iter_mut().zip(&self.winner).enumerate() {
