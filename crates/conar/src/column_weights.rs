@@ -149,7 +149,7 @@ impl ColumnWeights {
             }
             return columns_of_12(by_input, memo, inputs, x, out);
         }
-        each_changed_column::<0>(by_input, memo, neurons, inputs, x, out);
+        each_changed_column::<0, 0>(by_input, memo, neurons, inputs, x, out);
     }
 
     /// Whether column `column`'s distances were computed by the last
@@ -170,10 +170,12 @@ impl Memo {
 }
 
 /// Computes the distances of every column whose inputs changed, or whose weights did: with the
-/// kernel for `L` neurons, or for any number when `L` is 0. (No closure: everything here must
-/// inline into [`columns_of_12_avx`] to be compiled for AVX.)
+/// kernel for `L` neurons, or for any number when `L` is 0; with `G` inputs known at compile
+/// time (the loops over them unrolled, the memo copied without a call), or any number when `G`
+/// is 0. (No closure: everything here must inline into [`columns_of_12_avx`] to be compiled
+/// for AVX.)
 #[inline(always)]
-fn each_changed_column<const L: usize>(
+fn each_changed_column<const L: usize, const G: usize>(
     by_input: &[f64],
     memo: &mut Memo,
     neurons: usize,
@@ -181,6 +183,8 @@ fn each_changed_column<const L: usize>(
     x: &[f64],
     out: &mut [f64],
 ) {
+    debug_assert!(G == 0 || G == inputs);
+    let inputs = if G > 0 { G } else { inputs };
     let columns = memo
         .inputs
         .chunks_exact_mut(inputs)
@@ -210,10 +214,15 @@ fn each_changed_column<const L: usize>(
     }
 }
 
-/// Inlined into [`columns_of_12_avx`], so compiled twice: for the baseline and for AVX.
+/// Inlined into [`columns_of_12_avx`], so compiled twice: for the baseline and for AVX. The
+/// thesis's 7 inputs per column get their own copy of the loop.
 #[inline(always)]
 fn columns_of_12(by_input: &[f64], memo: &mut Memo, inputs: usize, x: &[f64], out: &mut [f64]) {
-    each_changed_column::<12>(by_input, memo, 12, inputs, x, out);
+    if inputs == 7 {
+        each_changed_column::<12, 7>(by_input, memo, 12, inputs, x, out);
+    } else {
+        each_changed_column::<12, 0>(by_input, memo, 12, inputs, x, out);
+    }
 }
 
 /// [`columns_of_12`] compiled for AVX (the whole loop, so that the kernel is inlined into it).
@@ -283,7 +292,7 @@ mod tests {
                 &mut portable,
             );
             let mut generic = vec![0.0; columns * 12];
-            each_changed_column::<0>(
+            each_changed_column::<0, 0>(
                 &block,
                 &mut Memo::new(columns, inputs),
                 12,
