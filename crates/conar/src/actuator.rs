@@ -147,16 +147,18 @@ impl ActuatorNetwork {
         if !(derived.clear && clear(ar) && clear(rr)) {
             return false;
         }
-        let mut nz = [0u16; MAX_INPUTS];
-        let (mut n_ar, mut n) = (0, 0);
-        for (i, &x) in ar.iter().chain(rr).enumerate() {
-            if x != 0.0 {
-                nz[n] = i as u16;
-                n += 1;
-                if i < q {
-                    n_ar = n;
-                }
-            }
+        // The indices of the non-zero inputs, AR's then RR's, without a branch per input
+        // (which inputs are zero is data): each index is written, and kept by advancing.
+        let mut nz = [0u16; MAX_INPUTS + 1];
+        let mut n = 0;
+        for (i, &x) in ar.iter().enumerate() {
+            nz[n] = i as u16;
+            n += usize::from(x != 0.0);
+        }
+        let n_ar = n;
+        for (i, &x) in rr.iter().enumerate() {
+            nz[n] = (q + i) as u16;
+            n += usize::from(x != 0.0);
         }
         if n == 0 {
             // Every sum is +0: y_j = tanh(slope · (+0 + +0)) for all j.
