@@ -3,6 +3,7 @@
 use crate::actuator::ActuatorNetwork;
 use crate::association::{AssociationRepertoire, update_repulsion_activity};
 use crate::color::ColorIdentifier;
+use crate::derived::Derived;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
 use crate::monotony::{MonotonyDetector, recover_beta};
 use crate::params::{ActuatorLearningInputs, ConarParams};
@@ -115,6 +116,11 @@ pub struct Conar {
     /// Scratch: every column's input vector.
     pi_inputs: Vec<f64>,
     ci_inputs: Vec<f64>,
+    /// The colour readings (as bits) that `ci_inputs` was gathered from: colours change only
+    /// when a ray's object does, and an unchanged frame needs no new gathering. Empty until the
+    /// first step (and after loading a state).
+    #[serde(skip)]
+    gathered_colours: Derived<Vec<u64>>,
     /// Zero outputs fed downstream by a silenced PI.
     zeros: Vec<f64>,
 }
@@ -152,6 +158,7 @@ impl Conar {
             diagnostics: Diagnostics::default(),
             pi_inputs: vec![0.0; q * g],
             ci_inputs: vec![0.0; q * g],
+            gathered_colours: Derived(Vec::with_capacity(m)),
             zeros: vec![0.0; q],
             pi_wiring,
             ci_wiring,
@@ -176,7 +183,7 @@ impl Conar {
             &self.params.punishment,
         );
         self.pi_wiring.gather(&frame.distances, &mut self.pi_inputs);
-        self.ci_wiring.gather(&frame.colours, &mut self.ci_inputs);
+        self.gather_colours(&frame.colours);
         self.reason(true);
         self.learned_direction = self.actuator.direction();
         let mut command = Command::turn(self.learned_direction);
@@ -214,6 +221,22 @@ impl Conar {
         }
         self.direction = command.direction_deg;
         Ok(command)
+    }
+
+    /// CI's input vectors from the colour readings, unless they are the readings they were
+    /// last gathered from.
+    fn gather_colours(&mut self, colours: &[f64]) {
+        let last = &mut self.gathered_colours.0;
+        let same = last.len() == colours.len()
+            && last
+                .iter()
+                .zip(colours)
+                .fold(true, |same, (&bits, c)| same & (bits == c.to_bits()));
+        if !same {
+            self.ci_wiring.gather(colours, &mut self.ci_inputs);
+            last.clear();
+            last.extend(colours.iter().map(|c| c.to_bits()));
+        }
     }
 
     fn check(&self, frame: &SensorFrame) -> Result<(), ConarError> {
