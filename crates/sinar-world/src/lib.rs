@@ -17,6 +17,7 @@ mod fan;
 pub mod geometry;
 pub mod grid;
 mod motion;
+mod normal;
 pub mod palette;
 pub mod sensors;
 pub mod shapes;

@@ -5,6 +5,7 @@ use crate::fan::{FanScratch, RayFan, Viewpoint};
 use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
+use crate::normal::normal;
 use crate::palette::{OBSTACLE_HUE, ROBOT_HUE};
 use crate::sensors::{
     RayHit, RayReport, Space, body_ref, distance_reading, robots_within, sensor_for_bearing,
@@ -13,7 +14,6 @@ use crate::shapes::Shape;
 use crate::{CONTACT_EPS, Event, EventKind, ObjectRef, Pose, targets};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 use sinar_proto::{Command, Contact, ContactKind, SensorFrame};
 
@@ -144,7 +144,8 @@ pub struct World {
     grid: EdgeGrid,
     dynamic: Vec<usize>,
     rng: ChaCha8Rng,
-    noise: Option<Normal<f64>>,
+    /// The standard deviation of the sensor noise, when there is noise.
+    noise: Option<f64>,
     scratch: Shape,
     /// Reused list of the robots within ray reach of the one sensing (no allocation per step).
     near_scratch: Vec<usize>,
@@ -218,8 +219,7 @@ impl World {
             });
         }
         let robots_len = robots.len();
-        let noise = (params.noise_sigma > 0.0)
-            .then(|| Normal::new(0.0, params.noise_sigma).expect("sigma validated"));
+        let noise = (params.noise_sigma > 0.0).then_some(params.noise_sigma);
         let mut world = World {
             angles_deg: params.sensor_angles_deg(),
             fan: RayFan::new(
@@ -788,7 +788,7 @@ impl World {
                 // One noise draw per ray that hits, in ray order.
                 let (d, c) = match hit {
                     Some(h) => {
-                        let noise = noise.map_or(0.0, |n| n.sample(rng));
+                        let noise = noise.map_or(0.0, |sd| normal(rng, 0.0, sd));
                         (
                             distance_reading(h.distance, noise, radius, range),
                             h.hue / 360.0,
