@@ -7,7 +7,7 @@
 //! monotone, so the least distance is sqrt(least s_j); but two different squares can round to
 //! the same distance, and then the first of them wins even if its square is the larger. The
 //! fast search therefore finds the least square, takes its root d, and returns the first
-//! allowed neuron whose square is within the band that can round to d and whose root is d:
+//! neuron of the group whose square is within the band that can round to d and whose root is d:
 //! the same neuron and the same bits as the reference, for every input (tested below),
 //! with one or two square roots instead of one per neuron.
 
@@ -20,90 +20,25 @@ fn rounding_band(least: f64) -> f64 {
     least * (1.0 + 1e-14) + f64::MIN_POSITIVE
 }
 
-/// The least square among the `allowed` neurons (+∞ when none). Four running minima, for
-/// speed: the least of values without NaN is the same in any order. The thesis's columns of 12
-/// get a loop of known length, which the compiler unrolls.
-#[inline]
-fn least_square(squares: &[f64], allowed: impl Fn(usize) -> bool) -> f64 {
-    match <&[f64; 12]>::try_from(squares) {
-        Ok(twelve) => least_of_lanes(twelve, allowed),
-        Err(_) => least_of_lanes(squares, allowed),
-    }
-}
-
-#[inline(always)]
-fn least_of_lanes(squares: &[f64], allowed: impl Fn(usize) -> bool) -> f64 {
-    let mut lanes = [f64::INFINITY; 4];
-    for (j, &s) in squares.iter().enumerate() {
-        let lane = &mut lanes[j % 4];
-        *lane = if allowed(j) & (s < *lane) { s } else { *lane };
-    }
-    lanes[0].min(lanes[1]).min(lanes[2].min(lanes[3]))
-}
-
-/// The first allowed neuron whose distance is sqrt(`least`), with that distance; `least` is
-/// the least allowed square. `None` only when nothing is allowed.
-#[inline]
-fn first_at_distance_of(
-    squares: &[f64],
-    allowed: impl Fn(usize) -> bool,
-    least: f64,
-) -> Option<(usize, f64)> {
-    let distance = least.sqrt();
-    let band = rounding_band(least);
-    // The candidates as a bit set, without branches (which neuron is nearest is data).
-    let within_band = |squares: &[f64]| {
-        squares.iter().enumerate().fold(0u64, |set, (j, &s)| {
-            set | (u64::from(allowed(j) & (s <= band)) << j)
-        })
-    };
-    let mut candidates = match <&[f64; 12]>::try_from(squares) {
-        Ok(twelve) => within_band(twelve),
-        Err(_) if squares.len() <= 64 => within_band(squares),
-        Err(_) => {
-            return squares
-                .iter()
-                .enumerate()
-                .find(|&(j, &s)| allowed(j) && s <= band && s.sqrt() == distance)
-                .map(|(j, _)| (j, distance));
-        }
-    };
-    // Almost always the first candidate is the least square itself.
-    while candidates != 0 {
-        let j = candidates.trailing_zeros() as usize;
-        let s = squares[j];
-        if s == least || s.sqrt() == distance {
-            return Some((j, distance));
-        }
-        candidates &= candidates - 1;
-    }
-    None
-}
-
-/// Eq. (2): the first of the nearest neurons of a column and its distance, as
+/// Eq. (2) / (8): the first of the nearest neurons of a column and its distance, as
 /// [`first_nearest_reference`] finds them over every neuron.
 pub(crate) fn first_nearest_of_all(squares: &[f64]) -> Option<(usize, f64)> {
-    const EVERY_ONE_OF_12: [f64; 12] = [0.0; 12];
+    // Every neuron is a member: the mask is all zeros.
+    const EVERY_ONE: [f64; 64] = [0.0; 64];
+    if has_nan(squares) || squares.len() > EVERY_ONE.len() {
+        return first_nearest_reference(squares, |_| true);
+    }
     match <&[f64; 12]>::try_from(squares) {
-        Ok(twelve) if !has_nan(twelve) => first_in_group_at(
-            twelve,
-            &EVERY_ONE_OF_12,
-            least_in_group(twelve, &EVERY_ONE_OF_12),
-        ),
-        _ => first_nearest(squares, |_| true),
+        // The thesis's columns: loops of known length, unrolled.
+        Ok(twelve) => {
+            let every = &EVERY_ONE[..12];
+            first_in_group_at(twelve, every, least_in_group(twelve, every))
+        }
+        Err(_) => {
+            let every = &EVERY_ONE[..squares.len()];
+            first_in_group_at(squares, every, least_in_group(squares, every))
+        }
     }
-}
-
-/// Eq. (2) / (8): the first of the nearest `allowed` neurons and its distance, as
-/// [`first_nearest_reference`] finds them (ties to the lowest index, `total_cmp` order).
-pub(crate) fn first_nearest(
-    squares: &[f64],
-    allowed: impl Fn(usize) -> bool + Copy,
-) -> Option<(usize, f64)> {
-    if has_nan(squares) {
-        return first_nearest_reference(squares, allowed);
-    }
-    first_at_distance_of(squares, allowed, least_square(squares, allowed))
 }
 
 /// A group of neurons (the proud ones, or the others) as an additive mask: 0 for a member,
@@ -139,7 +74,8 @@ fn least_in_group(squares: &[f64], mask: &[f64]) -> f64 {
     a.min(b)
 }
 
-/// [`first_at_distance_of`] for a group given by its mask.
+/// The first member of the group (given by its mask) whose distance is sqrt(`least`), with that
+/// distance; `least` is the least square in the group. `None` only when the group is empty.
 #[inline(always)]
 fn first_in_group_at(squares: &[f64], mask: &[f64], least: f64) -> Option<(usize, f64)> {
     if least == f64::INFINITY {
@@ -485,7 +421,7 @@ mod tests {
 
         #[test]
         fn the_search_on_squares_is_the_search_on_distances(
-            cells in proptest::collection::vec((square(), any::<bool>(), any::<bool>()), 0..20),
+            cells in proptest::collection::vec((square(), any::<bool>()), 0..20),
             acceptance in prop_oneof![
                 Just(0.0), Just(0.5), Just(1.0), Just(f64::INFINITY), Just(f64::NAN),
                 0.0f64..2.0,
@@ -493,16 +429,6 @@ mod tests {
         ) {
             let squares: Vec<f64> = cells.iter().map(|c| c.0).collect();
             let proud: Vec<bool> = cells.iter().map(|c| c.1).collect();
-            let allowed: Vec<bool> = cells.iter().map(|c| c.2).collect();
-            let allow = |j: usize| allowed[j];
-            prop_assert_eq!(
-                bits(first_nearest(&squares, allow)),
-                bits(first_nearest_reference(&squares, allow))
-            );
-            prop_assert_eq!(
-                bits(first_nearest(&squares, |_| true)),
-                bits(first_nearest_reference(&squares, |_| true))
-            );
             prop_assert_eq!(
                 bits(first_nearest_of_all(&squares)),
                 bits(first_nearest_reference(&squares, |_| true))
@@ -562,7 +488,7 @@ mod tests {
         let large = f64::from_bits(small.to_bits() + 1);
         assert_eq!(small.sqrt(), large.sqrt());
         let squares = [large, small];
-        assert_eq!(first_nearest(&squares, |_| true), Some((0, small.sqrt())));
+        assert_eq!(first_nearest_of_all(&squares), Some((0, small.sqrt())));
         assert_eq!(
             masked(&squares, &[true, true], 2.0),
             Some((0, small.sqrt()))
@@ -572,8 +498,11 @@ mod tests {
     #[test]
     fn nothing_allowed_is_no_winner_and_all_infinite_is_the_first() {
         let squares = [f64::INFINITY, f64::INFINITY, 1.0];
-        assert_eq!(first_nearest(&squares, |_| false), None);
-        assert_eq!(first_nearest(&squares, |j| j < 2), Some((0, f64::INFINITY)));
+        assert_eq!(first_nearest_of_all(&[]), None);
+        assert_eq!(
+            first_nearest_of_all(&squares[..2]),
+            Some((0, f64::INFINITY))
+        );
         assert_eq!(masked(&squares, &[true, true, true], 0.5), None);
         assert_eq!(
             masked(&squares, &[false, false, true], 0.5),

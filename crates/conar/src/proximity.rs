@@ -9,9 +9,7 @@
 use crate::column_weights::ColumnWeights;
 use crate::derived::Derived;
 use crate::elementary::{exp, exp_in_place};
-use crate::nearest::{
-    first_nearest, first_nearest_of_all, group_mask, proud_or_free, proud_or_free_columns,
-};
+use crate::nearest::{first_nearest_of_all, group_mask, proud_or_free, proud_or_free_columns};
 use crate::params::{ProximityModel, ProximityParams};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -119,7 +117,7 @@ impl ProximityIdentifier {
         match params.model {
             ProximityModel::Chapter3 => {
                 for k in 0..self.columns {
-                    let winner = first_nearest_of_all(self.squares(k)).map(|(j, _)| j);
+                    let winner = self.nearest(k).map(|(j, _)| j);
                     self.winner[k] = winner;
                     self.output[k] = winner.map_or(0.0, |j| self.potential[k * l + j]);
                     if update_activity {
@@ -144,7 +142,7 @@ impl ProximityIdentifier {
                     );
                 } else {
                     for k in 0..self.columns {
-                        let winner = first_nearest_of_all(self.squares(k));
+                        let winner = self.nearest(k);
                         self.winner[k] = winner.map(|(j, _)| j);
                         self.output[k] = winner.map_or(0.0, |(_, d)| d);
                     }
@@ -165,14 +163,10 @@ impl ProximityIdentifier {
         &self.squared_distance.0[column * self.neurons..(column + 1) * self.neurons]
     }
 
-    /// Eq. (2) / (8): i^k = argmin_j ||x^k − w_j^k|| over the neurons `allowed` admits (ties go
-    /// to the lowest index), with its distance.
-    fn nearest(
-        &self,
-        column: usize,
-        allowed: impl Fn(usize) -> bool + Copy,
-    ) -> Option<(usize, f64)> {
-        first_nearest(self.squares(column), allowed)
+    /// Eq. (2) / (8): i^k = argmin_j ||x^k − w_j^k|| (ties go to the lowest index), with its
+    /// distance.
+    fn nearest(&self, column: usize) -> Option<(usize, f64)> {
+        first_nearest_of_all(self.squares(column))
     }
 
     /// Eq. (17) (reasoning, acceptance Θ) and eq. (18) (learning, acceptance O): the nearest
@@ -185,7 +179,7 @@ impl ProximityIdentifier {
         proud_neurons: bool,
     ) -> Option<(usize, f64)> {
         if !proud_neurons {
-            return first_nearest_of_all(self.squares(column));
+            return self.nearest(column);
         }
         let cells = column * self.neurons..(column + 1) * self.neurons;
         let [proud_mask, free_mask] = &self.group_masks.0;
@@ -229,7 +223,7 @@ impl ProximityIdentifier {
         let x = &inputs[x_start..x_start + self.inputs];
         match params.model {
             ProximityModel::Chapter3 => {
-                let (winner, _) = self.nearest(column, |_| true)?;
+                let (winner, _) = self.nearest(column)?;
                 self.learn_with_neighbourhood(column, winner, x, params);
                 Some(winner)
             }
@@ -242,7 +236,7 @@ impl ProximityIdentifier {
                         params.acceptance_learning,
                         params.proud_neurons,
                     )
-                    .or_else(|| self.nearest(column, |_| true))?;
+                    .or_else(|| self.nearest(column))?;
                 self.learn_proud(column, winner, x, params);
                 Some(winner)
             }
