@@ -85,7 +85,16 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
     let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, vec2(SIZE[0], SIZE[1]));
     let (mut work, mut ui, mut tess, mut uploads) = (vec![], vec![], vec![], vec![]);
     let mut load = (0, 0.0);
+    // The measured frames advance a fixed 500 iterations each, stepped here, with the app's own
+    // stepping held at 0 iterations per second (still running): how much of the floor changes
+    // per frame, and so what is uploaded, must not depend on how fast this machine steps.
+    h.state_mut().speed_max = false;
+    h.state_mut().speed_rate = 0.0;
     for _ in 0..30 {
+        let sim = h.state_mut().sim.as_mut().unwrap();
+        for _ in 0..500 {
+            sim.step_once();
+        }
         let t = Instant::now();
         h.step();
         let w = t.elapsed().as_secs_f64();
@@ -136,7 +145,7 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
     assert!(tess_ms < 8.0, "tessellation {tess_ms:.1} ms");
     assert!(ui_ms < 30.0, "building the UI {ui_ms:.1} ms");
     // Incremental: no full repaint (not even when a trail is halved at its cap), and only
-    // around what changed is uploaded (here some 500 iterations a frame per robot).
+    // around what changed is uploaded (here 500 iterations a frame).
     assert!(
         sim.robots.iter().all(|r| r.trail_halvings >= 1),
         "the trails were halved"
