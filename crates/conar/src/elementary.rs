@@ -14,30 +14,68 @@
 /// e^x, bit for bit glibc's (see the module's documentation).
 #[inline]
 pub fn exp(x: f64) -> f64 {
+    one(x, Function::Exp)
+}
+
+/// [`exp`] of every value, in place (see [`in_place`]).
+pub fn exp_in_place(values: &mut [f64]) {
+    in_place(values, Function::Exp);
+}
+
+/// tanh(x), bit for bit glibc's (see the module's documentation).
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    one(x, Function::Tanh)
+}
+
+/// [`tanh`] of every value, in place (see [`in_place`]).
+pub fn tanh_in_place(values: &mut [f64]) {
+    in_place(values, Function::Tanh);
+}
+
+/// The functions of this module.
+#[derive(Clone, Copy)]
+enum Function {
+    Exp,
+    Tanh,
+}
+
+#[inline]
+fn one(x: f64, f: Function) -> f64 {
     let mut y = x;
-    exp_in_place(std::slice::from_mut(&mut y));
+    in_place(std::slice::from_mut(&mut y), f);
     y
 }
 
-/// [`exp`] of every value, in place, compiled for FMA where the processor has it.
-pub fn exp_in_place(values: &mut [f64]) {
+/// `f` of every value, in place: compiled for AVX2 and FMA where the processor has them, so
+/// that each fused multiply-add is one instruction rather than a library call and tanh takes
+/// four values at once. Elsewhere `f64::mul_add` is a call, correctly rounded too: the same bits.
+fn in_place(values: &mut [f64], f: Function) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the one requirement of calling an `fma` function is a processor with FMA,
-        // checked just above.
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the one requirement of calling an `avx2,fma` function is a processor with
+        // both, checked just above.
         #[allow(unsafe_code)]
-        return unsafe { exp_in_place_fma(values) };
+        return unsafe { in_place_avx2_fma(values, f) };
     }
-    for y in values {
-        *y = exp_with(*y, f64::mul_add);
-    }
+    in_place_portable(values, f);
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-fn exp_in_place_fma(values: &mut [f64]) {
-    for y in values {
-        *y = exp_with(*y, f64::mul_add);
+#[target_feature(enable = "avx2,fma")]
+fn in_place_avx2_fma(values: &mut [f64], f: Function) {
+    in_place_portable(values, f);
+}
+
+#[inline(always)]
+fn in_place_portable(values: &mut [f64], f: Function) {
+    match f {
+        Function::Exp => {
+            for y in values {
+                *y = exp_with(*y, f64::mul_add);
+            }
+        }
+        Function::Tanh => tanh_all(values, f64::mul_add),
     }
 }
 
@@ -120,7 +158,8 @@ const EXP_TABLE: [u64; 256] = [
     0x3c77893b4d91cd9d, 0x3fefe7c1819e90d8, 0x3c5305c14160cc89, 0x3feff3c22b8f71f1,
 ];
 
-/// glibc's exp with `fma` supplied (see [`tanh_with`]).
+/// glibc's exp, with `fma(a, b, c)` = a·b + c rounded once supplied by the caller
+/// ([`in_place`]).
 #[inline(always)]
 fn exp_with(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     let bits = x.to_bits();
@@ -200,35 +239,7 @@ const Q4: f64 = f64::from_bits(0x3ed0_cfca_86e6_5239);
 const Q5: f64 = f64::from_bits(0xbe8a_fdb7_6e09_c32d);
 const TINY: f64 = 1e-300;
 
-/// tanh(x), bit for bit glibc's (see the module's documentation).
-#[inline]
-pub fn tanh(x: f64) -> f64 {
-    let mut y = x;
-    tanh_in_place(std::slice::from_mut(&mut y));
-    y
-}
-
-/// [`tanh`] of every value, in place: compiled for AVX2 and FMA where the processor has them,
-/// so that each fused multiply-add is one instruction rather than a call and four values are
-/// computed at once.
-pub fn tanh_in_place(values: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the one requirement of calling an `avx2,fma` function is a processor with
-        // both, checked just above.
-        #[allow(unsafe_code)]
-        return unsafe { tanh_in_place_avx2_fma(values) };
-    }
-    tanh_all(values, f64::mul_add);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn tanh_in_place_avx2_fma(values: &mut [f64]) {
-    tanh_all(values, f64::mul_add);
-}
-
-/// [`tanh_with`] of every value: without branches on the data when every value is finite (the
+/// glibc's tanh of every value: without branches on the data when every value is finite (the
 /// loop then compiles to vector instructions), one by one otherwise.
 #[inline(always)]
 fn tanh_all(values: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64 + Copy) {
@@ -246,14 +257,29 @@ fn tanh_all(values: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64 + Copy) {
         }
     } else {
         for y in values {
-            *y = tanh_with(*y, fma);
+            *y = if y.is_finite() {
+                tanh_of_finite(*y, fma)
+            } else {
+                tanh_of_non_finite(*y)
+            };
         }
     }
 }
 
-/// [`tanh_with`] for a finite `x`, every branch of it and of expm1 computed and the one that
-/// applies selected: the same operations on the same operands for the selected one, so the
-/// same bits (tested against [`tanh_with`] over every branch).
+/// glibc's tanh of ±∞ (±1) and of NaN (NaN).
+#[cold]
+fn tanh_of_non_finite(x: f64) -> f64 {
+    if x.is_sign_negative() {
+        1.0 / x - 1.0
+    } else {
+        1.0 / x + 1.0
+    }
+}
+
+/// glibc's tanh of a finite `x` (`s_tanh.c` over `__expm1_fma`), every branch of both computed
+/// and the one that applies selected: the same operations on the same operands for the
+/// selected one, so the same bits (tested against a branch-by-branch transcription of glibc and
+/// against glibc itself over every branch).
 #[inline(always)]
 fn tanh_of_finite(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     let ix = ((x.to_bits() >> 32) as u32) & 0x7fff_ffff;
@@ -333,130 +359,6 @@ fn tanh_of_finite(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     }
 }
 
-/// [`tanh`] with `fma(a, b, c)` = a·b + c rounded once: `f64::mul_add`, which is an
-/// instruction only in code compiled for FMA ([`tanh_in_place`]) and a library call elsewhere;
-/// either is correctly rounded, so the bits are the same.
-#[inline(always)]
-pub(crate) fn tanh_with(x: f64, fma: impl Fn(f64, f64, f64) -> f64 + Copy) -> f64 {
-    let bits = x.to_bits();
-    let high = (bits >> 32) as u32;
-    let ix = high & 0x7fff_ffff;
-    let negative = high >> 31 != 0;
-    if ix >= 0x7ff0_0000 {
-        // ±∞ → ±1, NaN → NaN.
-        return if negative {
-            1.0 / x - 1.0
-        } else {
-            1.0 / x + 1.0
-        };
-    }
-    let z = if ix < 0x4036_0000 {
-        // |x| < 22
-        if bits << 1 == 0 {
-            return x; // ±0
-        }
-        if ix < 0x3c80_0000 {
-            // |x| < 2⁻⁵⁵: tanh(x) = x(1 + x) to the last bit.
-            return x * (1.0 + x);
-        }
-        if ix >= 0x3ff0_0000 {
-            // |x| ≥ 1
-            let t = expm1(2.0 * x.abs(), fma);
-            1.0 - 2.0 / (t + 2.0)
-        } else {
-            let t = expm1(-2.0 * x.abs(), fma);
-            -t / (t + 2.0)
-        }
-    } else {
-        1.0 - TINY
-    };
-    if negative { -z } else { z }
-}
-
-/// glibc's expm1 (`__expm1_fma`), the branches tanh reaches and the others.
-#[inline(always)]
-fn expm1(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
-    let high = (x.to_bits() >> 32) as u32;
-    let hx = high & 0x7fff_ffff;
-    let negative = high >> 31 != 0;
-
-    // Huge, infinite and NaN arguments, and those below −56 ln 2 (expm1 rounds to −1).
-    if hx > 0x4043_6879 {
-        if hx > 0x4086_2e41 {
-            if hx > 0x7fef_ffff {
-                if (hx & 0xf_ffff) | (x.to_bits() as u32) != 0 {
-                    return x + x; // NaN
-                }
-                return if negative { -1.0 } else { x };
-            }
-            if x > f64::from_bits(0x4086_2e42_fefa_39ef) {
-                return f64::INFINITY; // overflow
-            }
-        }
-        if negative {
-            return TINY - 1.0;
-        }
-    }
-
-    // Argument reduction: x = k ln2 + r, |r| ≤ ln2/2, with the correction c of r's rounding.
-    let (r, c, k) = if hx > 0x3fd6_2e42 {
-        let (hi, lo, k) = if hx <= 0x3ff0_a2b1 {
-            // |x| < 1.5 ln 2: k = ±1.
-            if negative {
-                (x + LN2_HI, -LN2_LO, -1)
-            } else {
-                (x - LN2_HI, LN2_LO, 1)
-            }
-        } else {
-            let half = if negative { -0.5 } else { 0.5 };
-            let k = (INV_LN2 * x + half) as i32;
-            let t = f64::from(k);
-            (fma(-t, LN2_HI, x), t * LN2_LO, k)
-        };
-        let r = hi - lo;
-        (r, (hi - r) - lo, k)
-    } else if hx < 0x3c90_0000 {
-        // |x| < 2⁻⁵⁴: expm1(x) = x (glibc's x − ((1e300 + x) − (1e300 + x)) is x − 0).
-        return x;
-    } else {
-        (x, 0.0, 0)
-    };
-
-    // The rational approximation of exp(r) − 1 on [−ln2/2, ln2/2], as glibc groups it.
-    let hfx = 0.5 * r;
-    let hxs = r * hfx;
-    let r2 = fma(hxs, Q3, Q2);
-    let r3 = fma(hxs, Q5, Q4);
-    let h2 = hxs * hxs;
-    let r1 = fma(hxs, Q1, 1.0);
-    let h4 = h2 * h2;
-    let r1 = fma(h4, r3, fma(h2, r2, r1));
-    let t = fma(-r1, hfx, 3.0);
-    let e = ((r1 - t) / fma(-r, t, 6.0)) * hxs;
-    if k == 0 {
-        return r - fma(e, r, -hxs);
-    }
-    let e = fma(e - c, r, -c) - hxs;
-    match k {
-        -1 => fma(r - e, 0.5, -0.5),
-        1 if r < -0.25 => -2.0 * (e - (r + 0.5)),
-        1 => fma(r - e, 2.0, 1.0),
-        k if !(-1..=56).contains(&k) => {
-            // 2^k (1 + r − e), then − 1.
-            let y = 1.0 - (e - r);
-            scale(y, k) - 1.0
-        }
-        k if k < 20 => {
-            let t = f64::from_bits(u64::from(0x3ff0_0000 - (0x0020_0000u32 >> k)) << 32);
-            scale(t - (e - r), k)
-        }
-        k => {
-            let t = f64::from_bits(u64::from((0x3ff - k as u32) << 20) << 32);
-            scale((r - (e + t)) + 1.0, k)
-        }
-    }
-}
-
 /// y · 2^k by adding k to the exponent field, as glibc does (no rounding; the callers' k keep
 /// the result normal).
 #[inline(always)]
@@ -468,6 +370,127 @@ fn scale(y: f64, k: i32) -> f64 {
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
+
+    /// glibc's `__tanh` transcribed branch by branch (with `fma` as in [`super::exp_with`]): the
+    /// reference the branch-free [`tanh_of_finite`] is checked against on every machine.
+    fn tanh_with(x: f64, fma: impl Fn(f64, f64, f64) -> f64 + Copy) -> f64 {
+        let bits = x.to_bits();
+        let high = (bits >> 32) as u32;
+        let ix = high & 0x7fff_ffff;
+        let negative = high >> 31 != 0;
+        if ix >= 0x7ff0_0000 {
+            // ±∞ → ±1, NaN → NaN.
+            return if negative {
+                1.0 / x - 1.0
+            } else {
+                1.0 / x + 1.0
+            };
+        }
+        let z = if ix < 0x4036_0000 {
+            // |x| < 22
+            if bits << 1 == 0 {
+                return x; // ±0
+            }
+            if ix < 0x3c80_0000 {
+                // |x| < 2⁻⁵⁵: tanh(x) = x(1 + x) to the last bit.
+                return x * (1.0 + x);
+            }
+            if ix >= 0x3ff0_0000 {
+                // |x| ≥ 1
+                let t = expm1(2.0 * x.abs(), fma);
+                1.0 - 2.0 / (t + 2.0)
+            } else {
+                let t = expm1(-2.0 * x.abs(), fma);
+                -t / (t + 2.0)
+            }
+        } else {
+            1.0 - TINY
+        };
+        if negative { -z } else { z }
+    }
+
+    /// glibc's expm1 (`__expm1_fma`), the branches tanh reaches and the others.
+    fn expm1(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
+        let high = (x.to_bits() >> 32) as u32;
+        let hx = high & 0x7fff_ffff;
+        let negative = high >> 31 != 0;
+
+        // Huge, infinite and NaN arguments, and those below −56 ln 2 (expm1 rounds to −1).
+        if hx > 0x4043_6879 {
+            if hx > 0x4086_2e41 {
+                if hx > 0x7fef_ffff {
+                    if (hx & 0xf_ffff) | (x.to_bits() as u32) != 0 {
+                        return x + x; // NaN
+                    }
+                    return if negative { -1.0 } else { x };
+                }
+                if x > f64::from_bits(0x4086_2e42_fefa_39ef) {
+                    return f64::INFINITY; // overflow
+                }
+            }
+            if negative {
+                return TINY - 1.0;
+            }
+        }
+
+        // Argument reduction: x = k ln2 + r, |r| ≤ ln2/2, with the correction c of r's rounding.
+        let (r, c, k) = if hx > 0x3fd6_2e42 {
+            let (hi, lo, k) = if hx <= 0x3ff0_a2b1 {
+                // |x| < 1.5 ln 2: k = ±1.
+                if negative {
+                    (x + LN2_HI, -LN2_LO, -1)
+                } else {
+                    (x - LN2_HI, LN2_LO, 1)
+                }
+            } else {
+                let half = if negative { -0.5 } else { 0.5 };
+                let k = (INV_LN2 * x + half) as i32;
+                let t = f64::from(k);
+                (fma(-t, LN2_HI, x), t * LN2_LO, k)
+            };
+            let r = hi - lo;
+            (r, (hi - r) - lo, k)
+        } else if hx < 0x3c90_0000 {
+            // |x| < 2⁻⁵⁴: expm1(x) = x (glibc's x − ((1e300 + x) − (1e300 + x)) is x − 0).
+            return x;
+        } else {
+            (x, 0.0, 0)
+        };
+
+        // The rational approximation of exp(r) − 1 on [−ln2/2, ln2/2], as glibc groups it.
+        let hfx = 0.5 * r;
+        let hxs = r * hfx;
+        let r2 = fma(hxs, Q3, Q2);
+        let r3 = fma(hxs, Q5, Q4);
+        let h2 = hxs * hxs;
+        let r1 = fma(hxs, Q1, 1.0);
+        let h4 = h2 * h2;
+        let r1 = fma(h4, r3, fma(h2, r2, r1));
+        let t = fma(-r1, hfx, 3.0);
+        let e = ((r1 - t) / fma(-r, t, 6.0)) * hxs;
+        if k == 0 {
+            return r - fma(e, r, -hxs);
+        }
+        let e = fma(e - c, r, -c) - hxs;
+        match k {
+            -1 => fma(r - e, 0.5, -0.5),
+            1 if r < -0.25 => -2.0 * (e - (r + 0.5)),
+            1 => fma(r - e, 2.0, 1.0),
+            k if !(-1..=56).contains(&k) => {
+                // 2^k (1 + r − e), then − 1.
+                let y = 1.0 - (e - r);
+                scale(y, k) - 1.0
+            }
+            k if k < 20 => {
+                let t = f64::from_bits(u64::from(0x3ff0_0000 - (0x0020_0000u32 >> k)) << 32);
+                scale(t - (e - r), k)
+            }
+            k => {
+                let t = f64::from_bits(u64::from((0x3ff - k as u32) << 20) << 32);
+                scale((r - (e + t)) + 1.0, k)
+            }
+        }
+    }
 
     /// (x, tanh x) as bits, recorded from glibc 2.36's `tanh` on x86-64 with FMA: every branch
     /// of tanh and expm1 that the actuator reaches, for both signs.
