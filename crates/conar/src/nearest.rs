@@ -79,15 +79,11 @@ fn least_in_group(squares: &[f64], mask: &[f64]) -> f64 {
 #[inline(always)]
 fn first_in_group_at(squares: &[f64], mask: &[f64], least: f64) -> Option<(usize, f64)> {
     if least == f64::INFINITY {
-        // Every member at +∞ (or no member): the first member, as in the scan.
-        return mask
-            .iter()
-            .position(|&m| m == 0.0)
-            .map(|j| (j, f64::INFINITY));
+        return first_member(mask);
     }
-    let distance = least.sqrt();
     let band = rounding_band(least);
     if squares.len() > 64 {
+        let distance = least.sqrt();
         return squares
             .iter()
             .zip(mask)
@@ -95,13 +91,29 @@ fn first_in_group_at(squares: &[f64], mask: &[f64], least: f64) -> Option<(usize
             .map(|j| (j, distance));
     }
     // With `band` finite, s + m ≤ band says "a member within the band".
-    let mut candidates = squares
+    let candidates = squares
         .iter()
         .zip(mask)
         .enumerate()
         .fold(0u64, |set, (j, (&s, &m))| {
             set | (u64::from(s + m <= band) << j)
         });
+    first_candidate_at(squares, candidates, least)
+}
+
+/// Every member at +∞ (or no member): the first member, as in the scan.
+#[inline(always)]
+fn first_member(mask: &[f64]) -> Option<(usize, f64)> {
+    mask.iter()
+        .position(|&m| m == 0.0)
+        .map(|j| (j, f64::INFINITY))
+}
+
+/// The first of the `candidates` (a bit set of neurons, those within the band of `least`)
+/// whose distance is sqrt(`least`), with that distance.
+#[inline(always)]
+fn first_candidate_at(squares: &[f64], mut candidates: u64, least: f64) -> Option<(usize, f64)> {
+    let distance = least.sqrt();
     // Almost always the first candidate is the least square itself.
     while candidates != 0 {
         let j = candidates.trailing_zeros() as usize;
@@ -153,11 +165,13 @@ pub(crate) fn proud_or_free_columns(
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    use super::{proud_or_free_reference, root_below, rounding_band};
+    use super::{
+        first_candidate_at, first_member, proud_or_free_reference, root_below, rounding_band,
+    };
     use std::arch::x86_64::{
-        __m256d, _CMP_EQ_OQ, _CMP_LE_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_cmp_pd,
-        _mm256_cvtsd_f64, _mm256_min_pd, _mm256_movemask_pd, _mm256_permute_pd,
-        _mm256_permute2f128_pd, _mm256_set_pd, _mm256_set1_pd,
+        __m256d, _CMP_LE_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_cmp_pd, _mm256_cvtsd_f64,
+        _mm256_min_pd, _mm256_movemask_pd, _mm256_permute_pd, _mm256_permute2f128_pd,
+        _mm256_set_pd, _mm256_set1_pd,
     };
 
     /// A column of 12 in three registers of four.
@@ -250,45 +264,31 @@ mod avx {
         if any_nan(s) {
             return proud_or_free_reference(squares, proud, acceptance);
         }
-        let (in_proud, proud_mask) = (add(s, load(proud_mask)), load(proud_mask));
+        let in_proud = add(s, load(proud_mask));
         let least_proud = least(in_proud);
         if root_below(least_proud, acceptance) {
             return first_at(squares, in_proud, proud_mask, least_proud);
         }
-        let (in_free, free_mask) = (add(s, load(free_mask)), load(free_mask));
+        let in_free = add(s, load(free_mask));
         first_at(squares, in_free, free_mask, least(in_free))
     }
 
     /// The first member whose distance is sqrt(`least`) (`masked`: squares plus the group's
-    /// mask), as [`super::first_in_group_at`] finds it.
+    /// `mask`), as [`super::first_in_group_at`] finds it, with the band's candidates from one
+    /// vector compare.
     #[target_feature(enable = "avx")]
     #[inline]
     fn first_at(
         squares: &[f64; 12],
         masked: Column,
-        mask: Column,
+        mask: &[f64; 12],
         least: f64,
     ) -> Option<(usize, f64)> {
         if least == f64::INFINITY {
-            // Every member at +∞ (or no member): the first member.
-            let zero = _mm256_set1_pd(0.0);
-            let m0 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(mask[0], zero)) as u32;
-            let m1 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(mask[1], zero)) as u32;
-            let m2 = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(mask[2], zero)) as u32;
-            let members = m0 | (m1 << 4) | (m2 << 8);
-            return (members != 0).then(|| (members.trailing_zeros() as usize, f64::INFINITY));
+            return first_member(mask);
         }
-        let distance = least.sqrt();
-        let mut candidates = at_most(masked, rounding_band(least));
-        while candidates != 0 {
-            let j = candidates.trailing_zeros() as usize;
-            let s = squares[j];
-            if s == least || s.sqrt() == distance {
-                return Some((j, distance));
-            }
-            candidates &= candidates - 1;
-        }
-        None
+        let candidates = at_most(masked, rounding_band(least));
+        first_candidate_at(squares, u64::from(candidates), least)
     }
 }
 
