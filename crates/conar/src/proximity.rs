@@ -103,10 +103,15 @@ impl ProximityIdentifier {
         update_activity: bool,
     ) {
         let (g, l) = (self.inputs, self.neurons);
-        if self.squared_distance.0.len() != self.columns * l {
-            // After loading a state (the distances are not saved; the memo recomputes them).
-            self.squared_distance.0 = vec![0.0; self.columns * l];
-            self.update_group_masks();
+        // After loading a state, the caches that are not saved are rebuilt (the memo then
+        // recomputes every distance).
+        if self.squared_distance.0.len() != self.proud.len() {
+            self.squared_distance.0 = vec![0.0; self.proud.len()];
+        }
+        if self.group_masks.0[0].len() != self.proud.len() {
+            let [proud_mask, free_mask] = &mut self.group_masks.0;
+            group_mask(&self.proud, true, proud_mask);
+            group_mask(&self.proud, false, free_mask);
         }
         self.weights.all_squared_distances(
             l,
@@ -191,11 +196,16 @@ impl ProximityIdentifier {
         )
     }
 
-    /// Rebuilds the masks of W^k after it changed (or was loaded).
-    fn update_group_masks(&mut self) {
+    /// Neuron `cell` joins W^k (or leaves it), in the set and in its masks.
+    fn set_pride(&mut self, cell: usize, proud: bool) {
+        self.proud[cell] = proud;
         let [proud_mask, free_mask] = &mut self.group_masks.0;
-        group_mask(&self.proud, true, proud_mask);
-        group_mask(&self.proud, false, free_mask);
+        let (member, other) = (0.0, f64::INFINITY);
+        (proud_mask[cell], free_mask[cell]) = if proud {
+            (member, other)
+        } else {
+            (other, member)
+        };
     }
 
     /// Eq. (3): e_j(n+1) = e_j(n) + φ e_j(n) for the winner, e_j(n) − σ e_j(n) otherwise.
@@ -281,8 +291,7 @@ impl ProximityIdentifier {
         self.learning_rate[cell] = eta * params.learning_rate_decay;
         let u = self.potential[cell];
         self.potential[cell] = u + params.potential_rate * (params.potential_target - u);
-        self.proud[cell] = true;
-        self.update_group_masks();
+        self.set_pride(cell, true);
     }
 
     /// Eq. (22, ch. 4): u_j^k += η (e_k/5)(0 − u_j^k) for every neuron of column k.
@@ -358,8 +367,7 @@ impl ProximityIdentifier {
 
     #[cfg(test)]
     pub(crate) fn set_proud(&mut self, column: usize, neuron: usize, proud: bool) {
-        self.proud[column * self.neurons + neuron] = proud;
-        self.update_group_masks();
+        self.set_pride(column * self.neurons + neuron, proud);
     }
 }
 
