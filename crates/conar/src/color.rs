@@ -22,11 +22,10 @@ pub struct ColorIdentifier {
     acceptance: Vec<f64>,
     /// η_j, the per-neuron learning rate when it decays (ch. 4.7: "like in (19)").
     learning_rate: Vec<f64>,
-    /// ||x − w_j||² of the last reasoning, kept by the kernel's memo.
+    /// ||x − w_j||² of the last reasoning, kept by the kernel's memo; the distances of eqs. (2),
+    /// (11) and (12) are their roots.
     #[serde(skip)]
     squared_distance: Derived<Vec<f64>>,
-    /// ||x − w_j|| of the last reasoning (eqs. 11, 12), the roots of the recomputed columns.
-    distance: Vec<f64>,
     /// The winner of each column: the neuron that outputs 1 in eq. (4).
     winner: Vec<usize>,
 }
@@ -57,7 +56,6 @@ impl ColorIdentifier {
             acceptance: vec![params.initial_acceptance; cells],
             learning_rate: vec![initial_rate; cells],
             squared_distance: Derived(vec![0.0; cells]),
-            distance: vec![0.0; cells],
             winner: vec![0; columns],
         }
     }
@@ -77,18 +75,12 @@ impl ColorIdentifier {
                 // The same distances as last time: the same winner.
                 continue;
             }
-            let cells = k * l..(k + 1) * l;
-            for (d, s) in self.distance[cells.clone()]
-                .iter_mut()
-                .zip(&squares[cells.clone()])
-            {
-                *d = s.sqrt();
-            }
-            let distances = &self.distance[cells];
+            let mut distances = squares[k * l..(k + 1) * l].iter().map(|s| s.sqrt());
             // Strictly nearer than the best so far (neuron 0 to start): ties keep the lowest.
             let mut best = 0;
-            let mut best_d = distances[0];
-            for (j, &d) in distances.iter().enumerate().skip(1) {
+            let mut best_d = distances.next().expect("a column has neurons");
+            for (j, d) in distances.enumerate() {
+                let j = j + 1;
                 if d < best_d {
                     best = j;
                     best_d = d;
@@ -103,9 +95,10 @@ impl ColorIdentifier {
     /// pattern (eq. 11's set is empty; docs/model.md).
     pub fn learn(&mut self, column: usize, inputs: &[f64], params: &ColorParams) -> Option<usize> {
         let base = column * self.neurons;
+        let distance = |j: usize| self.squared_distance.0[base + j].sqrt();
         let winner = (0..self.neurons)
-            .filter(|&j| self.distance[base + j] < self.acceptance[base + j])
-            .min_by(|&a, &b| self.distance[base + a].total_cmp(&self.distance[base + b]))?;
+            .filter(|&j| distance(j) < self.acceptance[base + j])
+            .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))?;
         let cell = base + winner;
         let eta = self.learning_rate[cell];
         let x = &inputs[column * self.inputs..(column + 1) * self.inputs];
@@ -114,7 +107,7 @@ impl ColorIdentifier {
                 *w += eta * (x[i] - *w)
             });
         // Eq. (12): m_i(n) = ||x(n) − w_i||, read with the weights before the update.
-        self.acceptance[cell] = self.distance[cell];
+        self.acceptance[cell] = self.squared_distance.0[cell].sqrt();
         if let LearningRate::Decaying { decay, .. } = params.learning_rate {
             self.learning_rate[cell] = eta * decay;
         }

@@ -38,24 +38,27 @@ fn saved_and_loaded_controllers_continue_bit_identically() {
     }
 }
 
-/// State files written before the PI kept squared distances carried the last reasoning's
-/// distances (`pi.distance`); they still load, and the controller continues as one never saved.
+/// State files written before PI and CI kept squared distances carried the last reasoning's
+/// distances (`pi.distance`, `ci.distance`); they still load, and the controller continues as
+/// one never saved.
 #[test]
-fn state_files_with_the_former_pi_distances_still_load() {
+fn state_files_with_the_former_distances_still_load() {
     let mut frames = RandomFrames::new(5);
     let mut brain = Conar::new(ConarParams::for_variant(Variant::Full), 4).unwrap();
     for _ in 0..2000 {
         brain.step(&frames.next_frame());
     }
     let mut state: serde_json::Value = serde_json::from_str(&brain.to_json()).unwrap();
-    let pi = state["controller"]["pi"]
-        .as_object_mut()
-        .expect("pi is an object");
-    assert!(
-        !pi.contains_key("distance"),
-        "the squared distances are not saved"
-    );
-    pi.insert("distance".into(), serde_json::json!(vec![0.25; 22 * 12]));
+    for repertoire in ["pi", "ci"] {
+        let r = state["controller"][repertoire]
+            .as_object_mut()
+            .expect("a repertoire is an object");
+        assert!(
+            !r.contains_key("distance"),
+            "{repertoire}: the distances are not saved"
+        );
+        r.insert("distance".into(), serde_json::json!(vec![0.25; 22 * 12]));
+    }
     let mut loaded = Conar::from_json(&state.to_string(), "former.json").unwrap();
     for n in 0..3000 {
         let frame = frames.next_frame();
