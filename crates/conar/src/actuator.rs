@@ -33,6 +33,19 @@ fn is_clear(v: f64) -> bool {
     (1.0f64.copysign(v) > 0.0) & (v <= f64::MAX)
 }
 
+/// `sums[j] += w_ji · x_i` for each input i of `indices` in order, all neurons j together, from
+/// the transposed weights `by_input` (`[input][neuron]`).
+#[inline(always)]
+fn add_inputs(sums: &mut [f64], by_input: &[f64], indices: &[u16], x: impl Fn(usize) -> f64) {
+    let neurons = sums.len();
+    for &i in indices {
+        let (row, x) = (&by_input[i as usize * neurons..][..neurons], x(i as usize));
+        for (s, &w) in sums.iter_mut().zip(row) {
+            *s += w * x;
+        }
+    }
+}
+
 /// The weights as the sparse reasoning reads them, rebuilt in place after each learning.
 #[derive(Clone, Debug, Default)]
 struct DerivedWeights {
@@ -151,15 +164,12 @@ impl ActuatorNetwork {
         // (which inputs are zero is data): each index is written, and kept by advancing.
         let mut nz = [0u16; MAX_INPUTS + 1];
         let mut n = 0;
-        for (i, &x) in ar.iter().enumerate() {
+        for (i, &x) in ar.iter().chain(rr).enumerate() {
             nz[n] = i as u16;
             n += usize::from(x != 0.0);
         }
-        let n_ar = n;
-        for (i, &x) in rr.iter().enumerate() {
-            nz[n] = (q + i) as u16;
-            n += usize::from(x != 0.0);
-        }
+        // AR's inputs come first: they are the indices below q.
+        let n_ar = nz[..n].partition_point(|&i| usize::from(i) < q);
         if n == 0 {
             // Every sum is +0: y_j = tanh(slope · (+0 + +0)) for all j.
             let y = tanh(slope * (0.0f64 + 0.0f64));
@@ -173,21 +183,8 @@ impl ActuatorNetwork {
         sums.resize(2 * neurons, -0.0);
         let (s_ar, s_rr) = sums.split_at_mut(neurons);
         let by_input = &derived.by_input;
-        for &i in &nz[..n_ar] {
-            let (row, x) = (&by_input[i as usize * neurons..][..neurons], ar[i as usize]);
-            for (s, &w) in s_ar.iter_mut().zip(row) {
-                *s += w * x;
-            }
-        }
-        for &i in &nz[n_ar..n] {
-            let (row, x) = (
-                &by_input[i as usize * neurons..][..neurons],
-                rr[i as usize - q],
-            );
-            for (s, &w) in s_rr.iter_mut().zip(row) {
-                *s += w * x;
-            }
-        }
+        add_inputs(s_ar, by_input, &nz[..n_ar], |i| ar[i]);
+        add_inputs(s_rr, by_input, &nz[n_ar..n], |i| rr[i - q]);
         for ((y, &a), &r) in self.activation.iter_mut().zip(&*s_ar).zip(&*s_rr) {
             *y = slope * ((a + 0.0) + (r + 0.0));
         }
