@@ -33,8 +33,8 @@ fn is_clear(v: f64) -> bool {
     (1.0f64.copysign(v) > 0.0) & (v <= f64::MAX)
 }
 
-/// `sums[j] += w_ji · x_i` for each input i of `indices` in order, all neurons j together, from
-/// the transposed weights `by_input` (`[input][neuron]`).
+/// Eq. (6)'s sums: `sums[j] += w_ji · x_i` for each input i of `indices` in order, all neurons j
+/// together, from the transposed weights `by_input` (`[input][neuron]`).
 #[inline(always)]
 fn add_inputs(sums: &mut [f64], by_input: &[f64], indices: &[u16], x: impl Fn(usize) -> f64) {
     let neurons = sums.len();
