@@ -10,15 +10,16 @@
 //! on the same operands (the same world-frame direction, the same edge vector), and each ray
 //! keeps the nearest hit by the same rule (`t ≤ max_t`, strictly nearer wins; edges, then discs
 //! and moving bodies in index order, then robots in index order). The angular ranges only decide
-//! which tests to skip, and they are widened by one ray on each side, far more than any rounding
-//! in them. The one difference the order could make is between two *different* edges hit at
+//! which tests to skip: they are widened far more than any rounding in them and then rounded out
+//! to whole bins of a lookup table, so a range may hold a ray more at either end, which costs a
+//! test and changes no answer. The one difference the order could make is between two *different* edges hit at
 //! exactly the same distance (a ray through the point where two bodies touch), where the grid
 //! keeps the first in traversal order and the fan the first in gathering order; the equivalence
 //! test (`tests/raycast.rs`) and the recorded fingerprints (`sinar-lab/tests/equivalence.rs`)
 //! check that this does not happen in random worlds nor in the bundled environments.
 
 use crate::ObjectRef;
-use crate::geometry::{EdgeFromOrigin, Vec2, ray_circle};
+use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
 use crate::sensors::{RayHit, Space, body_ref};
 use std::ops::Range;
 
@@ -39,13 +40,9 @@ const ARC_SLACK: f64 = 1e-7;
 #[inline]
 fn pseudo_angle(p: Vec2) -> f64 {
     let q = p.y / (p.x.abs() + p.y.abs());
-    if p.x >= 0.0 {
-        q
-    } else if p.y >= 0.0 {
-        2.0 - q
-    } else {
-        -2.0 - q
-    }
+    // Selects, not jumps: which quadrant an edge's ends lie in is data.
+    let behind = if p.y >= 0.0 { 2.0 - q } else { -2.0 - q };
+    if p.x >= 0.0 { q } else { behind }
 }
 
 /// The rays of one robot, relative to its heading, with the lookup tables of their angles.
@@ -53,8 +50,6 @@ fn pseudo_angle(p: Vec2) -> f64 {
 pub(crate) struct RayFan {
     /// Unit directions relative to a heading of 0, ray 0 first.
     rel: Vec<Vec2>,
-    /// Their pseudo-angles, increasing when `usable`.
-    pseudo: Vec<f64>,
     /// Whether every ray looks ahead (|angle| ≤ 90°), so nothing wholly behind can be hit.
     front_only: bool,
     /// Whether the fan can be used: rays sorted by angle and clear of straight behind. When not
@@ -84,7 +79,6 @@ impl RayFan {
             rel,
             usable: sorted && clear && !pseudo.is_empty(),
             front_only: angles_deg.iter().all(|a| a.abs() <= 90.0),
-            pseudo,
             first_at_or_above,
             end_at_or_below,
         }
@@ -101,42 +95,32 @@ impl RayFan {
         Vec2::new(r.x * cos - r.y * sin, r.x * sin + r.y * cos)
     }
 
+    /// The bin holding pseudo-angle `v` (the first or last for values beyond (−2, 2]).
     #[inline]
     fn bin(v: f64) -> usize {
-        (((v + 2.0) * (BINS as f64 / 4.0)) as usize).min(BINS - 1)
+        (((v + 2.0) * (BINS as f64 / 4.0)) as i32).clamp(0, BINS as i32 - 1) as usize
     }
 
-    /// The first ray with pseudo-angle ≥ `v`: the table's guess, corrected.
+    /// A ray index at or below that of the first ray with pseudo-angle ≥ `v`: the first ray of
+    /// `v`'s bin, so at most the rays of one bin (usually none) early.
     #[inline]
-    fn first_ray_from(&self, v: f64) -> usize {
-        let r = &self.pseudo;
-        let mut k = self.first_at_or_above[Self::bin(v)] as usize;
-        while k > 0 && r[k - 1] >= v {
-            k -= 1;
-        }
-        while k < r.len() && r[k] < v {
-            k += 1;
-        }
-        k
+    fn first_ray_near(&self, v: f64) -> usize {
+        self.first_at_or_above[Self::bin(v)] as usize
     }
 
-    /// One past the last ray with pseudo-angle ≤ `v`.
+    /// An index at or above one past the last ray with pseudo-angle ≤ `v`: one past the last
+    /// ray of `v`'s bin.
     #[inline]
-    fn end_of_rays_to(&self, v: f64) -> usize {
-        let r = &self.pseudo;
-        let mut k = self.end_at_or_below[Self::bin(v)] as usize;
-        while k < r.len() && r[k] <= v {
-            k += 1;
-        }
-        while k > 0 && r[k - 1] > v {
-            k -= 1;
-        }
-        k
+    fn end_of_rays_near(&self, v: f64) -> usize {
+        self.end_at_or_below[Self::bin(v)] as usize
     }
 
     /// The index ranges (one or two, the second possibly empty) of the rays that may cross the
     /// arc of directions from robot-frame point `a` counter-clockwise to `b` (both seen from the
-    /// origin; the arc is the shorter one), widened by [`ARC_SLACK`].
+    /// origin; the arc is the shorter one), widened by [`ARC_SLACK`]. The ranges may hold a ray
+    /// more at either end (they are rounded out to whole bins of the table, twice the slack
+    /// beyond the arc, so that a bin boundary rounded the wrong way cannot cut them short): the
+    /// exact test decides for those rays, so they cost a test and change no answer.
     #[inline]
     fn rays_between(&self, a: Vec2, b: Vec2) -> [Range<usize>; 2] {
         let n = self.rel.len();
@@ -157,8 +141,8 @@ impl RayFan {
         if !(lo.is_finite() && hi.is_finite()) {
             return every;
         }
-        let start = self.first_ray_from(lo - ARC_SLACK);
-        let end = self.end_of_rays_to(hi + ARC_SLACK);
+        let start = self.first_ray_near(lo - 2.0 * ARC_SLACK);
+        let end = self.end_of_rays_near(hi + 2.0 * ARC_SLACK);
         if lo <= hi {
             [start..end.max(start), 0..0]
         } else {
@@ -179,23 +163,71 @@ pub(crate) struct Viewpoint {
     pub ignore: Option<usize>,
 }
 
-/// What a ray has hit so far.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Nearest {
-    Nothing,
-    Body(u32),
-    Robot(u32),
-}
+/// What a ray has hit so far, as one word so that the nearest-hit rule can be a select over a
+/// run of rays: [`NOTHING`], a body's index, or [`ROBOT`] plus a robot's index.
+type Nearest = u64;
+const NOTHING: Nearest = u64::MAX;
+const ROBOT: Nearest = 1 << 32;
 
-/// Reused buffers of [`RayFan::cast`] (no allocation per step once sized).
+/// Reused buffers of [`RayFan::cast`] (no allocation per step once sized). Each ray's values
+/// are kept in separate arrays, so that a run of rays is tested as a loop the compiler turns
+/// into vector instructions.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct FanScratch {
-    dirs: Vec<Vec2>,
+    dir_x: Vec<f64>,
+    dir_y: Vec<f64>,
     best_t: Vec<f64>,
     best: Vec<Nearest>,
     /// The cast in which each static edge was last seen (deduplicates the gathering cells).
     seen: Vec<u32>,
     epoch: u32,
+}
+
+impl FanScratch {
+    /// `test` on the rays `range`, keeping each ray's nearest hit.
+    #[inline]
+    fn test_rays(
+        &mut self,
+        range: Range<usize>,
+        test: impl Fn(Vec2) -> (bool, f64),
+        max_t: f64,
+        owner: Nearest,
+    ) {
+        nearest_hits(
+            &self.dir_x[range.clone()],
+            &self.dir_y[range.clone()],
+            &mut self.best_t[range.clone()],
+            &mut self.best[range],
+            test,
+            max_t,
+            owner,
+        );
+    }
+}
+
+/// `test` on each ray (its result as [`EdgeFromOrigin::hit`] gives it), then the nearest-hit rule
+/// (`t ≤ max_t`, strictly nearer wins), as bit operations: which rays hit is data that jumps
+/// would mispredict, and without jumps or selects the loop runs on vector registers, two rays
+/// per instruction with the same operations per ray (the same bits). The slices are separate
+/// arguments so that the compiler knows they do not overlap.
+#[inline]
+fn nearest_hits(
+    dir_x: &[f64],
+    dir_y: &[f64],
+    best_t: &mut [f64],
+    best: &mut [Nearest],
+    test: impl Fn(Vec2) -> (bool, f64),
+    max_t: f64,
+    owner: Nearest,
+) {
+    let n = dir_x.len();
+    let (dir_y, best_t, best) = (&dir_y[..n], &mut best_t[..n], &mut best[..n]);
+    for k in 0..n {
+        let (hit, t) = test(Vec2::new(dir_x[k], dir_y[k]));
+        let nearer = hit & (t <= max_t) & (t < best_t[k]);
+        best_t[k] = select(nearer, t, best_t[k]);
+        best[k] = (owner & mask(nearer)) | (best[k] & !mask(nearer));
+    }
 }
 
 impl RayFan {
@@ -217,34 +249,28 @@ impl RayFan {
             ignore,
         } = *from;
         let n = self.rel.len();
-        if scratch.dirs.len() != n {
-            scratch.dirs = vec![Vec2::ZERO; n];
+        if scratch.dir_x.len() != n {
+            scratch.dir_x = vec![0.0; n];
+            scratch.dir_y = vec![0.0; n];
             scratch.best_t = vec![f64::INFINITY; n];
-            scratch.best = vec![Nearest::Nothing; n];
+            scratch.best = vec![NOTHING; n];
         }
-        for (k, dir) in scratch.dirs.iter_mut().enumerate() {
-            *dir = self.direction(k, sin, cos);
+        for (k, (x, y)) in scratch.dir_x.iter_mut().zip(&mut scratch.dir_y).enumerate() {
+            let dir = self.direction(k, sin, cos);
+            (*x, *y) = (dir.x, dir.y);
         }
         if !self.usable {
-            for (k, &dir) in scratch.dirs.iter().enumerate() {
+            for k in 0..n {
+                let dir = Vec2::new(scratch.dir_x[k], scratch.dir_y[k]);
                 out(k, space.cast(origin, dir, max_t, ignore));
             }
             return;
         }
         scratch.best_t.fill(f64::INFINITY);
-        scratch.best.fill(Nearest::Nothing);
+        scratch.best.fill(NOTHING);
         let to_robot_frame = |p: Vec2| Vec2::new(p.x * cos + p.y * sin, p.y * cos - p.x * sin);
 
         self.cast_edges(space, origin, max_t, &to_robot_frame, scratch);
-        let FanScratch {
-            dirs, best_t, best, ..
-        } = scratch;
-        let mut consider = |k: usize, t: f64, what: Nearest| {
-            if t <= max_t && t < best_t[k] {
-                best_t[k] = t;
-                best[k] = what;
-            }
-        };
 
         // Discs and moving bodies, in index order (after every edge, as in `Space::cast`).
         for &b in space.dynamic {
@@ -253,44 +279,47 @@ impl RayFan {
                 continue;
             }
             let shape = body.shape();
-            let ranges = match shape.as_disc() {
-                Some((centre, radius)) => disc_arc(
-                    centre - origin,
-                    radius,
-                    max_t,
-                    self.front_only,
-                    &to_robot_frame,
-                )
-                .map_or([0..0, 0..0], |(a, b)| self.rays_between(a, b)),
-                None => [0..n, 0..0],
-            };
-            for k in ranges.into_iter().flatten() {
-                if let Some(t) = shape.ray_hit(origin, dirs[k]) {
-                    consider(k, t, Nearest::Body(b as u32));
+            let owner = b as Nearest;
+            let Some((centre, radius)) = shape.as_disc() else {
+                // A moving polygon: every ray, through the shape's own test.
+                for k in 0..n {
+                    let dir = Vec2::new(scratch.dir_x[k], scratch.dir_y[k]);
+                    if let Some(t) = shape.ray_hit(origin, dir)
+                        && t <= max_t
+                        && t < scratch.best_t[k]
+                    {
+                        scratch.best_t[k] = t;
+                        scratch.best[k] = owner;
+                    }
                 }
-            }
+                continue;
+            };
+            self.cast_circle(
+                origin,
+                centre,
+                radius,
+                max_t,
+                owner,
+                &to_robot_frame,
+                scratch,
+            );
         }
 
         // Robots, in index order.
         let mut robot = |j: usize| {
-            if Some(j) == ignore {
-                return;
-            }
-            let r = &space.robots[j];
-            let centre = r.pose.position();
-            let Some((a, b)) = disc_arc(
-                centre - origin,
-                r.radius,
-                max_t,
-                self.front_only,
-                &to_robot_frame,
-            ) else {
-                return;
-            };
-            for k in self.rays_between(a, b).into_iter().flatten() {
-                if let Some(t) = ray_circle(origin, dirs[k], centre, r.radius) {
-                    consider(k, t, Nearest::Robot(j as u32));
-                }
+            if Some(j) != ignore {
+                let r = &space.robots[j];
+                let owner = ROBOT | j as Nearest;
+                let centre = r.pose.position();
+                self.cast_circle(
+                    origin,
+                    centre,
+                    r.radius,
+                    max_t,
+                    owner,
+                    &to_robot_frame,
+                    scratch,
+                );
             }
         };
         match space.near_robots {
@@ -299,20 +328,49 @@ impl RayFan {
         }
 
         for k in 0..n {
+            let distance = scratch.best_t[k];
             let hit = match scratch.best[k] {
-                Nearest::Nothing => None,
-                Nearest::Body(b) => Some(RayHit {
-                    distance: scratch.best_t[k],
+                NOTHING => None,
+                j if j >= ROBOT => Some(RayHit {
+                    distance,
+                    object: ObjectRef::Robot((j - ROBOT) as usize),
+                    hue: space.robot_hue,
+                }),
+                b => Some(RayHit {
+                    distance,
                     object: body_ref(b as usize, space.n_objects),
                     hue: space.bodies[b as usize].hue(),
                 }),
-                Nearest::Robot(j) => Some(RayHit {
-                    distance: scratch.best_t[k],
-                    object: ObjectRef::Robot(j as usize),
-                    hue: space.robot_hue,
-                }),
             };
             out(k, hit);
+        }
+    }
+
+    /// A disc (a disc body or a robot) tested against the rays of its angular range.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn cast_circle(
+        &self,
+        origin: Vec2,
+        centre: Vec2,
+        radius: f64,
+        max_t: f64,
+        owner: Nearest,
+        to_robot_frame: &impl Fn(Vec2) -> Vec2,
+        scratch: &mut FanScratch,
+    ) {
+        let Some((a, b)) = disc_arc(
+            centre - origin,
+            radius,
+            max_t,
+            self.front_only,
+            to_robot_frame,
+        ) else {
+            return;
+        };
+        let circle = CircleFromOrigin::new(origin, centre, radius);
+        for range in self.rays_between(a, b) {
+            scratch.test_rays(range, |dir| circle.hit(dir), max_t, owner);
         }
     }
 
@@ -333,13 +391,6 @@ impl RayFan {
         }
         scratch.epoch += 1;
         let epoch = scratch.epoch;
-        let FanScratch {
-            dirs,
-            best_t,
-            best,
-            seen,
-            ..
-        } = scratch;
         // A hit within `max_t` lies within `max_t` of the origin; the margin only absorbs the
         // rounding of the distance test below.
         let reach = max_t * (1.0 + 1e-9) + 1e-9;
@@ -347,10 +398,10 @@ impl RayFan {
         space
             .grid
             .for_edges_in(origin - margin, origin + margin, |i, edge, e| {
-                if seen[i] == epoch {
+                if scratch.seen[i] == epoch {
                     return;
                 }
-                seen[i] = epoch;
+                scratch.seen[i] = epoch;
                 if !space.bodies[edge.owner as usize].is_present() {
                     return;
                 }
@@ -370,21 +421,10 @@ impl RayFan {
                     // Wholly behind a fan that looks ahead.
                     return;
                 }
-                let owner = Nearest::Body(edge.owner);
+                let owner = edge.owner as Nearest;
                 let test = EdgeFromOrigin::new(origin, edge.a, e);
                 for range in self.rays_between(ra, rb) {
-                    let rays = dirs[range.clone()]
-                        .iter()
-                        .zip(&mut best_t[range.clone()])
-                        .zip(&mut best[range]);
-                    for ((&dir, best_t), best) in rays {
-                        // `ray_edge` then the nearest-hit rule, as selects: which rays hit
-                        // is data that branches would mispredict.
-                        let (hit, t) = test.hit(dir);
-                        let nearer = hit & (t <= max_t) & (t < *best_t);
-                        *best_t = if nearer { t } else { *best_t };
-                        *best = if nearer { owner } else { *best };
-                    }
+                    scratch.test_rays(range, |dir| test.hit(dir), max_t, owner);
                 }
             });
     }

@@ -193,15 +193,68 @@ impl EdgeFromOrigin {
     pub fn hit(&self, dir: Vec2) -> (bool, f64) {
         let denom = dir.cross(self.e);
         let un = self.ao.cross(dir);
-        let flip = denom < 0.0;
-        let (tn, un, d) = if flip {
-            (-self.tn, -un, -denom)
-        } else {
-            (self.tn, un, denom)
-        };
+        // Negation is a flip of the sign bit: done by a mask, so that a loop over rays needs
+        // no select (which SSE2 lacks) and can run on vector registers.
+        let flip = mask(denom < 0.0) & SIGN_BIT;
+        let negate_if_flipped = |x: f64| f64::from_bits(x.to_bits() ^ flip);
+        let (tn, un, d) = (
+            negate_if_flipped(self.tn),
+            negate_if_flipped(un),
+            negate_if_flipped(denom),
+        );
         let outside = (tn < 0.0) | (un < -SEGMENT_SLACK * d) | (un > (1.0 + SEGMENT_SLACK) * d);
         ((denom != 0.0) & !outside, tn / d)
     }
+}
+
+/// [`ray_circle`] for many rays from one origin: the parts that do not depend on the ray are
+/// computed once, and [`CircleFromOrigin::hit`] returns what `ray_circle` returns as a flag and
+/// a value (the same bits), for callers that select the nearest hit without jumps.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CircleFromOrigin {
+    oc: Vec2,
+    c: f64,
+}
+
+impl CircleFromOrigin {
+    #[inline]
+    pub fn new(origin: Vec2, centre: Vec2, radius: f64) -> Self {
+        let oc = origin - centre;
+        Self {
+            oc,
+            c: oc.length_sq() - radius * radius,
+        }
+    }
+
+    /// `(hit, t)`: `hit` is whether [`ray_circle`] is `Some`, and then `t` is its value.
+    #[inline(always)]
+    pub fn hit(&self, dir: Vec2) -> (bool, f64) {
+        let b = self.oc.dot(dir);
+        let disc = b * b - self.c;
+        // `ray_circle` returns `None` for a negative `disc`; here its root is NaN, and so are
+        // `near` and `far`, so that both comparisons below are false.
+        let root = disc.sqrt();
+        let near = -b - root;
+        let far = -b + root;
+        let from_outside = near >= 0.0;
+        (from_outside | (far >= 0.0), select(from_outside, near, far))
+    }
+}
+
+const SIGN_BIT: u64 = 1 << 63;
+
+/// All ones when `b`, else all zeros.
+#[inline(always)]
+pub(crate) fn mask(b: bool) -> u64 {
+    (b as u64).wrapping_neg()
+}
+
+/// `if b { x } else { y }` as bit operations: a loop over rays of these has no select, which
+/// SSE2 (the x86-64 baseline) does not have, and can run on vector registers.
+#[inline(always)]
+pub(crate) fn select(b: bool, x: f64, y: f64) -> f64 {
+    let m = mask(b);
+    f64::from_bits((x.to_bits() & m) | (y.to_bits() & !m))
 }
 
 /// Distance `t ≥ 0` along the ray (unit `dir`) to the circle; from inside, the exit point.
@@ -368,6 +421,31 @@ mod tests {
             ray_segment(v(0.0, 0.0), v(1.0, 0.0), v(1.0, 0.0), v(5.0, 0.0)),
             None
         );
+    }
+
+    #[test]
+    fn branch_free_circle_test_is_ray_circle() {
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            // Coarse values make tangents, centres on the ray and origins on the circle common.
+            ((state >> 11) % 33) as f64 / 4.0 - 4.0
+        };
+        let mut hits = 0;
+        for _ in 0..200_000 {
+            let (o, c, r) = (v(next(), next()), v(next(), next()), next().abs());
+            let dir = Vec2::from_angle_deg(next() * 45.0);
+            let expected = ray_circle(o, dir, c, r);
+            let (hit, t) = CircleFromOrigin::new(o, c, r).hit(dir);
+            assert_eq!(hit, expected.is_some(), "{o:?} {c:?} {r} {dir:?}");
+            if let Some(e) = expected {
+                assert_eq!(t.to_bits(), e.to_bits());
+                hits += 1;
+            }
+        }
+        assert!(hits > 10_000, "{hits}");
     }
 
     #[test]

@@ -19,6 +19,7 @@ pub mod grid;
 mod motion;
 mod normal;
 pub mod palette;
+mod robot_cells;
 pub mod sensors;
 pub mod shapes;
 mod targets;

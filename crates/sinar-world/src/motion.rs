@@ -13,10 +13,13 @@ pub(crate) enum Blocker {
 }
 
 /// The object or robot the disc (`centre`, `radius`) overlaps most deeply, if any; ties go to the
-/// lowest index, bodies before robots. Robot `me` is skipped.
+/// lowest index, bodies before robots. Robot `me` is skipped. `near_robots` (increasing
+/// indices), when given, are the only robots tested: it must hold every robot whose centre lies
+/// within `radius` + its radius + `CONTACT_EPS` + 1 of `centre` (see `robot_cells.rs`).
 pub(crate) fn deepest_overlap(
     bodies: &[ObjectState],
     robots: &[RobotState],
+    near_robots: Option<&[usize]>,
     me: Option<usize>,
     centre: Vec2,
     radius: f64,
@@ -32,21 +35,26 @@ pub(crate) fn deepest_overlap(
             best = Some((-gap, Blocker::Body(b)));
         }
     }
-    for (j, r) in robots.iter().enumerate() {
+    let mut robot = |j: usize| {
+        let r = &robots[j];
         if Some(j) == me {
-            continue;
+            return;
         }
         // Broad phase: a centre farther than the radii plus a unit cannot give a gap below
         // CONTACT_EPS, so skipping it leaves the answer as it was (and saves the `hypot`).
         let offset = r.pose.position() - centre;
         let near = radius + r.radius + CONTACT_EPS + 1.0;
         if offset.length_sq() > near * near {
-            continue;
+            return;
         }
         let gap = offset.length() - radius - r.radius;
         if gap < CONTACT_EPS && best.is_none_or(|(d, _)| -gap > d) {
             best = Some((-gap, Blocker::Robot(j)));
         }
+    };
+    match near_robots {
+        Some(near) => near.iter().for_each(|&j| robot(j)),
+        None => (0..robots.len()).for_each(robot),
     }
     best.map(|(_, b)| b)
 }

@@ -7,6 +7,7 @@ use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
 use crate::normal::normal;
 use crate::palette::{OBSTACLE_HUE, ROBOT_HUE};
+use crate::robot_cells::{self, RobotCells};
 use crate::sensors::{
     RayHit, RayReport, Space, body_ref, distance_reading, robots_within, sensor_for_bearing,
 };
@@ -149,6 +150,16 @@ pub struct World {
     scratch: Shape,
     /// Reused list of the robots within ray reach of the one sensing (no allocation per step).
     near_scratch: Vec<usize>,
+    /// The robots' centres at the start of the motion phase, sorted into cells
+    /// (`robot_cells.rs`), when there are enough robots; with the reused buffers of a query.
+    motion_cells: RobotCells,
+    /// What a query of `motion_cells` adds to the moving robot's radius; `None` without them.
+    motion_reach: Option<f64>,
+    /// From how many robots on the cells are used ([`robot_cells::MIN_ROBOTS`]; tests compare
+    /// with a world that never uses them).
+    min_robots_for_cells: usize,
+    centres: Vec<Vec2>,
+    near_motion: Vec<usize>,
     observed: bool,
 }
 
@@ -200,7 +211,9 @@ impl World {
                     heading_deg: p.heading_deg,
                 });
             }
-            if let Some(b) = deepest_overlap(&bodies, &robots, None, p.position(), params.radius) {
+            if let Some(b) =
+                deepest_overlap(&bodies, &robots, None, None, p.position(), params.radius)
+            {
                 let what = match b {
                     Blocker::Body(b) => body_ref(b, n_objects),
                     Blocker::Robot(j) => ObjectRef::Robot(j),
@@ -247,6 +260,11 @@ impl World {
                 vertices: Vec::new(),
             },
             near_scratch: Vec::with_capacity(robots_len),
+            motion_cells: RobotCells::default(),
+            motion_reach: None,
+            min_robots_for_cells: robot_cells::MIN_ROBOTS,
+            centres: Vec::new(),
+            near_motion: Vec::new(),
             observed: false,
         };
         world.rebuild_grid();
@@ -310,6 +328,7 @@ impl World {
             f.iteration = self.iteration;
             f.contact = None;
         }
+        self.sort_robots_into_cells();
         for i in 0..self.robots.len() {
             let command = commands.get(i).copied().unwrap_or_default();
             self.move_robot(i, command);
@@ -422,9 +441,14 @@ impl World {
             });
         }
         let r = self.robots[index].radius;
-        if let Some(b) =
-            deepest_overlap(&self.bodies, &self.robots, Some(index), pose.position(), r)
-        {
+        if let Some(b) = deepest_overlap(
+            &self.bodies,
+            &self.robots,
+            None,
+            Some(index),
+            pose.position(),
+            r,
+        ) {
             return Err(WorldError::PoseOverlaps {
                 robot: index,
                 x: pose.x,
@@ -594,6 +618,36 @@ impl World {
         }
     }
 
+    /// Rebuilds the grid of robot centres for this step's motion, when there are enough robots
+    /// for it to pay (`robot_cells.rs`).
+    fn sort_robots_into_cells(&mut self) {
+        self.motion_reach = None;
+        let max_speed = self.params.max_speed;
+        if self.robots.len() < self.min_robots_for_cells || !max_speed.is_finite() {
+            return;
+        }
+        self.centres.clear();
+        self.centres
+            .extend(self.robots.iter().map(|r| r.pose.position()));
+        let widest = self.robots.iter().map(|r| r.radius).fold(0.0, f64::max);
+        self.motion_cells
+            .rebuild(&self.centres, 2.0 * widest + max_speed + 2.0);
+        // `deepest_overlap`'s broad phase for the widest robot, plus the motion of the phase.
+        self.motion_reach = Some(widest + CONTACT_EPS + 1.0 + max_speed * (1.0 + 1e-9) + 1e-9);
+    }
+
+    /// Lists in `near_motion` the robots a disc at `centre` moving in this step's motion phase
+    /// could touch; `false` (test every robot) without the grid. Every robot moves at most `max_speed` in the phase, so
+    /// the query around the centres at its start is widened by that much.
+    fn find_robots_near_motion(&mut self, centre: Vec2, radius: f64) -> bool {
+        let Some(extra) = self.motion_reach else {
+            return false;
+        };
+        self.motion_cells
+            .near(centre, radius + extra, &mut self.near_motion);
+        true
+    }
+
     fn move_robot(&mut self, i: usize, command: Command) {
         let mut turn = if command.direction_deg.is_finite() {
             command.direction_deg
@@ -618,8 +672,11 @@ impl World {
         let from = robot.pose.position();
         let attempted = from + Vec2::from_angle_deg(heading) * robot.speed;
         let radius = robot.radius;
-        let Some(blocker) = deepest_overlap(&self.bodies, &self.robots, Some(i), attempted, radius)
-        else {
+        let near = self
+            .find_robots_near_motion(attempted, radius)
+            .then_some(&self.near_motion[..]);
+        let blocker = deepest_overlap(&self.bodies, &self.robots, near, Some(i), attempted, radius);
+        let Some(blocker) = blocker else {
             let robot = &mut self.robots[i];
             robot.pose.x = attempted.x;
             robot.pose.y = attempted.y;
@@ -802,5 +859,76 @@ impl World {
         }
         self.near_scratch = near;
         self.fan_scratch = scratch;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A crowded room: 60 robots on a lattice among a few obstacles.
+    fn crowd() -> World {
+        let mut text = String::from(
+            "size = [120, 100]\n[robot]\nnoise_sigma = 3\n\
+             [[object]]\nshape = \"rectangle\"\ncentre = [60, 50]\nsize = [10, 30]\n\
+             [[object]]\nshape = \"disc\"\ncentre = [25, 75]\nradius = 6\n",
+        );
+        text.push_str("[[start]]\nname = \"a\"\nx = 8\ny = 8\n");
+        let env = Environment::from_toml_str(&text, "crowd.toml").unwrap();
+        let mut poses = Vec::new();
+        for i in 0..10 {
+            for j in 0..6 {
+                let (x, y) = (8.0 + 11.0 * i as f64, 7.0 + 16.0 * j as f64);
+                let clear_of_disc = (x - 25.0).hypot(y - 75.0) > 11.0;
+                if clear_of_disc && ((x - 60.0).abs() > 13.0 || (y - 50.0).abs() > 21.0) {
+                    poses.push(Pose::new(x, y, (37 * (i + j)) as f64));
+                }
+            }
+        }
+        World::new(&env, &poses, 11).unwrap()
+    }
+
+    /// The grid of robot centres changes no collision: a crowd steps as it does when every robot
+    /// is tested, frame for frame and event for event.
+    #[test]
+    fn motion_cells_change_no_step() {
+        let mut with_cells = crowd();
+        assert!(with_cells.robots.len() >= robot_cells::MIN_ROBOTS);
+        let mut every_robot = with_cells.clone();
+        every_robot.min_robots_for_cells = usize::MAX;
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut robot_contacts = 0;
+        for step in 0..1500 {
+            let commands: Vec<Command> = (0..with_cells.robots.len())
+                .map(|_| Command {
+                    direction_deg: 60.0 * next() - 30.0,
+                    velocity_delta: 0.4 * next() - 0.15,
+                    monotony: false,
+                })
+                .collect();
+            let a = with_cells.step(&commands).to_vec();
+            let b = every_robot.step(&commands).to_vec();
+            assert!(with_cells.motion_reach.is_some() && every_robot.motion_reach.is_none());
+            if let Some(r) = (0..a.len()).find(|&r| a[r] != b[r]) {
+                panic!("step {step}: robot {r}'s frame differs");
+            }
+            assert_eq!(with_cells.events(), every_robot.events(), "step {step}");
+            assert_eq!(with_cells.robots, every_robot.robots, "step {step}");
+            robot_contacts += with_cells
+                .events()
+                .iter()
+                .filter(|e| matches!(e.object, ObjectRef::Robot(_)))
+                .count();
+        }
+        assert!(
+            robot_contacts > 100,
+            "robots should run into each other: {robot_contacts}"
+        );
     }
 }
