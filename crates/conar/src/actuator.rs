@@ -208,6 +208,13 @@ impl ActuatorNetwork {
     /// [`ActuatorNetwork::drive_innate`] and x_i the recomputed AR/RR outputs. With `only`,
     /// just that input (an index into AR's then RR's outputs) learns; the others count as zero.
     pub fn learn(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
+        if !self.learn_sparse(ar, rr, rate, only) {
+            self.learn_dense(ar, rr, rate, only);
+        }
+    }
+
+    /// Eq. (14) on every weight.
+    fn learn_dense(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) {
         let q = ar.len();
         let (neurons, inputs) = (self.neurons, self.inputs);
         let derived = &mut self.derived.0;
@@ -230,6 +237,41 @@ impl ActuatorNetwork {
             }
         }
         derived.valid = still_clear;
+    }
+
+    /// Eq. (14) on the weights of the non-zero inputs only, bit-identical to updating every
+    /// weight: when every weight is finite with its sign bit clear and every η·y_j is finite,
+    /// an input x_i = ±0 adds (η·y_j·x_i)·(1 − w_ji) = ±0 to w_ji, which leaves it as it was.
+    /// AR's and RR's outputs are mostly exactly 0. Returns false (nothing done) when the
+    /// condition does not hold, and the caller updates every weight.
+    fn learn_sparse(&mut self, ar: &[f64], rr: &[f64], rate: f64, only: Option<usize>) -> bool {
+        let q = ar.len();
+        let (neurons, inputs) = (self.neurons, self.inputs);
+        let derived = &mut self.derived.0;
+        let applies = derived.valid
+            && derived.clear
+            && rr.len() == q
+            && inputs == 2 * q
+            && self.activation.iter().all(|&y| (rate * y).is_finite());
+        if !applies {
+            return false;
+        }
+        let mut still_clear = true;
+        for (i, &x) in ar.iter().chain(rr).enumerate() {
+            if x == 0.0 || only.is_some_and(|k| k != i) {
+                continue;
+            }
+            let to_every_neuron = &mut derived.by_input[i * neurons..][..neurons];
+            for (j, (w_t, &y)) in to_every_neuron.iter_mut().zip(&self.activation).enumerate() {
+                let w = &mut self.weights[j * inputs + i];
+                *w += rate * y * x * (1.0 - *w);
+                *w_t = *w;
+                still_clear &= is_clear(*w);
+            }
+        }
+        // A weight that is no longer clear also voids `clear`: the next reasoning rebuilds both.
+        derived.valid = still_clear;
+        true
     }
 
     /// Recomputes eq. (7)'s fixed directions after a parameter change.
@@ -284,7 +326,12 @@ mod tests {
             let mut net = ActuatorNetwork::new(2 * q, &params, &mut rng);
             let input = |rng: &mut ChaCha8Rng| -> Vec<f64> {
                 (0..q)
-                    .map(|_| if rng.random::<f64>() < zero_share { 0.0 } else { rng.random() })
+                    .map(|_| match rng.random::<f64>() {
+                        // Now and then −0, for which the sparse reasoning steps aside.
+                        z if z < zero_share / 20.0 => -0.0,
+                        z if z < zero_share => 0.0,
+                        _ => rng.random(),
+                    })
                     .collect()
             };
             for round in 0..3 {
@@ -299,7 +346,16 @@ mod tests {
                         "round {} neuron {}", round, j);
                 }
                 net.drive_innate(3.0, neurons as f64 / 5.0);
-                net.learn(&ar, &rr, 0.5, only.map(|k| k % (2 * q)));
+                // Learning on the non-zero inputs only gives every weight's eq. (14) bits.
+                let only = only.map(|k| k % (2 * q));
+                let mut every_weight = net.clone();
+                every_weight.learn_dense(&ar, &rr, 0.5, only);
+                net.learn(&ar, &rr, 0.5, only);
+                for j in 0..neurons {
+                    let bits = |w: &[f64]| w.iter().map(|w| w.to_bits()).collect::<Vec<_>>();
+                    proptest::prop_assert_eq!(bits(net.weights_of(j)),
+                        bits(every_weight.weights_of(j)), "round {} neuron {}", round, j);
+                }
             }
         }
     }
