@@ -12,11 +12,12 @@
 //! and moving bodies in index order, then robots in index order). The angular ranges only decide
 //! which tests to skip: they are widened far more than any rounding in them and then rounded out
 //! to whole bins of a lookup table, so a range may hold a ray more at either end, which costs a
-//! test and changes no answer. The one difference the order could make is between two *different* edges hit at
-//! exactly the same distance (a ray through the point where two bodies touch), where the grid
-//! keeps the first in traversal order and the fan the first in gathering order; the equivalence
-//! test (`tests/raycast.rs`) and the recorded fingerprints (`sinar-lab/tests/equivalence.rs`)
-//! check that this does not happen in random worlds nor in the bundled environments.
+//! test and changes no answer. The one difference the order could make is between two
+//! *different* edges hit at exactly the same distance (a ray through the point where two bodies
+//! touch), where the grid keeps the first in traversal order and the fan the first in index
+//! order; the equivalence test (`tests/raycast.rs`) and the recorded fingerprints
+//! (`sinar-lab/tests/equivalence.rs`) check that this does not happen in random worlds nor in
+//! the bundled environments.
 
 use crate::ObjectRef;
 use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
@@ -169,6 +170,19 @@ type Nearest = u64;
 const NOTHING: Nearest = u64::MAX;
 const ROBOT: Nearest = 1 << 32;
 
+/// The static edges near one robot: gathered from the grid's cells when the robot has moved more
+/// than a margin from where they were last gathered (or the grid changed), and reused until
+/// then. They are the edges within the rays' reach plus the margin of that place, so they hold
+/// every edge within reach of any point within the margin of it; in index order.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct NearEdges {
+    centre: Vec2,
+    /// The [`EdgeGrid::generation`](crate::grid::EdgeGrid::generation) they come from; 0 before
+    /// the first gathering.
+    generation: u64,
+    edges: Vec<u32>,
+}
+
 /// Reused buffers of [`RayFan::cast`] (no allocation per step once sized). Each ray's values
 /// are kept in separate arrays, so that a run of rays is tested as a loop the compiler turns
 /// into vector instructions.
@@ -239,6 +253,7 @@ impl RayFan {
         space: &Space<'_>,
         from: &Viewpoint,
         scratch: &mut FanScratch,
+        near: &mut NearEdges,
         mut out: impl FnMut(usize, Option<RayHit>),
     ) {
         let Viewpoint {
@@ -270,7 +285,7 @@ impl RayFan {
         scratch.best.fill(NOTHING);
         let to_robot_frame = |p: Vec2| Vec2::new(p.x * cos + p.y * sin, p.y * cos - p.x * sin);
 
-        self.cast_edges(space, origin, max_t, &to_robot_frame, scratch);
+        self.cast_edges(space, origin, max_t, &to_robot_frame, scratch, near);
 
         // Discs and moving bodies, in index order (after every edge, as in `Space::cast`).
         for &b in space.dynamic {
@@ -382,52 +397,88 @@ impl RayFan {
         max_t: f64,
         to_robot_frame: &impl Fn(Vec2) -> Vec2,
         scratch: &mut FanScratch,
+        near: &mut NearEdges,
     ) {
-        let edges = space.grid.edge_count();
-        if scratch.seen.len() != edges || scratch.epoch == u32::MAX {
-            scratch.seen.clear();
-            scratch.seen.resize(edges, 0);
-            scratch.epoch = 0;
-        }
-        scratch.epoch += 1;
-        let epoch = scratch.epoch;
         // A hit within `max_t` lies within `max_t` of the origin; the margin only absorbs the
         // rounding of the distance test below.
         let reach = max_t * (1.0 + 1e-9) + 1e-9;
-        let margin = Vec2::new(reach, reach);
-        space
-            .grid
-            .for_edges_in(origin - margin, origin + margin, |i, edge, e| {
-                if scratch.seen[i] == epoch {
-                    return;
-                }
-                scratch.seen[i] = epoch;
-                if !space.bodies[edge.owner as usize].is_present() {
-                    return;
-                }
-                let a = edge.a - origin;
-                // The point of the edge nearest the origin.
-                let len_sq = e.length_sq();
-                let s = if len_sq > 0.0 {
-                    (-a.dot(e) / len_sq).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                if (a + e * s).length_sq() > reach * reach {
-                    return;
-                }
-                let (ra, rb) = (to_robot_frame(a), to_robot_frame(a + e));
-                if self.front_only && ra.x < -1e-6 && rb.x < -1e-6 {
-                    // Wholly behind a fan that looks ahead.
-                    return;
-                }
-                let owner = edge.owner as Nearest;
-                let test = EdgeFromOrigin::new(origin, edge.a, e);
-                for range in self.rays_between(ra, rb) {
-                    scratch.test_rays(range, |dir| test.hit(dir), max_t, owner);
-                }
-            });
+        let margin = NEAR_EDGES_MARGIN * reach;
+        let moved = origin - near.centre;
+        if near.generation != space.grid.generation() || moved.length_sq() > margin * margin {
+            gather_near_edges(space, origin, reach + margin, scratch, near);
+        }
+        for &i in &near.edges {
+            let (edge, e) = space.grid.edge(i as usize);
+            if !space.bodies[edge.owner as usize].is_present() {
+                continue;
+            }
+            let a = edge.a - origin;
+            if !within(a, e, reach) {
+                continue;
+            }
+            let (ra, rb) = (to_robot_frame(a), to_robot_frame(a + e));
+            if self.front_only && ra.x < -1e-6 && rb.x < -1e-6 {
+                // Wholly behind a fan that looks ahead.
+                continue;
+            }
+            let owner = edge.owner as Nearest;
+            let test = EdgeFromOrigin::new(origin, edge.a, e);
+            for range in self.rays_between(ra, rb) {
+                scratch.test_rays(range, |dir| test.hit(dir), max_t, owner);
+            }
+        }
     }
+}
+
+/// How far (a share of the rays' reach) a robot may move before its [`NearEdges`] are gathered
+/// again: a robot moving at full speed gathers every few iterations instead of at every one.
+const NEAR_EDGES_MARGIN: f64 = 0.1;
+
+/// Whether the segment from `a` to `a + e` passes within `reach` of the origin.
+#[inline]
+fn within(a: Vec2, e: Vec2, reach: f64) -> bool {
+    // The point of the edge nearest the origin.
+    let len_sq = e.length_sq();
+    let s = if len_sq > 0.0 {
+        (-a.dot(e) / len_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + e * s).length_sq() <= reach * reach
+}
+
+/// Fills `near` with the static edges (present or not: presence changes) within `reach` of
+/// `centre`, from the grid's gathering cells, each once, in index order.
+fn gather_near_edges(
+    space: &Space<'_>,
+    centre: Vec2,
+    reach: f64,
+    scratch: &mut FanScratch,
+    near: &mut NearEdges,
+) {
+    let edges = space.grid.edge_count();
+    if scratch.seen.len() != edges || scratch.epoch == u32::MAX {
+        scratch.seen.clear();
+        scratch.seen.resize(edges, 0);
+        scratch.epoch = 0;
+    }
+    scratch.epoch += 1;
+    let epoch = scratch.epoch;
+    near.edges.clear();
+    let margin = Vec2::new(reach, reach);
+    space
+        .grid
+        .for_edges_in(centre - margin, centre + margin, |i, edge, e| {
+            if scratch.seen[i] != epoch {
+                scratch.seen[i] = epoch;
+                if within(edge.a - centre, e, reach) {
+                    near.edges.push(i as u32);
+                }
+            }
+        });
+    near.edges.sort_unstable();
+    near.centre = centre;
+    near.generation = space.grid.generation();
 }
 
 /// The tangent segment of a disc at offset `p` (world frame) from the origin, in the robot frame:

@@ -106,7 +106,13 @@ pub struct EdgeGrid {
     edges: Vec<GridEdge>,
     /// `b − a` of each edge, precomputed for [`ray_edge`].
     vectors: Vec<Vec2>,
+    /// Different for every grid built in this process (a clone keeps it: same edges), so that
+    /// what was derived from one grid can tell whether it still applies.
+    generation: u64,
 }
+
+/// The source of [`EdgeGrid::generation`]s; 0 is never handed out.
+static GENERATIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl EdgeGrid {
     /// Builds a grid over `edges`, with cells of about `cell_size` units (enlarged so that the
@@ -127,7 +133,19 @@ impl EdgeGrid {
             coarse: CellLists::build(&edges, bounds, gather_cell_size.max(cell_size)),
             vectors: edges.iter().map(|e| e.b - e.a).collect(),
             edges,
+            generation: GENERATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
+    }
+
+    /// Which grid this is: two grids with the same generation have the same edges.
+    pub(crate) fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Edge `i` and its vector `b − a`.
+    #[inline]
+    pub(crate) fn edge(&self, i: usize) -> (&GridEdge, Vec2) {
+        (&self.edges[i], self.vectors[i])
     }
 
     /// Calls `f(index, edge, b − a)` once or more for every edge whose bounding box meets the box

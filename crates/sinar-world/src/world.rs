@@ -1,7 +1,7 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
 use crate::environment::{Environment, Motion, ObjectClass, RobotParams};
-use crate::fan::{FanScratch, RayFan, Viewpoint};
+use crate::fan::{FanScratch, NearEdges, RayFan, Viewpoint};
 use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
@@ -142,6 +142,8 @@ pub struct World {
     /// The rays relative to a heading of 0, cast together (`fan.rs`).
     fan: RayFan,
     fan_scratch: FanScratch,
+    /// Each robot's static edges nearby, reused while it stays near where they were gathered.
+    near_edges: Vec<NearEdges>,
     grid: EdgeGrid,
     dynamic: Vec<usize>,
     rng: ChaCha8Rng,
@@ -244,6 +246,7 @@ impl World {
                     .collect(),
             ),
             fan_scratch: FanScratch::default(),
+            near_edges: vec![NearEdges::default(); robots.len()],
             frames: vec![SensorFrame::empty(params.rays); robots.len()],
             events: Vec::with_capacity(16 * robots.len().max(1)),
             params,
@@ -532,9 +535,11 @@ impl World {
                 max_t,
                 ignore: Some(robot),
             };
-            let mut scratch = FanScratch::default();
+            let (mut scratch, mut near) = (FanScratch::default(), NearEdges::default());
             self.fan
-                .cast(&space, &from, &mut scratch, |k, hit| hits[k] = hit);
+                .cast(&space, &from, &mut scratch, &mut near, |k, hit| {
+                    hits[k] = hit
+                });
         }
         Ok(hits)
     }
@@ -637,8 +642,9 @@ impl World {
     }
 
     /// Lists in `near_motion` the robots a disc at `centre` moving in this step's motion phase
-    /// could touch; `false` (test every robot) without the grid. Every robot moves at most `max_speed` in the phase, so
-    /// the query around the centres at its start is widened by that much.
+    /// could touch; `false` (test every robot) without the grid. Every robot moves at most
+    /// `max_speed` in the phase, so the query around the centres at its start is widened by
+    /// that much (in `motion_reach`).
     fn find_robots_near_motion(&mut self, centre: Vec2, radius: f64) -> bool {
         let Some(extra) = self.motion_reach else {
             return false;
@@ -841,21 +847,23 @@ impl World {
                 max_t,
                 ignore: Some(i),
             };
-            self.fan.cast(&space, &from, &mut scratch, |k, hit| {
-                // One noise draw per ray that hits, in ray order.
-                let (d, c) = match hit {
-                    Some(h) => {
-                        let noise = noise.map_or(0.0, |sd| normal(rng, 0.0, sd));
-                        (
-                            distance_reading(h.distance, noise, radius, range),
-                            h.hue / 360.0,
-                        )
-                    }
-                    None => (1.0, 0.0),
-                };
-                frame.distances[k] = d;
-                frame.colours[k] = c;
-            });
+            let near_edges = &mut self.near_edges[i];
+            self.fan
+                .cast(&space, &from, &mut scratch, near_edges, |k, hit| {
+                    // One noise draw per ray that hits, in ray order.
+                    let (d, c) = match hit {
+                        Some(h) => {
+                            let noise = noise.map_or(0.0, |sd| normal(rng, 0.0, sd));
+                            (
+                                distance_reading(h.distance, noise, radius, range),
+                                h.hue / 360.0,
+                            )
+                        }
+                        None => (1.0, 0.0),
+                    };
+                    frame.distances[k] = d;
+                    frame.colours[k] = c;
+                });
         }
         self.near_scratch = near;
         self.fan_scratch = scratch;
@@ -866,7 +874,7 @@ impl World {
 mod tests {
     use super::*;
 
-    /// A crowded room: 60 robots on a lattice among a few obstacles.
+    /// A crowded room: about 50 robots on a lattice among a few obstacles.
     fn crowd() -> World {
         let mut text = String::from(
             "size = [120, 100]\n[robot]\nnoise_sigma = 3\n\

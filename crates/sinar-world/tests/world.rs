@@ -568,3 +568,52 @@ fn a_vertex_passed_at_a_grazing_angle_is_felt_by_a_sensor() {
     assert_eq!(c.kind, ContactKind::Repulsive);
     assert!(c.sensor.is_some_and(|s| s > 60), "{c:?}");
 }
+
+/// Sensing reuses each robot's list of nearby edges while the robot stays close to where it was
+/// gathered; at every step of a walk in every bundled room, and after objects are dragged, the
+/// noise-free readings are those of a fresh scan (which gathers anew).
+#[test]
+fn reused_nearby_edges_give_the_readings_of_a_fresh_scan() {
+    for (name, mut e) in bundled() {
+        e.robot_params_mut().noise_sigma = 0.0;
+        let poses = all_start_poses(&e);
+        let mut w = World::new(&e, &poses, 5).unwrap();
+        let params = w.robot_params().clone();
+        let (radius, range) = (params.radius, params.range);
+        let mut rng = Xs(0xD1B5_4A32_D192_ED03 ^ name.len() as u64);
+        let commands_len = poses.len();
+        for step in 0..1_500 {
+            let commands: Vec<Command> = (0..commands_len)
+                .map(|_| Command {
+                    direction_deg: rng.range(-12.0, 12.0),
+                    velocity_delta: rng.range(-0.1, 0.2),
+                    monotony: false,
+                })
+                .collect();
+            if step % 100 == 99 {
+                // Drag an object far (the grid is rebuilt), where it fits: robots whose nearby
+                // edges were gathered before must see it arrive.
+                let k = step / 100 % w.objects().len().max(1);
+                let dx = if step / 100 % 2 == 0 { 30.0 } else { -30.0 };
+                let _ = w
+                    .move_object(k, dx, 10.0)
+                    .or_else(|_| w.move_object(k, -dx, -10.0));
+            }
+            let frames = w.step(&commands).to_vec();
+            for (i, frame) in frames.iter().enumerate() {
+                let scan = w.scan(i).unwrap();
+                for (k, hit) in scan.iter().enumerate() {
+                    let (d, c) = hit.map_or((1.0, 0.0), |h| {
+                        (
+                            ((h.distance - radius) / range).clamp(0.0, 1.0),
+                            h.hue / 360.0,
+                        )
+                    });
+                    let at = format!("{name}: step {step}, robot {i}, ray {k}");
+                    assert_eq!(frame.distances[k].to_bits(), d.to_bits(), "{at}");
+                    assert_eq!(frame.colours[k].to_bits(), c.to_bits(), "{at}");
+                }
+            }
+        }
+    }
+}
