@@ -94,17 +94,13 @@ impl Conar {
         Ok(saved.controller)
     }
 
-    /// Writes the state to `path` atomically (a temporary file in the same folder, then a rename).
+    /// Writes the state to `path` atomically (a temporary file in the same folder, fsynced, then
+    /// renamed over it: a killed save leaves the previous file whole).
     pub fn save(&self, path: &Path) -> Result<(), StateError> {
-        let io = |error| StateError::Io {
+        atomic_file::write_atomic(path, self.to_json().as_bytes()).map_err(|error| StateError::Io {
             path: path.display().to_string(),
             error,
-        };
-        let mut tmp = path.as_os_str().to_owned();
-        tmp.push(".tmp");
-        let tmp = std::path::PathBuf::from(tmp);
-        std::fs::write(&tmp, self.to_json()).map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
+        })
     }
 
     pub fn load(path: &Path) -> Result<Self, StateError> {

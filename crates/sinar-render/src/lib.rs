@@ -333,27 +333,14 @@ impl Scene {
             .map_err(|e| RenderError::Encode(e.to_string()))
     }
 
-    /// Writes the picture to `path` atomically: a temporary file in the same directory, then a
-    /// rename, so readers never see half a PNG.
+    /// Writes the picture to `path` atomically: a temporary file in the same directory, fsynced,
+    /// then renamed over it, so readers never see half a PNG.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), RenderError> {
         let path = path.as_ref();
         let bytes = self.encode_png()?;
-        let io = |source| RenderError::Io {
+        atomic_file::write_atomic(path, &bytes).map_err(|source| RenderError::Io {
             path: path.display().to_string(),
             source,
-        };
-        let file_name = path
-            .file_name()
-            .ok_or_else(|| io(std::io::Error::other("no file name")))?;
-        let tmp = path.with_file_name(format!(
-            ".{}.tmp-{}",
-            file_name.to_string_lossy(),
-            std::process::id()
-        ));
-        std::fs::write(&tmp, &bytes).map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            io(e)
         })
     }
 }
