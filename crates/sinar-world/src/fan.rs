@@ -465,6 +465,8 @@ fn gather_near_edges(
     scratch.epoch += 1;
     let epoch = scratch.epoch;
     near.edges.clear();
+    // Room for every edge at once: the list never grows during a run.
+    near.edges.reserve(edges);
     let margin = Vec2::new(reach, reach);
     space
         .grid

@@ -27,8 +27,10 @@ pub(crate) struct RobotCells {
     cell_start: Vec<u32>,
     /// Robot indices, increasing within each cell.
     items: Vec<u32>,
-    /// Each robot's cell (scratch of the rebuild).
+    /// Each robot's cell, and where the next robot of each cell goes (scratch of the rebuild,
+    /// kept so that a step allocates nothing).
     cell_of: Vec<u32>,
+    fill: Vec<u32>,
 }
 
 impl RobotCells {
@@ -61,10 +63,10 @@ impl RobotCells {
         // A counting sort that keeps the index order within each cell.
         self.items.clear();
         self.items.resize(centres.len(), 0);
-        let mut fill = self.cell_start.clone();
+        self.fill.clone_from(&self.cell_start);
         for (i, &k) in self.cell_of.iter().enumerate() {
-            self.items[fill[k as usize] as usize] = i as u32;
-            fill[k as usize] += 1;
+            self.items[self.fill[k as usize] as usize] = i as u32;
+            self.fill[k as usize] += 1;
         }
     }
 

@@ -266,8 +266,8 @@ impl World {
             motion_cells: RobotCells::default(),
             motion_reach: None,
             min_robots_for_cells: robot_cells::MIN_ROBOTS,
-            centres: Vec::new(),
-            near_motion: Vec::new(),
+            centres: Vec::with_capacity(robots_len),
+            near_motion: Vec::with_capacity(robots_len),
             observed: false,
         };
         world.rebuild_grid();

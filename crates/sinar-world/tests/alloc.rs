@@ -29,11 +29,38 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The start poses of `env`, then robots on a lattice wherever they fit, up to `count`.
+fn crowd(env: &sinar_world::Environment, count: usize) -> Vec<sinar_world::Pose> {
+    let mut poses = all_start_poses(env);
+    let [w, h] = env.size();
+    let step = 9.0;
+    let mut y = step;
+    while y < h && poses.len() < count {
+        let mut x = step;
+        while x < w && poses.len() < count {
+            poses.push(sinar_world::Pose::new(x, y, x + y));
+            if World::new(env, &poses, 0).is_err() {
+                poses.pop();
+            }
+            x += step;
+        }
+        y += step;
+    }
+    poses
+}
+
 #[test]
 fn steps_do_not_allocate_after_warm_up() {
-    for name in ["diverse", "dynamic", "multi", "maze"] {
+    // "diverse" also with a crowd: from 16 robots on, collisions go through a grid of centres.
+    for (name, robots) in [
+        ("diverse", 0),
+        ("dynamic", 0),
+        ("multi", 0),
+        ("maze", 0),
+        ("diverse", 40),
+    ] {
         let env = load(name);
-        let poses = all_start_poses(&env);
+        let poses = crowd(&env, robots.max(all_start_poses(&env).len()));
         let mut world = World::new(&env, &poses, 9).unwrap();
         let mut rng = Xs(77);
         let commands: Vec<Vec<Command>> = (0..4000)
