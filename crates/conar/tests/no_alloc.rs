@@ -2,30 +2,8 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator and only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 #[test]
 fn step_does_not_allocate() {
@@ -35,12 +13,12 @@ fn step_does_not_allocate() {
         let mut frames = common::RandomFrames::new(4);
         let prepared: Vec<_> = (0..20_000).map(|_| frames.next_frame()).collect();
         let mut brain = Conar::new(ConarParams::for_variant(variant), 8).unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = counting_alloc::allocations();
         let mut monotonies = 0;
         for frame in &prepared {
             monotonies += usize::from(brain.step(frame).monotony);
         }
-        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        let after = counting_alloc::allocations();
         assert_eq!(
             after - before,
             0,

@@ -4,30 +4,9 @@ mod common;
 
 use common::*;
 use sinar_world::{Command, World};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator, only counting calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 /// The start poses of `env`, then robots on a lattice wherever they fit, up to `count`.
 fn crowd(env: &sinar_world::Environment, count: usize) -> Vec<sinar_world::Pose> {
@@ -74,11 +53,11 @@ fn steps_do_not_allocate_after_warm_up() {
         for c in &commands[..2000] {
             world.step(c);
         }
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = counting_alloc::allocations();
         for c in &commands[2000..] {
             world.step(c);
         }
-        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        let after = counting_alloc::allocations();
         assert_eq!(
             after - before,
             0,
