@@ -11,9 +11,9 @@ cd "$(dirname "$0")/.."
 seconds="${1:-6}"
 out="${2:-docs/gui.png}"
 
-if ! command -v Xvfb >/dev/null; then
+if ! command -v Xvfb >/dev/null || ! command -v optipng >/dev/null; then
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb libgl1-mesa-dri libegl-mesa0 libxkbcommon-x11-0
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb libgl1-mesa-dri libegl-mesa0 libxkbcommon-x11-0 optipng
 fi
 
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-target}"
@@ -30,4 +30,6 @@ sleep 1
 DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 WINIT_UNIX_BACKEND=x11 \
     "$bin" gui environments/diverse.toml --run --frame-stats \
     --exit-after "$seconds" --screenshot "$out"
+# Lossless recompression: the same pixels in well under half the bytes.
+optipng -quiet -o2 -strip all "$out"
 echo "wrote $out"
