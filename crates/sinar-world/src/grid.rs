@@ -3,6 +3,7 @@
 //! Rays are short (range + radius, about 53 units) and rooms hold a few hundred edges, so a flat
 //! grid with cells of a few robot diameters touches only a handful of edges per ray.
 
+use crate::cells::CellLists;
 use crate::geometry::{Aabb, Vec2, ray_edge};
 
 /// One polygon edge, remembering which body it belongs to.
@@ -13,88 +14,12 @@ pub struct GridEdge {
     pub owner: u32,
 }
 
-/// Edge indices bucketed by uniform cells, in compressed-row form.
-#[derive(Clone, Debug)]
-struct CellLists {
-    origin: Vec2,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    cell_start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl CellLists {
-    /// Cells of about `cell_size` units over `bounds` (enlarged so that there are at most
-    /// 256 × 256 cells), each listing the edges whose bounding box covers it.
-    fn build(edges: &[GridEdge], bounds: Aabb, cell_size: f64) -> CellLists {
-        let extent = (bounds.max - bounds.min).x.max((bounds.max - bounds.min).y);
-        let cell = cell_size.max(extent / 256.0).max(1e-6);
-        let nx = (((bounds.max.x - bounds.min.x) / cell).floor() as usize + 1).max(1);
-        let ny = (((bounds.max.y - bounds.min.y) / cell).floor() as usize + 1).max(1);
-        let mut lists = CellLists {
-            origin: bounds.min,
-            cell,
-            nx,
-            ny,
-            cell_start: vec![0; nx * ny + 1],
-            items: Vec::new(),
-        };
-        // Two passes: count, then fill, so each cell's list is contiguous.
-        let mut counts = vec![0u32; nx * ny];
-        for e in edges {
-            lists.for_cells_of(e, |c| counts[c] += 1);
-        }
-        let mut total = 0u32;
-        for (c, &n) in counts.iter().enumerate() {
-            lists.cell_start[c] = total;
-            total += n;
-        }
-        lists.cell_start[nx * ny] = total;
-        let mut items = vec![0; total as usize];
-        let mut fill = lists.cell_start.clone();
-        for (i, e) in edges.iter().enumerate() {
-            lists.for_cells_of(e, |c| {
-                items[fill[c] as usize] = i as u32;
-                fill[c] += 1;
-            });
-        }
-        lists.items = items;
-        lists
-    }
-
-    fn cell_coords(&self, p: Vec2) -> (usize, usize) {
-        // `floor(v).max(0) as usize` without the floor call: for v ≥ 0 truncation is the floor,
-        // and every v < 0 (and NaN) clamps to 0 either way.
-        let cx = (p.x - self.origin.x) / self.cell;
-        let cy = (p.y - self.origin.y) / self.cell;
-        (
-            (cx.max(0.0) as usize).min(self.nx - 1),
-            (cy.max(0.0) as usize).min(self.ny - 1),
-        )
-    }
-
-    /// Calls `f` with every cell the box from `lo` to `hi` covers (conservative, never misses).
-    fn for_cells_in(&self, lo: Vec2, hi: Vec2, mut f: impl FnMut(usize)) {
-        let (x0, y0) = self.cell_coords(lo);
-        let (x1, y1) = self.cell_coords(hi);
-        for cy in y0..=y1 {
-            for cx in x0..=x1 {
-                f(cy * self.nx + cx);
-            }
-        }
-    }
-
-    /// Calls `f` with every cell the edge's bounding box covers.
-    fn for_cells_of(&self, e: &GridEdge, f: impl FnMut(usize)) {
-        let lo = Vec2::new(e.a.x.min(e.b.x), e.a.y.min(e.b.y));
-        let hi = Vec2::new(e.a.x.max(e.b.x), e.a.y.max(e.b.y));
-        self.for_cells_in(lo, hi, f);
-    }
-
-    fn items_of(&self, c: usize) -> &[u32] {
-        &self.items[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
-    }
+/// The box an edge covers, for the cells.
+fn edge_box(e: &GridEdge) -> (Vec2, Vec2) {
+    (
+        Vec2::new(e.a.x.min(e.b.x), e.a.y.min(e.b.y)),
+        Vec2::new(e.a.x.max(e.b.x), e.a.y.max(e.b.y)),
+    )
 }
 
 /// Uniform grid over the static edges: fine cells for traversing one ray (DDA), coarse cells for
@@ -129,8 +54,13 @@ impl EdgeGrid {
             };
         }
         EdgeGrid {
-            fine: CellLists::build(&edges, bounds, cell_size),
-            coarse: CellLists::build(&edges, bounds, gather_cell_size.max(cell_size)),
+            fine: CellLists::build(edges.len(), |i| edge_box(&edges[i]), bounds, cell_size),
+            coarse: CellLists::build(
+                edges.len(),
+                |i| edge_box(&edges[i]),
+                bounds,
+                gather_cell_size.max(cell_size),
+            ),
             vectors: edges.iter().map(|e| e.b - e.a).collect(),
             edges,
             generation: GENERATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
@@ -210,7 +140,7 @@ impl EdgeGrid {
             return None;
         }
         let start = origin + dir * t0;
-        let (mut cx, mut cy) = g.cell_coords(start);
+        let (mut cx, mut cy) = g.coordinates(start);
         let step_x: isize = if dir.x > 0.0 { 1 } else { -1 };
         let step_y: isize = if dir.y > 0.0 { 1 } else { -1 };
         let next_boundary = |c: usize, step: isize, o: f64, d: f64, base: f64| -> f64 {

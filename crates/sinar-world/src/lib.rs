@@ -12,6 +12,7 @@
 
 #![forbid(unsafe_code)]
 
+mod cells;
 pub mod environment;
 mod fan;
 pub mod geometry;

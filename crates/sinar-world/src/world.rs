@@ -153,14 +153,13 @@ pub struct World {
     /// Reused list of the robots within ray reach of the one sensing (no allocation per step).
     near_scratch: Vec<usize>,
     /// The robots' centres at the start of the motion phase, sorted into cells
-    /// (`robot_cells.rs`), when there are enough robots; with the reused buffers of a query.
+    /// (`robot_cells.rs`), when there are enough robots; with the reused buffer of a query.
     motion_cells: RobotCells,
     /// What a query of `motion_cells` adds to the moving robot's radius; `None` without them.
     motion_reach: Option<f64>,
     /// From how many robots on the cells are used ([`robot_cells::MIN_ROBOTS`]; tests compare
     /// with a world that never uses them).
     min_robots_for_cells: usize,
-    centres: Vec<Vec2>,
     near_motion: Vec<usize>,
     observed: bool,
 }
@@ -266,7 +265,6 @@ impl World {
             motion_cells: RobotCells::default(),
             motion_reach: None,
             min_robots_for_cells: robot_cells::MIN_ROBOTS,
-            centres: Vec::with_capacity(robots_len),
             near_motion: Vec::with_capacity(robots_len),
             observed: false,
         };
@@ -631,12 +629,13 @@ impl World {
         if self.robots.len() < self.min_robots_for_cells || !max_speed.is_finite() {
             return;
         }
-        self.centres.clear();
-        self.centres
-            .extend(self.robots.iter().map(|r| r.pose.position()));
         let widest = self.robots.iter().map(|r| r.radius).fold(0.0, f64::max);
-        self.motion_cells
-            .rebuild(&self.centres, 2.0 * widest + max_speed + 2.0);
+        let robots = &self.robots;
+        self.motion_cells.rebuild(
+            robots.len(),
+            |i| robots[i].pose.position(),
+            2.0 * widest + max_speed + 2.0,
+        );
         // `deepest_overlap`'s broad phase for the widest robot, plus the motion of the phase.
         self.motion_reach = Some(widest + CONTACT_EPS + 1.0 + max_speed * (1.0 + 1e-9) + 1e-9);
     }
