@@ -164,6 +164,17 @@ pub(crate) struct Viewpoint {
     pub ignore: Option<usize>,
 }
 
+impl Viewpoint {
+    /// World-frame offset `p` in the robot's frame (+x ahead).
+    #[inline]
+    fn in_robot_frame(&self, p: Vec2) -> Vec2 {
+        Vec2::new(
+            p.x * self.cos + p.y * self.sin,
+            p.y * self.cos - p.x * self.sin,
+        )
+    }
+}
+
 /// What a ray has hit so far, as one word so that the nearest-hit rule can be a select over a
 /// run of rays: [`NOTHING`], a body's index, or [`ROBOT`] plus a robot's index.
 type Nearest = u64;
@@ -283,9 +294,7 @@ impl RayFan {
         }
         scratch.best_t.fill(f64::INFINITY);
         scratch.best.fill(NOTHING);
-        let to_robot_frame = |p: Vec2| Vec2::new(p.x * cos + p.y * sin, p.y * cos - p.x * sin);
-
-        self.cast_edges(space, origin, max_t, &to_robot_frame, scratch, near);
+        self.cast_edges(space, from, scratch, near);
 
         // Discs and moving bodies, in index order (after every edge, as in `Space::cast`).
         for &b in space.dynamic {
@@ -309,15 +318,7 @@ impl RayFan {
                 }
                 continue;
             };
-            self.cast_circle(
-                origin,
-                centre,
-                radius,
-                max_t,
-                owner,
-                &to_robot_frame,
-                scratch,
-            );
+            self.cast_circle(from, centre, radius, owner, scratch);
         }
 
         // Robots, in index order.
@@ -326,15 +327,7 @@ impl RayFan {
                 let r = &space.robots[j];
                 let owner = ROBOT | j as Nearest;
                 let centre = r.pose.position();
-                self.cast_circle(
-                    origin,
-                    centre,
-                    r.radius,
-                    max_t,
-                    owner,
-                    &to_robot_frame,
-                    scratch,
-                );
+                self.cast_circle(from, centre, r.radius, owner, scratch);
             }
         };
         match space.near_robots {
@@ -361,26 +354,44 @@ impl RayFan {
         }
     }
 
+    /// The tangent segment of a disc at offset `p` (world frame) from the origin, in the robot frame:
+    /// the segment through the centre, perpendicular to `p`, that subtends the same angle as the disc.
+    /// `None` when the disc is out of reach; a segment through the origin (every ray) when the origin
+    /// is inside or very near the disc.
+    #[inline]
+    fn disc_arc(&self, from: &Viewpoint, p: Vec2, radius: f64) -> Option<(Vec2, Vec2)> {
+        let d_sq = p.length_sq();
+        let far = from.max_t + radius + 1.0;
+        if d_sq > far * far {
+            return None;
+        }
+        let pr = from.in_robot_frame(p);
+        if self.front_only && pr.x < -(radius + 1.0) {
+            // Wholly behind a fan that looks ahead.
+            return None;
+        }
+        if d_sq <= 2.25 * radius * radius {
+            return Some((Vec2::new(1.0, 0.0), Vec2::new(-1.0, 0.0)));
+        }
+        let d = d_sq.sqrt();
+        // D·tan(asin(r/D)), widened a little for rounding.
+        let half = radius * d / (d_sq - radius * radius).sqrt() * (1.0 + 1e-6) + 1e-9;
+        let normal = Vec2::new(-pr.y, pr.x) * (half / d);
+        Some((pr - normal, pr + normal))
+    }
+
     /// A disc (a disc body or a robot) tested against the rays of its angular range.
-    #[allow(clippy::too_many_arguments)]
     #[inline]
     fn cast_circle(
         &self,
-        origin: Vec2,
+        from: &Viewpoint,
         centre: Vec2,
         radius: f64,
-        max_t: f64,
         owner: Nearest,
-        to_robot_frame: &impl Fn(Vec2) -> Vec2,
         scratch: &mut FanScratch,
     ) {
-        let Some((a, b)) = disc_arc(
-            centre - origin,
-            radius,
-            max_t,
-            self.front_only,
-            to_robot_frame,
-        ) else {
+        let (origin, max_t) = (from.origin, from.max_t);
+        let Some((a, b)) = self.disc_arc(from, centre - origin, radius) else {
             return;
         };
         let circle = CircleFromOrigin::new(origin, centre, radius);
@@ -393,12 +404,11 @@ impl RayFan {
     fn cast_edges(
         &self,
         space: &Space<'_>,
-        origin: Vec2,
-        max_t: f64,
-        to_robot_frame: &impl Fn(Vec2) -> Vec2,
+        from: &Viewpoint,
         scratch: &mut FanScratch,
         near: &mut NearEdges,
     ) {
+        let (origin, max_t) = (from.origin, from.max_t);
         // A hit within `max_t` lies within `max_t` of the origin; the margin only absorbs the
         // rounding of the distance test below.
         let reach = max_t * (1.0 + 1e-9) + 1e-9;
@@ -416,7 +426,7 @@ impl RayFan {
             if !within(a, e, reach) {
                 continue;
             }
-            let (ra, rb) = (to_robot_frame(a), to_robot_frame(a + e));
+            let (ra, rb) = (from.in_robot_frame(a), from.in_robot_frame(a + e));
             if self.front_only && ra.x < -1e-6 && rb.x < -1e-6 {
                 // Wholly behind a fan that looks ahead.
                 continue;
@@ -481,36 +491,4 @@ fn gather_near_edges(
     near.edges.sort_unstable();
     near.centre = centre;
     near.generation = space.grid.generation();
-}
-
-/// The tangent segment of a disc at offset `p` (world frame) from the origin, in the robot frame:
-/// the segment through the centre, perpendicular to `p`, that subtends the same angle as the disc.
-/// `None` when the disc is out of reach; a segment through the origin (every ray) when the origin
-/// is inside or very near the disc.
-#[inline]
-fn disc_arc(
-    p: Vec2,
-    radius: f64,
-    max_t: f64,
-    front_only: bool,
-    to_robot_frame: &impl Fn(Vec2) -> Vec2,
-) -> Option<(Vec2, Vec2)> {
-    let d_sq = p.length_sq();
-    let far = max_t + radius + 1.0;
-    if d_sq > far * far {
-        return None;
-    }
-    let pr = to_robot_frame(p);
-    if front_only && pr.x < -(radius + 1.0) {
-        // Wholly behind a fan that looks ahead.
-        return None;
-    }
-    if d_sq <= 2.25 * radius * radius {
-        return Some((Vec2::new(1.0, 0.0), Vec2::new(-1.0, 0.0)));
-    }
-    let d = d_sq.sqrt();
-    // D·tan(asin(r/D)), widened a little for rounding.
-    let half = radius * d / (d_sq - radius * radius).sqrt() * (1.0 + 1e-6) + 1e-9;
-    let normal = Vec2::new(-pr.y, pr.x) * (half / d);
-    Some((pr - normal, pr + normal))
 }
