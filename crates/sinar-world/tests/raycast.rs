@@ -107,7 +107,9 @@ proptest! {
         steps in 0usize..10,
     ) {
         let env = random_env_with(seed, n, &format!("rays = {rays}\nfov_deg = {fov}\nnoise_sigma = 0\n"));
-        let spots = [(8.0, 8.0), (8.0, 30.0), (30.0, 8.0), (26.0, 26.0)];
+        // Clear of every random object: their centres lie at x, y ≥ 40 and none reaches more
+        // than 22 from its centre (a 30 × 30 rectangle's half-diagonal is 21.2).
+        let spots = [(8.0, 8.0), (8.0, 30.0), (30.0, 8.0), (16.0, 16.0)];
         let poses: Vec<Pose> = spots.iter().map(|&(x, y)| Pose::new(x, y, 0.0)).collect();
         let mut w = World::new(&env, &poses, seed).unwrap();
         let mut rng = Xs(seed ^ 0x5EED);
