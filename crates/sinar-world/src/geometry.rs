@@ -425,14 +425,9 @@ mod tests {
 
     #[test]
     fn branch_free_circle_test_is_ray_circle() {
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            // Coarse values make tangents, centres on the ray and origins on the circle common.
-            ((state >> 11) % 33) as f64 / 4.0 - 4.0
-        };
+        let mut rng = crate::test_rng::Xs(0x2545_F491_4F6C_DD1D);
+        // Coarse values make tangents, centres on the ray and origins on the circle common.
+        let mut next = move || rng.coarse(33, -4.0, 0.25);
         let mut hits = 0;
         for _ in 0..200_000 {
             let (o, c, r) = (v(next(), next()), v(next(), next()), next().abs());
@@ -450,15 +445,8 @@ mod tests {
 
     #[test]
     fn branch_free_edge_test_is_ray_edge() {
-        // A small deterministic generator (no dev-dependency needed here).
-        let mut state = 0x9E37_79B9_7F4A_7C15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            // Coarse values make ties, parallels and endpoint hits common.
-            ((state >> 11) % 41) as f64 / 4.0 - 5.0
-        };
+        let mut rng = crate::test_rng::Xs(0x9E37_79B9_7F4A_7C15);
+        let mut next = move || rng.coarse(41, -5.0, 0.25);
         for _ in 0..200_000 {
             let (o, a, b) = (v(next(), next()), v(next(), next()), v(next(), next()));
             let dir = v(next(), next());

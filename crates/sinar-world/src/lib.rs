@@ -24,6 +24,8 @@ mod robot_cells;
 pub mod sensors;
 pub mod shapes;
 mod targets;
+#[cfg(test)]
+mod test_rng;
 pub mod world;
 
 pub use environment::{

@@ -903,13 +903,8 @@ mod tests {
         assert!(with_cells.robots.len() >= robot_cells::MIN_ROBOTS);
         let mut every_robot = with_cells.clone();
         every_robot.min_robots_for_cells = usize::MAX;
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::test_rng::Xs(0x2545_F491_4F6C_DD1D);
+        let mut next = move || rng.next_f64();
         let mut robot_contacts = 0;
         for step in 0..1500 {
             let commands: Vec<Command> = (0..with_cells.robots.len())

@@ -30,17 +30,7 @@ pub fn all_start_poses(env: &Environment) -> Vec<Pose> {
     env.start_poses().iter().map(|s| s.pose()).collect()
 }
 
-/// A tiny xorshift so tests do not depend on rand's API for their own randomness.
-pub struct Xs(pub u64);
-
-impl Xs {
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+#[path = "../../src/test_rng.rs"]
+mod test_rng;
+#[allow(unused_imports)] // Not every test binary draws numbers.
+pub use test_rng::Xs;
