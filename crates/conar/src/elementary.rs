@@ -312,17 +312,7 @@ fn tanh_of_finite(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     } else {
         (y, 0.0)
     };
-    // The rational approximation, as in `expm1`.
-    let hfx = 0.5 * r;
-    let hxs = r * hfx;
-    let r2 = fma(hxs, Q3, Q2);
-    let r3 = fma(hxs, Q5, Q4);
-    let h2 = hxs * hxs;
-    let r1 = fma(hxs, Q1, 1.0);
-    let h4 = h2 * h2;
-    let r1 = fma(h4, r3, fma(h2, r2, r1));
-    let tt = fma(-r1, hfx, 3.0);
-    let e = ((r1 - tt) / fma(-r, tt, 6.0)) * hxs;
+    let (hxs, e) = expm1_rational(r, &fma);
     // expm1's reconstructions; k = 1 does not occur (y ≥ 2 when y > 0).
     let at_zero = r - fma(e, r, -hxs);
     let e = fma(e - c, r, -c) - hxs;
@@ -357,6 +347,22 @@ fn tanh_of_finite(x: f64, fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     } else {
         z
     }
+}
+
+/// expm1's rational approximation of exp(r) − 1 on [−ln2/2, ln2/2], as glibc groups it:
+/// (r²/2, the correction e) from which each of expm1's reconstructions finishes.
+#[inline(always)]
+fn expm1_rational(r: f64, fma: impl Fn(f64, f64, f64) -> f64) -> (f64, f64) {
+    let hfx = 0.5 * r;
+    let hxs = r * hfx;
+    let r2 = fma(hxs, Q3, Q2);
+    let r3 = fma(hxs, Q5, Q4);
+    let h2 = hxs * hxs;
+    let r1 = fma(hxs, Q1, 1.0);
+    let h4 = h2 * h2;
+    let r1 = fma(h4, r3, fma(h2, r2, r1));
+    let t = fma(-r1, hfx, 3.0);
+    (hxs, ((r1 - t) / fma(-r, t, 6.0)) * hxs)
 }
 
 /// y · 2^k by adding k to the exponent field, as glibc does (no rounding; the callers' k keep
@@ -457,17 +463,9 @@ mod tests {
             (x, 0.0, 0)
         };
 
-        // The rational approximation of exp(r) − 1 on [−ln2/2, ln2/2], as glibc groups it.
-        let hfx = 0.5 * r;
-        let hxs = r * hfx;
-        let r2 = fma(hxs, Q3, Q2);
-        let r3 = fma(hxs, Q5, Q4);
-        let h2 = hxs * hxs;
-        let r1 = fma(hxs, Q1, 1.0);
-        let h4 = h2 * h2;
-        let r1 = fma(h4, r3, fma(h2, r2, r1));
-        let t = fma(-r1, hfx, 3.0);
-        let e = ((r1 - t) / fma(-r, t, 6.0)) * hxs;
+        // The rational approximation is the production code's: the branches below are what
+        // this reference checks (and glibc's own bits check both).
+        let (hxs, e) = expm1_rational(r, &fma);
         if k == 0 {
             return r - fma(e, r, -hxs);
         }
