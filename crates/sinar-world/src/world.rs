@@ -160,6 +160,7 @@ pub struct World {
     /// From how many robots on the cells are used ([`robot_cells::MIN_ROBOTS`]; tests compare
     /// with a world that never uses them).
     min_robots_for_cells: usize,
+    /// Reused list of the robots a moving robot could touch (no allocation per step).
     near_motion: Vec<usize>,
     observed: bool,
 }
