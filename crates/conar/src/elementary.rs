@@ -644,24 +644,50 @@ mod tests {
         }
     }
 
+    /// Whether the system libm's `f` gives the `recorded` glibc bits: only then can it be the
+    /// reference for the wide comparisons below.
+    fn libm_is_the_reference(recorded: &[(u64, u64)], f: fn(f64) -> f64) -> bool {
+        let reference = recorded
+            .iter()
+            .all(|&(x, y)| f(f64::from_bits(x)).to_bits() == y);
+        if !reference {
+            eprintln!("skipped: the system libm is not glibc 2.36's FMA build");
+        }
+        reference
+    }
+
+    /// Ours and libm's value of `name`(x) have the same bits (or are both NaN).
+    fn assert_same_bits(name: &str, x: f64, ours: f64, theirs: f64) {
+        assert!(
+            ours.to_bits() == theirs.to_bits() || (ours.is_nan() && theirs.is_nan()),
+            "{name}({x:e} = {:#x}): ours {ours:e} ({:#x}), libm {theirs:e} ({:#x})",
+            x.to_bits(),
+            ours.to_bits(),
+            theirs.to_bits()
+        );
+    }
+
+    /// The batch form gives libm's bits, exactly, on every value of `batch`.
+    fn assert_batch_is_libm(
+        name: &str,
+        batch: &[f64],
+        in_place: fn(&mut [f64]),
+        libm: fn(f64) -> f64,
+    ) {
+        let mut ours = batch.to_vec();
+        in_place(&mut ours);
+        for (&x, &y) in batch.iter().zip(&ours) {
+            assert_eq!(y.to_bits(), libm(x).to_bits(), "{name}({x:e})");
+        }
+    }
+
     #[test]
     fn exp_agrees_with_glibc_everywhere() {
-        if !RECORDED_EXP
-            .iter()
-            .all(|&(x, y)| f64::from_bits(x).exp().to_bits() == y)
-        {
-            eprintln!("skipped: the system libm is not glibc 2.36's FMA build");
+        if !libm_is_the_reference(&RECORDED_EXP, f64::exp) {
             return;
         }
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
-        let check = |x: f64| {
-            let (ours, theirs) = (exp(x), x.exp());
-            assert!(
-                ours.to_bits() == theirs.to_bits() || (ours.is_nan() && theirs.is_nan()),
-                "exp({x:e} = {:#x}): ours {ours:e}, libm {theirs:e}",
-                x.to_bits()
-            );
-        };
+        let check = |x: f64| assert_same_bits("exp", x, exp(x), x.exp());
         for special in [
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -688,11 +714,7 @@ mod tests {
             }
             batch.extend(x);
         }
-        let mut ours = batch.clone();
-        exp_in_place(&mut ours);
-        for (x, y) in batch.iter().zip(&ours) {
-            assert_eq!(y.to_bits(), x.exp().to_bits(), "exp_in_place({x:e})");
-        }
+        assert_batch_is_libm("exp_in_place", &batch, exp_in_place, f64::exp);
     }
 
     #[test]
@@ -703,30 +725,13 @@ mod tests {
         }
     }
 
-    /// Whether `f64::tanh` here is the glibc build this module reproduces: only then can its
-    /// bits be the reference for the wide comparison below.
-    fn libm_is_the_reference() -> bool {
-        RECORDED
-            .iter()
-            .all(|&(x, y)| f64::from_bits(x).tanh().to_bits() == y)
-    }
-
     fn check(x: f64) {
-        let ours = tanh(x);
-        let theirs = x.tanh();
-        assert!(
-            ours.to_bits() == theirs.to_bits() || (ours.is_nan() && theirs.is_nan()),
-            "tanh({x:e} = {:#x}): ours {ours:e} ({:#x}), libm {theirs:e} ({:#x})",
-            x.to_bits(),
-            ours.to_bits(),
-            theirs.to_bits()
-        );
+        assert_same_bits("tanh", x, tanh(x), x.tanh());
     }
 
     #[test]
     fn agrees_with_glibc_on_every_branch() {
-        if !libm_is_the_reference() {
-            eprintln!("skipped: the system libm is not glibc 2.36's FMA build");
+        if !libm_is_the_reference(&RECORDED, f64::tanh) {
             return;
         }
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
@@ -788,11 +793,7 @@ mod tests {
             assert_eq!(lanes.to_bits(), scalar.to_bits(), "tanh_of_finite({x:e})");
         }
         // The batch form (compiled for FMA where there is FMA) gives the same bits.
-        let mut ours = batch.clone();
-        tanh_in_place(&mut ours);
-        for (x, y) in batch.iter().zip(&ours) {
-            assert_eq!(y.to_bits(), x.tanh().to_bits(), "tanh_in_place({x:e})");
-        }
+        assert_batch_is_libm("tanh_in_place", &batch, tanh_in_place, f64::tanh);
     }
 
     #[test]
