@@ -73,7 +73,8 @@ pub struct Report {
     pub cores: usize,
     pub smoke: bool,
     pub environments: Vec<EnvFigures>,
-    /// Wall time of one `full` run in `diverse` of `full_run_iterations` iterations, seconds.
+    /// Wall time of one `full` run in `diverse` of `full_run_iterations` iterations, seconds
+    /// (the median of `repeats` runs).
     pub full_run_iterations: u64,
     pub full_run_seconds: f64,
 }
@@ -284,7 +285,7 @@ pub fn run(dir: &Path, budget: Budget, smoke: bool) -> Result<Report, String> {
         });
     }
     let diverse = load_env(dir, "diverse")?;
-    let full_run_seconds = full_run(&diverse, budget.full_run);
+    let full_run_seconds = repeat(budget.repeats, || full_run(&diverse, budget.full_run));
     Ok(Report {
         machine,
         commit,

@@ -206,6 +206,8 @@ pub(crate) struct FanScratch {
     /// The cast in which each static edge was last seen (deduplicates the gathering cells).
     seen: Vec<u32>,
     epoch: u32,
+    /// The robots a fan may hit, with their bounds.
+    visible: Vec<usize>,
 }
 
 impl FanScratch {
@@ -321,19 +323,34 @@ impl RayFan {
             self.cast_circle(from, centre, radius, owner, scratch);
         }
 
-        // Robots, in index order.
-        let mut robot = |j: usize| {
-            if Some(j) != ignore {
-                let r = &space.robots[j];
-                let owner = ROBOT | j as Nearest;
-                let centre = r.pose.position();
-                self.cast_circle(from, centre, r.radius, owner, scratch);
-            }
+        // Robots, in index order: first the candidates that are within reach and not wholly
+        // behind, picked without a branch (which of some 25 are is data); then their tests.
+        let mut visible = std::mem::take(&mut scratch.visible);
+        visible.clear();
+        // Room for every robot: the list never grows during a run.
+        visible.reserve(space.robots.len());
+        let mut keep = |j: usize| {
+            let r = &space.robots[j];
+            let slot = visible.len();
+            visible.push(j);
+            // Overwritten by the next candidate unless kept: the same as pushing only those kept.
+            let seen = !self.disc_missed(from, r.pose.position() - origin, r.radius);
+            visible.truncate(slot + (seen & (Some(j) != ignore)) as usize);
         };
         match space.near_robots {
-            Some(near) => near.iter().for_each(|&j| robot(j)),
-            None => (0..space.robots.len()).for_each(&mut robot),
+            Some(near) => near.iter().for_each(|&j| keep(j)),
+            None => (0..space.robots.len()).for_each(&mut keep),
         }
+        for &j in &visible {
+            let r = &space.robots[j];
+            let centre = r.pose.position();
+            let ranges = self.disc_ranges(from, centre - origin, r.radius);
+            let circle = CircleFromOrigin::new(origin, centre, r.radius);
+            for range in ranges {
+                scratch.test_rays(range, |dir| circle.hit(dir), max_t, ROBOT | j as Nearest);
+            }
+        }
+        scratch.visible = visible;
 
         for k in 0..n {
             let distance = scratch.best_t[k];
@@ -354,30 +371,48 @@ impl RayFan {
         }
     }
 
-    /// The tangent segment of a disc at offset `p` (world frame) from the origin, in the robot frame:
-    /// the segment through the centre, perpendicular to `p`, that subtends the same angle as the disc.
-    /// `None` when the disc is out of reach; a segment through the origin (every ray) when the origin
-    /// is inside or very near the disc.
-    #[inline]
-    fn disc_arc(&self, from: &Viewpoint, p: Vec2, radius: f64) -> Option<(Vec2, Vec2)> {
-        let d_sq = p.length_sq();
+    /// Whether no ray can hit a disc of `radius` at offset `p` (world frame) from the origin:
+    /// it is out of reach, or wholly behind a fan that looks ahead. Without a branch.
+    #[inline(always)]
+    fn disc_missed(&self, from: &Viewpoint, p: Vec2, radius: f64) -> bool {
         let far = from.max_t + radius + 1.0;
-        if d_sq > far * far {
-            return None;
+        let ahead = p.x * from.cos + p.y * from.sin;
+        (p.length_sq() > far * far) | (self.front_only & (ahead < -(radius + 1.0)))
+    }
+
+    /// The ranges of rays (as [`RayFan::rays_between`] gives them) that may hit a disc of
+    /// `radius` at offset `p` (world frame) from the origin, one that
+    /// [`RayFan::disc_missed`] does not rule out; every ray when the origin is inside or very
+    /// near the disc. From [`disc_pseudo_angles`] (one pseudo-angle and a half-width: fewer
+    /// divisions and square roots than the two ends of the tangent segment), except across
+    /// straight behind, where the pseudo-angle wraps: there from the tangent segment.
+    #[inline]
+    fn disc_ranges(&self, from: &Viewpoint, p: Vec2, radius: f64) -> [Range<usize>; 2] {
+        let d_sq = p.length_sq();
+        if d_sq <= 2.25 * radius * radius {
+            return [0..self.rel.len(), 0..0];
         }
         let pr = from.in_robot_frame(p);
-        if self.front_only && pr.x < -(radius + 1.0) {
-            // Wholly behind a fan that looks ahead.
-            return None;
+        let (lo, hi) = disc_pseudo_angles(pr, d_sq, radius);
+        if !(lo > -2.0 && hi < 2.0) {
+            let (a, b) = self.disc_arc(pr, d_sq, radius);
+            return self.rays_between(a, b);
         }
-        if d_sq <= 2.25 * radius * radius {
-            return Some((Vec2::new(1.0, 0.0), Vec2::new(-1.0, 0.0)));
-        }
+        let start = self.first_ray_near(lo - 2.0 * ARC_SLACK);
+        let end = self.end_of_rays_near(hi + 2.0 * ARC_SLACK);
+        [start..end.max(start), 0..0]
+    }
+
+    /// The tangent segment of a disc at robot-frame offset `pr` (squared length `d_sq`) from the
+    /// origin: the segment through the centre, perpendicular to `pr`, that subtends the same
+    /// angle as the disc, widened a little for rounding.
+    #[inline]
+    fn disc_arc(&self, pr: Vec2, d_sq: f64, radius: f64) -> (Vec2, Vec2) {
         let d = d_sq.sqrt();
         // D·tan(asin(r/D)), widened a little for rounding.
         let half = radius * d / (d_sq - radius * radius).sqrt() * (1.0 + 1e-6) + 1e-9;
         let normal = Vec2::new(-pr.y, pr.x) * (half / d);
-        Some((pr - normal, pr + normal))
+        (pr - normal, pr + normal)
     }
 
     /// A disc (a disc body or a robot) tested against the rays of its angular range.
@@ -391,11 +426,13 @@ impl RayFan {
         scratch: &mut FanScratch,
     ) {
         let (origin, max_t) = (from.origin, from.max_t);
-        let Some((a, b)) = self.disc_arc(from, centre - origin, radius) else {
+        let p = centre - origin;
+        if self.disc_missed(from, p, radius) {
             return;
-        };
+        }
+        let ranges = self.disc_ranges(from, p, radius);
         let circle = CircleFromOrigin::new(origin, centre, radius);
-        for range in self.rays_between(a, b) {
+        for range in ranges {
             scratch.test_rays(range, |dir| circle.hit(dir), max_t, owner);
         }
     }
@@ -438,6 +475,24 @@ impl RayFan {
             }
         }
     }
+}
+
+/// The pseudo-angles `(lo, hi)` between which lie the directions of every ray that meets a disc
+/// of `radius` at robot-frame offset `pr` (squared length `d_sq`, more than (1.5 r)²); `lo` may
+/// be below −2 or `hi` above 2 when the disc straddles straight behind.
+///
+/// The disc subtends the directions within α = asin(r/D) of its centre's. The pseudo-angle
+/// changes with the angle θ at the rate 1/(1 + |sin 2θ|) ≤ 1, and |sin 2θ| falls by at most 2α
+/// within the disc's directions, so over them the pseudo-angle lies within
+/// α / (1 + max(0, |sin 2θ_c| − 2α)) of the centre's; tan α = r/√(D² − r²) bounds α. The
+/// half-width is widened as the tangent segment ([`RayFan::disc_arc`]) is, against rounding.
+#[inline(always)]
+fn disc_pseudo_angles(pr: Vec2, d_sq: f64, radius: f64) -> (f64, f64) {
+    let tan = radius / (d_sq - radius * radius).sqrt();
+    let sin_2 = 2.0 * (pr.x * pr.y).abs() / d_sq;
+    let half = tan / (1.0 + (sin_2 - 2.0 * tan).max(0.0)) * (1.0 + 1e-6) + 1e-9;
+    let centre = pseudo_angle(pr);
+    (centre - half, centre + half)
 }
 
 /// How far (a share of the rays' reach) a robot may move before its [`NearEdges`] are gathered
@@ -491,4 +546,74 @@ fn gather_near_edges(
     near.edges.sort_unstable();
     near.centre = centre;
     near.generation = space.grid.generation();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::ray_circle;
+    use crate::test_rng::Xs;
+
+    /// Every ray that [`ray_circle`] says meets a disc lies in the disc's ranges, for fans of
+    /// closely spaced rays (so that rays graze the discs' edges) seen from every side, near
+    /// and far discs, and discs around the directions where the pseudo-angle's rate is lowest.
+    #[test]
+    fn disc_ranges_hold_every_ray_that_meets_the_disc() {
+        let mut rng = Xs(0x9E37_79B9_7F4A_7C15);
+        for (fov, rays) in [(180.0, 67), (180.0, 2001), (358.0, 3001), (40.0, 801)] {
+            let angles: Vec<f64> = (0..rays)
+                .map(|k| -fov / 2.0 + fov * k as f64 / (rays - 1) as f64)
+                .collect();
+            let rel = angles
+                .iter()
+                .map(|a: &f64| Vec2::new(a.to_radians().cos(), a.to_radians().sin()))
+                .collect();
+            let fan = RayFan::new(&angles, rel);
+            assert!(fan.usable);
+            for _ in 0..3000 {
+                let heading = rng.range(-180.0, 180.0f64).to_radians();
+                let from = Viewpoint {
+                    origin: Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)),
+                    sin: heading.sin(),
+                    cos: heading.cos(),
+                    max_t: 53.0,
+                    ignore: None,
+                };
+                // Log-uniform: small far discs leave the bound the least slack.
+                let radius = 0.01 * 600f64.powf(rng.next_f64());
+                let distance = rng.range(0.0, 62.0);
+                let bearing = rng.range(-180.0, 180.0f64).to_radians();
+                let p = Vec2::new(bearing.cos(), bearing.sin()) * distance;
+                if fan.disc_missed(&from, p, radius) {
+                    continue;
+                }
+                let ranges = fan.disc_ranges(&from, p, radius);
+                let pr = from.in_robot_frame(p);
+                let d_sq = p.length_sq();
+                let around = d_sq <= 2.25 * radius * radius;
+                let (lo, hi) = disc_pseudo_angles(pr, d_sq, radius);
+                let centre = from.origin + p;
+                for k in 0..rays {
+                    let dir = fan.direction(k, from.sin, from.cos);
+                    if ray_circle(from.origin, dir, centre, radius).is_some() {
+                        assert!(
+                            ranges.iter().any(|r| r.contains(&k)),
+                            "ray {k} of {rays} meets the disc at {p:?} (radius {radius}), \
+                             outside {ranges:?}"
+                        );
+                        // The bounds themselves, before the table rounds them out.
+                        let v = pseudo_angle(fan.rel[k]);
+                        let wrapped = v + if v < lo { 4.0 } else { 0.0 };
+                        assert!(
+                            around
+                                || (lo <= v && v <= hi)
+                                || (lo <= wrapped && wrapped <= hi)
+                                || (lo <= v - 4.0 && v - 4.0 <= hi),
+                            "ray {k} at pseudo-angle {v} outside [{lo}, {hi}]"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
