@@ -46,6 +46,59 @@ fn add_inputs(sums: &mut [f64], by_input: &[f64], indices: &[u16], x: impl Fn(us
     }
 }
 
+/// [`add_inputs`] of one layer's inputs `x` (input `i` of the network being `x[i − first]`).
+/// The thesis's 30 neurons get their sums in registers, in 4-wide AVX registers where the
+/// processor has them: the same additions in the same order, so the same bits.
+#[inline]
+fn add_layer_inputs(sums: &mut [f64], by_input: &[f64], indices: &[u16], x: &[f64], first: usize) {
+    let input = |i: usize| x[i - first];
+    if let Ok(sums) = <&mut [f64; 30]>::try_from(&mut *sums) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the one requirement of calling an `avx` function is a processor with
+            // AVX, checked just above.
+            #[allow(unsafe_code)]
+            return unsafe { add_inputs_30_avx(sums, by_input, indices, input) };
+        }
+        return add_inputs_in_registers(sums, by_input, indices, input);
+    }
+    add_inputs(sums, by_input, indices, input);
+}
+
+/// [`add_inputs`] with `R` sums kept in registers across the inputs rather than loaded and
+/// stored for each.
+#[inline(always)]
+fn add_inputs_in_registers<const R: usize>(
+    sums: &mut [f64; R],
+    by_input: &[f64],
+    indices: &[u16],
+    x: impl Fn(usize) -> f64,
+) {
+    let mut acc = *sums;
+    for &i in indices {
+        let row: &[f64; R] = by_input[i as usize * R..][..R]
+            .try_into()
+            .expect("R weights");
+        let x = x(i as usize);
+        for j in 0..R {
+            acc[j] += row[j] * x;
+        }
+    }
+    *sums = acc;
+}
+
+/// [`add_inputs_in_registers`] of 30 sums, compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn add_inputs_30_avx(
+    sums: &mut [f64; 30],
+    by_input: &[f64],
+    indices: &[u16],
+    x: impl Fn(usize) -> f64,
+) {
+    add_inputs_in_registers(sums, by_input, indices, x)
+}
+
 /// The weights as the sparse reasoning reads them, rebuilt in place after each learning.
 #[derive(Clone, Debug, Default)]
 struct DerivedWeights {
@@ -183,8 +236,8 @@ impl ActuatorNetwork {
         sums.resize(2 * neurons, -0.0);
         let (s_ar, s_rr) = sums.split_at_mut(neurons);
         let by_input = &derived.by_input;
-        add_inputs(s_ar, by_input, &nz[..n_ar], |i| ar[i]);
-        add_inputs(s_rr, by_input, &nz[n_ar..n], |i| rr[i - q]);
+        add_layer_inputs(s_ar, by_input, &nz[..n_ar], ar, 0);
+        add_layer_inputs(s_rr, by_input, &nz[n_ar..n], rr, q);
         for ((y, &a), &r) in self.activation.iter_mut().zip(&*s_ar).zip(&*s_rr) {
             *y = slope * ((a + 0.0) + (r + 0.0));
         }
@@ -311,12 +364,13 @@ mod tests {
 
     proptest::proptest! {
         /// The sparse path (transposed weights, zero inputs skipped, sums advanced together)
-        /// gives the dense eq. (6)'s bits, before and after a learning event.
+        /// gives the dense eq. (6)'s bits, before and after a learning event. Half the cases
+        /// have the thesis's 30 neurons, whose sums are kept in (AVX) registers.
         #[test]
         fn sparse_reasoning_is_the_dense_sum(
             seed in proptest::prelude::any::<u64>(),
             q in 1usize..24,
-            neurons in 2usize..40,
+            neurons in proptest::prop_oneof![proptest::strategy::Just(30usize), 2usize..40],
             zero_share in 0.0f64..1.0,
             only in proptest::option::of(0usize..48),
         ) {
