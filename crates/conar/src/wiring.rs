@@ -70,8 +70,13 @@ impl ColumnWiring {
 
     /// Gathers every column's input vector from a sensor field into `out` (q·g values).
     pub fn gather(&self, field: &[f64], out: &mut [f64]) {
-        for (slot, &sensor) in out.iter_mut().zip(&self.groups) {
-            *slot = field[sensor];
+        // The thesis's 7 sensors per column: a loop of known length, unrolled.
+        if self.per_column == 7 {
+            gather_columns::<7>(&self.groups, field, out);
+        } else {
+            for (slot, &sensor) in out.iter_mut().zip(&self.groups) {
+                *slot = field[sensor];
+            }
         }
     }
 
@@ -79,6 +84,16 @@ impl ColumnWiring {
     /// correspondence between positions of contact sensors and columns").
     pub fn contact_column(&self, sensor: usize) -> usize {
         (sensor * self.columns / self.sensors).min(self.columns - 1)
+    }
+}
+
+/// [`ColumnWiring::gather`] with `G` sensors per column known at compile time.
+#[inline(always)]
+fn gather_columns<const G: usize>(groups: &[usize], field: &[f64], out: &mut [f64]) {
+    for (slots, sensors) in out.chunks_exact_mut(G).zip(groups.chunks_exact(G)) {
+        for (slot, &sensor) in slots.iter_mut().zip(sensors) {
+            *slot = field[sensor];
+        }
     }
 }
 
@@ -153,14 +168,17 @@ mod tests {
     #[test]
     fn gather_reads_each_group() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let wiring = ColumnWiring::draw(10, 2, 3, 1.0, &mut rng);
-        let field: Vec<f64> = (0..10).map(|i| i as f64).collect();
-        let mut out = vec![0.0; 6];
-        wiring.gather(&field, &mut out);
-        let expected: Vec<f64> = (0..2)
-            .flat_map(|k| wiring.group(k).to_vec())
-            .map(|i| i as f64)
-            .collect();
-        assert_eq!(out, expected);
+        // Any group size, and the thesis's 7 sensors per column (a loop of its own).
+        for (sensors, columns, per_column) in [(10, 2, 3), (67, 22, 7)] {
+            let wiring = ColumnWiring::draw(sensors, columns, per_column, 1.0, &mut rng);
+            let field: Vec<f64> = (0..sensors).map(|i| i as f64).collect();
+            let mut out = vec![0.0; columns * per_column];
+            wiring.gather(&field, &mut out);
+            let expected: Vec<f64> = (0..columns)
+                .flat_map(|k| wiring.group(k).to_vec())
+                .map(|i| i as f64)
+                .collect();
+            assert_eq!(out, expected);
+        }
     }
 }
