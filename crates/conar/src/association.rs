@@ -61,13 +61,18 @@ impl AssociationRepertoire {
         alpha: f64,
         beta: f64,
     ) {
-        for k in 0..self.columns {
-            let from_pi = pi_outputs.map_or(0.0, |y| y[k]);
-            let from_ci = ci_winners.map_or(0.0, |c| {
-                self.color_weights[k * self.neurons_per_column + c[k]]
-            });
-            self.sum[k] = from_pi + from_ci;
-            self.output[k] = ramp(self.sum[k], alpha, beta);
+        let q = self.columns;
+        // Absent inputs add +0.0, as they did column by column.
+        let (pi, ci) = (pi_outputs.map(|y| &y[..q]), ci_winners.map(|c| &c[..q]));
+        let weights = self
+            .color_weights
+            .chunks_exact(self.neurons_per_column.max(1));
+        let columns = self.sum.iter_mut().zip(&mut self.output).zip(weights);
+        for (k, ((sum, output), weights)) in columns.enumerate() {
+            let from_pi = pi.map_or(0.0, |y| y[k]);
+            let from_ci = ci.map_or(0.0, |c| weights[c[k]]);
+            *sum = from_pi + from_ci;
+            *output = ramp(*sum, alpha, beta);
         }
     }
 
