@@ -165,9 +165,7 @@ pub(crate) fn proud_or_free_columns(
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    use super::{
-        first_candidate_at, first_member, proud_or_free_reference, root_below, rounding_band,
-    };
+    use super::{first_candidate_at, proud_or_free_reference, root_below, rounding_band};
     use std::arch::x86_64::{
         __m256d, _CMP_LE_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_cmp_pd, _mm256_cvtsd_f64,
         _mm256_min_pd, _mm256_movemask_pd, _mm256_permute_pd, _mm256_permute2f128_pd,
@@ -285,7 +283,9 @@ mod avx {
         least: f64,
     ) -> Option<(usize, f64)> {
         if least == f64::INFINITY {
-            return first_member(mask);
+            // [`first_member`] by one vector compare: a group mask holds only 0 and +∞.
+            let members = at_most(load(mask), 0.0);
+            return (members != 0).then(|| (members.trailing_zeros() as usize, f64::INFINITY));
         }
         let candidates = at_most(masked, rounding_band(least));
         first_candidate_at(squares, u64::from(candidates), least)
@@ -445,9 +445,18 @@ mod tests {
             cells in proptest::collection::vec((square(), any::<bool>()), 36),
             neurons in prop_oneof![Just(12usize), Just(6), Just(4)],
             acceptance in prop_oneof![Just(0.0), Just(0.5), Just(f64::INFINITY), 0.0f64..2.0],
+            forced in 0u8..4,
         ) {
-            let squares: Vec<f64> = cells.iter().map(|c| c.0).collect();
-            let proud: Vec<bool> = cells.iter().map(|c| c.1).collect();
+            let mut squares: Vec<f64> = cells.iter().map(|c| c.0).collect();
+            let mut proud: Vec<bool> = cells.iter().map(|c| c.1).collect();
+            // Groups whose least square is +∞ (every neuron proud, or every square +∞), which
+            // random cells seldom make.
+            if forced & 1 != 0 {
+                proud[..neurons].fill(true);
+            }
+            if forced & 2 != 0 {
+                squares[neurons..2 * neurons].fill(f64::INFINITY);
+            }
             let (mut p, mut f) = (Vec::new(), Vec::new());
             group_mask(&proud, true, &mut p);
             group_mask(&proud, false, &mut f);
