@@ -326,21 +326,21 @@ impl RayFan {
         // Robots, in index order: first the candidates that are within reach and not wholly
         // behind, picked without a branch (which of some 25 are is data); then their tests.
         let mut visible = std::mem::take(&mut scratch.visible);
+        // Each candidate is written, and kept by advancing the count.
         visible.clear();
-        // Room for every robot: the list never grows during a run.
-        visible.reserve(space.robots.len());
+        visible.resize(space.robots.len(), 0);
+        let mut count = 0;
         let mut keep = |j: usize| {
             let r = &space.robots[j];
-            let slot = visible.len();
-            visible.push(j);
-            // Overwritten by the next candidate unless kept: the same as pushing only those kept.
             let seen = !self.disc_missed(from, r.pose.position() - origin, r.radius);
-            visible.truncate(slot + (seen & (Some(j) != ignore)) as usize);
+            visible[count] = j;
+            count += usize::from(seen & (Some(j) != ignore));
         };
         match space.near_robots {
             Some(near) => near.iter().for_each(|&j| keep(j)),
             None => (0..space.robots.len()).for_each(&mut keep),
         }
+        visible.truncate(count);
         for &j in &visible {
             let r = &space.robots[j];
             let centre = r.pose.position();

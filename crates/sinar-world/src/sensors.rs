@@ -167,13 +167,18 @@ pub(crate) fn robots_within(
     max_t: f64,
     out: &mut Vec<usize>,
 ) {
+    // Without a branch (which of a hundred robots are within reach is data): each index is
+    // written, and kept by advancing the count.
     out.clear();
+    out.resize(robots.len(), 0);
+    let mut count = 0;
     for (j, r) in robots.iter().enumerate() {
         let reach = max_t + r.radius + 1.0;
-        if j != me && (r.pose.position() - origin).length_sq() <= reach * reach {
-            out.push(j);
-        }
+        let within = (j != me) & ((r.pose.position() - origin).length_sq() <= reach * reach);
+        out[count] = j;
+        count += usize::from(within);
     }
+    out.truncate(count);
 }
 
 /// Distance reading of a ray whose true hit is at `hit` (from the centre) plus `noise`:
