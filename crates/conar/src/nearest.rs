@@ -165,7 +165,9 @@ pub(crate) fn proud_or_free_columns(
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    use super::{first_candidate_at, proud_or_free_reference, root_below, rounding_band};
+    use super::{
+        first_candidate_at, first_member, proud_or_free_reference, root_below, rounding_band,
+    };
     use std::arch::x86_64::{
         __m256d, _CMP_LE_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_cmp_pd, _mm256_cvtsd_f64,
         _mm256_min_pd, _mm256_movemask_pd, _mm256_permute_pd, _mm256_permute2f128_pd,
@@ -283,9 +285,7 @@ mod avx {
         least: f64,
     ) -> Option<(usize, f64)> {
         if least == f64::INFINITY {
-            // [`first_member`] by one vector compare: a group mask holds only 0 and +∞.
-            let members = at_most(load(mask), 0.0);
-            return (members != 0).then(|| (members.trailing_zeros() as usize, f64::INFINITY));
+            return first_member(mask);
         }
         let candidates = at_most(masked, rounding_band(least));
         first_candidate_at(squares, u64::from(candidates), least)

@@ -127,18 +127,22 @@ impl RayFan {
         let n = self.rel.len();
         let every = [0..n, 0..0];
         let cross = a.cross(b);
-        let (lo, hi) = if cross > 0.0 {
-            (pseudo_angle(a), pseudo_angle(b))
-        } else if cross < 0.0 {
-            (pseudo_angle(b), pseudo_angle(a))
-        } else if a.dot(b) > 0.0 {
-            // Collinear with the origin, on one side of it: one direction.
-            let (pa, pb) = (pseudo_angle(a), pseudo_angle(b));
-            (pa.min(pb), pa.max(pb))
-        } else {
-            // Through the origin (or degenerate): every ray.
-            return every;
-        };
+        let (pa, pb) = (pseudo_angle(a), pseudo_angle(b));
+        // Selects, not jumps: which way round an edge is seen is data.
+        let counter_clockwise = cross > 0.0;
+        let (mut lo, mut hi) = (
+            select(counter_clockwise, pa, pb),
+            select(counter_clockwise, pb, pa),
+        );
+        if !(counter_clockwise || cross < 0.0) {
+            if a.dot(b) > 0.0 {
+                // Collinear with the origin, on one side of it: one direction.
+                (lo, hi) = (pa.min(pb), pa.max(pb));
+            } else {
+                // Through the origin (or degenerate): every ray.
+                return every;
+            }
+        }
         if !(lo.is_finite() && hi.is_finite()) {
             return every;
         }
