@@ -169,13 +169,16 @@ pub(crate) struct Viewpoint {
 }
 
 impl Viewpoint {
+    /// How far ahead of the robot (its frame's x) world-frame offset `p` lies.
+    #[inline]
+    fn ahead(&self, p: Vec2) -> f64 {
+        p.x * self.cos + p.y * self.sin
+    }
+
     /// World-frame offset `p` in the robot's frame (+x ahead).
     #[inline]
     fn in_robot_frame(&self, p: Vec2) -> Vec2 {
-        Vec2::new(
-            p.x * self.cos + p.y * self.sin,
-            p.y * self.cos - p.x * self.sin,
-        )
+        Vec2::new(self.ahead(p), p.y * self.cos - p.x * self.sin)
     }
 }
 
@@ -210,7 +213,7 @@ pub(crate) struct FanScratch {
     /// The cast in which each static edge was last seen (deduplicates the gathering cells).
     seen: Vec<u32>,
     epoch: u32,
-    /// The robots a fan may hit, with their bounds.
+    /// The robots a fan may hit (within reach, not wholly behind), in index order.
     visible: Vec<usize>,
 }
 
@@ -380,8 +383,7 @@ impl RayFan {
     #[inline(always)]
     fn disc_missed(&self, from: &Viewpoint, p: Vec2, radius: f64) -> bool {
         let far = from.max_t + radius + 1.0;
-        let ahead = p.x * from.cos + p.y * from.sin;
-        (p.length_sq() > far * far) | (self.front_only & (ahead < -(radius + 1.0)))
+        (p.length_sq() > far * far) | (self.front_only & (from.ahead(p) < -(radius + 1.0)))
     }
 
     /// The ranges of rays (as [`RayFan::rays_between`] gives them) that may hit a disc of
