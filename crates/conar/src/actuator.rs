@@ -46,7 +46,8 @@ fn add_inputs(sums: &mut [f64], by_input: &[f64], indices: &[u16], x: impl Fn(us
     }
 }
 
-/// [`add_inputs`] of one layer's inputs `x` (input `i` of the network being `x[i − first]`).
+/// Eq. (6)'s sums over one layer's non-zero inputs, as [`add_inputs`] adds them (input `i` of
+/// the network being `x[i − first]`).
 /// The thesis's 30 neurons get their sums in registers, in 4-wide AVX registers where the
 /// processor has them: the same additions in the same order, so the same bits.
 #[inline]

@@ -24,8 +24,8 @@
 // `deny`, not `forbid`: four calls are `unsafe`, each of a function compiled for an
 // instruction set extension, made after checking that the processor has it (the AVX distance
 // kernel in `column_weights`, the AVX winner search in `nearest`, the actuator's AVX sums in
-// `actuator`, exp and tanh for AVX2 and FMA in `elementary`); each says so where it is allowed. Without the extensions, portable code
-// gives the same bits.
+// `actuator`, exp and tanh for AVX2 and FMA in `elementary`); each says so where it is
+// allowed. Without the extensions, portable code gives the same bits.
 #![deny(unsafe_code)]
 
 pub mod actuator;

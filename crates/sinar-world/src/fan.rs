@@ -21,7 +21,7 @@
 
 use crate::ObjectRef;
 use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
-use crate::sensors::{RayHit, Space, body_ref};
+use crate::sensors::{RayHit, Space, body_ref, keep_without_branch};
 use std::ops::Range;
 
 /// Bins of the lookup from a pseudo-angle to the rays around it (over (−2, 2]).
@@ -294,11 +294,19 @@ impl RayFan {
             let dir = self.direction(k, sin, cos);
             (*x, *y) = (dir.x, dir.y);
         }
+        // The robots any ray can hit: the broad phase of both paths below.
+        let mut visible = std::mem::take(&mut scratch.visible);
+        self.visible_robots(space, from, &mut visible);
         if !self.usable {
+            let space = Space {
+                near_robots: Some(&visible),
+                ..*space
+            };
             for k in 0..n {
                 let dir = Vec2::new(scratch.dir_x[k], scratch.dir_y[k]);
                 out(k, space.cast(origin, dir, max_t, ignore));
             }
+            scratch.visible = visible;
             return;
         }
         scratch.best_t.fill(f64::INFINITY);
@@ -327,35 +335,21 @@ impl RayFan {
                 }
                 continue;
             };
-            self.cast_circle(from, centre, radius, owner, scratch);
+            if !self.disc_missed(from, centre - origin, radius) {
+                self.cast_circle(from, centre, radius, owner, scratch);
+            }
         }
 
-        // Robots, in index order: first the candidates that are within reach and not wholly
-        // behind, picked without a branch (which of some 25 are is data); then their tests.
-        let mut visible = std::mem::take(&mut scratch.visible);
-        // Each candidate is written, and kept by advancing the count.
-        visible.clear();
-        visible.resize(space.robots.len(), 0);
-        let mut count = 0;
-        let mut keep = |j: usize| {
-            let r = &space.robots[j];
-            let seen = !self.disc_missed(from, r.pose.position() - origin, r.radius);
-            visible[count] = j;
-            count += usize::from(seen & (Some(j) != ignore));
-        };
-        match space.near_robots {
-            Some(near) => near.iter().for_each(|&j| keep(j)),
-            None => (0..space.robots.len()).for_each(&mut keep),
-        }
-        visible.truncate(count);
+        // Robots, in index order.
         for &j in &visible {
             let r = &space.robots[j];
-            let centre = r.pose.position();
-            let ranges = self.disc_ranges(from, centre - origin, r.radius);
-            let circle = CircleFromOrigin::new(origin, centre, r.radius);
-            for range in ranges {
-                scratch.test_rays(range, |dir| circle.hit(dir), max_t, ROBOT | j as Nearest);
-            }
+            self.cast_circle(
+                from,
+                r.pose.position(),
+                r.radius,
+                ROBOT | j as Nearest,
+                scratch,
+            );
         }
         scratch.visible = visible;
 
@@ -401,7 +395,7 @@ impl RayFan {
         let pr = from.in_robot_frame(p);
         let (lo, hi) = disc_pseudo_angles(pr, d_sq, radius);
         if !(lo > -2.0 && hi < 2.0) {
-            let (a, b) = self.disc_arc(pr, d_sq, radius);
+            let (a, b) = tangent_segment(pr, d_sq, radius);
             return self.rays_between(a, b);
         }
         let start = self.first_ray_near(lo - 2.0 * ARC_SLACK);
@@ -409,19 +403,8 @@ impl RayFan {
         [start..end.max(start), 0..0]
     }
 
-    /// The tangent segment of a disc at robot-frame offset `pr` (squared length `d_sq`) from the
-    /// origin: the segment through the centre, perpendicular to `pr`, that subtends the same
-    /// angle as the disc, widened a little for rounding.
-    #[inline]
-    fn disc_arc(&self, pr: Vec2, d_sq: f64, radius: f64) -> (Vec2, Vec2) {
-        let d = d_sq.sqrt();
-        // D·tan(asin(r/D)), widened a little for rounding.
-        let half = radius * d / (d_sq - radius * radius).sqrt() * (1.0 + 1e-6) + 1e-9;
-        let normal = Vec2::new(-pr.y, pr.x) * (half / d);
-        (pr - normal, pr + normal)
-    }
-
-    /// A disc (a disc body or a robot) tested against the rays of its angular range.
+    /// A disc (a disc body or a robot) that [`RayFan::disc_missed`] does not rule out, tested
+    /// against the rays of its angular range.
     #[inline]
     fn cast_circle(
         &self,
@@ -431,15 +414,27 @@ impl RayFan {
         owner: Nearest,
         scratch: &mut FanScratch,
     ) {
-        let (origin, max_t) = (from.origin, from.max_t);
-        let p = centre - origin;
-        if self.disc_missed(from, p, radius) {
-            return;
-        }
-        let ranges = self.disc_ranges(from, p, radius);
-        let circle = CircleFromOrigin::new(origin, centre, radius);
+        let ranges = self.disc_ranges(from, centre - from.origin, radius);
+        let circle = CircleFromOrigin::new(from.origin, centre, radius);
         for range in ranges {
-            scratch.test_rays(range, |dir| circle.hit(dir), max_t, owner);
+            scratch.test_rays(range, |dir| circle.hit(dir), from.max_t, owner);
+        }
+    }
+
+    /// Fills `out` with the robots, in index order, that a ray cast `from` can hit: not the
+    /// robot itself, within reach, and not wholly behind a fan that looks ahead. From
+    /// [`Space::near_robots`] when it is set, from every robot otherwise; the reach test is
+    /// [`crate::sensors::robots_within`]'s, so the world need not run that broad phase first.
+    fn visible_robots(&self, space: &Space<'_>, from: &Viewpoint, out: &mut Vec<usize>) {
+        let seen = |j: usize| {
+            let r = &space.robots[j];
+            let missed = self.disc_missed(from, r.pose.position() - from.origin, r.radius);
+            !missed & (Some(j) != from.ignore)
+        };
+        let most = space.robots.len();
+        match space.near_robots {
+            Some(near) => keep_without_branch(out, most, near.iter().copied(), seen),
+            None => keep_without_branch(out, most, 0..most, seen),
         }
     }
 
@@ -483,6 +478,18 @@ impl RayFan {
     }
 }
 
+/// The tangent segment of a disc at robot-frame offset `pr` (squared length `d_sq`) from the
+/// origin: the segment through the centre, perpendicular to `pr`, that subtends the same angle
+/// as the disc, widened a little for rounding.
+#[inline]
+fn tangent_segment(pr: Vec2, d_sq: f64, radius: f64) -> (Vec2, Vec2) {
+    let d = d_sq.sqrt();
+    // D·tan(asin(r/D)), widened a little for rounding.
+    let half = radius * d / (d_sq - radius * radius).sqrt() * (1.0 + 1e-6) + 1e-9;
+    let normal = Vec2::new(-pr.y, pr.x) * (half / d);
+    (pr - normal, pr + normal)
+}
+
 /// The pseudo-angles `(lo, hi)` between which lie the directions of every ray that meets a disc
 /// of `radius` at robot-frame offset `pr` (squared length `d_sq`, more than (1.5 r)²); `lo` may
 /// be below −2 or `hi` above 2 when the disc straddles straight behind.
@@ -491,7 +498,7 @@ impl RayFan {
 /// changes with the angle θ at the rate 1/(1 + |sin 2θ|) ≤ 1, and |sin 2θ| falls by at most 2α
 /// within the disc's directions, so over them the pseudo-angle lies within
 /// α / (1 + max(0, |sin 2θ_c| − 2α)) of the centre's; tan α = r/√(D² − r²) bounds α. The
-/// half-width is widened as the tangent segment ([`RayFan::disc_arc`]) is, against rounding.
+/// half-width is widened as the tangent segment ([`tangent_segment`]) is, against rounding.
 #[inline(always)]
 fn disc_pseudo_angles(pr: Vec2, d_sq: f64, radius: f64) -> (f64, f64) {
     let tan = radius / (d_sq - radius * radius).sqrt();
@@ -608,13 +615,10 @@ mod tests {
                              outside {ranges:?}"
                         );
                         // The bounds themselves, before the table rounds them out.
+                        // (Or a turn of 4 away: bounds may pass ±2, where it wraps.)
                         let v = pseudo_angle(fan.rel[k]);
-                        let wrapped = v + if v < lo { 4.0 } else { 0.0 };
                         assert!(
-                            around
-                                || (lo <= v && v <= hi)
-                                || (lo <= wrapped && wrapped <= hi)
-                                || (lo <= v - 4.0 && v - 4.0 <= hi),
+                            around || [v - 4.0, v, v + 4.0].iter().any(|u| (lo..=hi).contains(u)),
                             "ray {k} at pseudo-angle {v} outside [{lo}, {hi}]"
                         );
                     }

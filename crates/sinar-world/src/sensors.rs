@@ -167,16 +167,29 @@ pub(crate) fn robots_within(
     max_t: f64,
     out: &mut Vec<usize>,
 ) {
-    // Without a branch (which of a hundred robots are within reach is data): each index is
-    // written, and kept by advancing the count.
-    out.clear();
-    out.resize(robots.len(), 0);
-    let mut count = 0;
-    for (j, r) in robots.iter().enumerate() {
+    keep_without_branch(out, robots.len(), 0..robots.len(), |j| {
+        let r = &robots[j];
         let reach = max_t + r.radius + 1.0;
-        let within = (j != me) & ((r.pose.position() - origin).length_sq() <= reach * reach);
+        (j != me) & ((r.pose.position() - origin).length_sq() <= reach * reach)
+    });
+}
+
+/// Fills `out` with the `candidates` that `keep` accepts, in their order, without a branch per
+/// candidate (which of a hundred robots are kept is data, different for every robot, that jumps
+/// would mispredict): each is written, and kept by advancing the count. There are at most
+/// `most` candidates.
+pub(crate) fn keep_without_branch(
+    out: &mut Vec<usize>,
+    most: usize,
+    candidates: impl IntoIterator<Item = usize>,
+    mut keep: impl FnMut(usize) -> bool,
+) {
+    out.clear();
+    out.resize(most, 0);
+    let mut count = 0;
+    for j in candidates {
         out[count] = j;
-        count += usize::from(within);
+        count += usize::from(keep(j));
     }
     out.truncate(count);
 }

@@ -150,8 +150,6 @@ pub struct World {
     /// The standard deviation of the sensor noise, when there is noise.
     noise: Option<f64>,
     scratch: Shape,
-    /// Reused list of the robots within ray reach of the one sensing (no allocation per step).
-    near_scratch: Vec<usize>,
     /// The robots' centres at the start of the motion phase, sorted into cells
     /// (`robot_cells.rs`), when there are enough robots; with the reused buffer of a query.
     motion_cells: RobotCells,
@@ -262,7 +260,6 @@ impl World {
             scratch: Shape::Polygon {
                 vertices: Vec::new(),
             },
-            near_scratch: Vec::with_capacity(robots_len),
             motion_cells: RobotCells::default(),
             motion_reach: None,
             min_robots_for_cells: robot_cells::MIN_ROBOTS,
@@ -821,12 +818,10 @@ impl World {
     fn sense_all(&mut self) {
         let max_t = self.params.radius + self.params.range;
         let (radius, range) = (self.params.radius, self.params.range);
-        let mut near = std::mem::take(&mut self.near_scratch);
         let mut scratch = std::mem::take(&mut self.fan_scratch);
         for i in 0..self.robots.len() {
             let r = self.robots[i];
             let origin = r.pose.position();
-            robots_within(&self.robots, i, origin, max_t, &mut near);
             // One sin/cos per robot: the fan rotates its precomputed relative directions.
             let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
             let space = Space {
@@ -834,7 +829,8 @@ impl World {
                 bodies: &self.bodies,
                 dynamic: &self.dynamic,
                 robots: &self.robots,
-                near_robots: Some(&near),
+                // The fan runs the robots' broad phase itself.
+                near_robots: None,
                 n_objects: self.n_objects,
                 robot_hue: ROBOT_HUE,
             };
@@ -865,7 +861,6 @@ impl World {
                     frame.colours[k] = c;
                 });
         }
-        self.near_scratch = near;
         self.fan_scratch = scratch;
     }
 }
