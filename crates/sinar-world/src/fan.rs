@@ -22,6 +22,7 @@
 use crate::ObjectRef;
 use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
 use crate::sensors::{RayHit, Space, body_ref, keep_without_branch};
+use crate::world::RobotState;
 use std::ops::Range;
 
 /// Bins of the lookup from a pseudo-angle to the rays around it (over (−2, 2]).
@@ -201,6 +202,53 @@ pub(crate) struct NearEdges {
     edges: Vec<u32>,
 }
 
+/// The robots as a fan's broad phase over every robot ([`RayFan::visible_robots`]) reads them:
+/// centres and [`disc_bounds`] as columns (a structure of arrays), filled once per sensing pass
+/// for the rays' reach `max_t`, so that the test is a loop over contiguous arrays that the
+/// compiler turns into vector instructions, two robots per instruction.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RobotColumns {
+    max_t: f64,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    far_sq: Vec<f64>,
+    behind: Vec<f64>,
+}
+
+impl RobotColumns {
+    pub fn new(robots: &[RobotState], max_t: f64) -> RobotColumns {
+        let mut columns = RobotColumns::default();
+        columns.fill(robots, max_t);
+        columns
+    }
+
+    /// The columns of `robots` seen by rays of reach `max_t`, reusing the buffers.
+    pub fn fill(&mut self, robots: &[RobotState], max_t: f64) {
+        self.max_t = max_t;
+        self.x.clear();
+        self.y.clear();
+        self.far_sq.clear();
+        self.behind.clear();
+        for r in robots {
+            let (far_sq, behind) = disc_bounds(max_t, r.radius);
+            self.x.push(r.pose.x);
+            self.y.push(r.pose.y);
+            self.far_sq.push(far_sq);
+            self.behind.push(behind);
+        }
+    }
+}
+
+/// `(far², behind)` of a disc of `radius` for rays of reach `max_t`: no ray reaches the disc
+/// when its centre lies farther than `far` from the origin, nor, in a fan that looks ahead,
+/// when it lies less than `behind` (negative) ahead. One unit of margin in both, so that
+/// rounding in the exact tests can never admit a disc these rule out.
+#[inline(always)]
+fn disc_bounds(max_t: f64, radius: f64) -> (f64, f64) {
+    let far = max_t + radius + 1.0;
+    (far * far, -(radius + 1.0))
+}
+
 /// Reused buffers of [`RayFan::cast`] (no allocation per step once sized). Each ray's values
 /// are kept in separate arrays, so that a run of rays is tested as a loop the compiler turns
 /// into vector instructions.
@@ -215,6 +263,8 @@ pub(crate) struct FanScratch {
     epoch: u32,
     /// The robots a fan may hit (within reach, not wholly behind), in index order.
     visible: Vec<usize>,
+    /// Per robot, whether [`RayFan::disc_missed`] rules it out (all ones) or not (0).
+    missed: Vec<u64>,
 }
 
 impl FanScratch {
@@ -271,6 +321,7 @@ impl RayFan {
     pub fn cast(
         &self,
         space: &Space<'_>,
+        robots: &RobotColumns,
         from: &Viewpoint,
         scratch: &mut FanScratch,
         near: &mut NearEdges,
@@ -296,7 +347,7 @@ impl RayFan {
         }
         // The robots any ray can hit: the broad phase of both paths below.
         let mut visible = std::mem::take(&mut scratch.visible);
-        self.visible_robots(space, from, &mut visible);
+        self.visible_robots(robots, from, &mut scratch.missed, &mut visible);
         if !self.usable {
             let space = Space {
                 near_robots: Some(&visible),
@@ -376,8 +427,14 @@ impl RayFan {
     /// it is out of reach, or wholly behind a fan that looks ahead. Without a branch.
     #[inline(always)]
     fn disc_missed(&self, from: &Viewpoint, p: Vec2, radius: f64) -> bool {
-        let far = from.max_t + radius + 1.0;
-        (p.length_sq() > far * far) | (self.front_only & (from.ahead(p) < -(radius + 1.0)))
+        let (far_sq, behind) = disc_bounds(from.max_t, radius);
+        self.missed_within(from, p, far_sq, behind)
+    }
+
+    /// [`RayFan::disc_missed`] from the disc's [`disc_bounds`].
+    #[inline(always)]
+    fn missed_within(&self, from: &Viewpoint, p: Vec2, far_sq: f64, behind: f64) -> bool {
+        (p.length_sq() > far_sq) | (self.front_only & (from.ahead(p) < behind))
     }
 
     /// The ranges of rays (as [`RayFan::rays_between`] gives them) that may hit a disc of
@@ -422,20 +479,36 @@ impl RayFan {
     }
 
     /// Fills `out` with the robots, in index order, that a ray cast `from` can hit: not the
-    /// robot itself, within reach, and not wholly behind a fan that looks ahead. From
-    /// [`Space::near_robots`] when it is set, from every robot otherwise; the reach test is
-    /// [`crate::sensors::robots_within`]'s, so the world need not run that broad phase first.
-    fn visible_robots(&self, space: &Space<'_>, from: &Viewpoint, out: &mut Vec<usize>) {
-        let seen = |j: usize| {
-            let r = &space.robots[j];
-            let missed = self.disc_missed(from, r.pose.position() - from.origin, r.radius);
-            !missed & (Some(j) != from.ignore)
-        };
-        let most = space.robots.len();
-        match space.near_robots {
-            Some(near) => keep_without_branch(out, most, near.iter().copied(), seen),
-            None => keep_without_branch(out, most, 0..most, seen),
+    /// robot itself, within reach, and not wholly behind a fan that looks ahead (the reach test
+    /// is [`crate::sensors::robots_within`]'s, so the world need not run that broad phase
+    /// first). Two passes, so that the first, the geometry, is a loop over `robots`' columns
+    /// without a branch, which the compiler turns into vector instructions; the second keeps
+    /// the robots it did not rule out, also without a branch.
+    fn visible_robots(
+        &self,
+        robots: &RobotColumns,
+        from: &Viewpoint,
+        missed: &mut Vec<u64>,
+        out: &mut Vec<usize>,
+    ) {
+        assert_eq!(
+            robots.max_t.to_bits(),
+            from.max_t.to_bits(),
+            "the robots' columns are filled for another reach"
+        );
+        let n = robots.x.len();
+        missed.resize(n, 0);
+        let missed = &mut missed[..n];
+        let (x, y) = (&robots.x[..n], &robots.y[..n]);
+        let (far_sq, behind) = (&robots.far_sq[..n], &robots.behind[..n]);
+        for (j, m) in missed.iter_mut().enumerate() {
+            let offset = Vec2::new(x[j], y[j]) - from.origin;
+            *m = mask(self.missed_within(from, offset, far_sq[j], behind[j]));
         }
+        if let Some(m) = from.ignore.and_then(|i| missed.get_mut(i)) {
+            *m = u64::MAX;
+        }
+        keep_without_branch(out, n, missed.iter().map(|&m| m == 0).enumerate());
     }
 
     /// Every present static edge within reach, tested against the rays of its angular range.

@@ -167,29 +167,31 @@ pub(crate) fn robots_within(
     max_t: f64,
     out: &mut Vec<usize>,
 ) {
-    keep_without_branch(out, robots.len(), 0..robots.len(), |j| {
-        let r = &robots[j];
+    let within = |(j, r): (usize, &RobotState)| {
         let reach = max_t + r.radius + 1.0;
-        (j != me) & ((r.pose.position() - origin).length_sq() <= reach * reach)
-    });
+        (
+            j,
+            (j != me) & ((r.pose.position() - origin).length_sq() <= reach * reach),
+        )
+    };
+    keep_without_branch(out, robots.len(), robots.iter().enumerate().map(within));
 }
 
-/// Fills `out` with the `candidates` that `keep` accepts, in their order, without a branch per
-/// candidate (which of a hundred robots are kept is data, different for every robot, that jumps
-/// would mispredict): each is written, and kept by advancing the count. There are at most
-/// `most` candidates.
+/// Fills `out` with the indices of the `candidates` marked to keep (`(index, keep)`), in their
+/// order, without a branch per candidate (which of a hundred robots are kept is data, different
+/// for every robot, that jumps would mispredict): each is written, and kept by advancing the
+/// count. There are at most `most` candidates.
 pub(crate) fn keep_without_branch(
     out: &mut Vec<usize>,
     most: usize,
-    candidates: impl IntoIterator<Item = usize>,
-    mut keep: impl FnMut(usize) -> bool,
+    candidates: impl IntoIterator<Item = (usize, bool)>,
 ) {
     out.clear();
     out.resize(most, 0);
     let mut count = 0;
-    for j in candidates {
+    for (j, keep) in candidates {
         out[count] = j;
-        count += usize::from(keep(j));
+        count += usize::from(keep);
     }
     out.truncate(count);
 }

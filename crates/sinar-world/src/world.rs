@@ -1,7 +1,7 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
 use crate::environment::{Environment, Motion, ObjectClass, RobotParams};
-use crate::fan::{FanScratch, NearEdges, RayFan, Viewpoint};
+use crate::fan::{FanScratch, NearEdges, RayFan, RobotColumns, Viewpoint};
 use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
@@ -142,6 +142,8 @@ pub struct World {
     /// The rays relative to a heading of 0, cast together (`fan.rs`).
     fan: RayFan,
     fan_scratch: FanScratch,
+    /// The robots as [`RayFan::cast`] reads them, filled at the start of each sensing pass.
+    robot_columns: RobotColumns,
     /// Each robot's static edges nearby, reused while it stays near where they were gathered.
     near_edges: Vec<NearEdges>,
     grid: EdgeGrid,
@@ -244,6 +246,7 @@ impl World {
                     .collect(),
             ),
             fan_scratch: FanScratch::default(),
+            robot_columns: RobotColumns::default(),
             near_edges: vec![NearEdges::default(); robots.len()],
             frames: vec![SensorFrame::empty(params.rays); robots.len()],
             events: Vec::with_capacity(16 * robots.len().max(1)),
@@ -532,10 +535,14 @@ impl World {
                 ignore: Some(robot),
             };
             let (mut scratch, mut near) = (FanScratch::default(), NearEdges::default());
-            self.fan
-                .cast(&space, &from, &mut scratch, &mut near, |k, hit| {
-                    hits[k] = hit
-                });
+            self.fan.cast(
+                &space,
+                &RobotColumns::new(&self.robots, max_t),
+                &from,
+                &mut scratch,
+                &mut near,
+                |k, hit| hits[k] = hit,
+            );
         }
         Ok(hits)
     }
@@ -819,6 +826,7 @@ impl World {
         let max_t = self.params.radius + self.params.range;
         let (radius, range) = (self.params.radius, self.params.range);
         let mut scratch = std::mem::take(&mut self.fan_scratch);
+        self.robot_columns.fill(&self.robots, max_t);
         for i in 0..self.robots.len() {
             let r = self.robots[i];
             let origin = r.pose.position();
@@ -844,8 +852,13 @@ impl World {
                 ignore: Some(i),
             };
             let near_edges = &mut self.near_edges[i];
-            self.fan
-                .cast(&space, &from, &mut scratch, near_edges, |k, hit| {
+            self.fan.cast(
+                &space,
+                &self.robot_columns,
+                &from,
+                &mut scratch,
+                near_edges,
+                |k, hit| {
                     // One noise draw per ray that hits, in ray order.
                     let (d, c) = match hit {
                         Some(h) => {
@@ -859,7 +872,8 @@ impl World {
                     };
                     frame.distances[k] = d;
                     frame.colours[k] = c;
-                });
+                },
+            );
         }
         self.fan_scratch = scratch;
     }
