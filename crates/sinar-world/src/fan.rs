@@ -269,6 +269,11 @@ pub(crate) struct FanScratch {
 
 impl FanScratch {
     /// `test` on the rays `range`, keeping each ray's nearest hit.
+    ///
+    /// A run of odd length is tested with the slot after it: whole pairs of rays, so that the
+    /// loop has no one-ray remainder, whose branches on the data would mispredict. The extra
+    /// slot changes no answer: a ray there gets the exact test, like every ray of the range,
+    /// and the spare slot after the last ray is never read.
     #[inline]
     fn test_rays(
         &mut self,
@@ -277,6 +282,7 @@ impl FanScratch {
         max_t: f64,
         owner: Nearest,
     ) {
+        let range = range.start..range.end + (range.len() & 1);
         nearest_hits(
             &self.dir_x[range.clone()],
             &self.dir_y[range.clone()],
@@ -304,8 +310,10 @@ fn nearest_hits(
     max_t: f64,
     owner: Nearest,
 ) {
-    let n = dir_x.len();
-    let (dir_y, best_t, best) = (&dir_y[..n], &mut best_t[..n], &mut best[..n]);
+    // Whole pairs (see `FanScratch::test_rays`): the compiler then needs no remainder loop.
+    debug_assert!(dir_x.len().is_multiple_of(2), "an odd run of rays");
+    let n = dir_x.len() & !1;
+    let (dir_x, dir_y, best_t, best) = (&dir_x[..n], &dir_y[..n], &mut best_t[..n], &mut best[..n]);
     for k in 0..n {
         let (hit, t) = test(Vec2::new(dir_x[k], dir_y[k]));
         let nearer = hit & (t <= max_t) & (t < best_t[k]);
@@ -335,14 +343,16 @@ impl RayFan {
             ignore,
         } = *from;
         let n = self.rel.len();
-        if scratch.dir_x.len() != n {
-            scratch.dir_x = vec![0.0; n];
-            scratch.dir_y = vec![0.0; n];
-            scratch.best_t = vec![f64::INFINITY; n];
-            scratch.best = vec![NOTHING; n];
+        // A spare slot after the rays, for runs of odd length ([`FanScratch::test_rays`]).
+        if scratch.dir_x.len() != n + 1 {
+            scratch.dir_x = vec![0.0; n + 1];
+            scratch.dir_y = vec![0.0; n + 1];
+            scratch.best_t = vec![f64::INFINITY; n + 1];
+            scratch.best = vec![NOTHING; n + 1];
         }
         for (k, (x, y)) in scratch.dir_x.iter_mut().zip(&mut scratch.dir_y).enumerate() {
-            let dir = self.direction(k, sin, cos);
+            // The spare slot looks along the last ray (any direction would do).
+            let dir = self.direction(k.min(n.saturating_sub(1)), sin, cos);
             (*x, *y) = (dir.x, dir.y);
         }
         // The robots any ray can hit: the broad phase of both paths below.
