@@ -77,12 +77,13 @@ fn time_per_step(mode: &str, frames: &[Vec<SensorFrame>]) -> f64 {
         "one" => (vec![controller(100)], |_| 0, robots),
         _ => panic!("modes: divergent, identical, one, none"),
     };
+    let streams: Vec<&[SensorFrame]> = (0..brains.len()).map(|i| &frames[source(i)][..]).collect();
     let mut sink = 0.0;
     let start = Instant::now();
     for _ in 0..rounds {
         for step in 0..iterations {
-            for (i, brain) in brains.iter_mut().enumerate() {
-                sink += brain.step(&frames[source(i)][step]).direction_deg;
+            for (brain, stream) in brains.iter_mut().zip(&streams) {
+                sink += brain.step(&stream[step]).direction_deg;
             }
         }
     }
