@@ -350,10 +350,14 @@ impl RayFan {
             scratch.best_t = vec![f64::INFINITY; n + 1];
             scratch.best = vec![NOTHING; n + 1];
         }
-        for (k, (x, y)) in scratch.dir_x.iter_mut().zip(&mut scratch.dir_y).enumerate() {
-            // The spare slot looks along the last ray (any direction would do).
-            let dir = self.direction(k.min(n.saturating_sub(1)), sin, cos);
-            (*x, *y) = (dir.x, dir.y);
+        let (dir_x, dir_y) = (&mut scratch.dir_x[..n], &mut scratch.dir_y[..n]);
+        for ((x, y), r) in dir_x.iter_mut().zip(dir_y).zip(&self.rel) {
+            // `RayFan::direction`, over the slices.
+            (*x, *y) = (r.x * cos - r.y * sin, r.x * sin + r.y * cos);
+        }
+        // The spare slot looks along the last ray (any direction would do).
+        if n > 0 {
+            (scratch.dir_x[n], scratch.dir_y[n]) = (scratch.dir_x[n - 1], scratch.dir_y[n - 1]);
         }
         // The robots any ray can hit: the broad phase of both paths below.
         let mut visible = std::mem::take(&mut scratch.visible);
