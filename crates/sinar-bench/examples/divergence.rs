@@ -1,5 +1,5 @@
 //! What a hundred controllers stepped in turn cost beyond their instructions (docs/performance.md,
-//! "Why 100 robots cost more per step"): `divergence [iterations] [robots]`.
+//! "Why 100 robots cost the controller more"): `divergence [mode] [iterations] [robots]`.
 //!
 //! Records the frames of every robot of a `robots`-robot loop in `diverse` (100 robots, 600
 //! iterations by default), then steps fresh `full` controllers on them, all in turn as the loop
