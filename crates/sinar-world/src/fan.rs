@@ -211,6 +211,7 @@ pub(crate) struct RobotColumns {
     max_t: f64,
     x: Vec<f64>,
     y: Vec<f64>,
+    radius: Vec<f64>,
     far_sq: Vec<f64>,
     behind: Vec<f64>,
 }
@@ -227,12 +228,14 @@ impl RobotColumns {
         self.max_t = max_t;
         self.x.clear();
         self.y.clear();
+        self.radius.clear();
         self.far_sq.clear();
         self.behind.clear();
         for r in robots {
             let (far_sq, behind) = disc_bounds(max_t, r.radius);
             self.x.push(r.pose.x);
             self.y.push(r.pose.y);
+            self.radius.push(r.radius);
             self.far_sq.push(far_sq);
             self.behind.push(behind);
         }
@@ -265,6 +268,21 @@ pub(crate) struct FanScratch {
     visible: Vec<usize>,
     /// Per robot, whether [`RayFan::disc_missed`] rules it out (all ones) or not (0).
     missed: Vec<u64>,
+    /// Per visible robot, [`RayFan::robot_bounds`]' results.
+    bounds: RobotBounds,
+}
+
+/// The visible robots' offsets from the origin and pseudo-angle bounds, as columns.
+#[derive(Clone, Debug, Default)]
+struct RobotBounds {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    radius: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    /// All ones where the bounds do not apply: the origin inside or near the disc, or the
+    /// disc across straight behind (then [`RayFan::disc_ranges`] decides).
+    special: Vec<u64>,
 }
 
 impl FanScratch {
@@ -406,16 +424,7 @@ impl RayFan {
         }
 
         // Robots, in index order.
-        for &j in &visible {
-            let r = &space.robots[j];
-            self.cast_circle(
-                from,
-                r.pose.position(),
-                r.radius,
-                ROBOT | j as Nearest,
-                scratch,
-            );
-        }
+        self.cast_robots(robots, &visible, from, scratch);
         scratch.visible = visible;
 
         for k in 0..n {
@@ -469,9 +478,16 @@ impl RayFan {
             let (a, b) = tangent_segment(pr, d_sq, radius);
             return self.rays_between(a, b);
         }
+        [self.rays_within(lo, hi), 0..0]
+    }
+
+    /// The rays whose pseudo-angles may lie within [`lo`, `hi`] (no wrap), widened by the slack
+    /// and rounded out to the table's bins.
+    #[inline]
+    fn rays_within(&self, lo: f64, hi: f64) -> Range<usize> {
         let start = self.first_ray_near(lo - 2.0 * ARC_SLACK);
         let end = self.end_of_rays_near(hi + 2.0 * ARC_SLACK);
-        [start..end.max(start), 0..0]
+        start..end.max(start)
     }
 
     /// A disc (a disc body or a robot) that [`RayFan::disc_missed`] does not rule out, tested
@@ -489,6 +505,75 @@ impl RayFan {
         let circle = CircleFromOrigin::new(from.origin, centre, radius);
         for range in ranges {
             scratch.test_rays(range, |dir| circle.hit(dir), from.max_t, owner);
+        }
+    }
+
+    /// The `visible` robots, in their order, each tested against the rays of its angular
+    /// range as [`RayFan::cast_circle`] tests a disc: the ranges' bounds of all of them first,
+    /// in one pass over columns that the compiler turns into vector instructions
+    /// ([`RayFan::robot_bounds`]), then each robot's rays.
+    fn cast_robots(
+        &self,
+        robots: &RobotColumns,
+        visible: &[usize],
+        from: &Viewpoint,
+        scratch: &mut FanScratch,
+    ) {
+        let mut bounds = std::mem::take(&mut scratch.bounds);
+        self.robot_bounds(robots, visible, from, &mut bounds);
+        let ranges = bounds.lo.iter().zip(&bounds.hi).zip(&bounds.special);
+        for ((&j, &radius), ((&lo, &hi), &special)) in
+            visible.iter().zip(&bounds.radius).zip(ranges)
+        {
+            let owner = ROBOT | j as Nearest;
+            // The centre itself, not origin + offset, which can differ in the last bit.
+            let centre = Vec2::new(robots.x[j], robots.y[j]);
+            if special != 0 {
+                self.cast_circle(from, centre, radius, owner, scratch);
+                continue;
+            }
+            let circle = CircleFromOrigin::new(from.origin, centre, radius);
+            let rays = self.rays_within(lo, hi);
+            scratch.test_rays(rays, |dir| circle.hit(dir), from.max_t, owner);
+        }
+        scratch.bounds = bounds;
+    }
+
+    /// For each of the `visible` robots: its offset from the origin, radius and the bounds
+    /// [`RayFan::disc_ranges`] computes from [`disc_pseudo_angles`] (the same operations in
+    /// the same order, so the same bits), or `special` where `disc_ranges` takes another way.
+    /// Without a branch, so that the loop runs on vector registers.
+    fn robot_bounds(
+        &self,
+        robots: &RobotColumns,
+        visible: &[usize],
+        from: &Viewpoint,
+        bounds: &mut RobotBounds,
+    ) {
+        let m = visible.len();
+        bounds.x.clear();
+        bounds.y.clear();
+        bounds.radius.clear();
+        for &j in visible {
+            bounds.x.push(robots.x[j] - from.origin.x);
+            bounds.y.push(robots.y[j] - from.origin.y);
+            bounds.radius.push(robots.radius[j]);
+        }
+        bounds.lo.resize(m, 0.0);
+        bounds.hi.resize(m, 0.0);
+        bounds.special.resize(m, 0);
+        let (x, y, radius) = (&bounds.x[..m], &bounds.y[..m], &bounds.radius[..m]);
+        let out = bounds.lo[..m]
+            .iter_mut()
+            .zip(&mut bounds.hi[..m])
+            .zip(&mut bounds.special[..m]);
+        for (i, ((lo, hi), special)) in out.enumerate() {
+            let (p, radius) = (Vec2::new(x[i], y[i]), radius[i]);
+            let d_sq = p.length_sq();
+            let near = d_sq <= 2.25 * radius * radius;
+            let (l, h) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, radius);
+            (*lo, *hi) = (l, h);
+            *special = mask(near | !(l > -2.0 && h < 2.0));
         }
     }
 
@@ -651,8 +736,73 @@ fn gather_near_edges(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Pose;
     use crate::geometry::ray_circle;
     use crate::test_rng::Xs;
+
+    /// The robots' bounds computed together give each robot the ranges [`RayFan::disc_ranges`]
+    /// gives it alone, or send it to `disc_ranges` exactly when that takes another way (the
+    /// origin near or inside the disc, or the disc across straight behind).
+    #[test]
+    fn robot_bounds_give_the_ranges_of_each_disc() {
+        let mut rng = Xs(0x2545_F491_4F6C_DD1D);
+        let angles: Vec<f64> = (0..67).map(|k| -90.0 + 180.0 * k as f64 / 66.0).collect();
+        let rel = angles
+            .iter()
+            .map(|a: &f64| Vec2::new(a.to_radians().cos(), a.to_radians().sin()))
+            .collect();
+        let fan = RayFan::new(&angles, rel);
+        let mut bounds = RobotBounds::default();
+        let (mut specials, mut plain) = (0, 0);
+        for _ in 0..400 {
+            // Robots around the origin, some touching it, some behind, of various radii.
+            let robots: Vec<RobotState> = (0..37)
+                .map(|_| RobotState {
+                    pose: Pose::new(rng.range(-60.0, 60.0), rng.range(-60.0, 60.0), 0.0),
+                    speed: 0.0,
+                    radius: 0.05 * 200f64.powf(rng.next_f64()),
+                })
+                .collect();
+            let heading = rng.range(-180.0, 180.0f64).to_radians();
+            let from = Viewpoint {
+                origin: Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)),
+                sin: heading.sin(),
+                cos: heading.cos(),
+                max_t: 53.0,
+                ignore: None,
+            };
+            let columns = RobotColumns::new(&robots, from.max_t);
+            // Every robot (odd counts too, for the loop's remainder), not only the visible.
+            let visible: Vec<usize> = (0..robots.len()).collect();
+            fan.robot_bounds(&columns, &visible, &from, &mut bounds);
+            for (i, &j) in visible.iter().enumerate() {
+                let r = &robots[j];
+                let p = r.pose.position() - from.origin;
+                assert_eq!((bounds.x[i], bounds.y[i]), (p.x, p.y));
+                let d_sq = p.length_sq();
+                let (lo, hi) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, r.radius);
+                let other_way = d_sq <= 2.25 * r.radius * r.radius || !(lo > -2.0 && hi < 2.0);
+                assert_eq!(bounds.special[i] != 0, other_way, "robot {j} at {p:?}");
+                if other_way {
+                    specials += 1;
+                    continue;
+                }
+                plain += 1;
+                assert_eq!(
+                    (bounds.lo[i].to_bits(), bounds.hi[i].to_bits()),
+                    (lo.to_bits(), hi.to_bits())
+                );
+                assert_eq!(
+                    [fan.rays_within(bounds.lo[i], bounds.hi[i]), 0..0],
+                    fan.disc_ranges(&from, p, r.radius)
+                );
+            }
+        }
+        assert!(
+            specials > 100 && plain > 5000,
+            "{specials} special, {plain} plain"
+        );
+    }
 
     /// Every ray that [`ray_circle`] says meets a disc lies in the disc's ranges, for fans of
     /// closely spaced rays (so that rays graze the discs' edges) seen from every side, near
