@@ -519,6 +519,10 @@ impl RayFan {
         from: &Viewpoint,
         scratch: &mut FanScratch,
     ) {
+        if visible.is_empty() {
+            // One robot alone, or none in sight: nothing to set up.
+            return;
+        }
         let mut bounds = std::mem::take(&mut scratch.bounds);
         self.robot_bounds(robots, visible, from, &mut bounds);
         let ranges = bounds.lo.iter().zip(&bounds.hi).zip(&bounds.special);
