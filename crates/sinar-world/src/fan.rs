@@ -744,18 +744,37 @@ mod tests {
     use crate::geometry::ray_circle;
     use crate::test_rng::Xs;
 
+    /// A fan of `rays` rays evenly over a field of view of `fov` degrees, centred ahead.
+    fn even_fan(fov: f64, rays: usize) -> RayFan {
+        let angles: Vec<f64> = (0..rays)
+            .map(|k| -fov / 2.0 + fov * k as f64 / (rays - 1) as f64)
+            .collect();
+        let rel = angles
+            .iter()
+            .map(|a: &f64| Vec2::new(a.to_radians().cos(), a.to_radians().sin()))
+            .collect();
+        RayFan::new(&angles, rel)
+    }
+
+    /// A viewpoint of reach 53 with a random heading, within `spread` of the world's origin.
+    fn random_viewpoint(rng: &mut Xs, spread: f64) -> Viewpoint {
+        let heading = rng.range(-180.0, 180.0f64).to_radians();
+        Viewpoint {
+            origin: Vec2::new(rng.range(-spread, spread), rng.range(-spread, spread)),
+            sin: heading.sin(),
+            cos: heading.cos(),
+            max_t: 53.0,
+            ignore: None,
+        }
+    }
+
     /// The robots' bounds computed together give each robot the ranges [`RayFan::disc_ranges`]
     /// gives it alone, or send it to `disc_ranges` exactly when that takes another way (the
     /// origin near or inside the disc, or the disc across straight behind).
     #[test]
     fn robot_bounds_give_the_ranges_of_each_disc() {
         let mut rng = Xs(0x2545_F491_4F6C_DD1D);
-        let angles: Vec<f64> = (0..67).map(|k| -90.0 + 180.0 * k as f64 / 66.0).collect();
-        let rel = angles
-            .iter()
-            .map(|a: &f64| Vec2::new(a.to_radians().cos(), a.to_radians().sin()))
-            .collect();
-        let fan = RayFan::new(&angles, rel);
+        let fan = even_fan(180.0, 67);
         let mut bounds = RobotBounds::default();
         let (mut specials, mut plain) = (0, 0);
         for _ in 0..400 {
@@ -767,14 +786,7 @@ mod tests {
                     radius: 0.05 * 200f64.powf(rng.next_f64()),
                 })
                 .collect();
-            let heading = rng.range(-180.0, 180.0f64).to_radians();
-            let from = Viewpoint {
-                origin: Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)),
-                sin: heading.sin(),
-                cos: heading.cos(),
-                max_t: 53.0,
-                ignore: None,
-            };
+            let from = random_viewpoint(&mut rng, 3.0);
             let columns = RobotColumns::new(&robots, from.max_t);
             // Every robot (odd counts too, for the loop's remainder), not only the visible.
             let visible: Vec<usize> = (0..robots.len()).collect();
@@ -815,24 +827,10 @@ mod tests {
     fn disc_ranges_hold_every_ray_that_meets_the_disc() {
         let mut rng = Xs(0x9E37_79B9_7F4A_7C15);
         for (fov, rays) in [(180.0, 67), (180.0, 2001), (358.0, 3001), (40.0, 801)] {
-            let angles: Vec<f64> = (0..rays)
-                .map(|k| -fov / 2.0 + fov * k as f64 / (rays - 1) as f64)
-                .collect();
-            let rel = angles
-                .iter()
-                .map(|a: &f64| Vec2::new(a.to_radians().cos(), a.to_radians().sin()))
-                .collect();
-            let fan = RayFan::new(&angles, rel);
+            let fan = even_fan(fov, rays);
             assert!(fan.usable);
             for _ in 0..3000 {
-                let heading = rng.range(-180.0, 180.0f64).to_radians();
-                let from = Viewpoint {
-                    origin: Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)),
-                    sin: heading.sin(),
-                    cos: heading.cos(),
-                    max_t: 53.0,
-                    ignore: None,
-                };
+                let from = random_viewpoint(&mut rng, 5.0);
                 // Log-uniform: small far discs leave the bound the least slack.
                 let radius = 0.01 * 600f64.powf(rng.next_f64());
                 let distance = rng.range(0.0, 62.0);
