@@ -21,7 +21,7 @@
 
 use crate::ObjectRef;
 use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
-use crate::sensors::{RayHit, Space, body_ref, keep_without_branch};
+use crate::sensors::{RayHit, Space, body_ref};
 use crate::world::RobotState;
 use std::ops::Range;
 
@@ -203,7 +203,7 @@ pub(crate) struct NearEdges {
 }
 
 /// The robots as a fan's broad phase over every robot ([`RayFan::visible_robots`]) reads them:
-/// centres and [`disc_bounds`] as columns (a structure of arrays), filled once per sensing pass
+/// centres and [`culling_bounds`] as columns (a structure of arrays), filled once per sensing pass
 /// for the rays' reach `max_t`, so that the test is a loop over contiguous arrays that the
 /// compiler turns into vector instructions, two robots per instruction.
 #[derive(Clone, Debug, Default)]
@@ -232,7 +232,7 @@ impl RobotColumns {
         self.far_sq.clear();
         self.behind.clear();
         for r in robots {
-            let (far_sq, behind) = disc_bounds(max_t, r.radius);
+            let (far_sq, behind) = culling_bounds(max_t, r.radius);
             self.x.push(r.pose.x);
             self.y.push(r.pose.y);
             self.radius.push(r.radius);
@@ -247,7 +247,7 @@ impl RobotColumns {
 /// when it lies less than `behind` (negative) ahead. One unit of margin in both, so that
 /// rounding in the exact tests can never admit a disc these rule out.
 #[inline(always)]
-fn disc_bounds(max_t: f64, radius: f64) -> (f64, f64) {
+fn culling_bounds(max_t: f64, radius: f64) -> (f64, f64) {
     let far = max_t + radius + 1.0;
     (far * far, -(radius + 1.0))
 }
@@ -268,13 +268,13 @@ pub(crate) struct FanScratch {
     visible: Vec<usize>,
     /// Per robot, whether [`RayFan::disc_missed`] rules it out (all ones) or not (0).
     missed: Vec<u64>,
-    /// Per visible robot, [`RayFan::robot_bounds`]' results.
-    bounds: RobotBounds,
+    /// Per visible robot, [`RayFan::robot_arcs`]' results.
+    arcs: RobotArcs,
 }
 
-/// The visible robots' offsets from the origin and pseudo-angle bounds, as columns.
+/// The visible robots' offsets from the origin and [`DiscArc`]s, as columns.
 #[derive(Clone, Debug, Default)]
-struct RobotBounds {
+struct RobotArcs {
     x: Vec<f64>,
     y: Vec<f64>,
     radius: Vec<f64>,
@@ -450,11 +450,11 @@ impl RayFan {
     /// it is out of reach, or wholly behind a fan that looks ahead. Without a branch.
     #[inline(always)]
     fn disc_missed(&self, from: &Viewpoint, p: Vec2, radius: f64) -> bool {
-        let (far_sq, behind) = disc_bounds(from.max_t, radius);
+        let (far_sq, behind) = culling_bounds(from.max_t, radius);
         self.missed_within(from, p, far_sq, behind)
     }
 
-    /// [`RayFan::disc_missed`] from the disc's [`disc_bounds`].
+    /// [`RayFan::disc_missed`] from the disc's [`culling_bounds`].
     #[inline(always)]
     fn missed_within(&self, from: &Viewpoint, p: Vec2, far_sq: f64, behind: f64) -> bool {
         (p.length_sq() > far_sq) | (self.front_only & (from.ahead(p) < behind))
@@ -468,17 +468,15 @@ impl RayFan {
     /// straight behind, where the pseudo-angle wraps: there from the tangent segment.
     #[inline]
     fn disc_ranges(&self, from: &Viewpoint, p: Vec2, radius: f64) -> [Range<usize>; 2] {
-        let d_sq = p.length_sq();
-        if d_sq <= 2.25 * radius * radius {
+        let arc = DiscArc::new(from, p, radius);
+        if arc.near {
             return [0..self.rel.len(), 0..0];
         }
-        let pr = from.in_robot_frame(p);
-        let (lo, hi) = disc_pseudo_angles(pr, d_sq, radius);
-        if !(lo > -2.0 && hi < 2.0) {
-            let (a, b) = tangent_segment(pr, d_sq, radius);
+        if arc.wraps() {
+            let (a, b) = tangent_segment(from.in_robot_frame(p), p.length_sq(), radius);
             return self.rays_between(a, b);
         }
-        [self.rays_within(lo, hi), 0..0]
+        [self.rays_within(arc.lo, arc.hi), 0..0]
     }
 
     /// The rays whose pseudo-angles may lie within [`lo`, `hi`] (no wrap), widened by the slack
@@ -509,9 +507,9 @@ impl RayFan {
     }
 
     /// The `visible` robots, in their order, each tested against the rays of its angular
-    /// range as [`RayFan::cast_circle`] tests a disc: the ranges' bounds of all of them first,
+    /// range as [`RayFan::cast_circle`] tests a disc: the arcs of all of them first,
     /// in one pass over columns that the compiler turns into vector instructions
-    /// ([`RayFan::robot_bounds`]), then each robot's rays.
+    /// ([`RayFan::robot_arcs`]), then each robot's rays.
     fn cast_robots(
         &self,
         robots: &RobotColumns,
@@ -523,11 +521,10 @@ impl RayFan {
             // One robot alone, or none in sight: nothing to set up.
             return;
         }
-        let mut bounds = std::mem::take(&mut scratch.bounds);
-        self.robot_bounds(robots, visible, from, &mut bounds);
-        let ranges = bounds.lo.iter().zip(&bounds.hi).zip(&bounds.special);
-        for ((&j, &radius), ((&lo, &hi), &special)) in
-            visible.iter().zip(&bounds.radius).zip(ranges)
+        let mut arcs = std::mem::take(&mut scratch.arcs);
+        self.robot_arcs(robots, visible, from, &mut arcs);
+        let ranges = arcs.lo.iter().zip(&arcs.hi).zip(&arcs.special);
+        for ((&j, &radius), ((&lo, &hi), &special)) in visible.iter().zip(&arcs.radius).zip(ranges)
         {
             let owner = ROBOT | j as Nearest;
             // The centre itself, not origin + offset, which can differ in the last bit.
@@ -540,51 +537,46 @@ impl RayFan {
             let rays = self.rays_within(lo, hi);
             scratch.test_rays(rays, |dir| circle.hit(dir), from.max_t, owner);
         }
-        scratch.bounds = bounds;
+        scratch.arcs = arcs;
     }
 
-    /// For each of the `visible` robots: its offset from the origin, radius and the bounds
-    /// [`RayFan::disc_ranges`] computes from [`disc_pseudo_angles`] (the same operations in
-    /// the same order, so the same bits), or `special` where `disc_ranges` takes another way.
-    /// Without a branch, so that the loop runs on vector registers.
-    fn robot_bounds(
+    /// For each of the `visible` robots: its offset from the origin, its radius, and the
+    /// [`DiscArc`] that [`RayFan::disc_ranges`] would compute (the same function, so the same
+    /// bits), marked `special` where `disc_ranges` takes another way than the arc's bounds.
+    fn robot_arcs(
         &self,
         robots: &RobotColumns,
         visible: &[usize],
         from: &Viewpoint,
-        bounds: &mut RobotBounds,
+        arcs: &mut RobotArcs,
     ) {
         let m = visible.len();
-        bounds.x.clear();
-        bounds.y.clear();
-        bounds.radius.clear();
+        arcs.x.clear();
+        arcs.y.clear();
+        arcs.radius.clear();
         for &j in visible {
-            bounds.x.push(robots.x[j] - from.origin.x);
-            bounds.y.push(robots.y[j] - from.origin.y);
-            bounds.radius.push(robots.radius[j]);
+            arcs.x.push(robots.x[j] - from.origin.x);
+            arcs.y.push(robots.y[j] - from.origin.y);
+            arcs.radius.push(robots.radius[j]);
         }
-        bounds.lo.resize(m, 0.0);
-        bounds.hi.resize(m, 0.0);
-        bounds.special.resize(m, 0);
-        let (x, y, radius) = (&bounds.x[..m], &bounds.y[..m], &bounds.radius[..m]);
-        let out = bounds.lo[..m]
+        arcs.lo.resize(m, 0.0);
+        arcs.hi.resize(m, 0.0);
+        arcs.special.resize(m, 0);
+        let (x, y, radius) = (&arcs.x[..m], &arcs.y[..m], &arcs.radius[..m]);
+        let out = arcs.lo[..m]
             .iter_mut()
-            .zip(&mut bounds.hi[..m])
-            .zip(&mut bounds.special[..m]);
+            .zip(&mut arcs.hi[..m])
+            .zip(&mut arcs.special[..m]);
         for (i, ((lo, hi), special)) in out.enumerate() {
-            let (p, radius) = (Vec2::new(x[i], y[i]), radius[i]);
-            let d_sq = p.length_sq();
-            let near = d_sq <= 2.25 * radius * radius;
-            let (l, h) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, radius);
-            (*lo, *hi) = (l, h);
-            *special = mask(near | !(l > -2.0 && h < 2.0));
+            let arc = DiscArc::new(from, Vec2::new(x[i], y[i]), radius[i]);
+            (*lo, *hi) = (arc.lo, arc.hi);
+            *special = mask(arc.near | arc.wraps());
         }
     }
 
     /// Fills `out` with the robots, in index order, that a ray cast `from` can hit: not the
-    /// robot itself, within reach, and not wholly behind a fan that looks ahead (the reach test
-    /// is [`crate::sensors::robots_within`]'s, so the world need not run that broad phase
-    /// first). Two passes, so that the first, the geometry, is a loop over `robots`' columns
+    /// robot itself, within reach, and not wholly behind a fan that looks ahead
+    /// ([`RayFan::disc_missed`], with its [`culling_bounds`] read from the columns). Two passes, so that the first, the geometry, is a loop over `robots`' columns
     /// without a branch, which the compiler turns into vector instructions; the second keeps
     /// the robots it did not rule out, also without a branch.
     fn visible_robots(
@@ -654,6 +646,36 @@ impl RayFan {
     }
 }
 
+/// What [`RayFan::disc_ranges`] decides a disc's rays from, computed without a branch (so that a
+/// loop of these, [`RayFan::robot_arcs`], runs on vector registers).
+struct DiscArc {
+    /// The origin is inside or near the disc (within 1.5 radii of its centre): every ray.
+    near: bool,
+    /// [`disc_pseudo_angles`], meaningful when not `near`.
+    lo: f64,
+    hi: f64,
+}
+
+impl DiscArc {
+    #[inline(always)]
+    fn new(from: &Viewpoint, p: Vec2, radius: f64) -> DiscArc {
+        let d_sq = p.length_sq();
+        let (lo, hi) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, radius);
+        DiscArc {
+            near: d_sq <= 2.25 * radius * radius,
+            lo,
+            hi,
+        }
+    }
+
+    /// Whether the bounds pass ±2, where the pseudo-angle wraps (the disc across straight
+    /// behind): then the tangent segment gives the rays.
+    #[inline(always)]
+    fn wraps(&self) -> bool {
+        !((self.lo > -2.0) & (self.hi < 2.0))
+    }
+}
+
 /// The tangent segment of a disc at robot-frame offset `pr` (squared length `d_sq`) from the
 /// origin: the segment through the centre, perpendicular to `pr`, that subtends the same angle
 /// as the disc, widened a little for rounding.
@@ -682,6 +704,25 @@ fn disc_pseudo_angles(pr: Vec2, d_sq: f64, radius: f64) -> (f64, f64) {
     let half = tan / (1.0 + (sin_2 - 2.0 * tan).max(0.0)) * (1.0 + 1e-6) + 1e-9;
     let centre = pseudo_angle(pr);
     (centre - half, centre + half)
+}
+
+/// Fills `out` with the indices of the `candidates` marked to keep (`(index, keep)`), in their
+/// order, without a branch per candidate (which of a hundred robots are kept is data, different
+/// for every robot, that jumps would mispredict): each is written, and kept by advancing the
+/// count. There are at most `most` candidates.
+fn keep_without_branch(
+    out: &mut Vec<usize>,
+    most: usize,
+    candidates: impl IntoIterator<Item = (usize, bool)>,
+) {
+    out.clear();
+    out.resize(most, 0);
+    let mut count = 0;
+    for (j, keep) in candidates {
+        out[count] = j;
+        count += usize::from(keep);
+    }
+    out.truncate(count);
 }
 
 /// How far (a share of the rays' reach) a robot may move before its [`NearEdges`] are gathered
@@ -768,14 +809,14 @@ mod tests {
         }
     }
 
-    /// The robots' bounds computed together give each robot the ranges [`RayFan::disc_ranges`]
+    /// The robots' arcs computed together give each robot the ranges [`RayFan::disc_ranges`]
     /// gives it alone, or send it to `disc_ranges` exactly when that takes another way (the
     /// origin near or inside the disc, or the disc across straight behind).
     #[test]
-    fn robot_bounds_give_the_ranges_of_each_disc() {
+    fn robot_arcs_give_the_ranges_of_each_disc() {
         let mut rng = Xs(0x2545_F491_4F6C_DD1D);
         let fan = even_fan(180.0, 67);
-        let mut bounds = RobotBounds::default();
+        let mut arcs = RobotArcs::default();
         let (mut specials, mut plain) = (0, 0);
         for _ in 0..400 {
             // Robots around the origin, some touching it, some behind, of various radii.
@@ -790,26 +831,26 @@ mod tests {
             let columns = RobotColumns::new(&robots, from.max_t);
             // Every robot (odd counts too, for the loop's remainder), not only the visible.
             let visible: Vec<usize> = (0..robots.len()).collect();
-            fan.robot_bounds(&columns, &visible, &from, &mut bounds);
+            fan.robot_arcs(&columns, &visible, &from, &mut arcs);
             for (i, &j) in visible.iter().enumerate() {
                 let r = &robots[j];
                 let p = r.pose.position() - from.origin;
-                assert_eq!((bounds.x[i], bounds.y[i]), (p.x, p.y));
+                assert_eq!((arcs.x[i], arcs.y[i]), (p.x, p.y));
                 let d_sq = p.length_sq();
                 let (lo, hi) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, r.radius);
                 let other_way = d_sq <= 2.25 * r.radius * r.radius || !(lo > -2.0 && hi < 2.0);
-                assert_eq!(bounds.special[i] != 0, other_way, "robot {j} at {p:?}");
+                assert_eq!(arcs.special[i] != 0, other_way, "robot {j} at {p:?}");
                 if other_way {
                     specials += 1;
                     continue;
                 }
                 plain += 1;
                 assert_eq!(
-                    (bounds.lo[i].to_bits(), bounds.hi[i].to_bits()),
+                    (arcs.lo[i].to_bits(), arcs.hi[i].to_bits()),
                     (lo.to_bits(), hi.to_bits())
                 );
                 assert_eq!(
-                    [fan.rays_within(bounds.lo[i], bounds.hi[i]), 0..0],
+                    [fan.rays_within(arcs.lo[i], arcs.hi[i]), 0..0],
                     fan.disc_ranges(&from, p, r.radius)
                 );
             }

@@ -50,8 +50,8 @@ pub(crate) struct Space<'a> {
     pub dynamic: &'a [usize],
     pub robots: &'a [RobotState],
     /// If set, the only robots [`Space::cast`] tests, in increasing index order: a broad phase
-    /// that must contain every robot a ray could hit within its range (see
-    /// [`robots_within`]). `None` tests every robot.
+    /// that must contain every robot a ray could hit within its range (the fan's visible
+    /// robots, for its per-ray path). `None` tests every robot.
     pub near_robots: Option<&'a [usize]>,
     pub n_objects: usize,
     pub robot_hue: f64,
@@ -155,45 +155,6 @@ impl Space<'_> {
         }
         best
     }
-}
-
-/// Fills `out` with the indices (increasing) of the robots other than `me` whose disc a ray from
-/// `origin` of length `max_t` could reach: centre within `max_t` + radius, plus one unit of margin
-/// so that rounding in [`ray_circle`] can never admit a robot this leaves out.
-pub(crate) fn robots_within(
-    robots: &[RobotState],
-    me: usize,
-    origin: Vec2,
-    max_t: f64,
-    out: &mut Vec<usize>,
-) {
-    let within = |(j, r): (usize, &RobotState)| {
-        let reach = max_t + r.radius + 1.0;
-        (
-            j,
-            (j != me) & ((r.pose.position() - origin).length_sq() <= reach * reach),
-        )
-    };
-    keep_without_branch(out, robots.len(), robots.iter().enumerate().map(within));
-}
-
-/// Fills `out` with the indices of the `candidates` marked to keep (`(index, keep)`), in their
-/// order, without a branch per candidate (which of a hundred robots are kept is data, different
-/// for every robot, that jumps would mispredict): each is written, and kept by advancing the
-/// count. There are at most `most` candidates.
-pub(crate) fn keep_without_branch(
-    out: &mut Vec<usize>,
-    most: usize,
-    candidates: impl IntoIterator<Item = (usize, bool)>,
-) {
-    out.clear();
-    out.resize(most, 0);
-    let mut count = 0;
-    for (j, keep) in candidates {
-        out[count] = j;
-        count += usize::from(keep);
-    }
-    out.truncate(count);
 }
 
 /// Distance reading of a ray whose true hit is at `hit` (from the centre) plus `noise`:

@@ -8,9 +8,7 @@ use crate::motion::{Blocker, deepest_overlap};
 use crate::normal::normal;
 use crate::palette::{OBSTACLE_HUE, ROBOT_HUE};
 use crate::robot_cells::{self, RobotCells};
-use crate::sensors::{
-    RayHit, RayReport, Space, body_ref, distance_reading, robots_within, sensor_for_bearing,
-};
+use crate::sensors::{RayHit, RayReport, Space, body_ref, distance_reading, sensor_for_bearing};
 use crate::shapes::Shape;
 use crate::{CONTACT_EPS, Event, EventKind, ObjectRef, Pose, targets};
 use rand::SeedableRng;
@@ -515,12 +513,8 @@ impl World {
         let max_t = r.radius + self.params.range;
         let origin = r.pose.position();
         let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
-        let mut near = Vec::new();
-        robots_within(&self.robots, robot, origin, max_t, &mut near);
-        let space = Space {
-            near_robots: Some(&near),
-            ..self.space()
-        };
+        // Every robot: the reference has no broad phase (the fan runs its own).
+        let space = self.space();
         let mut hits = vec![None; self.fan.len()];
         if per_ray {
             for (k, hit) in hits.iter_mut().enumerate() {
