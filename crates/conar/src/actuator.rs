@@ -346,10 +346,17 @@ impl ActuatorNetwork {
         &self.weights[neuron * self.inputs..(neuron + 1) * self.inputs]
     }
 
-    /// The mean of all first-layer weights: a saturation diagnostic (design §5: rule (14) only
-    /// ever strengthens, so a long run drives it towards 1).
+    /// The mean of all first-layer weights: a saturation diagnostic (rule (14) only ever
+    /// strengthens, so a long run drives it towards 1).
     pub fn mean_weight(&self) -> f64 {
         self.weights.iter().sum::<f64>() / self.weights.len() as f64
+    }
+
+    /// The mean of all first-layer weights and the share of them above `saturated`.
+    pub fn weight_summary(&self, saturated: f64) -> (f64, f64) {
+        let n = self.weights.len() as f64;
+        let above = self.weights.iter().filter(|&&w| w > saturated).count() as f64;
+        (self.mean_weight(), above / n)
     }
 
     pub fn neurons(&self) -> usize {

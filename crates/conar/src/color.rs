@@ -6,6 +6,7 @@
 
 use crate::column_weights::ColumnWeights;
 use crate::derived::Derived;
+use crate::diagnostics::LearningOutcome;
 use crate::params::{ColorParams, LearningRate};
 use crate::wiring::uniform_weights;
 use rand::Rng;
@@ -94,12 +95,29 @@ impl ColorIdentifier {
     /// Returns the neuron that learned, or `None` when no neuron's acceptance admits the
     /// pattern (eq. 11's set is empty; docs/model.md).
     pub fn learn(&mut self, column: usize, inputs: &[f64], params: &ColorParams) -> Option<usize> {
+        self.learn_outcome(column, inputs, params)
+            .map(|(neuron, _)| neuron)
+    }
+
+    /// [`ColorIdentifier::learn`], also saying whether the neuron had learned before (refined)
+    /// or learned for the first time (recruited: its acceptance was still m(0)).
+    pub fn learn_outcome(
+        &mut self,
+        column: usize,
+        inputs: &[f64],
+        params: &ColorParams,
+    ) -> Option<(usize, LearningOutcome)> {
         let base = column * self.neurons;
         let distance = |j: usize| self.squared_distance.0[base + j].sqrt();
         let winner = (0..self.neurons)
             .filter(|&j| distance(j) < self.acceptance[base + j])
             .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))?;
         let cell = base + winner;
+        let outcome = if self.acceptance[cell] >= params.initial_acceptance {
+            LearningOutcome::Recruited
+        } else {
+            LearningOutcome::Refined
+        };
         let eta = self.learning_rate[cell];
         let x = &inputs[column * self.inputs..(column + 1) * self.inputs];
         self.weights
@@ -111,7 +129,7 @@ impl ColorIdentifier {
         if let LearningRate::Decaying { decay, .. } = params.learning_rate {
             self.learning_rate[cell] = eta * decay;
         }
-        Some(winner)
+        Some((winner, outcome))
     }
 
     /// The neuron of each column that outputs 1.

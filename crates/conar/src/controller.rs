@@ -4,11 +4,12 @@ use crate::actuator::ActuatorNetwork;
 use crate::association::{AssociationRepertoire, update_repulsion_activity};
 use crate::color::ColorIdentifier;
 use crate::derived::Derived;
+pub use crate::diagnostics::Diagnostics;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
 use crate::monotony::{MonotonyDetector, recover_beta};
-use crate::params::{ActuatorLearningInputs, ConarParams};
+use crate::params::{ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, InitialBeta};
 use crate::proximity::ProximityIdentifier;
-use crate::reasoning_control::ReasoningControl;
+use crate::reasoning_control::{ReasoningControl, strongly_active, weakly_active};
 use crate::wiring::ColumnWiring;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -71,22 +72,6 @@ pub enum LearningEvent {
     },
 }
 
-/// Running counts for diagnostics (design §5 asks for RR activity and control-branch shares).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Diagnostics {
-    pub iterations: u64,
-    pub repulsive_contacts: u64,
-    pub attractive_contacts: u64,
-    pub rear_contacts: u64,
-    pub monotonies: u64,
-    /// Iterations in which at least one RR neuron output more than κ.
-    pub rr_active_iterations: u64,
-    /// Iterations in which at least one AR neuron output more than κ.
-    pub ar_active_iterations: u64,
-    /// How often each branch of the reasoning control ran: [ψ > ψ̄, v > v̄, otherwise].
-    pub control_branches: [u64; 3],
-}
-
 /// CONAR: the hierarchical neural controller of the thesis.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Conar {
@@ -102,8 +87,12 @@ pub struct Conar {
     actuator: ActuatorNetwork,
     monotony: MonotonyDetector,
     control: ReasoningControl,
-    /// β(n) of RR: β0 normally, β1 right after a punishment.
+    /// β(n) of RR: β(0) until the first punishment, β1 right after one, then back to β0.
     rr_beta: f64,
+    /// Whether RR has been punished: from then on β(n) returns to β0 (with β(0) = β0 it always
+    /// does, so the flag only matters for a distinct β(0)).
+    #[serde(default)]
+    punished_once: bool,
     switches: OutputSwitches,
     rng: ChaCha8Rng,
     steps: u64,
@@ -123,6 +112,12 @@ pub struct Conar {
     gathered_colours: Derived<Vec<u64>>,
     /// Zero outputs fed downstream by a silenced PI.
     zeros: Vec<f64>,
+    /// Eq. (14)'s x_i when they are not the outputs after learning: AR's q then RR's q.
+    #[serde(skip)]
+    actuator_inputs: Derived<Vec<f64>>,
+    /// Whether each PI column's winner is proud, for the firing diagnostics.
+    #[serde(skip)]
+    proud_winner: Derived<Vec<bool>>,
 }
 
 impl Conar {
@@ -148,18 +143,24 @@ impl Conar {
             rr_activity: vec![params.repulsion_activity.initial; q],
             monotony: MonotonyDetector::new(&params.monotony),
             control: ReasoningControl::new(&params.reasoning_control),
-            rr_beta: params.repulsion.beta,
+            rr_beta: match params.repulsion.initial_beta {
+                InitialBeta::Beta0 => params.repulsion.beta,
+                InitialBeta::Value { value } => value,
+            },
+            punished_once: false,
             switches: OutputSwitches::default(),
             rng,
             steps: 0,
             learned_direction: 0.0,
             direction: 0.0,
             last_event: None,
-            diagnostics: Diagnostics::default(),
+            diagnostics: Diagnostics::new(q),
             pi_inputs: vec![0.0; q * g],
             ci_inputs: vec![0.0; q * g],
             gathered_colours: Derived(Vec::with_capacity(m)),
             zeros: vec![0.0; q],
+            actuator_inputs: Derived(vec![0.0; 2 * q]),
+            proud_winner: Derived(vec![false; q]),
             pi_wiring,
             ci_wiring,
             pi,
@@ -177,11 +178,13 @@ impl Conar {
         self.check(frame)?;
         self.steps += 1;
         self.diagnostics.iterations += 1;
-        self.rr_beta = recover_beta(
-            self.rr_beta,
-            self.params.repulsion.beta,
-            &self.params.punishment,
-        );
+        if self.punished_once || self.params.repulsion.initial_beta == InitialBeta::Beta0 {
+            self.rr_beta = recover_beta(
+                self.rr_beta,
+                self.params.repulsion.beta,
+                &self.params.punishment,
+            );
+        }
         self.pi_wiring.gather(&frame.distances, &mut self.pi_inputs);
         self.gather_colours(&frame.colours);
         self.reason(true);
@@ -206,21 +209,40 @@ impl Conar {
             }
             None => command.monotony = self.check_monotony(frame.iteration),
         }
-        if self.params.reasoning_control.enabled
-            && self
-                .steps
-                .is_multiple_of(u64::from(self.params.reasoning_control.period))
+        if self
+            .steps
+            .is_multiple_of(u64::from(self.params.reasoning_control.period))
         {
-            let outputs = if self.switches.proximity {
-                self.pi.outputs()
-            } else {
-                &self.zeros
-            };
-            let branch = self.control.update(outputs, &self.params.reasoning_control);
-            self.diagnostics.control_branches[branch.index()] += 1;
+            self.control_period();
         }
+        self.diagnostics
+            .actuator_saturation
+            .record_if_due(self.steps, &self.actuator);
         self.direction = command.direction_deg;
         Ok(command)
+    }
+
+    /// Every `reasoning_control.period` iterations: the PI Reasoning Control, if enabled,
+    /// updates ϕ and Θ from the PI outputs as they stand now (eqs. 22-25, ch. 5); ψ, v and the
+    /// outputs are recorded for the diagnostics either way.
+    fn control_period(&mut self) {
+        let rc = &self.params.reasoning_control;
+        let outputs = if self.switches.proximity {
+            self.pi.outputs()
+        } else {
+            &self.zeros
+        };
+        let (psi, v) = if rc.enabled {
+            let branch = self.control.update(outputs, rc);
+            self.diagnostics.control_branches[branch.index()] += 1;
+            (self.control.psi, self.control.v)
+        } else {
+            (
+                strongly_active(outputs, rc.y_a),
+                weakly_active(outputs, rc.y_b),
+            )
+        };
+        self.diagnostics.pi_activity.record(outputs, psi, v);
     }
 
     /// CI's input vectors from the colour readings, unless they are the readings they were
@@ -291,16 +313,54 @@ impl Conar {
                 self.rr.outputs(),
                 &p.repulsion_activity,
             );
-            let kappa = p.repulsion_activity.kappa;
-            if self.rr.outputs().iter().any(|&y| y > kappa) {
-                self.diagnostics.rr_active_iterations += 1;
-            }
-            if self.ar.outputs().iter().any(|&y| y > kappa) {
-                self.diagnostics.ar_active_iterations += 1;
-            }
         }
         self.actuator
             .reason(self.ar.outputs(), self.rr.outputs(), p.actuator.slope);
+        if new_iteration {
+            self.record_firings();
+        }
+    }
+
+    /// The diagnostics of an iteration's reasoning: which AR and RR neurons fired, and on what.
+    fn record_firings(&mut self) {
+        let kappa = self.params.repulsion_activity.kappa;
+        let d = &mut self.diagnostics;
+        if self.rr.outputs().iter().any(|&y| y > kappa) {
+            d.rr_active_iterations += 1;
+        }
+        if self.ar.outputs().iter().any(|&y| y > kappa) {
+            d.ar_active_iterations += 1;
+        }
+        let proud = &mut self.proud_winner.0;
+        proud.clear();
+        proud.extend(
+            self.pi
+                .winners()
+                .iter()
+                .enumerate()
+                .map(|(k, w)| w.is_some_and(|j| self.pi.proud(k)[j])),
+        );
+        d.repulsion_firings.record(self.rr.outputs(), kappa, proud);
+        d.attraction_firings.record(self.ar.outputs(), kappa, proud);
+    }
+
+    /// What a contact found before it taught anything: was its column's AR or RR neuron firing,
+    /// and did the learned direction already turn the way the reflex will?
+    fn record_contact(&mut self, kind: ContactKind, sensor: usize, column: usize) {
+        let kappa = self.params.repulsion_activity.kappa;
+        let side = reflex_side(kind, sensor, self.params.sensors);
+        let turned = self.learned_direction * side > 1.0;
+        let c = &mut self.diagnostics.contacts;
+        match kind {
+            ContactKind::Repulsive => {
+                c.repulsive_with_rr_firing += u64::from(self.rr.outputs()[column] > kappa);
+                c.repulsive_with_turn_away += u64::from(turned);
+            }
+            ContactKind::Attractive => {
+                c.attractive_with_ar_firing += u64::from(self.ar.outputs()[column] > kappa);
+                c.attractive_with_turn_towards += u64::from(turned);
+            }
+        }
     }
 
     /// Θ(n) and ϕ(n): the reasoning control's when it runs, the fixed parameters otherwise.
@@ -321,14 +381,26 @@ impl Conar {
     /// innate activation h(j, v), and the reflex turn (with ch. 4's random extra).
     fn learn_from_contact(&mut self, kind: ContactKind, sensor: usize, iteration: u64) -> f64 {
         let column = self.pi_wiring.contact_column(sensor);
+        self.record_contact(kind, sensor, column);
+        if self.params.actuator.learning_outputs == ActuatorLearningOutputs::BeforeLearning {
+            self.keep_outputs_for_actuator_learning();
+        }
         let p = &self.params;
-        let ci_neuron = self.ci.learn(column, &self.ci_inputs, &p.color);
+        let ci_learning = self.ci.learn_outcome(column, &self.ci_inputs, &p.color);
+        self.diagnostics
+            .color_learning
+            .record(ci_learning.map(|(_, outcome)| outcome));
+        let ci_neuron = ci_learning.map(|(neuron, _)| neuron);
         let ci_winner = ci_neuron.unwrap_or(self.ci.winners()[column]);
-        let pi_neuron = if kind == ContactKind::Repulsive || p.proximity.learn_from_attractive {
-            self.pi.learn(column, &self.pi_inputs, &p.proximity)
+        let pi_learning = if kind == ContactKind::Repulsive || p.proximity.learn_from_attractive {
+            self.pi.learn_outcome(column, &self.pi_inputs, &p.proximity)
         } else {
             None
         };
+        self.diagnostics
+            .proximity_learning
+            .record(pi_learning.map(|(_, outcome)| outcome));
+        let pi_neuron = pi_learning.map(|(neuron, _)| neuron);
         match kind {
             ContactKind::Attractive => self.ar.learn(column, ci_winner, p.attraction.learning_rate),
             ContactKind::Repulsive => self.rr.learn(column, ci_winner, p.repulsion.learning_rate),
@@ -338,19 +410,31 @@ impl Conar {
         let v = innate_neuron(kind, sensor, p.sensors, p.actuator.neurons);
         let sigma = p.actuator.innate_sigma_fraction * p.actuator.neurons as f64;
         let innate_turn = self.actuator.drive_innate(v, sigma);
+        let contact_input = match kind {
+            ContactKind::Attractive => column,
+            ContactKind::Repulsive => p.columns + column,
+        };
         let only = match p.actuator.learning_inputs {
             ActuatorLearningInputs::All => None,
-            ActuatorLearningInputs::ContactColumn => Some(match kind {
-                ContactKind::Attractive => column,
-                ContactKind::Repulsive => p.columns + column,
-            }),
+            ActuatorLearningInputs::ContactColumn | ActuatorLearningInputs::Innate => {
+                Some(contact_input)
+            }
         };
-        self.actuator.learn(
-            self.ar.outputs(),
-            self.rr.outputs(),
-            p.actuator.learning_rate,
-            only,
-        );
+        let q = p.columns;
+        let x = &mut self.actuator_inputs.0;
+        if x.len() != 2 * q {
+            *x = vec![0.0; 2 * q];
+        }
+        let (ar, rr) = match (p.actuator.learning_inputs, p.actuator.learning_outputs) {
+            (ActuatorLearningInputs::Innate, _) => {
+                x.fill(0.0);
+                x[contact_input] = 1.0;
+                x.split_at(q)
+            }
+            (_, ActuatorLearningOutputs::BeforeLearning) => x.split_at(q),
+            (_, ActuatorLearningOutputs::AfterLearning) => (self.ar.outputs(), self.rr.outputs()),
+        };
+        self.actuator.learn(ar, rr, p.actuator.learning_rate, only);
         let reflex_deg = if p.reflex.random_extra {
             let unit: f64 = self.rng.random();
             reflex_with_extra(
@@ -372,6 +456,18 @@ impl Conar {
             reflex_deg,
         });
         reflex_deg
+    }
+
+    /// Keeps the iteration's AR and RR outputs, before the contact's learning changes them, as
+    /// eq. (14)'s inputs (`actuator.learning_outputs = "before_learning"`).
+    fn keep_outputs_for_actuator_learning(&mut self) {
+        let q = self.params.columns;
+        let x = &mut self.actuator_inputs.0;
+        if x.len() != 2 * q {
+            *x = vec![0.0; 2 * q];
+        }
+        x[..q].copy_from_slice(self.ar.outputs());
+        x[q..].copy_from_slice(self.rr.outputs());
     }
 
     fn count_contact(&mut self, kind: ContactKind) {
@@ -411,6 +507,7 @@ impl Conar {
             }
         }
         self.rr_beta = p.beta_punished;
+        self.punished_once = true;
         punished
     }
 

@@ -3,7 +3,8 @@
 //! The accessors of [`Conar`] read the live state without copying (for the hot path); an
 //! [`Introspection`] copies it all into one serialisable value (for the GUI and the lab).
 
-use crate::controller::{Conar, Diagnostics, LearningEvent, OutputSwitches};
+use crate::controller::{Conar, LearningEvent, OutputSwitches};
+use crate::diagnostics::Diagnostics;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -34,6 +34,7 @@ pub mod color;
 mod column_weights;
 pub mod controller;
 mod derived;
+pub mod diagnostics;
 pub mod elementary;
 pub mod innate;
 pub mod introspection;
@@ -46,7 +47,8 @@ pub mod reasoning_control;
 pub mod state;
 pub mod wiring;
 
-pub use controller::{Conar, ConarError, Diagnostics, LearningEvent, OutputSwitches};
+pub use controller::{Conar, ConarError, LearningEvent, OutputSwitches};
+pub use diagnostics::Diagnostics;
 pub use introspection::Introspection;
 pub use param_file::ParamError;
 pub use params::{ConarParams, Variant};

@@ -1,6 +1,6 @@
 //! Monotony detection (ch. 4.2) and the state of learning by punishment (ch. 4.6).
 
-use crate::params::{MonotonyParams, PunishmentParams};
+use crate::params::{BetaRecovery, MonotonyParams, PunishmentParams};
 use serde::{Deserialize, Serialize};
 
 /// Counts the iterations since the last contact and fires when they exceed λ.
@@ -52,15 +52,19 @@ impl MonotonyDetector {
     }
 }
 
-/// β(n) of RR after punishment: set to β1, then brought back towards β0 each iteration.
+/// β(n) of RR after punishment: set to β1, then brought back towards β0 each iteration (§4.6).
 ///
 /// Printed as β(n) = β(n) + η_β β0, which would move β further from β0 = 1.01 after it was set to
-/// β1 = 2.5; read as a fall: β ← max(β0, β − η_β β0) (design §2, docs/model.md).
+/// β1 = 2.5. Read as a linear fall, β ← max(β0, β − η_β β0), or as the exponential return of the
+/// thesis's other updates, β ← β + η_β (β0 − β) (`punishment.beta_recovery`). Below β0, β is
+/// raised to it.
 pub fn recover_beta(beta: f64, beta0: f64, params: &PunishmentParams) -> f64 {
-    if beta > beta0 {
-        (beta - params.beta_recovery_rate * beta0).max(beta0)
-    } else {
-        beta0
+    if beta <= beta0 {
+        return beta0;
+    }
+    match params.beta_recovery {
+        BetaRecovery::Linear => (beta - params.beta_recovery_rate * beta0).max(beta0),
+        BetaRecovery::Exponential => (beta + params.beta_recovery_rate * (beta0 - beta)).max(beta0),
     }
 }
 
@@ -119,5 +123,23 @@ mod tests {
         assert_eq!(beta, 1.01);
         // (2.5 − 1.01) / 0.00202 ≈ 737.6 iterations.
         assert_eq!(steps, 738);
+    }
+
+    #[test]
+    fn beta_returns_exponentially_to_beta0() {
+        let params = PunishmentParams {
+            beta_recovery: BetaRecovery::Exponential,
+            ..PunishmentParams::default()
+        };
+        let mut beta = recover_beta(2.5, 1.01, &params);
+        assert!((beta - (2.5 + 0.002 * (1.01 - 2.5))).abs() < 1e-15);
+        // After 1/η_β = 500 iterations about 1/e of the excursion is left.
+        for _ in 1..500 {
+            beta = recover_beta(beta, 1.01, &params);
+        }
+        let left = (beta - 1.01) / (2.5 - 1.01);
+        assert!((left - (-1.0f64).exp()).abs() < 2e-3, "{left}");
+        assert!(beta > 1.01);
+        assert_eq!(recover_beta(1.0, 1.01, &params), 1.01);
     }
 }

@@ -241,6 +241,9 @@ pub struct AssociationParams {
     pub alpha: f64,
     /// Eq. (5): threshold β (1.1 in ch. 3; β0 = 1.01 for RR from ch. 4).
     pub beta: f64,
+    /// β(0) of RR: the threshold until the first punishment, after which β(n) returns to β0.
+    /// AR's β never changes, so AR ignores it.
+    pub initial_beta: InitialBeta,
     /// Eq. (13): learning rate (0.4 in ch. 3; η' = 0.8 for AR, η'' = 0.65 for RR in ch. 4).
     pub learning_rate: f64,
     /// Upper bound of the random initial CI weights ([0, 0.07]).
@@ -252,6 +255,7 @@ impl AssociationParams {
         Self {
             alpha: 1.3,
             beta: 1.1,
+            initial_beta: InitialBeta::Beta0,
             learning_rate: 0.4,
             weight_init_max: 0.07,
         }
@@ -262,6 +266,17 @@ impl Default for AssociationParams {
     fn default() -> Self {
         Self::chapter3()
     }
+}
+
+/// β(0) of RR. §4.6 calls β0 "the ordinary value" that β(n) returns to after a punishment, and
+/// §4.7 prints "Regarding RR and AR networks: α = 1.3 and φ(0) = 1.1", which may be β(0).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum InitialBeta {
+    /// β(0) = β0: RR starts at its ordinary threshold.
+    Beta0,
+    /// β(0) = `value` until the first punishment; β0 afterwards.
+    Value { value: f64 },
 }
 
 /// Degree of activity of RR neurons, eq. (21) (ch. 4.4).
@@ -308,9 +323,23 @@ pub enum OutputWeights {
 pub enum ActuatorLearningInputs {
     /// As printed: every input x_i, i = 1..2q (every AR/RR neuron active at the contact).
     All,
-    /// Only the AR or RR neuron of the contact's column (the one that has just learned), so the
-    /// association stays spatial. A reading to study design §5's non-spatial associations.
+    /// Only the AR or RR neuron of the contact's column (the one that has just learned), at its
+    /// output, so the association stays spatial.
     ContactColumn,
+    /// Only the AR or RR neuron of the contact's column, as x_i = 1 whatever its output: the
+    /// innate repertoire "activates specific parts of the network when a learning process is
+    /// fired" (§3.3), so the neuron it activates is the one eq. (14) strengthens.
+    Innate,
+}
+
+/// Which AR/RR outputs are eq. (14)'s x_i on a contact iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorLearningOutputs {
+    /// The outputs recomputed after the contact's CI, PI and AR/RR learning.
+    AfterLearning,
+    /// The outputs of the iteration's reasoning, before the contact taught anything.
+    BeforeLearning,
 }
 
 /// Actuator network, eqs. (6), (7), (14) and the innate activation h(j, v).
@@ -328,6 +357,8 @@ pub struct ActuatorParams {
     pub output_weights: OutputWeights,
     /// Which inputs eq. (14) strengthens on a contact.
     pub learning_inputs: ActuatorLearningInputs,
+    /// Whether eq. (14)'s x_i are the AR/RR outputs after or before the contact's learning.
+    pub learning_outputs: ActuatorLearningOutputs,
     /// σ of h(j, v) as a fraction of r (σ = r/5).
     pub innate_sigma_fraction: f64,
     pub weight_init_max: f64,
@@ -342,6 +373,7 @@ impl Default for ActuatorParams {
             max_turn_deg: 15.0,
             output_weights: OutputWeights::Symmetric,
             learning_inputs: ActuatorLearningInputs::All,
+            learning_outputs: ActuatorLearningOutputs::AfterLearning,
             innate_sigma_fraction: 0.2,
             weight_init_max: 0.07,
         }
@@ -409,6 +441,20 @@ pub struct PunishmentParams {
     pub beta_punished: f64,
     /// η_β, the rate at which β returns to β0 (0.002).
     pub beta_recovery_rate: f64,
+    /// The form of β's return to β0 (§4.6 prints β(n) = β(n) + η_β β0).
+    pub beta_recovery: BetaRecovery,
+}
+
+/// How RR's β(n) returns to β0 after a punishment (§4.6). The printed update,
+/// β(n) = β(n) + η_β β0, moves β away from β0 after β1 = 2.5 > β0; both readings bring it back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BetaRecovery {
+    /// β ← max(β0, β − η_β β0): a fall of η_β β0 per iteration, 738 iterations from 2.5 to 1.01.
+    Linear,
+    /// β ← β + η_β (β0 − β): the form of the thesis's other updates, a time constant of 1/η_β
+    /// iterations.
+    Exponential,
 }
 
 impl Default for PunishmentParams {
@@ -419,6 +465,7 @@ impl Default for PunishmentParams {
             activity_divisor: 5.0,
             beta_punished: 2.5,
             beta_recovery_rate: 0.002,
+            beta_recovery: BetaRecovery::Linear,
         }
     }
 }

@@ -8,6 +8,7 @@
 
 use crate::column_weights::ColumnWeights;
 use crate::derived::Derived;
+use crate::diagnostics::LearningOutcome;
 use crate::elementary::{exp, exp_in_place};
 use crate::nearest::{first_nearest_of_all, group_mask, proud_or_free, proud_or_free_columns};
 use crate::params::{ProximityModel, ProximityParams};
@@ -229,26 +230,42 @@ impl ProximityIdentifier {
         inputs: &[f64],
         params: &ProximityParams,
     ) -> Option<usize> {
+        self.learn_outcome(column, inputs, params)
+            .map(|(neuron, _)| neuron)
+    }
+
+    /// [`ProximityIdentifier::learn`], also saying whether the neuron was refined, recruited,
+    /// or refined because the column was full (a chapter 3 neighbourhood event is a refinement).
+    pub fn learn_outcome(
+        &mut self,
+        column: usize,
+        inputs: &[f64],
+        params: &ProximityParams,
+    ) -> Option<(usize, LearningOutcome)> {
         let x_start = column * self.inputs;
         let x = &inputs[x_start..x_start + self.inputs];
         match params.model {
             ProximityModel::Chapter3 => {
                 let (winner, _) = self.nearest(column)?;
                 self.learn_with_neighbourhood(column, winner, x, params);
-                Some(winner)
+                Some((winner, LearningOutcome::Refined))
             }
             ProximityModel::Chapter4 => {
                 // Ambiguity: a full column (every neuron proud) with no proud neuron within O has
                 // no candidate in eq. (18); the nearest proud neuron is refined (docs/model.md).
-                let (winner, _) = self
-                    .winner_with_acceptance(
-                        column,
-                        params.acceptance_learning,
-                        params.proud_neurons,
-                    )
-                    .or_else(|| self.nearest(column))?;
+                let (winner, outcome) = match self.winner_with_acceptance(
+                    column,
+                    params.acceptance_learning,
+                    params.proud_neurons,
+                ) {
+                    Some((j, _)) if self.proud[column * self.neurons + j] => {
+                        (j, LearningOutcome::Refined)
+                    }
+                    Some((j, _)) => (j, LearningOutcome::Recruited),
+                    None => (self.nearest(column)?.0, LearningOutcome::FullColumn),
+                };
                 self.learn_proud(column, winner, x, params);
-                Some(winner)
+                Some((winner, outcome))
             }
         }
     }
