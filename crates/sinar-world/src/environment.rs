@@ -246,9 +246,32 @@ pub struct Environment {
     description: String,
     size: [f64; 2],
     walls: bool,
+    target_removal: TargetRemoval,
     robot: RobotParams,
     starts: Vec<StartPose>,
     objects: Vec<ObjectDef>,
+}
+
+/// When a captured target leaves the world, relative to the frame of the iteration that
+/// captured it (ch. 3.2: "When the robot reaches an attractive object ... this object is
+/// removed"). The frame carries the capturing contact, and the contact's learning events read
+/// the frame's colours: with `before_frame` its colour sensors see what lies behind the target
+/// the robot is touching, and CI and AR learn that background as attractive.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TargetRemoval {
+    /// Removed as soon as it is captured, before the robots sense.
+    #[default]
+    BeforeFrame,
+    /// Removed after the robots have sensed: the capturing frame still shows it, and it is gone
+    /// from the next iteration on (for sensing, touches and motion alike).
+    AfterFrame,
+}
+
+impl TargetRemoval {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// The file layout, for writing back (`to_toml_string`).
@@ -259,6 +282,8 @@ struct FileOut<'a> {
     description: &'a str,
     size: [f64; 2],
     walls: bool,
+    #[serde(skip_serializing_if = "TargetRemoval::is_default")]
+    target_removal: TargetRemoval,
     robot: RobotOut<'a>,
     start: &'a [StartPose],
     object: &'a [ObjectDef],
@@ -303,6 +328,7 @@ impl Environment {
             description: &self.description,
             size: self.size,
             walls: self.walls,
+            target_removal: self.target_removal,
             robot: RobotOut {
                 radius: self.robot.radius,
                 speed: self.robot.speed,
@@ -340,6 +366,11 @@ impl Environment {
     /// Whether the room is closed by walls.
     pub fn has_walls(&self) -> bool {
         self.walls
+    }
+
+    /// When captured targets leave the world.
+    pub fn target_removal(&self) -> TargetRemoval {
+        self.target_removal
     }
 
     pub fn objects(&self) -> &[ObjectDef] {
@@ -418,6 +449,8 @@ struct RawFile {
     size: Spanned<Vec<f64>>,
     #[serde(default = "yes")]
     walls: bool,
+    #[serde(default)]
+    target_removal: TargetRemoval,
     robot: Option<RawRobot>,
     #[serde(default)]
     start: Vec<Spanned<RawStart>>,
@@ -756,6 +789,7 @@ fn validate(ctx: &Ctx, raw: RawFile) -> Result<Environment, EnvironmentError> {
         description: raw.description.unwrap_or_default(),
         size,
         walls: raw.walls,
+        target_removal: raw.target_removal,
         robot,
         starts,
         objects,

@@ -30,7 +30,7 @@ pub mod world;
 
 pub use environment::{
     Environment, EnvironmentError, Motion, ObjectClass, ObjectDef, RobotParams, ShapeDef,
-    StartPose, WALL_NAMES,
+    StartPose, TargetRemoval, WALL_NAMES,
 };
 pub use geometry::Vec2;
 pub use palette::Colour;

@@ -8,7 +8,8 @@
 use crate::environment::ObjectClass;
 use crate::world::{ObjectState, Presence};
 
-/// Counts a touch of target `index`; returns true when the touch captures it.
+/// Counts a touch of target `index`; returns true when the touch captures it. The caller
+/// removes a captured target with [`remove`], at once or after the robots have sensed.
 pub(crate) fn touch(bodies: &mut [ObjectState], index: usize) -> bool {
     let body = &mut bodies[index];
     body.touches += 1;
@@ -16,7 +17,13 @@ pub(crate) fn touch(bodies: &mut [ObjectState], index: usize) -> bool {
         return false;
     }
     body.touches = 0;
-    body.presence = Presence::Captured;
+    true
+}
+
+/// Removes captured target `index`; when it was the last present one, the others are due to
+/// reappear (but not it, unless it is the only target).
+pub(crate) fn remove(bodies: &mut [ObjectState], index: usize) {
+    bodies[index].presence = Presence::Captured;
     let round_over = !bodies
         .iter()
         .any(|b| b.class == ObjectClass::Attractive && b.presence != Presence::Captured);
@@ -33,5 +40,4 @@ pub(crate) fn touch(bodies: &mut [ObjectState], index: usize) -> bool {
             }
         }
     }
-    true
 }

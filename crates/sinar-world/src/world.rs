@@ -1,6 +1,6 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
-use crate::environment::{Environment, Motion, ObjectClass, RobotParams};
+use crate::environment::{Environment, Motion, ObjectClass, RobotParams, TargetRemoval};
 use crate::fan::{FanScratch, NearEdges, RayFan, RobotColumns, Viewpoint};
 use crate::geometry::{Aabb, Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
@@ -161,6 +161,10 @@ pub struct World {
     /// Reused list of the robots a moving robot could touch (no allocation per step).
     near_motion: Vec<usize>,
     observed: bool,
+    target_removal: TargetRemoval,
+    /// Targets captured this iteration and still to be removed after sensing
+    /// ([`TargetRemoval::AfterFrame`]).
+    captured_this_iteration: Vec<usize>,
 }
 
 impl World {
@@ -266,6 +270,8 @@ impl World {
             min_robots_for_cells: robot_cells::MIN_ROBOTS,
             near_motion: Vec::with_capacity(robots_len),
             observed: false,
+            target_removal: env.target_removal(),
+            captured_this_iteration: Vec::with_capacity(n_objects),
         };
         world.rebuild_grid();
         Ok(world)
@@ -336,6 +342,10 @@ impl World {
         self.move_objects();
         self.reappear_waiting_targets();
         self.sense_all();
+        for i in 0..self.captured_this_iteration.len() {
+            targets::remove(&mut self.bodies, self.captured_this_iteration[i]);
+        }
+        self.captured_this_iteration.clear();
         &self.frames
     }
 
@@ -607,8 +617,18 @@ impl World {
     }
 
     /// Counts a touch of body `b` by `robot` and handles a capture.
+    /// A target captured earlier in the same iteration is still in place until the robots have
+    /// sensed ([`TargetRemoval::AfterFrame`]): it blocks and registers contacts, but its
+    /// touches no longer count.
     fn touch_target(&mut self, robot: usize, b: usize) {
+        if self.captured_this_iteration.contains(&b) {
+            return;
+        }
         if targets::touch(&mut self.bodies, b) {
+            match self.target_removal {
+                TargetRemoval::BeforeFrame => targets::remove(&mut self.bodies, b),
+                TargetRemoval::AfterFrame => self.captured_this_iteration.push(b),
+            }
             let p = self.robots[robot].pose;
             self.events.push(Event {
                 iteration: self.iteration,

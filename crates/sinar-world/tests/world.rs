@@ -383,6 +383,78 @@ fn targets_need_their_touches() {
     assert_eq!(present(&w), vec![0]);
 }
 
+/// [`EMPTY_ROOM`] with a second target far from the first, so that a capture does not end the
+/// round (a lone target comes back at once).
+fn two_target_room(removal: &str) -> String {
+    format!(
+        "target_removal = \"{removal}\"\n{EMPTY_ROOM}[[object]]\nshape = \"disc\"\n\
+         centre = [20, 20]\nradius = 4\nclass = \"attractive\"\n"
+    )
+}
+
+/// The capturing frame's colour straight ahead (ray 33) and whether the target is present then
+/// and one iteration later, for a robot pressed against a one-touch target.
+fn capture_frame(removal: &str) -> (f64, bool, bool) {
+    let text = two_target_room(removal);
+    let e = env(&text);
+    // Facing the target at (138, 50), 0.2 short of touching it: the next move touches.
+    let mut w = World::new(&e, &[Pose::new(130.8, 50.0, 0.0)], 1).unwrap();
+    w.observe();
+    let frame = w.step(&[Command::default()])[0].clone();
+    assert!(w.events().iter().any(|e| e.kind == EventKind::Capture));
+    assert!(matches!(frame.contact, Some(c) if c.kind == ContactKind::Attractive));
+    let present_in_frame = w.objects()[0].is_present();
+    w.step(&[stop()]);
+    (
+        frame.colours[33],
+        present_in_frame,
+        w.objects()[0].is_present(),
+    )
+}
+
+#[test]
+fn the_capturing_frame_shows_the_target_when_it_is_removed_after_the_frame() {
+    let yellow = 60.0 / 360.0;
+    let (colour, _, later) = capture_frame("after_frame");
+    assert_eq!(
+        colour, yellow,
+        "the frame of the touch sees what it touches"
+    );
+    assert!(!later, "gone from the next iteration");
+    let (colour, present, later) = capture_frame("before_frame");
+    assert_eq!(
+        colour,
+        240.0 / 360.0,
+        "removed first: the ray sees the wall behind"
+    );
+    assert!(!present && !later);
+}
+
+#[test]
+fn a_target_waiting_for_removal_takes_no_more_touches() {
+    // Two robots touch one target in the same iteration: one capture, not two.
+    let text = two_target_room("after_frame");
+    let e = env(&text);
+    let mut w = World::new(
+        &e,
+        &[Pose::new(130.8, 50.0, 0.0), Pose::new(145.2, 50.0, 180.0)],
+        1,
+    )
+    .unwrap();
+    w.step(&[Command::default(), Command::default()]);
+    let captures = w
+        .events()
+        .iter()
+        .filter(|e| e.kind == EventKind::Capture)
+        .count();
+    let touches = w
+        .events()
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::AttractiveContact { .. }))
+        .count();
+    assert_eq!((captures, touches), (1, 2));
+}
+
 #[test]
 fn a_waiting_target_appears_once_its_area_is_free() {
     // Two robots: robot 1 stands where target 0 will reappear when robot 0 captures target 1.
