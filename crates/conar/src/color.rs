@@ -4,10 +4,11 @@
 //! Learning, eqs. (11), (12): among the neurons whose acceptance m_j admits the pattern, the
 //! nearest moves towards it and its acceptance becomes the distance it had.
 
-use crate::column_weights::ColumnWeights;
+use crate::column_weights::{ColumnWeights, squared_euclidean};
 use crate::derived::Derived;
 use crate::diagnostics::LearningOutcome;
-use crate::params::{ColorParams, LearningRate};
+use crate::params::{AcceptanceDistance, ColorParams, LearningRate};
+use crate::proximity::kernel_shape;
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,9 @@ pub struct ColorIdentifier {
     columns: usize,
     neurons: usize,
     inputs: usize,
+    /// Whether each neuron reads a sensor group of its own (`wiring.groups = "per_neuron"`).
+    #[serde(default)]
+    own_inputs: bool,
     /// `[column][neuron][input]` (serialised as that one list).
     weights: ColumnWeights,
     /// m_j, each neuron's acceptance (eq. 11).
@@ -32,10 +36,12 @@ pub struct ColorIdentifier {
 }
 
 impl ColorIdentifier {
+    /// `own_inputs`: each neuron reads a sensor group of its own (inputs `[column][neuron][input]`).
     pub fn new(
         columns: usize,
         neurons: usize,
         inputs: usize,
+        own_inputs: bool,
         params: &ColorParams,
         rng: &mut impl Rng,
     ) -> Self {
@@ -44,14 +50,16 @@ impl ColorIdentifier {
             LearningRate::Fixed { rate } => rate,
             LearningRate::Decaying { initial, .. } => initial,
         };
+        let (kernel_columns, kernel_neurons) = kernel_shape(columns, neurons, own_inputs);
         Self {
             columns,
             neurons,
             inputs,
+            own_inputs,
             weights: ColumnWeights::new(
                 uniform_weights(cells * inputs, params.weight_init, rng),
-                columns,
-                neurons,
+                kernel_columns,
+                kernel_neurons,
                 inputs,
             ),
             acceptance: vec![params.initial_acceptance; cells],
@@ -69,10 +77,20 @@ impl ColorIdentifier {
             // After loading a state (the memo recomputes every column).
             *squares = vec![0.0; self.columns * l];
         }
-        self.weights
-            .all_squared_distances(l, g, &inputs[..self.columns * g], squares);
+        let (kernel_columns, kernel_neurons) = kernel_shape(self.columns, l, self.own_inputs);
+        self.weights.all_squared_distances(
+            kernel_neurons,
+            g,
+            &inputs[..kernel_columns * g],
+            squares,
+        );
         for k in 0..self.columns {
-            if !self.weights.recomputed(k) {
+            let recomputed = if self.own_inputs {
+                (k * l..(k + 1) * l).any(|cell| self.weights.recomputed(cell))
+            } else {
+                self.weights.recomputed(k)
+            };
+            if !recomputed {
                 // The same distances as last time: the same winner.
                 continue;
             }
@@ -119,13 +137,20 @@ impl ColorIdentifier {
             LearningOutcome::Refined
         };
         let eta = self.learning_rate[cell];
-        let x = &inputs[column * self.inputs..(column + 1) * self.inputs];
+        let group = if self.own_inputs { cell } else { column };
+        let x = &inputs[group * self.inputs..(group + 1) * self.inputs];
+        let (_, kernel_neurons) = kernel_shape(self.columns, self.neurons, self.own_inputs);
         self.weights
-            .update_neuron(cell, self.neurons, self.inputs, |i, w| {
+            .update_neuron(cell, kernel_neurons, self.inputs, |i, w| {
                 *w += eta * (x[i] - *w)
             });
-        // Eq. (12): m_i(n) = ||x(n) − w_i||, read with the weights before the update.
-        self.acceptance[cell] = self.squared_distance.0[cell].sqrt();
+        // Eq. (12): m_i(n) = ||x(n) − w_i||, with the weights before or after the update.
+        self.acceptance[cell] = match params.acceptance_distance {
+            AcceptanceDistance::BeforeUpdate => self.squared_distance.0[cell].sqrt(),
+            AcceptanceDistance::AfterUpdate => {
+                squared_euclidean(x, self.weights.neuron(cell, self.inputs)).sqrt()
+            }
+        };
         if let LearningRate::Decaying { decay, .. } = params.learning_rate {
             self.learning_rate[cell] = eta * decay;
         }
@@ -153,8 +178,9 @@ impl ColorIdentifier {
     #[cfg(test)]
     pub(crate) fn set_weights(&mut self, column: usize, neuron: usize, w: &[f64]) {
         let cell = column * self.neurons + neuron;
+        let (_, kernel_neurons) = kernel_shape(self.columns, self.neurons, self.own_inputs);
         self.weights
-            .update_neuron(cell, self.neurons, self.inputs, |i, v| *v = w[i]);
+            .update_neuron(cell, kernel_neurons, self.inputs, |i, v| *v = w[i]);
     }
 }
 
@@ -166,7 +192,7 @@ mod tests {
 
     fn ci(params: &ColorParams) -> ColorIdentifier {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut ci = ColorIdentifier::new(1, 3, 1, params, &mut rng);
+        let mut ci = ColorIdentifier::new(1, 3, 1, false, params, &mut rng);
         ci.set_weights(0, 0, &[0.1]);
         ci.set_weights(0, 1, &[0.5]);
         ci.set_weights(0, 2, &[0.9]);
@@ -197,6 +223,20 @@ mod tests {
         ci.reason(&[0.36]);
         assert_eq!(ci.winners(), &[1]);
         assert_eq!(ci.learn(0, &[0.36], &params), Some(0));
+    }
+
+    #[test]
+    fn acceptance_after_the_update_is_what_is_left_of_the_distance() {
+        let params = ColorParams {
+            learning_rate: LearningRate::Fixed { rate: 0.4 },
+            acceptance_distance: AcceptanceDistance::AfterUpdate,
+            ..ColorParams::default()
+        };
+        let mut ci = ci(&params);
+        ci.reason(&[0.66]);
+        assert_eq!(ci.learn(0, &[0.66], &params), Some(1));
+        // Distance 0.16 before the move, 0.6 · 0.16 after it.
+        assert!((ci.acceptances(0)[1] - 0.096).abs() < 1e-12);
     }
 
     #[test]

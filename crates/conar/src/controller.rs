@@ -7,7 +7,9 @@ use crate::derived::Derived;
 pub use crate::diagnostics::Diagnostics;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
 use crate::monotony::{MonotonyDetector, recover_beta};
-use crate::params::{ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, InitialBeta};
+use crate::params::{
+    ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, InitialBeta, SensorGroups,
+};
 use crate::proximity::ProximityIdentifier;
 use crate::reasoning_control::{ReasoningControl, strongly_active, weakly_active};
 use crate::wiring::ColumnWiring;
@@ -127,15 +129,20 @@ impl Conar {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let (m, q, l) = (params.sensors, params.columns, params.neurons_per_column);
         let w = &params.wiring;
-        let pi_wiring = ColumnWiring::draw(m, q, w.sensors_per_column, w.spread, &mut rng);
+        let own_inputs = w.groups == SensorGroups::PerNeuron;
+        let groups = if own_inputs { l } else { 1 };
+        let draw = |rng: &mut ChaCha8Rng| {
+            ColumnWiring::draw_groups(m, q, w.sensors_per_column, w.spread, groups, rng)
+        };
+        let pi_wiring = draw(&mut rng);
         let ci_wiring = if w.shared_between_pi_and_ci {
             pi_wiring.clone()
         } else {
-            ColumnWiring::draw(m, q, w.sensors_per_column, w.spread, &mut rng)
+            draw(&mut rng)
         };
         let g = pi_wiring.per_column();
-        let pi = ProximityIdentifier::new(q, l, g, &params.proximity, &mut rng);
-        let ci = ColorIdentifier::new(q, l, g, &params.color, &mut rng);
+        let pi = ProximityIdentifier::new(q, l, g, own_inputs, &params.proximity, &mut rng);
+        let ci = ColorIdentifier::new(q, l, g, own_inputs, &params.color, &mut rng);
         let ar = AssociationRepertoire::new(q, l, &params.attraction, &mut rng);
         let rr = AssociationRepertoire::new(q, l, &params.repulsion, &mut rng);
         let actuator = ActuatorNetwork::new(2 * q, &params.actuator, &mut rng);
@@ -155,8 +162,8 @@ impl Conar {
             direction: 0.0,
             last_event: None,
             diagnostics: Diagnostics::new(q),
-            pi_inputs: vec![0.0; q * g],
-            ci_inputs: vec![0.0; q * g],
+            pi_inputs: vec![0.0; q * groups * g],
+            ci_inputs: vec![0.0; q * groups * g],
             gathered_colours: Derived(Vec::with_capacity(m)),
             zeros: vec![0.0; q],
             actuator_inputs: Derived(vec![0.0; 2 * q]),

@@ -91,6 +91,20 @@ pub struct WiringParams {
     pub spread: f64,
     /// Whether PI and CI share one wiring draw (false: each repertoire draws its own).
     pub shared_between_pi_and_ci: bool,
+    /// One sensor group per column (read by all its neurons) or one per neuron.
+    pub groups: SensorGroups,
+}
+
+/// Which neurons share a sensor group (§3.3: "Each neuron of a column establishes connections
+/// with a group of sensors defined according to a specific probability distribution").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorGroups {
+    /// The l neurons of a column read one group: eq. (2)'s x^k is the column's.
+    #[default]
+    PerColumn,
+    /// Every neuron draws its own group from its column's distribution.
+    PerNeuron,
 }
 
 impl Default for WiringParams {
@@ -99,6 +113,7 @@ impl Default for WiringParams {
             sensors_per_column: 7,
             spread: 1.0,
             shared_between_pi_and_ci: false,
+            groups: SensorGroups::PerColumn,
         }
     }
 }
@@ -218,6 +233,20 @@ pub struct ColorParams {
     /// Eq. (12): η = 0.4 in ch. 3; from ch. 4 "like in (19)" with η_j(0) = 0.9.
     pub learning_rate: LearningRate,
     pub weight_init: [f64; 2],
+    /// Eq. (12)'s m_i = ||x(n) − w_i||: with the weights before or after that event's update.
+    pub acceptance_distance: AcceptanceDistance,
+}
+
+/// Which weights eq. (12)'s new acceptance m_i(n) = ||x(n) − w_i|| is measured with: the
+/// equation sets w_i(n+1) first, then m from a w_i that carries no time index.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AcceptanceDistance {
+    /// w_i(n): m is the distance at which the neuron won.
+    #[default]
+    BeforeUpdate,
+    /// w_i(n+1): m is what is left of it after the move, (1 − η_i) times the distance.
+    AfterUpdate,
 }
 
 impl Default for ColorParams {
@@ -229,6 +258,7 @@ impl Default for ColorParams {
                 decay: 0.6,
             },
             weight_init: [0.0, 1.0],
+            acceptance_distance: AcceptanceDistance::BeforeUpdate,
         }
     }
 }

@@ -33,11 +33,26 @@ fn modulator_exponent(distance: f64, dispersion: f64) -> f64 {
 }
 
 /// The PI repertoire's weights, inner parameters and the result of the last reasoning.
+/// (columns, neurons per column) of the distance kernel: the repertoire's own shape when a
+/// column's neurons share one input vector, and one "column" per neuron when each neuron reads
+/// a sensor group of its own.
+pub(crate) fn kernel_shape(columns: usize, neurons: usize, own_inputs: bool) -> (usize, usize) {
+    if own_inputs {
+        (columns * neurons, 1)
+    } else {
+        (columns, neurons)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ProximityIdentifier {
     columns: usize,
     neurons: usize,
     inputs: usize,
+    /// Whether each neuron reads a sensor group of its own (`wiring.groups = "per_neuron"`):
+    /// the inputs are then `[column][neuron][input]` rather than `[column][input]`.
+    #[serde(default)]
+    own_inputs: bool,
     /// w_j^k: `[column][neuron][input]` (serialised as that one list).
     weights: ColumnWeights,
     /// u_j^k, the activation potential: `[column][neuron]`.
@@ -62,22 +77,26 @@ pub struct ProximityIdentifier {
 }
 
 impl ProximityIdentifier {
+    /// `own_inputs`: each neuron reads a sensor group of its own (inputs `[column][neuron][input]`).
     pub fn new(
         columns: usize,
         neurons: usize,
         inputs: usize,
+        own_inputs: bool,
         params: &ProximityParams,
         rng: &mut impl Rng,
     ) -> Self {
         let cells = columns * neurons;
+        let (kernel_columns, kernel_neurons) = kernel_shape(columns, neurons, own_inputs);
         Self {
             columns,
             neurons,
             inputs,
+            own_inputs,
             weights: ColumnWeights::new(
                 uniform_weights(cells * inputs, params.weight_init, rng),
-                columns,
-                neurons,
+                kernel_columns,
+                kernel_neurons,
                 inputs,
             ),
             potential: vec![params.initial_potential; cells],
@@ -114,10 +133,11 @@ impl ProximityIdentifier {
             group_mask(&self.proud, true, proud_mask);
             group_mask(&self.proud, false, free_mask);
         }
+        let (kernel_columns, kernel_neurons) = kernel_shape(self.columns, l, self.own_inputs);
         self.weights.all_squared_distances(
-            l,
+            kernel_neurons,
             g,
-            &inputs[..self.columns * g],
+            &inputs[..kernel_columns * g],
             &mut self.squared_distance.0,
         );
         match params.model {
@@ -242,12 +262,10 @@ impl ProximityIdentifier {
         inputs: &[f64],
         params: &ProximityParams,
     ) -> Option<(usize, LearningOutcome)> {
-        let x_start = column * self.inputs;
-        let x = &inputs[x_start..x_start + self.inputs];
         match params.model {
             ProximityModel::Chapter3 => {
                 let (winner, _) = self.nearest(column)?;
-                self.learn_with_neighbourhood(column, winner, x, params);
+                self.learn_with_neighbourhood(column, winner, inputs, params);
                 Some((winner, LearningOutcome::Refined))
             }
             ProximityModel::Chapter4 => {
@@ -264,7 +282,7 @@ impl ProximityIdentifier {
                     Some((j, _)) => (j, LearningOutcome::Recruited),
                     None => (self.nearest(column)?.0, LearningOutcome::FullColumn),
                 };
-                self.learn_proud(column, winner, x, params);
+                self.learn_proud(column, winner, inputs, params);
                 Some((winner, outcome))
             }
         }
@@ -276,17 +294,19 @@ impl ProximityIdentifier {
         &mut self,
         column: usize,
         winner: usize,
-        x: &[f64],
+        inputs: &[f64],
         params: &ProximityParams,
     ) {
         let l = self.neurons as f64;
         let eta = params.learning_rate;
+        let kernel_neurons = self.kernel_neurons();
         for j in 0..self.neurons {
             let cell = column * self.neurons + j;
+            let x = self.input_of(inputs, cell);
             let offset = winner as f64 - j as f64;
             let h = exp(-(offset * offset) / l);
             self.weights
-                .update_neuron(cell, self.neurons, self.inputs, |i, w| {
+                .update_neuron(cell, kernel_neurons, self.inputs, |i, w| {
                     *w += eta * h * (x[i] - *w)
                 });
             let u = self.potential[cell];
@@ -298,17 +318,40 @@ impl ProximityIdentifier {
 
     /// Eq. (19): w_i += η_i (x − w_i), then η_i ← 0.6 η_i; eq. (20): u_i += η̂ (0.6 − u_i).
     /// The neuron joins W^k.
-    fn learn_proud(&mut self, column: usize, winner: usize, x: &[f64], params: &ProximityParams) {
+    fn learn_proud(
+        &mut self,
+        column: usize,
+        winner: usize,
+        inputs: &[f64],
+        params: &ProximityParams,
+    ) {
         let cell = column * self.neurons + winner;
+        let x = self.input_of(inputs, cell);
         let eta = self.learning_rate[cell];
         self.weights
-            .update_neuron(cell, self.neurons, self.inputs, |i, w| {
+            .update_neuron(cell, self.kernel_neurons(), self.inputs, |i, w| {
                 *w += eta * (x[i] - *w)
             });
         self.learning_rate[cell] = eta * params.learning_rate_decay;
         let u = self.potential[cell];
         self.potential[cell] = u + params.potential_rate * (params.potential_target - u);
         self.set_pride(cell, true);
+    }
+
+    /// The input vector neuron `cell` compares with its weights: its column's, or its own.
+    fn input_of<'a>(&self, inputs: &'a [f64], cell: usize) -> &'a [f64] {
+        let group = if self.own_inputs {
+            cell
+        } else {
+            cell / self.neurons
+        };
+        &inputs[group * self.inputs..(group + 1) * self.inputs]
+    }
+
+    /// Neurons per column of the distance kernel: l when a column's neurons share one input
+    /// vector, 1 when each has its own (every neuron is then a "column" of the kernel).
+    fn kernel_neurons(&self) -> usize {
+        kernel_shape(self.columns, self.neurons, self.own_inputs).1
     }
 
     /// Eq. (22, ch. 4): u_j^k += η (e_k/5)(0 − u_j^k) for every neuron of column k.
@@ -378,8 +421,9 @@ impl ProximityIdentifier {
     #[cfg(test)]
     pub(crate) fn set_weights(&mut self, column: usize, neuron: usize, w: &[f64]) {
         let cell = column * self.neurons + neuron;
+        let kernel_neurons = self.kernel_neurons();
         self.weights
-            .update_neuron(cell, self.neurons, self.inputs, |i, v| *v = w[i]);
+            .update_neuron(cell, kernel_neurons, self.inputs, |i, v| *v = w[i]);
     }
 
     #[cfg(test)]
@@ -396,7 +440,7 @@ mod tests {
 
     fn column(params: &ProximityParams, weights: &[[f64; 2]]) -> ProximityIdentifier {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut pi = ProximityIdentifier::new(1, weights.len(), 2, params, &mut rng);
+        let mut pi = ProximityIdentifier::new(1, weights.len(), 2, false, params, &mut rng);
         for (j, w) in weights.iter().enumerate() {
             pi.set_weights(0, j, w);
         }

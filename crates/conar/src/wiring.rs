@@ -3,24 +3,35 @@
 //! "Each neuron of a column establishes connections with a group of sensors defined according to
 //! a specific probability distribution." The figure is lost; design §2 fixes the distribution:
 //! column k is centred at sensor c_k = (k + 0.5)·m/q − 0.5 and draws g distinct sensors with
-//! probability ∝ exp(−(i − c_k)² / (2 s²)), s = spread·m/q, once, at construction. All neurons of
-//! a column share the group, since eq. (2) compares one input vector with every neuron's weights.
+//! probability ∝ exp(−(i − c_k)² / (2 s²)), s = spread·m/q, once, at construction. By default all
+//! neurons of a column share the group, since eq. (2) compares one input vector x^k with every
+//! neuron's weights; `wiring.groups = "per_neuron"` gives each neuron a draw of its own from the
+//! column's distribution, as "each neuron of a column establishes connections with a group of
+//! sensors" can also be read.
 
 use crate::elementary::exp;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-/// The sensor groups of one repertoire: `groups[k·g .. (k+1)·g]` are column k's sensors, sorted.
+/// The sensor groups of one repertoire: `groups_per_column` groups of g sensors per column (one,
+/// or one per neuron), `[column][group][sensor]`, each group sorted.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ColumnWiring {
     sensors: usize,
     columns: usize,
     per_column: usize,
     groups: Vec<usize>,
+    #[serde(default = "one")]
+    groups_per_column: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 impl ColumnWiring {
-    /// Draws the groups of `columns` columns over `sensors` sensors, `per_column` each.
+    /// Draws one group of `per_column` sensors for each of `columns` columns over `sensors`
+    /// sensors.
     pub fn draw(
         sensors: usize,
         columns: usize,
@@ -28,35 +39,62 @@ impl ColumnWiring {
         spread: f64,
         rng: &mut impl Rng,
     ) -> Self {
+        Self::draw_groups(sensors, columns, per_column, spread, 1, rng)
+    }
+
+    /// Draws `groups_per_column` groups of `per_column` sensors for each column (one per neuron
+    /// with `wiring.groups = "per_neuron"`), each from the column's distribution.
+    pub fn draw_groups(
+        sensors: usize,
+        columns: usize,
+        per_column: usize,
+        spread: f64,
+        groups_per_column: usize,
+        rng: &mut impl Rng,
+    ) -> Self {
         let per_column = per_column.min(sensors);
         let s = spread * sensors as f64 / columns as f64;
-        let mut groups = Vec::with_capacity(columns * per_column);
+        let mut groups = Vec::with_capacity(columns * groups_per_column * per_column);
         let mut weights = vec![0.0; sensors];
         for k in 0..columns {
             let centre = column_centre(k, sensors, columns);
-            for (i, w) in weights.iter_mut().enumerate() {
-                let d = i as f64 - centre;
-                *w = exp(-d * d / (2.0 * s * s));
+            for _ in 0..groups_per_column {
+                for (i, w) in weights.iter_mut().enumerate() {
+                    let d = i as f64 - centre;
+                    *w = exp(-d * d / (2.0 * s * s));
+                }
+                let start = groups.len();
+                for _ in 0..per_column {
+                    let chosen = weighted_pick(&weights, rng);
+                    weights[chosen] = 0.0;
+                    groups.push(chosen);
+                }
+                groups[start..].sort_unstable();
             }
-            let start = groups.len();
-            for _ in 0..per_column {
-                let chosen = weighted_pick(&weights, rng);
-                weights[chosen] = 0.0;
-                groups.push(chosen);
-            }
-            groups[start..].sort_unstable();
         }
         Self {
             sensors,
             columns,
             per_column,
             groups,
+            groups_per_column,
         }
     }
 
-    /// Column k's sensor indices.
+    /// Column k's sensor indices (its first neuron's, when each neuron has a group of its own).
     pub fn group(&self, column: usize) -> &[usize] {
-        &self.groups[column * self.per_column..(column + 1) * self.per_column]
+        self.neuron_group(column, 0)
+    }
+
+    /// The sensors that neuron `neuron` of column `column` reads.
+    pub fn neuron_group(&self, column: usize, neuron: usize) -> &[usize] {
+        let g = column * self.groups_per_column + neuron.min(self.groups_per_column - 1);
+        &self.groups[g * self.per_column..(g + 1) * self.per_column]
+    }
+
+    /// 1 when a column's neurons share one group, l when each has its own.
+    pub fn groups_per_column(&self) -> usize {
+        self.groups_per_column
     }
 
     pub fn columns(&self) -> usize {
@@ -68,7 +106,8 @@ impl ColumnWiring {
         self.per_column
     }
 
-    /// Gathers every column's input vector from a sensor field into `out` (q·g values).
+    /// Gathers every group's input vector from a sensor field into `out` (q·g values, or q·l·g
+    /// with a group per neuron).
     pub fn gather(&self, field: &[f64], out: &mut [f64]) {
         // The thesis's 7 sensors per column: a loop of known length, unrolled.
         if self.per_column == 7 {
@@ -152,6 +191,36 @@ mod tests {
             let mean = group.iter().sum::<usize>() as f64 / 7.0;
             assert!((mean - centre).abs() < 4.0, "column {k}: {group:?}");
         }
+    }
+
+    #[test]
+    fn per_neuron_groups_draw_one_group_per_neuron_near_the_column() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let wiring = ColumnWiring::draw_groups(67, 22, 7, 1.0, 12, &mut rng);
+        assert_eq!(wiring.groups_per_column(), 12);
+        let mut distinct = std::collections::BTreeSet::new();
+        for j in 0..12 {
+            let group = wiring.neuron_group(5, j);
+            assert!(group.windows(2).all(|w| w[0] < w[1]), "{group:?}");
+            let mean = group.iter().sum::<usize>() as f64 / 7.0;
+            assert!((mean - column_centre(5, 67, 22)).abs() < 4.0, "{group:?}");
+            distinct.insert(group.to_vec());
+        }
+        assert!(distinct.len() > 6, "neurons draw their own groups");
+        let field: Vec<f64> = (0..67).map(|i| i as f64).collect();
+        let mut out = vec![0.0; 22 * 12 * 7];
+        wiring.gather(&field, &mut out);
+        let neuron = 5 * 12 + 3;
+        let expected: Vec<f64> = wiring
+            .neuron_group(5, 3)
+            .iter()
+            .map(|&i| i as f64)
+            .collect();
+        assert_eq!(&out[neuron * 7..neuron * 7 + 7], &expected[..]);
+        // One group per column draws exactly what `draw` draws.
+        let a = ColumnWiring::draw(67, 22, 7, 1.0, &mut ChaCha8Rng::seed_from_u64(9));
+        let b = ColumnWiring::draw_groups(67, 22, 7, 1.0, 1, &mut ChaCha8Rng::seed_from_u64(9));
+        assert_eq!(a, b);
     }
 
     #[test]

@@ -3,19 +3,54 @@
 mod common;
 
 use common::RandomFrames;
+use conar::params::{
+    ActuatorLearningInputs, ActuatorLearningOutputs, BetaRecovery, InitialBeta, SensorGroups,
+};
 use conar::{Conar, ConarParams, StateError, Variant};
 use sinar_proto::Controller;
 
+/// Every variant, and the full variant under each reading switch that adds state or changes
+/// how the network is built.
+fn parameter_sets() -> Vec<(String, ConarParams)> {
+    let mut sets: Vec<(String, ConarParams)> = Variant::ALL
+        .into_iter()
+        .map(|v| (v.to_string(), ConarParams::for_variant(v)))
+        .collect();
+    let mut per_neuron = ConarParams::full();
+    per_neuron.wiring.groups = SensorGroups::PerNeuron;
+    sets.push(("per-neuron groups".into(), per_neuron));
+    let mut original = ConarParams::original();
+    original.wiring.groups = SensorGroups::PerNeuron;
+    sets.push(("per-neuron groups, chapter 3".into(), original));
+    let mut beta = ConarParams::full();
+    beta.repulsion.initial_beta = InitialBeta::Value { value: 1.1 };
+    beta.punishment.beta_recovery = BetaRecovery::Exponential;
+    beta.monotony.lambda_initial = 300.0;
+    beta.monotony.lambda_bounds = [300.0, 8000.0];
+    sets.push(("beta(0) = 1.1, exponential return".into(), beta));
+    let mut innate = ConarParams::full();
+    innate.actuator.learning_inputs = ActuatorLearningInputs::Innate;
+    sets.push(("innate actuator inputs".into(), innate));
+    let mut before = ConarParams::full();
+    before.actuator.learning_inputs = ActuatorLearningInputs::ContactColumn;
+    before.actuator.learning_outputs = ActuatorLearningOutputs::BeforeLearning;
+    sets.push(("outputs before learning".into(), before));
+    sets
+}
+
 #[test]
 fn saved_and_loaded_controllers_continue_bit_identically() {
-    for variant in Variant::ALL {
+    for (variant, params) in parameter_sets() {
         let mut frames = RandomFrames::new(9);
-        let mut brain = Conar::new(ConarParams::for_variant(variant), 21).unwrap();
+        let mut brain = Conar::new(params, 21).unwrap();
         for _ in 0..3000 {
             brain.step(&frames.next_frame());
         }
-        let dir =
-            std::env::temp_dir().join(format!("conar-state-{}-{variant}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!(
+            "conar-state-{}-{}",
+            std::process::id(),
+            variant.replace([' ', ',', '(', ')', '=', '.'], "_")
+        ));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("controller.json");
         brain.save(&path).unwrap();
