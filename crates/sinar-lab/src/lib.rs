@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 pub mod atomic;
+pub mod chart;
 pub mod font;
 pub mod metrics;
 pub mod plot;
@@ -16,3 +17,4 @@ pub mod runner;
 pub mod script;
 pub mod stats;
 pub mod summary;
+pub mod sweep;

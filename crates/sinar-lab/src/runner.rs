@@ -106,10 +106,47 @@ pub fn run_experiment(
     options: &RunOptions,
 ) -> Result<ExperimentOutcome, RunError> {
     let started = std::time::Instant::now();
+    let all: Vec<usize> = (0..script.replicates).collect();
+    let results = run_replicates(script, options, &all)?;
+    let resumed = results
+        .iter()
+        .filter(|(_, was_resumed)| *was_resumed)
+        .count();
+    let runs: Vec<RunSummary> = results.into_iter().map(|(summary, _)| summary).collect();
+    let dir = options.out_dir.join(&script.name);
+    let summary = ExperimentSummary::from_script(script, &runs);
+    summary.write_all(&dir).map_err(io_error(&dir))?;
+    Ok(ExperimentOutcome {
+        summary,
+        dir,
+        resumed,
+        wall_seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Checks everything a run of `script` needs (environments, start poses, controller parameters
+/// and sensor counts) without running it, so a batch of experiments can fail before the first.
+pub fn check_experiment(script: &Script, options: &RunOptions) -> Result<(), RunError> {
+    Plan::new(script, options).map(|_| ())
+}
+
+/// Runs the listed replicates of `script` in parallel (each on one thread) into
+/// `out_dir/<experiment>/run-NNN/`, and returns their summaries in the order listed, each with
+/// whether it was taken from an earlier invocation (`resume`). Writes no experiment summary: a
+/// sweep's shard runs a slice of the replicates this way.
+pub fn run_replicates(
+    script: &Script,
+    options: &RunOptions,
+    replicates: &[usize],
+) -> Result<Vec<(RunSummary, bool)>, RunError> {
     let plan = Plan::new(script, options)?;
     std::fs::create_dir_all(&plan.dir).map_err(io_error(&plan.dir))?;
-    let total = script.replicates as u64 * script.total_iterations() * plan.controllers as u64;
-    let bar = progress_bar(&script.name, total, options.quiet);
+    let per_run = script.total_iterations() * plan.controllers as u64;
+    let bar = progress_bar(
+        &script.name,
+        replicates.len() as u64 * per_run,
+        options.quiet,
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)
         .build()
@@ -118,9 +155,9 @@ pub fn run_experiment(
             message: e.to_string(),
         })?;
     let results: Vec<Result<(RunSummary, bool), RunError>> = pool.install(|| {
-        (0..script.replicates)
-            .into_par_iter()
-            .map(|replicate| {
+        replicates
+            .par_iter()
+            .map(|&replicate| {
                 let summary_path = plan
                     .dir
                     .join(Script::run_name(replicate))
@@ -128,7 +165,7 @@ pub fn run_experiment(
                 if options.resume
                     && let Ok(done) = RunSummary::read(&summary_path)
                 {
-                    bar.inc(script.total_iterations() * plan.controllers as u64);
+                    bar.inc(per_run);
                     return Ok((done, true));
                 }
                 plan.run_replicate(replicate, &bar).map(|s| (s, false))
@@ -136,21 +173,7 @@ pub fn run_experiment(
             .collect()
     });
     bar.finish_and_clear();
-    let mut runs = Vec::with_capacity(results.len());
-    let mut resumed = 0;
-    for result in results {
-        let (summary, was_resumed) = result?;
-        resumed += usize::from(was_resumed);
-        runs.push(summary);
-    }
-    let summary = ExperimentSummary::from_script(script, &runs);
-    summary.write_all(&plan.dir).map_err(io_error(&plan.dir))?;
-    Ok(ExperimentOutcome {
-        summary,
-        dir: plan.dir,
-        resumed,
-        wall_seconds: started.elapsed().as_secs_f64(),
-    })
+    results.into_iter().collect()
 }
 
 fn progress_bar(name: &str, total: u64, quiet: bool) -> ProgressBar {

@@ -74,6 +74,22 @@ pub fn median(values: &[f64]) -> Option<f64> {
     })
 }
 
+/// The `p`-quantile (0 ≤ p ≤ 1) by linear interpolation between order statistics: position
+/// p·(n − 1) in the sorted values (Hyndman & Fan's type 7, the default of R and numpy), so the
+/// 0.5-quantile is the median. `None` for an empty slice or a `p` outside 0..=1.
+pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
+    if values.is_empty() || !(0.0..=1.0).contains(&p) {
+        return None;
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let position = p * (sorted.len() - 1) as f64;
+    let below = position.floor() as usize;
+    let above = (below + 1).min(sorted.len() - 1);
+    let fraction = position - below as f64;
+    Some(sorted[below] + (sorted[above] - sorted[below]) * fraction)
+}
+
 /// Mean, sample sd, min, max and median of one metric over runs.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Describe {
@@ -303,6 +319,23 @@ pub fn erfc(x: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::quantile;
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        // numpy.quantile([7, 15, 36, 39, 40, 41], [0, .25, .5, .75, 1]) = 7, 20.25, 37.5, 39.75, 41.
+        let v = [41.0, 7.0, 39.0, 15.0, 40.0, 36.0];
+        let q: Vec<f64> = [0.0, 0.25, 0.5, 0.75, 1.0]
+            .iter()
+            .map(|&p| quantile(&v, p).unwrap())
+            .collect();
+        assert_eq!(q, vec![7.0, 20.25, 37.5, 39.75, 41.0]);
+        assert_eq!(quantile(&v, 0.5), super::median(&v));
+        assert_eq!(quantile(&[3.0], 0.25), Some(3.0));
+        assert_eq!(quantile(&[], 0.5), None);
+        assert_eq!(quantile(&v, 1.5), None);
+    }
+
     use super::*;
 
     fn close(a: f64, b: f64, tol: f64) -> bool {

@@ -33,6 +33,34 @@ pub fn metric_value(counts: &Counts, metric: &str) -> Option<f64> {
     } as f64)
 }
 
+/// Every numeric figure of one run in one phase, by name, in a fixed order: the counts of
+/// [`Counts`] (the [`METRICS`], then the tail counts) and the stabilisation flags as 0 or 1.
+/// Empty when the run has no such phase. The sweep's `results.csv` has one row per entry, so a
+/// new per-run figure reaches it by being added here.
+pub fn run_metric_values(run: &RunSummary, phase: &str) -> Vec<(String, f64)> {
+    let Some(metrics) = run.phases.iter().find(|p| p.phase == phase) else {
+        return Vec::new();
+    };
+    let counts = &metrics.total;
+    let mut values: Vec<(String, f64)> = METRICS
+        .iter()
+        .filter_map(|m| metric_value(counts, m).map(|v| (m.to_string(), v)))
+        .collect();
+    values.extend([
+        ("tail_collisions".to_string(), counts.tail_collisions as f64),
+        ("tail_captures".to_string(), counts.tail_captures as f64),
+        (
+            "collisions_stabilised".to_string(),
+            f64::from(u8::from(metrics.collisions_stabilised)),
+        ),
+        (
+            "captures_continued".to_string(),
+            f64::from(u8::from(metrics.captures_continued)),
+        ),
+    ]);
+    values
+}
+
 /// Why a summary file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum SummaryError {
@@ -806,6 +834,37 @@ min = 15
         );
         // One run: no sd.
         assert!(md.contains("| collisions | 3.00 | — | 3 | 3 | 3 |"), "{md}");
+    }
+
+    #[test]
+    fn run_metric_values_lists_every_count_of_the_phase() {
+        let script = Script::from_str(SCRIPT, Path::new("t.toml")).unwrap();
+        let r = run(0, 25, 3, &script.phase_spans());
+        let values = run_metric_values(&r, "corridor");
+        let names: Vec<&str> = values.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "collisions",
+                "collision_episodes",
+                "rear_contacts",
+                "attractive_contacts",
+                "captures",
+                "monotonies",
+                "tail_collisions",
+                "tail_captures",
+                "collisions_stabilised",
+                "captures_continued"
+            ]
+        );
+        let value = |name: &str| values.iter().find(|(n, _)| n == name).unwrap().1;
+        // Collisions at 1, 5, ..., 97: the tail 81..=100 holds 81, 85, 89, 93, 97.
+        assert_eq!(value("collisions"), 25.0);
+        assert_eq!(value("tail_collisions"), 5.0);
+        assert_eq!(value("collisions_stabilised"), 0.0);
+        assert_eq!(value("captures"), 3.0);
+        assert_eq!(value("captures_continued"), 1.0);
+        assert!(run_metric_values(&r, "no-such-phase").is_empty());
     }
 
     #[test]

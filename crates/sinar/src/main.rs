@@ -23,6 +23,10 @@ enum Commands {
     Validate(cmd::validate::Args),
     /// Run an experiment script (or the embedded default) and write every output.
     Run(cmd::run::Args),
+    /// Run a sweep: conditions (parameters, readings, environments) x scripts x replicates.
+    Sweep(cmd::sweep::Args),
+    /// Join the output directories of a sweep's shards (`sinar sweep --shard I/N`).
+    Merge(cmd::merge::Args),
     /// Compare two experiments' metrics with Mann-Whitney U tests.
     Compare(cmd::compare::Args),
     /// Networked mode: wait for remote controllers (one per robot) and run in lockstep with them.
@@ -44,6 +48,8 @@ fn main() -> std::process::ExitCode {
         Commands::Render(args) => cmd::render::run(args),
         Commands::Validate(args) => cmd::validate::run(args),
         Commands::Run(args) => cmd::run::run(args),
+        Commands::Sweep(args) => cmd::sweep::run(args),
+        Commands::Merge(args) => cmd::merge::run(args),
         Commands::Compare(args) => cmd::compare::run(args),
         Commands::Serve(args) => cmd::serve::run(args),
         Commands::Connect(args) => cmd::connect::run(args),

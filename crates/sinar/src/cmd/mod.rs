@@ -4,11 +4,13 @@ pub mod bench;
 pub mod compare;
 pub mod connect;
 pub mod gui;
+pub mod merge;
 pub mod render;
 pub mod reproduce;
 pub mod run;
 pub mod sense;
 pub mod serve;
+pub mod sweep;
 pub mod validate;
 
 use anyhow::Context;
