@@ -599,3 +599,32 @@ fn shards_merge_to_the_bytes_of_an_unsharded_run() {
     assert!(err.contains("shards of different designs"), "{err}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn the_documented_and_bundled_example_sweeps_parse() {
+    let doc = std::fs::read_to_string(repo().join("docs/experiments.md")).unwrap();
+    let block = doc
+        .split("```toml sweep\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("docs/experiments.md has a sweep example");
+    let documented = Sweep::from_str(block, &repo().join("sweeps/documented.toml")).unwrap();
+    let bundled = Sweep::load(&repo().join("sweeps/readings-example.toml")).unwrap();
+    for sweep in [&documented, &bundled] {
+        let names: Vec<&str> = sweep.conditions.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "printed",
+                "range-30",
+                "beta=1.01,inputs=all",
+                "beta=1.01,inputs=contact_column",
+                "beta=1.1,inputs=all",
+                "beta=1.1,inputs=contact_column"
+            ]
+        );
+        assert_eq!(sweep.scripts.len(), 3);
+        assert_eq!(sweep.replicates, Some(10));
+    }
+    assert_eq!(documented.record(), bundled.record());
+}

@@ -13,8 +13,8 @@ use crate::atomic::write_atomic;
 use crate::runner::{RunOptions, check_experiment, run_replicates};
 use crate::script::Script;
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// A slice of a sweep: the units whose index is `index` modulo `count` (0 ≤ index < count).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -217,6 +217,10 @@ fn check_all(
 }
 
 /// Runs the units (each on one thread, `jobs` at once) and returns how many were resumed.
+///
+/// Plain threads take the units in turn, each running one with the runner's own one-thread
+/// pool: a rayon pool around the runner's would let a waiting worker start further units, and so
+/// run more than `jobs` at once. After an error no further unit is started.
 fn run_units(
     sweep: &Sweep,
     dir: &Path,
@@ -225,39 +229,59 @@ fn run_units(
     options: &SweepOptions,
 ) -> Result<usize, SweepError> {
     let bar = progress_bar(&sweep.name, units.len() as u64, options.quiet);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs)
-        .build()
-        .map_err(|e| SweepError::Mismatch(format!("cannot start {} threads: {e}", options.jobs)))?;
-    let results: Vec<Result<bool, SweepError>> = pool.install(|| {
-        units
-            .par_iter()
-            .map(|unit| {
-                let condition = &sweep.conditions[unit.condition].name;
-                let script = &scripts[unit.condition][unit.script];
-                let run = run_replicates(
-                    script,
-                    &run_options(dir, condition, options, 1),
-                    &[unit.replicate],
-                )
-                .map_err(|error| SweepError::Run {
-                    context: format!(
-                        "{}: condition `{condition}`, {}/{}",
-                        sweep.name,
-                        script.name,
-                        Script::run_name(unit.replicate)
-                    ),
-                    error,
-                });
-                bar.inc(1);
-                run.map(|done| done.iter().all(|(_, resumed)| *resumed))
+    let threads = match options.jobs {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+    .min(units.len().max(1));
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let run_one = |unit: &Unit| -> Result<bool, SweepError> {
+        let condition = &sweep.conditions[unit.condition].name;
+        let script = &scripts[unit.condition][unit.script];
+        let done = run_replicates(
+            script,
+            &run_options(dir, condition, options, 1),
+            &[unit.replicate],
+        )
+        .map_err(|error| SweepError::Run {
+            context: format!(
+                "{}: condition `{condition}`, {}/{}",
+                sweep.name,
+                script.name,
+                Script::run_name(unit.replicate)
+            ),
+            error,
+        })?;
+        Ok(done.iter().all(|(_, resumed)| *resumed))
+    };
+    let outcomes: Vec<Vec<Result<bool, SweepError>>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    while !failed.load(Ordering::Relaxed) {
+                        let Some(unit) = units.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                            break;
+                        };
+                        let outcome = run_one(unit);
+                        failed.fetch_or(outcome.is_err(), Ordering::Relaxed);
+                        bar.inc(1);
+                        mine.push(outcome);
+                    }
+                    mine
+                })
             })
+            .collect();
+        workers
+            .into_iter()
+            .map(|w| w.join().expect("a sweep worker panicked"))
             .collect()
     });
     bar.finish_and_clear();
     let mut resumed = 0;
-    for result in results {
-        resumed += usize::from(result?);
+    for outcome in outcomes.into_iter().flatten() {
+        resumed += usize::from(outcome?);
     }
     Ok(resumed)
 }
