@@ -476,7 +476,7 @@ impl Parts<'_> {
     fn listed(&self, index: usize, raw: RawSettings) -> Result<Condition, SweepError> {
         let origin = vec![Step::key("condition"), Step::Index(index)];
         if !is_safe(&raw.name, CONDITION_EXTRA) {
-            return Err(self.bad_name(&origin, &raw.name));
+            return Err(self.bad_name(&origin, &raw.name, "`-`, `_`, `.`, `=`, `,` or `+`"));
         }
         Ok(Condition {
             name: raw.name.clone(),
@@ -487,14 +487,12 @@ impl Parts<'_> {
         })
     }
 
-    fn bad_name(&self, origin: &[Step], name: &str) -> SweepError {
+    fn bad_name(&self, origin: &[Step], name: &str, allowed: &str) -> SweepError {
         let mut steps = origin.to_vec();
         steps.push(Step::key("name"));
         self.at.error(
             &steps,
-            format!(
-                "`{name}` must be letters, digits, `-`, `_`, `.`, `=`, `,` or `+` (it names a directory)"
-            ),
+            format!("`{name}` must be letters, digits, {allowed} (it names a directory)"),
         )
     }
 
@@ -631,8 +629,8 @@ impl Parts<'_> {
                     }
                     self.at.error(&steps, message)
                 })?;
-        if !is_safe(&raw.name, "-_.+") || raw.name.contains(['=', ',']) {
-            return Err(self.bad_name(origin, &raw.name));
+        if !is_safe(&raw.name, "+") {
+            return Err(self.bad_name(origin, &raw.name, "`-`, `_`, `.` or `+`"));
         }
         Ok(Level {
             name: raw.name.clone(),

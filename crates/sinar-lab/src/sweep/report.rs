@@ -277,7 +277,7 @@ fn conditions_section(md: &mut String, design: &DesignRecord) {
     for condition in &design.conditions {
         let _ = write!(md, "| `{}` |", condition.name);
         for cell in factor_cells(design, condition) {
-            let _ = write!(md, " {} |", cell);
+            let _ = write!(md, " {cell} |");
         }
         let settings = if condition.settings.is_empty() {
             "the scripts as they are".to_string()
