@@ -147,6 +147,9 @@ impl<'a> Located<'a> {
     }
 }
 
+/// A step into a table or array, the key's span (none for an array item) and the value.
+type Child<'v, 'i> = (Step, Option<Range<usize>>, &'v Spanned<DeValue<'i>>);
+
 /// Depth first: pushes onto `steps` the path to the deepest key or value containing `offset`.
 fn search(
     table: Option<&DeTable>,
@@ -154,7 +157,7 @@ fn search(
     offset: usize,
     steps: &mut Vec<Step>,
 ) -> bool {
-    let children: Vec<(Step, Option<Range<usize>>, &Spanned<DeValue>)> = match (table, array) {
+    let children: Vec<Child> = match (table, array) {
         (Some(t), _) => t
             .iter()
             .map(|(k, v)| (Step::Key(k.get_ref().to_string()), Some(k.span()), v))

@@ -321,7 +321,7 @@ fn table_section(md: &mut String, design: &DesignRecord, table: &Table, baseline
         let _ = write!(md, "| | thesis (mean) | {runs} | |");
         for m in &metrics {
             let mean = table.thesis_mean(m);
-            let _ = write!(md, " {} | |", mean.map_or("—".to_string(), |v| number(v)));
+            let _ = write!(md, " {} | |", mean.map_or("—".to_string(), number));
         }
         let share = reference
             .stabilised_share
