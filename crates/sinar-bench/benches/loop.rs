@@ -3,7 +3,6 @@
 
 use conar::{Conar, ConarParams, Variant};
 use sinar_bench::{load_env, loop_setup, run_loop, turning_pattern};
-use sinar_proto::Command;
 use sinar_world::{Environment, World};
 use std::path::PathBuf;
 
@@ -46,7 +45,6 @@ fn controller_step(bencher: divan::Bencher, variant: &str) {
 /// for the cost per robot-iteration).
 #[divan::bench(args = [1, 10, 100])]
 fn loop_iteration(bencher: divan::Bencher, robots: usize) {
-    let (mut world, mut brains) = loop_setup(&env("diverse"), robots);
-    let mut commands = vec![Command::default(); robots];
-    bencher.bench_local(|| run_loop(&mut world, &mut brains, &mut commands, 1));
+    let mut session = loop_setup(&env("diverse"), robots);
+    bencher.bench_local(|| run_loop(&mut session, 1));
 }

@@ -16,7 +16,7 @@
 
 use conar::{Conar, ConarParams, Variant};
 use sinar_bench::{load_env, loop_setup, run_loop};
-use sinar_proto::{Command, Controller, SensorFrame};
+use sinar_proto::{Controller, SensorFrame};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -47,14 +47,13 @@ fn main() {
 fn record(robots: usize, iterations: usize) -> Vec<Vec<SensorFrame>> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../environments");
     let env = load_env(&dir, "diverse").expect("the bundled diverse environment");
-    let (mut world, mut brains) = loop_setup(&env, robots);
-    let mut commands = vec![Command::default(); robots];
+    let mut session = loop_setup(&env, robots);
     let mut frames = vec![Vec::with_capacity(iterations); robots];
     for _ in 0..iterations {
         for (robot, frames) in frames.iter_mut().enumerate() {
-            frames.push(world.observe()[robot].clone());
+            frames.push(session.world().frames()[robot].clone());
         }
-        run_loop(&mut world, &mut brains, &mut commands, 1);
+        run_loop(&mut session, 1);
     }
     frames
 }

@@ -3,7 +3,7 @@
 //! `diverse` (the variant of the `controller` workload; `full` by default).
 
 use sinar_bench::{load_env, loop_setup, run_loop, turning_pattern};
-use sinar_proto::{Command, Controller};
+use sinar_proto::Controller;
 use std::path::PathBuf;
 
 fn main() {
@@ -13,10 +13,11 @@ fn main() {
     let robots: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../environments");
     let env = load_env(&dir, "diverse").unwrap();
-    let (mut world, mut brains) = loop_setup(&env, robots);
+    let mut session = loop_setup(&env, robots);
     match what {
         "world" => {
             let commands = turning_pattern(1024);
+            let world = session.world_mut();
             for i in 0..n as usize {
                 world.step(std::slice::from_ref(&commands[i % commands.len()]));
             }
@@ -34,10 +35,7 @@ fn main() {
             }
             println!("{sink}");
         }
-        _ => {
-            let mut commands = vec![Command::default(); robots];
-            run_loop(&mut world, &mut brains, &mut commands, n);
-        }
+        _ => run_loop(&mut session, n),
     }
-    println!("{:?}", world.robots()[0].pose);
+    println!("{:?}", session.world().robots()[0].pose);
 }

@@ -11,7 +11,8 @@ use conar::{Conar, ConarParams, Variant};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use sinar_proto::{Command, Controller, SensorFrame};
+use sinar_lab::session::Session;
+use sinar_proto::{Controller, MotorCommand, SensorFrame};
 use sinar_world::{Environment, Pose, World};
 use std::path::Path;
 use std::time::Instant;
@@ -90,10 +91,10 @@ fn repeat(repeats: usize, mut f: impl FnMut() -> f64) -> f64 {
 }
 
 /// A fixed, seeded turning pattern: what a controller might send, without a controller.
-pub fn turning_pattern(n: usize) -> Vec<Command> {
+pub fn turning_pattern(n: usize) -> Vec<MotorCommand> {
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     (0..n)
-        .map(|_| Command::turn(rng.random_range(-10.0..10.0)))
+        .map(|_| MotorCommand::turn(rng.random_range(-10.0..10.0)))
         .collect()
 }
 
@@ -124,14 +125,16 @@ pub fn world_only(env: &Environment, iterations: u64) -> f64 {
 
 /// Frames of a world + `full` controller run, to replay to controllers.
 pub fn record_frames(env: &Environment, iterations: u64) -> Vec<SensorFrame> {
-    let mut w = World::new(env, &[env.start_poses()[0].pose()], 2).expect("start pose is free");
-    let mut brain = Conar::new(ConarParams::for_variant(Variant::Full), 2).expect("defaults");
+    let brain = Conar::new(ConarParams::for_variant(Variant::Full), 2).expect("defaults");
+    let mut session = Session::new(env, &[env.start_poses()[0].pose()], vec![brain], 2)
+        .expect("start pose is free")
+        .without_log();
     let mut frames = Vec::with_capacity(iterations as usize);
-    let mut frame = w.observe()[0].clone();
     for _ in 0..iterations {
-        let c = brain.step(&frame);
-        frames.push(frame);
-        frame = w.step(&[c])[0].clone();
+        frames.push(session.world().frames()[0].clone());
+        session
+            .step()
+            .expect("an in-process controller never ends a run");
     }
     frames
 }
@@ -181,49 +184,43 @@ pub fn random_poses(env: &Environment, robots: usize, seed: u64) -> Vec<Pose> {
     poses
 }
 
+/// The session the whole-loop figures step: in-process `full` controllers, as the batch runner
+/// runs them.
+pub type LoopSession = Session<Vec<Conar>>;
+
 /// A world of `robots` robots (see [`random_poses`]) with one `full` controller each.
-pub fn loop_setup(env: &Environment, robots: usize) -> (World, Vec<Conar>) {
+pub fn loop_setup(env: &Environment, robots: usize) -> LoopSession {
     let poses = random_poses(env, robots, 7);
-    let world = World::new(env, &poses, 7).expect("poses were checked");
     let brains = (0..robots)
         .map(|i| Conar::new(ConarParams::for_variant(Variant::Full), 100 + i as u64).unwrap())
         .collect();
-    (world, brains)
+    Session::new(env, &poses, brains, 7).expect("poses were checked")
 }
 
 /// Runs `iterations` of the lockstep loop (every controller answers its frame, then the world
 /// steps), as the batch runner does.
-pub fn run_loop(
-    world: &mut World,
-    brains: &mut [Conar],
-    commands: &mut [Command],
-    iterations: u64,
-) {
-    world.observe();
+pub fn run_loop(session: &mut LoopSession, iterations: u64) {
     for _ in 0..iterations {
-        for (slot, brain) in brains.iter_mut().enumerate() {
-            commands[slot] = brain.step(&world.frames()[slot]);
-        }
-        world.step(commands);
+        session
+            .step()
+            .expect("in-process controllers never end a run");
     }
 }
 
 /// Robot-iterations per second of world + `full` controllers with `robots` robots in one world.
 pub fn whole_loop(env: &Environment, robots: usize, robot_iterations: u64) -> f64 {
-    let (mut world, mut brains) = loop_setup(env, robots);
-    let mut commands = vec![Command::default(); robots];
+    let mut session = loop_setup(env, robots);
     let iterations = (robot_iterations / robots as u64).max(10);
     let t = Instant::now();
-    run_loop(&mut world, &mut brains, &mut commands, iterations);
+    run_loop(&mut session, iterations);
     (iterations * robots as u64) as f64 / t.elapsed().as_secs_f64()
 }
 
 /// Wall time in seconds of one run of `iterations` iterations, 1 robot, `full` controller.
 pub fn full_run(env: &Environment, iterations: u64) -> f64 {
     let t = Instant::now();
-    let (mut world, mut brains) = loop_setup(env, 1);
-    let mut commands = vec![Command::default()];
-    run_loop(&mut world, &mut brains, &mut commands, iterations);
+    let mut session = loop_setup(env, 1);
+    run_loop(&mut session, iterations);
     t.elapsed().as_secs_f64()
 }
 

@@ -498,7 +498,7 @@ impl SinarApp {
     /// The remote controller of robot `i`, if it has one (running or waiting for the start).
     pub fn remote_of(&self, i: usize) -> Option<&RemoteLink> {
         match &self.sim {
-            Some(sim) => sim.robots.get(i).and_then(|r| r.brain.remote()),
+            Some(sim) => sim.brain(i).and_then(Brain::remote),
             None => self.remote.waiting.get(i).and_then(|w| w.as_deref()),
         }
     }
@@ -526,9 +526,9 @@ impl SinarApp {
         let limit = self.limit_text.trim().parse().unwrap_or(0);
         Ok(match &self.sim {
             Some(sim) => {
-                let p = sim.world.robot_params();
+                let p = sim.world().robot_params();
                 RunInfo {
-                    angles_deg: sim.world.sensor_angles_deg().to_vec(),
+                    angles_deg: sim.world().sensor_angles_deg().to_vec(),
                     range: p.range,
                     radius: p.radius,
                     seeds,
@@ -578,7 +578,7 @@ impl SinarApp {
                     let (client, peer) = (handshake.client(), handshake.peer());
                     match handshake.welcome(i, &info, listener.config()) {
                         Ok(c) => {
-                            let link = RemoteLink::new(c, info.sensors());
+                            let link = listener.link(c, info.sensors());
                             self.attach_remote(i, Box::new(link));
                             self.selected_robot = i;
                             let line = format!(
@@ -601,14 +601,14 @@ impl SinarApp {
     pub fn attach_remote(&mut self, i: usize, link: Box<RemoteLink>) {
         match &mut self.sim {
             Some(sim) => {
-                let Some(robot) = sim.robots.get_mut(i) else {
+                let Some(driver) = sim.drivers_mut().get_mut(i) else {
                     return;
                 };
-                let old = std::mem::replace(&mut robot.brain, Brain::Remote(link));
+                let old = std::mem::replace(&mut driver.brain, Brain::Remote(link));
                 if let Brain::Conar(c) = old
-                    && robot.local.is_none()
+                    && driver.local.is_none()
                 {
-                    robot.local = Some(c);
+                    driver.local = Some(c);
                 }
                 sim.restart_robot(i);
             }
@@ -629,13 +629,13 @@ impl SinarApp {
             }
             return;
         };
-        let Some(robot) = sim.robots.get(i) else {
+        let Some(driver) = sim.drivers().get(i) else {
             return;
         };
         // The controller set aside when the remote one took over, or a new one.
-        let fresh = match robot.local {
+        let fresh = match driver.local {
             Some(_) => None,
-            None => match self.local_controller(i, sim.world.robot_params().rays) {
+            None => match self.local_controller(i, sim.world().robot_params().rays) {
                 Ok(c) => Some(Box::new(c)),
                 Err(e) => {
                     self.error = Some(e);
@@ -644,10 +644,10 @@ impl SinarApp {
             },
         };
         let Some(sim) = &mut self.sim else { return };
-        let robot = &mut sim.robots[i];
-        if let Some(c) = robot.local.take().or(fresh) {
+        let driver = &mut sim.drivers_mut()[i];
+        if let Some(c) = driver.local.take().or(fresh) {
             // The remote controller is dropped here: it gets a shutdown.
-            robot.brain = Brain::Conar(c);
+            driver.brain = Brain::Conar(c);
             sim.restart_robot(i);
             self.status = format!("robot {i}: driven by its local CONAR controller");
         }
@@ -671,7 +671,7 @@ impl SinarApp {
     /// Remote controllers waiting in the editor take their robots in a new simulation.
     fn attach_waiting(&mut self) {
         let Some(sim) = &self.sim else { return };
-        let (n, rays) = (sim.robots.len(), sim.world.robot_params().rays);
+        let (n, rays) = (sim.robots.len(), sim.world().robot_params().rays);
         for i in 0..n.min(self.remote.waiting.len()) {
             let Some(link) = self.remote.waiting[i].take() else {
                 continue;
@@ -692,9 +692,11 @@ impl SinarApp {
 
     /// Drops the simulation; connected remote controllers wait for the next start.
     fn drop_sim(&mut self) {
-        let Some(sim) = self.sim.take() else { return };
-        for (i, robot) in sim.robots.into_iter().enumerate() {
-            if let Brain::Remote(link) = robot.brain
+        let Some(mut sim) = self.sim.take() else {
+            return;
+        };
+        for (i, driver) in sim.take_drivers().0.into_iter().enumerate() {
+            if let Brain::Remote(link) = driver.brain
                 && link.is_connected()
             {
                 if self.remote.waiting.len() <= i {
@@ -709,8 +711,8 @@ impl SinarApp {
     fn report_faults(&mut self) {
         let Some(sim) = &mut self.sim else { return };
         let mut lines = Vec::new();
-        for (i, robot) in sim.robots.iter_mut().enumerate() {
-            if let Some(link) = robot.brain.remote_mut()
+        for (i, driver) in sim.drivers_mut().iter_mut().enumerate() {
+            if let Some(link) = driver.brain.remote_mut()
                 && let Some(f) = link.take_new_fault()
             {
                 lines.push(format!(
@@ -857,6 +859,7 @@ impl SinarApp {
         self.apply_speed();
         let mut ran = 0;
         if let Some(s) = &mut self.sim {
+            s.poll_remotes();
             if s.speed == Speed::Max && running {
                 s.adapt_budget(Duration::from_secs_f64(dt));
             }
@@ -1334,7 +1337,10 @@ impl SinarApp {
         let size = ui.available_size();
         let (response, painter) = ui.allocate_painter(size, Sense::click_and_drag());
         a11y::describe(&response, egui::Role::Canvas, "World view");
-        let room = self.sim.as_ref().map_or(self.doc.size, |s| s.world.size());
+        let room = self
+            .sim
+            .as_ref()
+            .map_or(self.doc.size, |s| s.world().size());
         let t = ViewTransform::fit(response.rect, room, 6.0);
         self.view = t;
         let room_rect = egui::Rect::from_two_pos(
@@ -1394,7 +1400,7 @@ impl SinarApp {
         }
         let outline = Stroke::new(1.0, Color32::from_gray(40));
         if let Some(sim) = &self.sim {
-            for o in sim.world.objects() {
+            for o in sim.world().objects() {
                 let fill = view::hue_colour(o.hue());
                 if o.is_present() {
                     view::paint_shape(&painter, &t, o.shape(), fill, outline);
@@ -1408,11 +1414,11 @@ impl SinarApp {
                     );
                 }
             }
-            let params = sim.world.robot_params();
-            for (i, rs) in sim.world.robots().iter().enumerate() {
+            let params = sim.world().robot_params();
+            for (i, rs) in sim.world().robots().iter().enumerate() {
                 if self.show_rays && i == self.selected_robot {
-                    let frame = &sim.world.frames()[i];
-                    for (k, a) in sim.world.sensor_angles_deg().iter().enumerate() {
+                    let frame = &sim.world().frames()[i];
+                    for (k, a) in sim.world().sensor_angles_deg().iter().enumerate() {
                         let d = frame.distances.get(k).copied().unwrap_or(1.0);
                         let len = rs.radius + d * params.range;
                         let dir = Vec2::from_angle_deg(rs.pose.heading_deg + a);
@@ -1439,7 +1445,7 @@ impl SinarApp {
                     rs.radius,
                     i == self.selected_robot,
                 );
-                if let Some(link) = sim.robots.get(i).and_then(|r| r.brain.remote()) {
+                if let Some(link) = sim.brain(i).and_then(Brain::remote) {
                     view::paint_remote_label(
                         &painter,
                         &t,
@@ -1488,7 +1494,7 @@ impl SinarApp {
     fn robot_radius(&self) -> f64 {
         self.sim
             .as_ref()
-            .map_or(3.0, |s| s.world.robot_params().radius)
+            .map_or(3.0, |s| s.world().robot_params().radius)
             .max(if self.sim.is_none() {
                 self.doc_robot_radius()
             } else {
@@ -1849,7 +1855,7 @@ impl SinarApp {
         let Some(sim) = &mut self.sim else { return };
         if response.drag_started() {
             let robot = sim
-                .world
+                .world()
                 .robots()
                 .iter()
                 .position(|r| (r.pose.position() - press).length() <= r.radius + 0.5);
@@ -1859,10 +1865,10 @@ impl SinarApp {
                     sel: Selection::Start(i),
                     press,
                     origin_shape: None,
-                    origin_pose: Some(sim.world.robots()[i].pose),
+                    origin_pose: Some(sim.world().robots()[i].pose),
                 })
             } else {
-                sim.world
+                sim.world()
                     .objects()
                     .iter()
                     .rposition(|o| o.is_present() && o.shape().contains(press))
@@ -1885,7 +1891,7 @@ impl SinarApp {
             let res = match *sel {
                 Selection::Object(i) => {
                     let d = p - *press;
-                    let r = sim.world.move_object(i, d.x, d.y);
+                    let r = sim.world_mut().move_object(i, d.x, d.y);
                     if r.is_ok() {
                         *press = p;
                     }
@@ -1894,10 +1900,9 @@ impl SinarApp {
                 Selection::Start(i) => {
                     let o = origin_pose.unwrap_or_default();
                     let q = o.position() + (p - *press);
-                    sim.world.set_robot_pose(
-                        i,
-                        Pose::new(q.x, q.y, sim.world.robots()[i].pose.heading_deg),
-                    )
+                    let heading = sim.world().robots()[i].pose.heading_deg;
+                    sim.world_mut()
+                        .set_robot_pose(i, Pose::new(q.x, q.y, heading))
                 }
             };
             if let Err(e) = res {
@@ -1909,7 +1914,7 @@ impl SinarApp {
         }
         if response.clicked()
             && let Some(i) = sim
-                .world
+                .world()
                 .robots()
                 .iter()
                 .position(|r| (r.pose.position() - p).length() <= r.radius + 0.5)

@@ -85,10 +85,12 @@ fn remote_panel(app: &mut SinarApp, ui: &mut egui::Ui, i: usize) {
     };
     ui.colored_label(colour, format!("Status: {status}"));
     let connected = link.is_connected();
-    if let Some(r) = app.sim.as_ref().and_then(|s| s.robots.get(i)) {
+    if let Some(sim) = &app.sim
+        && let Some(r) = sim.robots.get(i)
+    {
         ui.label(format!(
             "Frames answered {}, collisions {}, attractive contacts {}, captures {}, monotonies {}; last turn {:.2}°",
-            r.brain.remote().map_or(0, |l| l.frames),
+            sim.brain(i).and_then(Brain::remote).map_or(0, |l| l.frames),
             r.collisions + r.rear_contacts,
             r.attractive,
             r.captures,
@@ -108,8 +110,8 @@ fn remote_panel(app: &mut SinarApp, ui: &mut egui::Ui, i: usize) {
             && let Some(l) = app
                 .sim
                 .as_mut()
-                .and_then(|s| s.robots.get_mut(i))
-                .and_then(|r| r.brain.remote_mut())
+                .and_then(|s| s.brain_mut(i))
+                .and_then(Brain::remote_mut)
         {
             l.ask_counters();
         }
@@ -177,11 +179,7 @@ pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
     });
     let i = app.selected_robot.min(n - 1);
     let running = app.sim.is_some();
-    let brain_label = app
-        .sim
-        .as_ref()
-        .and_then(|s| s.robots.get(i))
-        .map(|r| r.brain.label());
+    let brain_label = app.sim.as_ref().and_then(|s| s.brain(i)).map(Brain::label);
     if let Some(l) = &brain_label {
         ui.label(format!("Driven by {l}"));
     }
@@ -192,8 +190,8 @@ pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
     let external = app
         .sim
         .as_ref()
-        .and_then(|s| s.robots.get(i))
-        .is_some_and(|r| matches!(r.brain, Brain::External { .. }));
+        .and_then(|s| s.brain(i))
+        .is_some_and(|b| matches!(b, Brain::External { .. }));
     if external {
         ui.label("An external controller: no parameters or neural views here.");
         return;
@@ -204,8 +202,8 @@ pub fn controller_panel(app: &mut SinarApp, ui: &mut egui::Ui) {
     let live: Option<&mut Conar> = app
         .sim
         .as_mut()
-        .and_then(|s| s.robots.get_mut(i))
-        .and_then(|r| r.brain.conar_mut());
+        .and_then(|s| s.brain_mut(i))
+        .and_then(Brain::conar_mut);
     let cfg = &mut app.configs[i];
     controller_config(ui, cfg, live, running);
 }
@@ -449,11 +447,15 @@ fn grey(output: f64) -> Color32 {
 /// Figs. B.5-B.7: PI grid, AR/RR/actuator neurons, winners over time.
 pub fn neural_views(app: &mut SinarApp, ui: &mut egui::Ui) {
     let i = app.selected_robot;
-    let Some(robot) = app.sim.as_ref().and_then(|s| s.robots.get(i)) else {
+    let Some(sim) = app.sim.as_ref() else {
         ui.label("Start or step the simulation to see the networks.");
         return;
     };
-    let Some(c) = robot.brain.conar() else {
+    let (Some(robot), Some(brain)) = (sim.robots.get(i), sim.brain(i)) else {
+        ui.label("Start or step the simulation to see the networks.");
+        return;
+    };
+    let Some(c) = brain.conar() else {
         ui.label("An external controller: no neural views.");
         return;
     };
@@ -616,7 +618,7 @@ pub fn plots(app: &mut SinarApp, ui: &mut egui::Ui) {
     let Some(robot) = sim.robots.get(i) else {
         return;
     };
-    let frame = sim.world.frames().get(i);
+    let frame = sim.world().frames().get(i);
     let h = PLOT_HEIGHT;
     let w = (ui.available_width() / 3.0 - 8.0).max(100.0);
     let it = sim.iteration() as f64;

@@ -5,23 +5,30 @@
 //! thread of its own with `sinar_net`'s [`Handshake`] (the same code as `sinar serve`), so a
 //! silent peer holds nothing up. The UI thread polls it once per frame: it picks the robot, sends
 //! the welcome (one small write) and installs the resulting [`RemoteLink`] as that robot's
-//! [`crate::sim::Brain::Remote`]. From then on every iteration sends the robot's frame and waits
-//! for the command (lockstep), within [`STEP_TIMEOUT`]. A controller that disconnects or times
-//! out leaves its robot stopped; the app goes on and says so.
+//! [`crate::sim::Brain::Remote`].
+//!
+//! The lockstep exchange itself never runs on the UI thread: each link hands its connection to
+//! an exchange thread of its own, which sends the robot's frame and waits for the command
+//! (within [`STEP_TIMEOUT`]). The live run asks every remote robot for its command, goes on
+//! drawing frames while they think, and makes the iteration once all have answered (see
+//! [`crate::sim::Sim::advance`]); a stalled controller stalls the world, never the view. A
+//! controller that disconnects or times out leaves its robot stopped; the app goes on and says
+//! so.
 
-use sinar_net::server::{DisconnectPolicy, Fault, Handshake, RemoteController, ServerConfig};
+use sinar_net::server::{
+    DisconnectPolicy, Fault, FaultKind, Handshake, RemoteController, STOP_COMMAND, ServerConfig,
+};
 use sinar_net::{Counters, Encoding, Logger};
 use sinar_proto::{Command, Controller, SensorFrame};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-/// How long a remote controller may take to answer a frame before its robot is stopped. The
-/// world steps on the UI thread, so this is also the longest a stalled controller can freeze
-/// the view.
+/// How long a remote controller may take to answer a frame before its robot is stopped; the
+/// world waits that long for it (the view does not).
 pub const STEP_TIMEOUT: Duration = Duration::from_secs(2);
 
 /// What the listener hands the UI thread.
@@ -123,6 +130,12 @@ impl Listener {
         self.incoming.try_iter().collect()
     }
 
+    /// The link of a welcomed controller: it wakes the UI whenever the controller answers.
+    pub fn link(&self, controller: RemoteController, sensors: usize) -> RemoteLink {
+        let waker = Arc::clone(&self.waker);
+        RemoteLink::with_waker(controller, sensors, Box::new(move || wake(&waker)))
+    }
+
     /// Refuses a connection (on a thread of its own: closing lingers up to 200 ms).
     pub fn refuse(&self, handshake: Box<Handshake>, reason: String) {
         let config = self.config.clone();
@@ -178,46 +191,101 @@ fn accept_loop(
     }
 }
 
-/// A robot's remote controller, as the live run drives it: a [`Controller`] whose `step` is a
-/// lockstep exchange over TCP, with what the views show about it.
+/// What the live run asks of a remote controller's exchange thread.
+enum Request {
+    /// Answer this frame.
+    Step(SensorFrame),
+    /// Send your counters.
+    Report,
+}
+
+/// What the exchange thread brings back, in the order asked.
+enum Reply {
+    /// The command for the frame sent, and the fault it ended on, if it failed.
+    Command {
+        command: Command,
+        fault: Option<Fault>,
+    },
+    Counters(Result<Counters, String>),
+}
+
+/// A robot's remote controller, as the live run drives it: the connection lives on an exchange
+/// thread, and the link sends it frames and collects its commands without waiting on the
+/// network ([`RemoteLink::ask`], [`RemoteLink::wait_answer`]). As a [`Controller`] it answers a
+/// frame the way the lockstep needs, waiting for the command if it is not back yet.
 pub struct RemoteLink {
-    controller: RemoteController,
+    robot: usize,
+    client: String,
+    peer: SocketAddr,
+    encoding: Encoding,
     /// Rays per frame the welcome announced.
     pub sensors: usize,
     /// Frames answered.
     pub frames: u64,
+    fault: Option<Fault>,
     fault_reported: bool,
     /// The last answer to *Ask for counters*.
     pub counters: Option<Result<Counters, String>>,
+    requests: Sender<Request>,
+    replies: Receiver<Reply>,
+    /// The iteration of the frame sent whose command is not back yet.
+    asked: Option<u64>,
+    /// The command for the frame sent, back and not yet used.
+    answer: Option<Command>,
 }
 
 impl RemoteLink {
     pub fn new(controller: RemoteController, sensors: usize) -> Self {
-        Self {
-            controller,
+        Self::with_waker(controller, sensors, Box::new(|| {}))
+    }
+
+    /// `wake` runs on the exchange thread after every answer (to repaint an idle UI).
+    fn with_waker(
+        controller: RemoteController,
+        sensors: usize,
+        wake: Box<dyn Fn() + Send>,
+    ) -> Self {
+        let (requests, inbox) = mpsc::channel();
+        let (outbox, replies) = mpsc::channel();
+        let link = Self {
+            robot: controller.robot(),
+            client: controller.client().to_string(),
+            peer: controller.peer(),
+            encoding: controller.encoding(),
             sensors,
             frames: 0,
+            fault: controller.fault().cloned(),
             fault_reported: false,
             counters: None,
-        }
+            requests,
+            replies,
+            asked: None,
+            answer: None,
+        };
+        let spawned = std::thread::Builder::new()
+            .name(format!("sinar-gui robot {}", link.robot))
+            .spawn(move || exchange(controller, inbox, outbox, wake));
+        // Without its thread the link has nobody to talk to: the first wait reports it.
+        drop(spawned);
+        link
     }
 
     /// The name the client gave in its hello.
     pub fn client(&self) -> &str {
-        self.controller.client()
+        &self.client
     }
 
     pub fn peer(&self) -> SocketAddr {
-        self.controller.peer()
+        self.peer
     }
 
     pub fn encoding(&self) -> Encoding {
-        self.controller.encoding()
+        self.encoding
     }
 
     /// Why the controller is gone (disconnected, timed out), if it is.
     pub fn fault(&self) -> Option<&Fault> {
-        self.controller.fault()
+        self.fault.as_ref()
     }
 
     pub fn is_connected(&self) -> bool {
@@ -245,26 +313,123 @@ impl RemoteLink {
         }
     }
 
-    /// Asks the controller for its counters (answered between two frames, within 5 s).
+    /// Asks the controller for its counters; they arrive between two frames (within 5 s) in
+    /// [`RemoteLink::counters`].
     pub fn ask_counters(&mut self) {
-        self.counters = Some(self.controller.report().map_err(|e| e.to_string()));
+        if self.requests.send(Request::Report).is_err() {
+            self.counters = Some(Err("the connection is closed".into()));
+        }
+    }
+
+    /// Sends `frame` to the controller unless a frame is already out or answered (or the
+    /// controller is gone): once per iteration, whoever asks first.
+    pub fn ask(&mut self, frame: &SensorFrame) {
+        if self.asked.is_some() || self.answer.is_some() || self.fault.is_some() {
+            return;
+        }
+        self.asked = Some(frame.iteration);
+        if self.requests.send(Request::Step(frame.clone())).is_err() {
+            self.lose_thread();
+        }
+    }
+
+    /// Whether the command for the frame sent is back (or the controller is gone), waiting for
+    /// it until `deadline` at most.
+    pub fn wait_answer(&mut self, deadline: Instant) -> bool {
+        while self.asked.is_some() {
+            let wait = deadline.saturating_duration_since(Instant::now());
+            match self.replies.recv_timeout(wait) {
+                Ok(reply) => self.take(reply),
+                Err(RecvTimeoutError::Timeout) => return false,
+                Err(RecvTimeoutError::Disconnected) => self.lose_thread(),
+            }
+        }
+        true
+    }
+
+    /// Takes what arrived without waiting (counters, a command).
+    pub fn poll(&mut self) {
+        loop {
+            match self.replies.try_recv() {
+                Ok(reply) => self.take(reply),
+                Err(TryRecvError::Empty) => return,
+                Err(TryRecvError::Disconnected) => {
+                    if self.asked.is_some() {
+                        self.lose_thread();
+                    }
+                    return;
+                }
+            }
+        }
+    }
+
+    fn take(&mut self, reply: Reply) {
+        match reply {
+            Reply::Command { command, fault } => {
+                self.asked = None;
+                match fault {
+                    None => {
+                        self.frames += 1;
+                        self.answer = Some(command);
+                    }
+                    Some(f) => self.fault = Some(f),
+                }
+            }
+            Reply::Counters(counters) => self.counters = Some(counters),
+        }
+    }
+
+    /// The exchange thread is gone (it could not start, or it panicked) with a frame out.
+    fn lose_thread(&mut self) {
+        let frame_iteration = self.asked.take().unwrap_or_default();
+        if self.fault.is_none() {
+            self.fault = Some(Fault {
+                robot: self.robot,
+                iteration: frame_iteration + 1,
+                kind: FaultKind::Disconnected,
+                message: "the connection's thread ended".into(),
+            });
+        }
     }
 }
 
 impl Controller for RemoteLink {
+    /// The command for `frame`: the one [`RemoteLink::ask`] fetched, or, when nobody asked
+    /// ahead, a lockstep exchange on the spot (bounded by the step timeout). A robot whose
+    /// controller is gone stands still.
     fn step(&mut self, frame: &SensorFrame) -> Command {
-        let command = self.controller.step(frame);
-        if self.controller.fault().is_none() {
-            self.frames += 1;
+        self.ask(frame);
+        while self.asked.is_some() {
+            match self.replies.recv() {
+                Ok(reply) => self.take(reply),
+                Err(_) => self.lose_thread(),
+            }
         }
-        command
+        self.answer.take().unwrap_or(STOP_COMMAND)
     }
 }
 
-impl Drop for RemoteLink {
-    fn drop(&mut self) {
-        // A clean end for a controller still connected: `Client::run` returns with the reason.
-        self.controller
-            .shutdown("the desktop app released this robot");
+/// The exchange thread of one remote controller: answers the live run's requests in order
+/// until the link is dropped, then ends the session with a shutdown (a clean end for a
+/// controller still connected: `Client::run` returns with the reason).
+fn exchange(
+    mut controller: RemoteController,
+    requests: Receiver<Request>,
+    replies: Sender<Reply>,
+    wake: Box<dyn Fn() + Send>,
+) {
+    for request in requests.iter() {
+        let reply = match request {
+            Request::Step(frame) => Reply::Command {
+                command: controller.step(&frame),
+                fault: controller.fault().cloned(),
+            },
+            Request::Report => Reply::Counters(controller.report().map_err(|e| e.to_string())),
+        };
+        if replies.send(reply).is_err() {
+            break;
+        }
+        wake();
     }
+    controller.shutdown("the desktop app released this robot");
 }

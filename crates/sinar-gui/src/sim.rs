@@ -1,16 +1,22 @@
-//! The live simulation: a [`World`] and one driver per robot, stepped on the UI thread within a
-//! time budget per frame, with the counters, trails and histories the views draw.
+//! The live simulation: a lab [`Session`] of the world and one driver per robot, stepped on the
+//! UI thread within a time budget per frame, with the counters, trails and histories the views
+//! draw.
 //!
 //! Robots are driven through [`Brain`]: a local CONAR controller (with its neural views and
 //! parameter panel), a remote controller over TCP ([`crate::remote::RemoteLink`]), or any other
-//! [`Controller`] behind a `Box<dyn Controller>`.
+//! [`Controller`] behind a `Box<dyn Controller>`. Remote controllers answer on threads of their
+//! own: an iteration is made once every one of them has answered, and a frame in between waits
+//! for them only within its stepping budget.
 
 use crate::remote::RemoteLink;
 use conar::Conar;
 use egui_plot::PlotPoint;
-use sinar_proto::{Command, Controller};
-use sinar_world::{Environment, EventKind, Pose, World};
+use sinar_lab::metrics::EventKind;
+use sinar_lab::session::Session;
+use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
+use sinar_world::{Environment, Pose, World};
 use std::collections::VecDeque;
+use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
 /// Who drives a robot.
@@ -78,13 +84,68 @@ impl Brain {
     }
 }
 
-impl Controller for Brain {
-    fn step(&mut self, frame: &sinar_proto::SensorFrame) -> Command {
-        match self {
-            Brain::Conar(c) => c.step(frame),
-            Brain::Remote(r) => r.step(frame),
-            Brain::External { controller, .. } => controller.step(frame),
+/// A robot's driver: the brain that drives it now, and the local controller set aside while a
+/// remote one does.
+pub struct Driver {
+    pub brain: Brain,
+    pub local: Option<Box<Conar>>,
+    /// The velocity adjustment that replaces the brain's in its next command: it brings the
+    /// robot back to the start speed after a new driver took over (a robot whose remote
+    /// controller went away was stopped).
+    restart: Option<f64>,
+}
+
+impl Driver {
+    pub fn new(brain: Brain) -> Self {
+        Self {
+            brain,
+            local: None,
+            restart: None,
         }
+    }
+}
+
+/// Every robot's driver, by robot: the live session's controller group.
+#[derive(Default)]
+pub struct Drivers(pub Vec<Driver>);
+
+impl Drivers {
+    /// Sends every remote controller the frame it is to answer next (once per iteration), then
+    /// waits for their commands until `deadline` at most. Whether all are back (or gone).
+    fn fetch_remote_answers(&mut self, frames: &[SensorFrame], deadline: Instant) -> bool {
+        for (driver, frame) in self.0.iter_mut().zip(frames) {
+            if let Brain::Remote(link) = &mut driver.brain {
+                link.ask(frame);
+            }
+        }
+        let mut all = true;
+        for driver in &mut self.0 {
+            if let Brain::Remote(link) = &mut driver.brain {
+                all &= link.wait_answer(deadline);
+            }
+        }
+        all
+    }
+}
+
+impl ControllerGroup for Drivers {
+    fn robots(&self) -> usize {
+        self.0.len()
+    }
+
+    fn answer_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]) -> ControlFlow<()> {
+        for ((driver, frame), command) in self.0.iter_mut().zip(frames).zip(commands) {
+            let mut c = match &mut driver.brain {
+                Brain::Conar(c) => c.step(frame),
+                Brain::Remote(r) => r.step(frame),
+                Brain::External { controller, .. } => controller.step(frame),
+            };
+            if let Some(delta) = driver.restart.take() {
+                c.velocity_delta = delta;
+            }
+            *command = c;
+        }
+        ControlFlow::Continue(())
     }
 }
 
@@ -104,9 +165,6 @@ const MARK_CAP: usize = 20_000;
 
 /// One robot of the live run, with its counters and histories.
 pub struct RobotRun {
-    pub brain: Brain,
-    /// The local controller set aside while a remote one drives the robot.
-    pub local: Option<Box<Conar>>,
     pub collisions: u64,
     pub rear_contacts: u64,
     pub attractive: u64,
@@ -131,11 +189,9 @@ pub struct RobotRun {
     pub last_command: Command,
 }
 
-impl RobotRun {
-    pub fn new(brain: Brain) -> Self {
+impl Default for RobotRun {
+    fn default() -> Self {
         Self {
-            brain,
-            local: None,
             collisions: 0,
             rear_contacts: 0,
             attractive: 0,
@@ -152,6 +208,85 @@ impl RobotRun {
             winners: VecDeque::new(),
             last_command: Command::default(),
         }
+    }
+}
+
+impl RobotRun {
+    /// Counts one of the session's events and marks contacts on the world.
+    fn count(&mut self, kind: EventKind, iteration: f64, position: [f32; 2]) {
+        match kind {
+            EventKind::Repulsive | EventKind::Rear => {
+                if kind == EventKind::Rear {
+                    self.rear_contacts += 1;
+                } else {
+                    self.collisions += 1;
+                }
+                self.evolution_repulsive.push(PlotPoint::new(
+                    iteration,
+                    (self.collisions + self.rear_contacts) as f64,
+                ));
+                self.push_mark(Mark {
+                    position,
+                    repulsive: true,
+                });
+            }
+            EventKind::Attractive => {
+                self.attractive += 1;
+                self.evolution_attractive
+                    .push(PlotPoint::new(iteration, self.attractive as f64));
+                self.push_mark(Mark {
+                    position,
+                    repulsive: false,
+                });
+            }
+            EventKind::Capture => self.captures += 1,
+            EventKind::Monotony => {
+                self.monotonies += 1;
+                self.monotony_iterations.push(iteration);
+            }
+        }
+    }
+
+    fn push_mark(&mut self, m: Mark) {
+        if self.marks.len() >= MARK_CAP {
+            self.marks.pop_front();
+        }
+        self.marks.push_back(m);
+        self.marks_pushed += 1;
+    }
+
+    /// Extends the trail to `p` when it is far enough from the last point.
+    fn follow(&mut self, p: [f32; 2]) {
+        let far = self
+            .trail
+            .last()
+            .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) >= TRAIL_STEP);
+        if !far {
+            return;
+        }
+        if self.trail.len() >= TRAIL_CAP {
+            // Keep the whole path at half the resolution.
+            let mut k = 0;
+            self.trail.retain(|_| {
+                k += 1;
+                k % 2 == 0
+            });
+            self.trail_halvings += 1;
+        }
+        self.trail.push(p);
+    }
+
+    /// Keeps the controller's PI winner outputs of this iteration.
+    fn remember_winners(&mut self, c: &Conar) {
+        // Once the history is full, the oldest row is reused: no allocation per step.
+        let mut row = if self.winners.len() >= WINNER_HISTORY {
+            self.winners.pop_front().unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        row.clear();
+        row.extend_from_slice(c.proximity().outputs());
+        self.winners.push_back(row);
     }
 }
 
@@ -185,7 +320,7 @@ static NEXT_SIM_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64:
 
 /// The live run.
 pub struct Sim {
-    pub world: World,
+    session: Session<Drivers>,
     pub robots: Vec<RobotRun>,
     pub state: RunState,
     pub speed: Speed,
@@ -197,14 +332,11 @@ pub struct Sim {
     pub last_advance: Duration,
     id: u64,
     pending: f64,
-    commands: Vec<Command>,
     /// Iterations made in the last frame (for the status line).
     pub last_batch: u64,
-    /// Offset added to world iterations (script phases count on).
-    pub iteration_offset: u64,
-    /// Robots whose next command brings their speed back to the start speed (a new controller
-    /// took over a robot a departed remote controller had stopped).
-    restart: Vec<bool>,
+    /// An iteration asked for by [`Sim::step_once`] while remote controllers were still
+    /// thinking: the next frames make it.
+    step_requested: bool,
 }
 
 impl Sim {
@@ -215,12 +347,18 @@ impl Sim {
         brains: Vec<Brain>,
         seed: u64,
     ) -> Result<Self, String> {
-        let mut world = World::new(env, poses, seed).map_err(|e| e.to_string())?;
-        world.observe();
-        let n = brains.len();
-        Ok(Self {
-            world,
-            robots: brains.into_iter().map(RobotRun::new).collect(),
+        let drivers = Drivers(brains.into_iter().map(Driver::new).collect());
+        let session = Session::new(env, poses, drivers, seed).map_err(|e| e.to_string())?;
+        Ok(Self::from_session(session))
+    }
+
+    /// The live run of `session` (which keeps no event log: the views keep their own, bounded,
+    /// histories).
+    pub fn from_session(session: Session<Drivers>) -> Self {
+        let n = session.robot_ids().len();
+        Self {
+            session: session.without_log(),
+            robots: (0..n).map(|_| RobotRun::default()).collect(),
             state: RunState::Ready,
             speed: Speed::Max,
             limit: None,
@@ -228,34 +366,63 @@ impl Sim {
             last_advance: Duration::ZERO,
             id: NEXT_SIM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             pending: 0.0,
-            commands: vec![Command::default(); n],
             last_batch: 0,
-            iteration_offset: 0,
-            restart: vec![false; n],
-        })
+            step_requested: false,
+        }
     }
 
-    /// Swaps in a new world (the next phase of a script), keeping the controllers and the
-    /// counters; `brains` are added for robots the old world did not have.
-    pub fn replace_world(&mut self, mut world: World, brains: Vec<Brain>, offset: u64) {
-        world.observe();
-        for b in brains {
-            self.robots.push(RobotRun::new(b));
-        }
-        self.robots.truncate(world.robots().len());
+    /// Swaps in the session of the next phase of a script, keeping the counters of the robots
+    /// that stay (the trails and marks start anew).
+    pub fn replace_session(&mut self, session: Session<Drivers>) {
+        let n = session.robot_ids().len();
+        self.robots.resize_with(n, RobotRun::default);
         for r in &mut self.robots {
             r.trail.clear();
             r.trail_generation += 1;
             r.marks.clear();
         }
-        self.commands = vec![Command::default(); self.robots.len()];
-        self.restart = vec![false; self.robots.len()];
-        self.world = world;
-        self.iteration_offset = offset;
+        self.session = session.without_log();
+        self.step_requested = false;
+    }
+
+    /// The drivers, taken out of the session (which is left without any): to build the next
+    /// phase's session with them, or to keep the remote ones when the run ends.
+    pub fn take_drivers(&mut self) -> Drivers {
+        std::mem::take(self.session.controllers_mut())
+    }
+
+    pub fn session(&self) -> &Session<Drivers> {
+        &self.session
+    }
+
+    pub fn world(&self) -> &World {
+        self.session.world()
+    }
+
+    /// The world, to move its objects and robots by hand.
+    pub fn world_mut(&mut self) -> &mut World {
+        self.session.world_mut()
+    }
+
+    pub fn drivers(&self) -> &[Driver] {
+        &self.session.controllers().0
+    }
+
+    pub fn drivers_mut(&mut self) -> &mut [Driver] {
+        &mut self.session.controllers_mut().0
+    }
+
+    /// Who drives robot `i`.
+    pub fn brain(&self, i: usize) -> Option<&Brain> {
+        self.drivers().get(i).map(|d| &d.brain)
+    }
+
+    pub fn brain_mut(&mut self, i: usize) -> Option<&mut Brain> {
+        self.drivers_mut().get_mut(i).map(|d| &mut d.brain)
     }
 
     pub fn iteration(&self) -> u64 {
-        self.iteration_offset + self.world.iteration()
+        self.session.iteration()
     }
 
     /// Unique per simulation built in this process (caches key on it).
@@ -295,142 +462,127 @@ impl Sim {
 
     pub fn finish(&mut self) {
         self.state = RunState::Finished;
+        self.step_requested = false;
     }
 
     /// Hands robot `slot` to a new driver: its next command also brings its speed back to the
     /// start speed (a robot whose remote controller went away was stopped).
     pub fn restart_robot(&mut self, slot: usize) {
-        let departed = self
-            .robots
-            .get(slot)
-            .and_then(|r| r.brain.remote())
-            .is_some_and(|r| !r.is_connected());
-        if let Some(r) = self.restart.get_mut(slot) {
-            *r = !departed;
+        let world = self.session.world();
+        let Some(robot) = world.robots().get(slot) else {
+            return;
+        };
+        let delta = world.robot_params().speed - robot.speed;
+        if let Some(driver) = self.drivers_mut().get_mut(slot) {
+            let departed = driver.brain.remote().is_some_and(|r| !r.is_connected());
+            driver.restart = (!departed).then_some(delta);
         }
     }
 
     /// Swaps the drivers (brain and set-aside local controller) of two robots; their bodies and
     /// counters stay where they are.
     pub fn swap_drivers(&mut self, a: usize, b: usize) {
-        if a == b || a >= self.robots.len() || b >= self.robots.len() {
+        let drivers = self.drivers_mut();
+        if a == b || a >= drivers.len() || b >= drivers.len() {
             return;
         }
         let (lo, hi) = (a.min(b), a.max(b));
-        let (left, right) = self.robots.split_at_mut(hi);
+        let (left, right) = drivers.split_at_mut(hi);
         std::mem::swap(&mut left[lo].brain, &mut right[0].brain);
         std::mem::swap(&mut left[lo].local, &mut right[0].local);
         self.restart_robot(a);
         self.restart_robot(b);
     }
 
-    /// One iteration: every controller answers its frame, then the world steps.
-    pub fn step_once(&mut self) {
-        if self.state == RunState::Finished {
-            return;
-        }
-        let start_speed = self.world.robot_params().speed;
-        for (slot, robot) in self.robots.iter_mut().enumerate() {
-            let mut c = robot.brain.step(&self.world.frames()[slot]);
-            if std::mem::take(&mut self.restart[slot]) {
-                c.velocity_delta = start_speed - self.world.robots()[slot].speed;
+    /// Whether every remote controller has answered the current frames, waiting for them
+    /// until `deadline` at most (it asks those not asked yet).
+    fn remote_answers_ready(&mut self, deadline: Instant) -> bool {
+        let (drivers, world) = self.session.controllers_and_world();
+        drivers.fetch_remote_answers(world.frames(), deadline)
+    }
+
+    /// Takes what remote controllers sent since the last frame (counters, commands, faults)
+    /// without waiting.
+    pub fn poll_remotes(&mut self) {
+        for driver in self.drivers_mut() {
+            if let Brain::Remote(link) = &mut driver.brain {
+                link.poll();
             }
-            self.commands[slot] = c;
-            robot.last_command = c;
-        }
-        self.world.step(&self.commands);
-        let it = self.iteration() as f64;
-        for e in self.world.events() {
-            let Some(r) = self.robots.get_mut(e.robot) else {
-                continue;
-            };
-            let pos = [e.position.0 as f32, e.position.1 as f32];
-            match e.kind {
-                EventKind::RepulsiveContact { sensor } => {
-                    if sensor.is_some() {
-                        r.collisions += 1;
-                    } else {
-                        r.rear_contacts += 1;
-                    }
-                    r.evolution_repulsive
-                        .push(PlotPoint::new(it, (r.collisions + r.rear_contacts) as f64));
-                    push_mark(
-                        r,
-                        Mark {
-                            position: pos,
-                            repulsive: true,
-                        },
-                    );
-                }
-                EventKind::AttractiveContact { .. } => {
-                    r.attractive += 1;
-                    r.evolution_attractive
-                        .push(PlotPoint::new(it, r.attractive as f64));
-                    push_mark(
-                        r,
-                        Mark {
-                            position: pos,
-                            repulsive: false,
-                        },
-                    );
-                }
-                EventKind::Capture => r.captures += 1,
-            }
-        }
-        for (slot, r) in self.robots.iter_mut().enumerate() {
-            if self.commands[slot].monotony {
-                r.monotonies += 1;
-                r.monotony_iterations.push(it);
-            }
-            let pose = self.world.robots()[slot].pose;
-            let p = [pose.x as f32, pose.y as f32];
-            let far = r
-                .trail
-                .last()
-                .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) >= TRAIL_STEP);
-            if far {
-                if r.trail.len() >= TRAIL_CAP {
-                    // Keep the whole path at half the resolution.
-                    let mut k = 0;
-                    r.trail.retain(|_| {
-                        k += 1;
-                        k % 2 == 0
-                    });
-                    r.trail_halvings += 1;
-                }
-                r.trail.push(p);
-            }
-            if let Some(c) = r.brain.conar() {
-                // Once the history is full, the oldest row is reused: no allocation per step.
-                let mut row = if r.winners.len() >= WINNER_HISTORY {
-                    r.winners.pop_front().unwrap_or_default()
-                } else {
-                    Vec::new()
-                };
-                row.clear();
-                row.extend_from_slice(c.proximity().outputs());
-                r.winners.push_back(row);
-            }
-        }
-        if self.limit.is_some_and(|l| self.iteration() >= l) {
-            self.state = RunState::Finished;
         }
     }
 
-    /// Runs the iterations due in a frame `dt` seconds long. Returns how many ran.
+    /// One iteration: every controller answers its frame, then the world steps. While a
+    /// remote controller has not answered yet, the iteration is asked for and left to the
+    /// next frames ([`Sim::advance`] makes it); returns whether it was made now.
+    pub fn step_once(&mut self) -> bool {
+        if self.state == RunState::Finished {
+            return false;
+        }
+        if !self.remote_answers_ready(Instant::now()) {
+            self.step_requested = true;
+            return false;
+        }
+        self.step_requested = false;
+        self.make_step();
+        true
+    }
+
+    /// The iteration, once every controller can answer at once.
+    fn make_step(&mut self) {
+        let events = self
+            .session
+            .step()
+            .expect("the live run's drivers never end a run");
+        for e in events {
+            if let Some(r) = self.robots.get_mut(e.robot) {
+                r.count(e.kind, e.iteration as f64, [e.x as f32, e.y as f32]);
+            }
+        }
+        let world = self.session.world();
+        let drivers = &self.session.controllers().0;
+        let commands = self.session.commands();
+        for (slot, r) in self.robots.iter_mut().enumerate() {
+            r.last_command = commands[slot];
+            let pose = world.robots()[slot].pose;
+            r.follow([pose.x as f32, pose.y as f32]);
+            if let Some(c) = drivers[slot].brain.conar() {
+                r.remember_winners(c);
+            }
+        }
+        if self.limit.is_some_and(|l| self.iteration() >= l) {
+            self.finish();
+        }
+    }
+
+    /// Runs the iterations due in a frame `dt` seconds long (and an iteration asked for while
+    /// paused). Returns how many ran. Waiting for remote controllers counts against the
+    /// budget: a stalled one holds up the world, not the frame.
     pub fn advance(&mut self, dt: f64) -> u64 {
         self.last_advance = Duration::ZERO;
+        let started = Instant::now();
+        let deadline = started + self.budget;
+        let mut n = 0;
+        if self.step_requested && self.state != RunState::Running {
+            if self.remote_answers_ready(deadline) {
+                self.step_once();
+                n += 1;
+            }
+            self.last_batch = n;
+            self.last_advance = started.elapsed();
+            return n;
+        }
         if self.state != RunState::Running {
             self.last_batch = 0;
             return 0;
         }
-        let started = Instant::now();
-        let mut n = 0;
         match self.speed {
             Speed::Max => {
-                while self.state == RunState::Running && started.elapsed() < self.budget {
+                'budget: while self.state == RunState::Running && Instant::now() < deadline {
                     for _ in 0..16 {
-                        self.step_once();
+                        if !self.remote_answers_ready(deadline) {
+                            break 'budget;
+                        }
+                        self.make_step();
                         n += 1;
                         if self.state != RunState::Running {
                             break;
@@ -442,25 +594,21 @@ impl Sim {
                 self.pending += rate * dt.clamp(0.0, 0.25);
                 while self.pending >= 1.0
                     && self.state == RunState::Running
-                    && started.elapsed() < self.budget
+                    && Instant::now() < deadline
                 {
+                    if !self.remote_answers_ready(deadline) {
+                        break;
+                    }
                     self.pending -= 1.0;
-                    self.step_once();
+                    self.make_step();
                     n += 1;
                 }
                 self.pending = self.pending.min(rate.max(1.0));
             }
         }
+        self.step_requested = false;
         self.last_batch = n;
         self.last_advance = started.elapsed();
         n
     }
-}
-
-fn push_mark(r: &mut RobotRun, m: Mark) {
-    if r.marks.len() >= MARK_CAP {
-        r.marks.pop_front();
-    }
-    r.marks.push_back(m);
-    r.marks_pushed += 1;
 }

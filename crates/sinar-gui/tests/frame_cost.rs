@@ -75,8 +75,8 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
     let repaints = h.state().layer.full_repaints;
     for _ in 0..20 {
         let sim = h.state_mut().sim.as_mut().unwrap();
-        let until = sim.world.iteration() + 10_000;
-        while sim.world.iteration() < until {
+        let until = sim.world().iteration() + 10_000;
+        while sim.world().iteration() < until {
             sim.step_once();
         }
         h.step();

@@ -225,7 +225,7 @@ fn disabling_rr_zeroes_its_outputs() {
     }
     assert!(h.state().iteration() > before);
     let sim = h.state().sim.as_ref().unwrap();
-    let c = sim.robots[0].brain.conar().unwrap();
+    let c = sim.brain(0).unwrap().conar().unwrap();
     assert!(!c.switches().repulsion);
     assert!(c.switches().proximity && c.switches().color && c.switches().attraction);
     assert!(c.repulsion().outputs().iter().all(|&o| o == 0.0));
@@ -254,7 +254,7 @@ fn parameters_change_while_running() {
         "{:?}",
         app.configs[0].message
     );
-    let c = app.sim.as_ref().unwrap().robots[0].brain.conar().unwrap();
+    let c = app.sim.as_ref().unwrap().brain(0).unwrap().conar().unwrap();
     assert_eq!(c.params().monotony.lambda_initial, 1234.0);
     assert!(app.iteration() > before, "still running");
     // A structural change is refused and the error shown.
@@ -273,13 +273,13 @@ fn objects_can_be_dragged_while_running() {
     h.step();
     click(&mut h, "Start");
     h.step();
-    let before = h.state().sim.as_ref().unwrap().world.objects()[0]
+    let before = h.state().sim.as_ref().unwrap().world().objects()[0]
         .shape()
         .centre();
     // The barrier at (100, 20) (8 × 40): drag it 10 units left.
     let (a, b) = (screen(&h, 100.0, 20.0), screen(&h, 90.0, 20.0));
     drag(&mut h, a, b);
-    let after = h.state().sim.as_ref().unwrap().world.objects()[0]
+    let after = h.state().sim.as_ref().unwrap().world().objects()[0]
         .shape()
         .centre();
     assert!(

@@ -6,6 +6,7 @@
 use conar::{Conar, ConarParams, Variant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use sinar_gui::remote::STEP_TIMEOUT;
 use sinar_gui::sim::RunState;
 use sinar_gui::{Options, SinarApp};
 use sinar_net::client::{Client, ClientConfig, Plain};
@@ -60,7 +61,7 @@ fn step_until(
 }
 
 fn position(app: &SinarApp, robot: usize) -> sinar_world::Vec2 {
-    app.sim.as_ref().unwrap().world.robots()[robot]
+    app.sim.as_ref().unwrap().world().robots()[robot]
         .pose
         .position()
 }
@@ -114,11 +115,14 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
     {
         let app = h.state();
         let sim = app.sim.as_ref().unwrap();
-        let link = sim.robots[0].brain.remote().expect("robot 0 is remote");
+        let link = sim.brain(0).unwrap().remote().expect("robot 0 is remote");
         assert!(link.is_connected(), "{}", link.status());
         assert_eq!(link.client(), CLIENT_NAME);
         assert!(sim.iteration() >= link.frames, "one frame per iteration");
-        assert!(sim.robots[1].brain.conar().is_some(), "robot 1 stays local");
+        assert!(
+            sim.brain(1).unwrap().conar().is_some(),
+            "robot 1 stays local"
+        );
         let moved = (position(app, 0) - start).length();
         assert!(moved > 5.0, "the remote robot moved {moved}");
         assert!((position(app, 1) - other_start).length() > 5.0);
@@ -170,7 +174,15 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
         h.step();
     }
     let app = h.state();
-    assert!(app.sim.as_ref().unwrap().robots[0].brain.conar().is_some());
+    assert!(
+        app.sim
+            .as_ref()
+            .unwrap()
+            .brain(0)
+            .unwrap()
+            .conar()
+            .is_some()
+    );
     assert!(
         (position(app, 0) - stopped).length() > 0.5,
         "driven locally, the robot moves again"
@@ -259,4 +271,74 @@ fn connections_beyond_the_robots_are_refused_and_reset_keeps_remotes() {
         assert_eq!(session.frames, 3);
         assert!(session.reason.contains("released"), "{}", session.reason);
     }
+}
+
+#[test]
+fn a_stalled_remote_controller_holds_up_the_world_but_never_a_frame() {
+    let mut h = harness(listening_diverse());
+    h.step();
+    let addr = h.state().remote_addr().expect("listening");
+    // A client that is welcomed and then never answers a frame.
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(Client::connect(addr, &client_config()));
+    });
+    step_until(&mut h, 60, "the silent controller connects", |app| {
+        app.remote_of(0).is_some()
+    });
+    let silent = rx
+        .recv_timeout(Duration::from_secs(60))
+        .expect("an answer")
+        .expect("welcomed");
+
+    h.get_by_label("Start").click();
+    let started = Instant::now();
+    let mut longest = Duration::ZERO;
+    let mut frames = 0;
+    while started.elapsed() < STEP_TIMEOUT / 2 {
+        let t = Instant::now();
+        h.step();
+        longest = longest.max(t.elapsed());
+        frames += 1;
+    }
+    assert!(
+        longest < STEP_TIMEOUT / 4,
+        "a frame took {longest:?} while the controller was silent"
+    );
+    assert!(
+        frames >= 3,
+        "only {frames} frames in {:?}",
+        STEP_TIMEOUT / 2
+    );
+    let app = h.state();
+    assert_eq!(app.sim.as_ref().unwrap().state, RunState::Running);
+    assert_eq!(app.iteration(), 0, "the world waits for every robot");
+    assert!(app.remote_of(0).is_some_and(|l| l.is_connected()));
+
+    // After the step timeout its robot stops and the others go on.
+    step_until(&mut h, 30, "the timeout is noticed", |app| {
+        app.remote_of(0).is_some_and(|l| !l.is_connected())
+    });
+    assert!(
+        h.state().status.starts_with(&format!(
+            "robot 0: remote controller `{CLIENT_NAME}` timeout at iteration 1"
+        )),
+        "{}",
+        h.state().status
+    );
+    let (it, stopped, other) = (
+        h.state().iteration(),
+        position(h.state(), 0),
+        position(h.state(), 1),
+    );
+    step_until(&mut h, 30, "the world goes on", |app| {
+        app.iteration() > it + 20
+    });
+    assert_eq!(
+        position(h.state(), 0),
+        stopped,
+        "the silent robot stands still"
+    );
+    assert!((position(h.state(), 1) - other).length() > 0.5);
+    drop(silent);
 }

@@ -1,18 +1,21 @@
-//! The lab: everything around a SINAR/CONAR run that needs neither the simulator nor the
-//! controller: experiment scripts, event logs and the thesis's metrics, statistics, summaries,
-//! atomic output files and the learning evolution graphic.
+//! The lab: SINAR/CONAR runs and everything around them: the [`session::Session`] every front
+//! end steps its worlds through, experiment scripts resolved into sessions ([`plan`]), the batch
+//! runner, event logs and the thesis's metrics, statistics, summaries, atomic output files and
+//! the learning evolution graphic.
 //!
-//! The runner (in the `sinar` binary, once world and controller exist) converts world events to
-//! [`metrics::RunEvent`]s and hands them here; everything downstream is plain data.
+//! A session turns what the world and the controllers report into [`metrics::RunEvent`]s;
+//! everything downstream of them is plain data.
 
 #![forbid(unsafe_code)]
 
 pub mod atomic;
 pub mod font;
 pub mod metrics;
+pub mod plan;
 pub mod plot;
 pub mod reproduce;
 pub mod runner;
 pub mod script;
+pub mod session;
 pub mod stats;
 pub mod summary;

@@ -10,15 +10,17 @@
 
 use crate::atomic::write_atomic;
 use crate::metrics::{EventKind, RunEvent, TrajectoryWriter, run_metrics, write_events_file};
+use crate::plan::{PlanError, ScriptPlan};
 use crate::plot::{LearningPlotOptions, write_learning_png};
 use crate::script::Script;
+use crate::session::{RunEnded, Session};
 use crate::summary::{ExperimentSummary, RunSummary};
-use conar::{Conar, ConarParams, Variant};
+use conar::Conar;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use sinar_proto::{Command, Controller};
+use sinar_proto::ControllerGroup;
 use sinar_render::{ContactMark, RenderOptions, Scene};
-use sinar_world::{Environment, EventKind as WorldEvent, Pose, World};
+use sinar_world::{Pose, World};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -52,22 +54,7 @@ pub struct ExperimentOutcome {
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error(transparent)]
-    Script(#[from] crate::script::ScriptError),
-    #[error("{path}: {message}")]
-    Environment { path: String, message: String },
-    #[error("{script}: phase `{phase}`: controller parameters: {message}")]
-    Params {
-        script: String,
-        phase: String,
-        message: String,
-    },
-    #[error("{script}: phase `{phase}`: start pose `{pose}` is not in {environment}")]
-    NoSuchPose {
-        script: String,
-        phase: String,
-        pose: String,
-        environment: String,
-    },
+    Plan(#[from] PlanError),
     #[error("run {run}: {message}")]
     Run { run: String, message: String },
     #[error("{path}: {source}")]
@@ -80,12 +67,15 @@ pub enum RunError {
     Interrupted,
 }
 
+impl From<crate::script::ScriptError> for RunError {
+    fn from(e: crate::script::ScriptError) -> Self {
+        RunError::Plan(e.into())
+    }
+}
+
 /// Everything a replicate needs, resolved and validated once before any run starts.
-struct Plan<'a> {
-    script: &'a Script,
-    environments: Vec<Environment>,
-    params: Vec<ConarParams>,
-    controllers: usize,
+struct Plan {
+    plan: ScriptPlan,
     dir: PathBuf,
     pictures: bool,
 }
@@ -108,7 +98,8 @@ pub fn run_experiment(
     let started = std::time::Instant::now();
     let plan = Plan::new(script, options)?;
     std::fs::create_dir_all(&plan.dir).map_err(io_error(&plan.dir))?;
-    let total = script.replicates as u64 * script.total_iterations() * plan.controllers as u64;
+    let controllers = plan.plan.controllers() as u64;
+    let total = script.replicates as u64 * script.total_iterations() * controllers;
     let bar = progress_bar(&script.name, total, options.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)
@@ -128,7 +119,7 @@ pub fn run_experiment(
                 if options.resume
                     && let Ok(done) = RunSummary::read(&summary_path)
                 {
-                    bar.inc(script.total_iterations() * plan.controllers as u64);
+                    bar.inc(script.total_iterations() * controllers);
                     return Ok((done, true));
                 }
                 plan.run_replicate(replicate, &bar).map(|s| (s, false))
@@ -169,64 +160,10 @@ fn progress_bar(name: &str, total: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// The controller variant a script names.
-pub fn variant_of(script: &Script) -> Variant {
-    script
-        .variant
-        .to_string()
-        .parse()
-        .expect("the script's variants are the controller's")
-}
-
-impl<'a> Plan<'a> {
-    fn new(script: &'a Script, options: &RunOptions) -> Result<Self, RunError> {
-        let mut environments = Vec::new();
-        let mut params = Vec::new();
-        let base = ConarParams::for_variant(variant_of(script));
-        let source = script.source.display().to_string();
-        for (index, phase) in script.phases.iter().enumerate() {
-            let path = script.resolve_environment(index, &options.environments_dir)?;
-            let env = Environment::load(&path).map_err(|e| RunError::Environment {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })?;
-            for pose in &phase.start_poses {
-                if env.start_pose(pose).is_none() {
-                    return Err(RunError::NoSuchPose {
-                        script: source.clone(),
-                        phase: phase.name.clone(),
-                        pose: pose.clone(),
-                        environment: path.display().to_string(),
-                    });
-                }
-            }
-            let p = base
-                .with_overrides(&script.controller_overrides(index), "", &source)
-                .map_err(|e| RunError::Params {
-                    script: source.clone(),
-                    phase: phase.name.clone(),
-                    message: e.to_string(),
-                })?;
-            if p.sensors != env.robot_params().rays {
-                return Err(RunError::Params {
-                    script: source.clone(),
-                    phase: phase.name.clone(),
-                    message: format!(
-                        "the controller reads {} sensors but the robots of {} have {} rays",
-                        p.sensors,
-                        path.display(),
-                        env.robot_params().rays
-                    ),
-                });
-            }
-            environments.push(env);
-            params.push(p);
-        }
+impl Plan {
+    fn new(script: &Script, options: &RunOptions) -> Result<Self, RunError> {
         Ok(Self {
-            script,
-            environments,
-            params,
-            controllers: script.controllers(),
+            plan: ScriptPlan::new(script, &options.environments_dir)?,
             dir: options.out_dir.join(&script.name),
             pictures: options.pictures,
         })
@@ -234,7 +171,9 @@ impl<'a> Plan<'a> {
 
     /// One replicate: all phases with the same controllers, then its files.
     fn run_replicate(&self, replicate: usize, bar: &ProgressBar) -> Result<RunSummary, RunError> {
-        let script = self.script;
+        let plan = &self.plan;
+        let script = plan.script();
+        let controllers = plan.controllers();
         let run = Script::run_name(replicate);
         let dir = self.dir.join(&run);
         std::fs::create_dir_all(&dir).map_err(io_error(&dir))?;
@@ -242,13 +181,8 @@ impl<'a> Plan<'a> {
             run: format!("{}/{run}", script.name),
             message,
         };
-        let mut brains = (0..self.controllers)
-            .map(|i| {
-                Conar::new(
-                    self.params[0].clone(),
-                    script.seed_for(replicate, &format!("controller/{i}")),
-                )
-            })
+        let mut brains = (0..controllers)
+            .map(|i| plan.new_controller(0, replicate, i))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| run_error(e.to_string()))?;
         let mut log =
@@ -257,51 +191,24 @@ impl<'a> Plan<'a> {
         for (index, phase) in script.phases.iter().enumerate() {
             for brain in &mut brains {
                 brain
-                    .set_params(self.params[index].clone())
+                    .set_params(plan.params(index).clone())
                     .map_err(|e| run_error(e.to_string()))?;
             }
-            let offset = spans[index].first - 1;
-            let env = &self.environments[index];
-            let groups: Vec<Vec<usize>> = if phase.robots == 1 {
-                (0..self.controllers).map(|i| vec![i]).collect()
-            } else {
-                vec![(0..self.controllers).collect()]
-            };
-            for group in groups {
-                let poses: Vec<Pose> = group
-                    .iter()
+            for group in plan.groups(index) {
+                let members: Vec<&mut Conar> = brains
+                    .iter_mut()
                     .enumerate()
-                    .map(|(slot, &robot)| {
-                        let name = script.start_pose(
-                            index,
-                            replicate,
-                            if phase.robots == 1 { robot } else { slot },
-                        );
-                        env.start_pose(name).expect("poses were checked")
-                    })
+                    .filter(|(i, _)| group.contains(i))
+                    .map(|(_, brain)| brain)
                     .collect();
-                let stream = format!("world/{}/{}", phase.name, group[0]);
-                let mut world = World::new(env, &poses, script.seed_for(replicate, &stream))
+                let mut session = plan
+                    .session(index, replicate, &group, members)
                     .map_err(|e| run_error(format!("phase `{}`: {e}", phase.name)))?;
                 let marks_from = log.events.len();
                 let trail_from = log.trail_len();
-                let mut members: Vec<&mut Conar> = Vec::new();
-                for (i, brain) in brains.iter_mut().enumerate() {
-                    if group.contains(&i) {
-                        members.push(brain);
-                    }
-                }
-                simulate(
-                    &mut world,
-                    &mut members,
-                    &group,
-                    phase.iterations,
-                    offset,
-                    &mut log,
-                    bar,
-                )?;
+                drive(&mut session, phase.iterations, &mut log, bar)?;
                 if self.pictures {
-                    let suffix = if phase.robots == 1 && self.controllers > 1 {
+                    let suffix = if phase.robots == 1 && controllers > 1 {
                         format!("{}-{}", phase.name, group[0])
                     } else {
                         phase.name.clone()
@@ -310,12 +217,19 @@ impl<'a> Plan<'a> {
                     if index == script.reference_phase() && group[0] == 0 {
                         pictures.push(dir.join("final.png"));
                     }
-                    draw_final(&world, &log, marks_from, trail_from, &group, &pictures)
-                        .map_err(run_error)?;
+                    draw_final(
+                        session.world(),
+                        &log,
+                        marks_from,
+                        trail_from,
+                        &group,
+                        &pictures,
+                    )
+                    .map_err(run_error)?;
                 }
             }
             for (i, brain) in brains.iter().enumerate() {
-                let name = if self.controllers > 1 {
+                let name = if controllers > 1 {
                     format!("controller-{}-{i}.json", phase.name)
                 } else {
                     format!("controller-{}.json", phase.name)
@@ -343,8 +257,8 @@ impl<'a> Plan<'a> {
             experiment: script.name.clone(),
             run: run.clone(),
             replicate,
-            seed: script.seed_for(replicate, "controller/0"),
-            phases: run_metrics(&log.events, &spans, self.controllers, &script.metrics),
+            seed: plan.seeds(replicate).controller(0),
+            phases: run_metrics(&log.events, &spans, controllers, &script.metrics),
         };
         let summary_path = dir.join("summary.json");
         summary
@@ -354,7 +268,7 @@ impl<'a> Plan<'a> {
     }
 
     fn draw_learning(&self, dir: &Path, events: &[RunEvent]) -> Result<(), RunError> {
-        let script = self.script;
+        let script = self.plan.script();
         let spans = script.phase_spans();
         let last = spans.last().expect("a script has phases").last;
         let mut options = LearningPlotOptions::new(
@@ -366,7 +280,7 @@ impl<'a> Plan<'a> {
             ),
             1,
             last,
-            self.controllers,
+            self.plan.controllers(),
         );
         options.phase_starts = spans
             .iter()
@@ -422,6 +336,15 @@ impl RunLog {
         self.trail.iter().map(Vec::len).collect()
     }
 
+    /// The positions of the session's robots at its current iteration.
+    fn record_positions<C>(&mut self, session: &Session<C>) -> std::io::Result<()> {
+        let iteration = session.iteration();
+        for (slot, robot) in session.world().robots().iter().enumerate() {
+            self.record_position(iteration, session.robot_id(slot), robot.pose)?;
+        }
+        Ok(())
+    }
+
     fn record_position(&mut self, iteration: u64, robot: usize, pose: Pose) -> std::io::Result<()> {
         if self.trajectory.keeps(iteration) {
             self.trajectory
@@ -435,98 +358,49 @@ impl RunLog {
     }
 }
 
-/// The lockstep loop of the batch runner, for CONAR controllers in-process.
-fn simulate(
-    world: &mut World,
-    brains: &mut [&mut Conar],
-    robots: &[usize],
+/// Steps `session` `iterations` times, recording its robots' positions and, at the end, its
+/// events into `log`. Returns the iterations made: fewer when the controllers ended the run.
+fn drive<C: ControllerGroup>(
+    session: &mut Session<C>,
     iterations: u64,
-    offset: u64,
     log: &mut RunLog,
     bar: &ProgressBar,
-) -> Result<(), RunError> {
-    lockstep(world, brains, robots, iterations, offset, log, bar, &|| {
-        false
-    })
-    .map(|_| ())
+) -> Result<u64, RunError> {
+    let robots = session.robot_ids().len() as u64;
+    let made = record_steps(session, iterations, log, bar);
+    log.events.append(&mut session.take_log());
+    let made = made?;
+    bar.inc((made % PROGRESS_CHUNK) * robots);
+    Ok(made)
 }
 
-/// The lockstep loop: every controller answers its robot's frame, then the world steps.
-/// `robots[slot]` is the run-wide robot index of the world's robot `slot`.
-///
-/// Generic over [`Controller`] so that in-process brains and remote ones (`sinar serve`) run
-/// exactly the same loop. `abort` is asked after the controllers answered and before the world
-/// steps: when it says yes the iteration is not made (a remote controller failed and the run is
-/// to end), and the number of iterations completed is returned.
-#[allow(clippy::too_many_arguments)]
-fn lockstep<C: Controller + ?Sized>(
-    world: &mut World,
-    brains: &mut [&mut C],
-    robots: &[usize],
+/// Iterations between two progress updates (and checks of [`STOP`]).
+const PROGRESS_CHUNK: u64 = 4096;
+
+fn record_steps<C: ControllerGroup>(
+    session: &mut Session<C>,
     iterations: u64,
-    offset: u64,
     log: &mut RunLog,
     bar: &ProgressBar,
-    abort: &dyn Fn() -> bool,
 ) -> Result<u64, RunError> {
     let io = |e: std::io::Error| RunError::Run {
         run: "trajectory".into(),
         message: e.to_string(),
     };
-    let mut commands = vec![Command::default(); brains.len()];
-    world.observe();
-    for (slot, &robot) in robots.iter().enumerate() {
-        log.record_position(offset, robot, world.robots()[slot].pose)
-            .map_err(io)?;
-    }
-    const CHUNK: u64 = 4096;
+    let robots = session.robot_ids().len() as u64;
+    log.record_positions(session).map_err(io)?;
     for n in 1..=iterations {
-        for (slot, brain) in brains.iter_mut().enumerate() {
-            commands[slot] = brain.step(&world.frames()[slot]);
-        }
-        if abort() {
-            bar.inc((n - 1) % CHUNK * brains.len() as u64);
+        if let Err(RunEnded) = session.step() {
             return Ok(n - 1);
         }
-        world.step(&commands);
-        let iteration = offset + n;
-        for event in world.events() {
-            let kind = match event.kind {
-                WorldEvent::RepulsiveContact { sensor: Some(_) } => EventKind::Repulsive,
-                WorldEvent::RepulsiveContact { sensor: None } => EventKind::Rear,
-                WorldEvent::AttractiveContact { .. } => EventKind::Attractive,
-                WorldEvent::Capture => EventKind::Capture,
-            };
-            log.events.push(RunEvent {
-                iteration,
-                robot: robots[event.robot],
-                kind,
-                x: event.position.0,
-                y: event.position.1,
-            });
-        }
-        for (slot, command) in commands.iter().enumerate() {
-            let pose = world.robots()[slot].pose;
-            if command.monotony {
-                log.events.push(RunEvent {
-                    iteration,
-                    robot: robots[slot],
-                    kind: EventKind::Monotony,
-                    x: pose.x,
-                    y: pose.y,
-                });
-            }
-            log.record_position(iteration, robots[slot], pose)
-                .map_err(io)?;
-        }
-        if n % CHUNK == 0 {
-            bar.inc(CHUNK * brains.len() as u64);
+        log.record_positions(session).map_err(io)?;
+        if n % PROGRESS_CHUNK == 0 {
+            bar.inc(PROGRESS_CHUNK * robots);
             if STOP.load(Ordering::Relaxed) {
                 return Err(RunError::Interrupted);
             }
         }
     }
-    bar.inc((iterations % CHUNK) * brains.len() as u64);
     Ok(iterations)
 }
 
@@ -576,11 +450,11 @@ pub fn finished_runs(dir: &Path) -> Vec<RunSummary> {
     runs
 }
 
-/// One world driven by any controllers, in-process or remote, with the per-run files of
+/// One session driven by any controllers, in-process or remote, with the per-run files of
 /// [`run_experiment`] (`events.csv`, `trajectory.csv`, `final.png`, `learning.png`,
 /// `summary.json`) written straight into `dir`. `sinar serve` uses it: it has an environment and
 /// remote controllers rather than a script and CONAR brains, but must produce the same outputs
-/// through the same [`lockstep`] loop.
+/// from the same [`Session`].
 #[derive(Clone, Debug)]
 pub struct WorldRun {
     /// `summary.json`'s experiment name.
@@ -606,19 +480,17 @@ pub struct WorldRun {
 #[derive(Debug)]
 pub struct WorldRunOutcome {
     pub summary: RunSummary,
-    /// Iterations completed: fewer than asked when `abort` ended the run early.
+    /// Iterations completed: fewer than asked when the controllers ended the run early.
     pub iterations: u64,
 }
 
 impl WorldRun {
-    /// Runs `world` with `controllers[slot]` driving robot `slot`, then writes the files. When
-    /// `abort` ends the run early, the files describe the iterations completed (and are valid).
-    pub fn run<C: Controller + ?Sized>(
+    /// Steps `session` for [`WorldRun::iterations`], then writes the files. When the controllers
+    /// end the run early, the files describe the iterations completed (and are valid).
+    pub fn run<C: ControllerGroup>(
         &self,
-        world: &mut World,
-        controllers: &mut [&mut C],
+        session: &mut Session<C>,
         bar: &ProgressBar,
-        abort: &dyn Fn() -> bool,
     ) -> Result<WorldRunOutcome, RunError> {
         let dir = &self.dir;
         std::fs::create_dir_all(dir).map_err(io_error(dir))?;
@@ -627,17 +499,8 @@ impl WorldRun {
             message,
         };
         let mut log = RunLog::new(self.trajectory_stride).map_err(|e| run_error(e.to_string()))?;
-        let robots: Vec<usize> = (0..controllers.len()).collect();
-        let done = lockstep(
-            world,
-            controllers,
-            &robots,
-            self.iterations,
-            0,
-            &mut log,
-            bar,
-            abort,
-        )?;
+        let robots = session.robot_ids().to_vec();
+        let done = drive(session, self.iterations, &mut log, bar)?;
         log.events.sort_by_key(|e| (e.iteration, e.robot));
         let events_path = dir.join("events.csv");
         write_events_file(&events_path, &log.events).map_err(io_error(&events_path))?;
@@ -645,7 +508,7 @@ impl WorldRun {
         let spans = crate::metrics::PhaseSpan::sequence([(self.phase.as_str(), done.max(1))]);
         if self.pictures {
             draw_final(
-                world,
+                session.world(),
                 &log,
                 0,
                 Vec::new(),

@@ -6,32 +6,12 @@
 
 use crate::metrics::{MetricConfig, PhaseSpan};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
-/// Which controller of the thesis a script runs (design §2 "Variants").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Variant {
-    /// Chapter 3: classical conditioning only.
-    Original,
-    /// Chapter 4: plus monotony detection and learning by punishment.
-    Punishment,
-    /// Chapter 5: plus the PI Reasoning Control repertoire.
-    Full,
-}
-
-impl fmt::Display for Variant {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Variant::Original => "original",
-            Variant::Punishment => "punishment",
-            Variant::Full => "full",
-        })
-    }
-}
+/// Which controller of the thesis a script runs: the controller's own variants.
+pub use conar::Variant;
 
 /// How a phase's start poses are handed to replicates (and to robots within a world).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -1,6 +1,7 @@
-//! Bit-identity of world + controller across performance work (issue 7).
+//! Bit-identity of world + controller across performance work.
 //!
-//! Each case runs world + CONAR for a few thousand iterations in a bundled environment and hashes
+//! Each case runs a session of world + CONAR for a few thousand iterations in a bundled
+//! environment and hashes
 //! every frame's f64 bits, every contact, every event, every command and every pose. The expected
 //! fingerprints were recorded with the code before any optimisation: an optimisation that changes
 //! a single bit of any output fails here. If the *model* is changed on purpose, re-record them
@@ -8,8 +9,9 @@
 //! in the commit.
 
 use conar::{Conar, ConarParams, Variant};
-use sinar_proto::{Command, Controller, SensorFrame};
-use sinar_world::{Environment, Event, EventKind, ObjectRef, Pose, World};
+use sinar_lab::session::Session;
+use sinar_proto::{Command, SensorFrame};
+use sinar_world::{Environment, Event, EventKind, ObjectRef, Pose};
 use std::path::PathBuf;
 
 /// FNV-1a over 64-bit words: simple, stable across Rust versions.
@@ -97,22 +99,23 @@ fn fingerprint(env_name: &str, variant: Variant, robots: usize, iterations: u64,
         .map(|s| s.pose())
         .collect();
     assert_eq!(poses.len(), robots, "{env_name} has too few start poses");
-    let mut world = World::new(&env, &poses, seed).unwrap();
-    let mut brains: Vec<Conar> = (0..robots)
+    let brains: Vec<Conar> = (0..robots)
         .map(|r| Conar::new(ConarParams::for_variant(variant), seed * 1000 + r as u64).unwrap())
         .collect();
+    let mut session = Session::new(&env, &poses, brains, seed).unwrap();
     let mut h = Fnv::new();
     let mut events = 0usize;
-    let mut commands = vec![Command::default(); robots];
-    for f in world.observe() {
+    for f in session.world().frames() {
         h.frame(f);
     }
     for _ in 0..iterations {
-        for (slot, brain) in brains.iter_mut().enumerate() {
-            commands[slot] = brain.step(&world.frames()[slot]);
-            h.command(&commands[slot]);
+        session
+            .step()
+            .expect("in-process controllers never end a run");
+        for c in session.commands() {
+            h.command(c);
         }
-        world.step(&commands);
+        let world = session.world();
         for f in world.frames() {
             h.frame(f);
         }
@@ -125,7 +128,7 @@ fn fingerprint(env_name: &str, variant: Variant, robots: usize, iterations: u64,
             h.f64(r.speed);
         }
     }
-    for b in &brains {
+    for b in session.controllers() {
         h.f64(b.actuator().mean_weight());
         h.f64(b.monotony().lambda());
         h.u64(b.proximity().proud_count() as u64);

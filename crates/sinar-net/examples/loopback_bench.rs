@@ -61,7 +61,7 @@ fn bench(encoding: Encoding, iterations: u64, with_world: bool) -> f64 {
     for _ in 0..iterations {
         if with_world {
             let command = remote.step(&world.frames()[0]);
-            world.step(&[command]);
+            world.step(&[command.motors()]);
         } else {
             remote.step(&fixed);
         }
@@ -88,7 +88,7 @@ fn main() {
     let started = Instant::now();
     for _ in 0..iterations {
         let command = brain.step(&w.frames()[0]);
-        w.step(&[command]);
+        w.step(&[command.motors()]);
     }
     let alone = iterations as f64 / started.elapsed().as_secs_f64();
     println!("{iterations} lockstep iterations, one controller over loopback (TCP_NODELAY)");

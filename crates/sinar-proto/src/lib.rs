@@ -3,13 +3,15 @@
 //! The thesis's two programs meet only at the robot's senses and motors (appendix B, fig. B.1):
 //! the simulator sends a [`SensorFrame`] (distances, colours, contact) and receives a [`Command`]
 //! (direction adjustment, velocity adjustment). Anything that can turn frames into commands is a
-//! [`Controller`]: the neural controller in-process, a TCP client, a scripted test double.
+//! [`Controller`]: the neural controller in-process, a TCP client, a scripted test double. The
+//! simulator steps the controllers of all its robots together, as a [`ControllerGroup`].
 //!
 //! This crate has no dependency on either side, so both can evolve independently.
 
 #![forbid(unsafe_code)]
 
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 /// Number of sensor positions of the thesis's robot (ch. 3.2): 67 over −90°..+90°.
 pub const THESIS_SENSOR_COUNT: usize = 67;
@@ -158,6 +160,40 @@ impl Command {
             ..Self::default()
         }
     }
+
+    /// The part of the command the robot's motors act on.
+    pub fn motors(&self) -> MotorCommand {
+        MotorCommand {
+            direction_deg: self.direction_deg,
+            velocity_delta: self.velocity_delta,
+        }
+    }
+}
+
+/// What a robot's motors are told in one iteration: a [`Command`] without what the controller
+/// reports about itself (the monotony flag goes to the event log, not to the world).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MotorCommand {
+    /// Direction adjustment in degrees, counter-clockwise positive (a left turn).
+    pub direction_deg: f64,
+    /// Velocity adjustment in distance units per iteration, added to the robot's current speed.
+    pub velocity_delta: f64,
+}
+
+impl MotorCommand {
+    /// Turn by `direction_deg`, keep the speed.
+    pub fn turn(direction_deg: f64) -> Self {
+        Self {
+            direction_deg,
+            velocity_delta: 0.0,
+        }
+    }
+}
+
+impl From<Command> for MotorCommand {
+    fn from(command: Command) -> Self {
+        command.motors()
+    }
 }
 
 /// Anything that maps a robot's senses to a motor command, one iteration at a time.
@@ -172,6 +208,41 @@ pub trait Controller {
 impl<C: Controller + ?Sized> Controller for Box<C> {
     fn step(&mut self, frame: &SensorFrame) -> Command {
         (**self).step(frame)
+    }
+}
+
+impl<C: Controller + ?Sized> Controller for &mut C {
+    fn step(&mut self, frame: &SensorFrame) -> Command {
+        (**self).step(frame)
+    }
+}
+
+/// The controllers of every robot of one world, stepped together once per iteration.
+///
+/// The simulator hands over every robot's frame at once and takes every robot's command back.
+/// That is the seam for controllers in other processes: a group of them can send every frame
+/// first and then gather every command under one deadline, instead of one round trip after the
+/// other. A `Vec` of [`Controller`]s is a group whose members answer one after the other.
+pub trait ControllerGroup {
+    /// Number of robots the group drives.
+    fn robots(&self) -> usize;
+
+    /// Answers every robot's frame: `commands[slot]` for `frames[slot]`, both
+    /// [`ControllerGroup::robots`] long. `Break` says the run cannot go on (a remote controller
+    /// failed and the run is to end); the simulator then does not make the iteration.
+    fn answer_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]) -> ControlFlow<()>;
+}
+
+impl<C: Controller> ControllerGroup for Vec<C> {
+    fn robots(&self) -> usize {
+        self.len()
+    }
+
+    fn answer_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]) -> ControlFlow<()> {
+        for ((controller, frame), command) in self.iter_mut().zip(frames).zip(commands) {
+            *command = controller.step(frame);
+        }
+        ControlFlow::Continue(())
     }
 }
 
@@ -258,6 +329,32 @@ mod tests {
         let bare: Command =
             serde_json::from_str(r#"{"direction_deg":3,"velocity_delta":0}"#).unwrap();
         assert_eq!(bare, Command::turn(3.0));
+    }
+
+    #[test]
+    fn a_vec_of_controllers_answers_each_robot_with_its_own() {
+        let mut group = vec![Constant(Command::turn(1.0)), Constant(Command::turn(-2.0))];
+        let frames = vec![SensorFrame::empty(1); 2];
+        let mut commands = [Command::default(); 2];
+        assert_eq!(group.robots(), 2);
+        assert!(group.answer_all(&frames, &mut commands).is_continue());
+        assert_eq!(commands, [Command::turn(1.0), Command::turn(-2.0)]);
+    }
+
+    #[test]
+    fn motors_drop_the_monotony_flag_only() {
+        let command = Command {
+            direction_deg: 4.0,
+            velocity_delta: -1.0,
+            monotony: true,
+        };
+        assert_eq!(
+            MotorCommand::from(command),
+            MotorCommand {
+                direction_deg: 4.0,
+                velocity_delta: -1.0
+            }
+        );
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! (default: the system temp directory) for a look.
 
 use sinar_render::{ContactMark, RenderOptions, Scene, render_environment};
-use sinar_world::{Command, Environment, EventKind, World};
+use sinar_world::{Environment, EventKind, MotorCommand, World};
 use std::path::PathBuf;
 
 #[test]
@@ -38,7 +38,7 @@ fn every_bundled_environment_renders() {
         let mut marks = Vec::new();
         for i in 0..3000u32 {
             let turn = if i % 200 < 20 { 4.0 } else { 0.0 };
-            world.step(&vec![Command::turn(turn); poses.len()]);
+            world.step(&vec![MotorCommand::turn(turn); poses.len()]);
             let p = world.robots()[0].pose;
             trail.push((p.x, p.y));
             for e in world.events() {

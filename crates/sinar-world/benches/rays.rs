@@ -1,6 +1,6 @@
 //! `cargo bench -p sinar-world`: one world step and one ray cast, with divan.
 
-use sinar_world::{Command, Environment, Pose, World};
+use sinar_world::{Environment, MotorCommand, Pose, World};
 use std::path::PathBuf;
 
 fn main() {
@@ -15,14 +15,14 @@ fn env(name: &str) -> Environment {
 }
 
 /// A fixed turning pattern (a small xorshift, no controller).
-fn commands() -> Vec<Command> {
+fn commands() -> Vec<MotorCommand> {
     let mut s = 0x9E37_79B9_7F4A_7C15u64;
     (0..1024)
         .map(|_| {
             s ^= s << 13;
             s ^= s >> 7;
             s ^= s << 17;
-            Command::turn((s >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0)
+            MotorCommand::turn((s >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0)
         })
         .collect()
 }

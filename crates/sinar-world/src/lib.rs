@@ -2,7 +2,7 @@
 //! ray sensors (Antonelo 2006, ch. 3.2, 3.6, 6.5, 6.6, appendix B).
 //!
 //! * [`Environment`]: a parsed and validated environment file (TOML, see `docs/environments.md`).
-//! * [`World`]: the simulation. [`World::step`] takes one [`Command`] per robot and returns one
+//! * [`World`]: the simulation. [`World::step`] takes one [`MotorCommand`] per robot and returns one
 //!   [`SensorFrame`] per robot; [`World::events`] lists the contacts and captures of that step.
 //!
 //! Conventions: world coordinates with y up, angles in degrees counter-clockwise from +x, ray 0
@@ -36,7 +36,7 @@ pub use geometry::Vec2;
 pub use palette::Colour;
 pub use sensors::{RayHit, RayReport};
 pub use shapes::Shape;
-pub use sinar_proto::{Command, Contact, ContactKind, SensorFrame};
+pub use sinar_proto::{Command, Contact, ContactKind, MotorCommand, SensorFrame};
 pub use world::{ObjectState, Presence, RobotState, World, WorldError};
 
 use serde::{Deserialize, Serialize};

@@ -14,7 +14,7 @@ use crate::{CONTACT_EPS, Event, EventKind, ObjectRef, Pose, targets};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use sinar_proto::{Command, Contact, ContactKind, SensorFrame};
+use sinar_proto::{Contact, ContactKind, MotorCommand, SensorFrame};
 
 /// Grid cell size in world units: a few robot diameters.
 const GRID_CELL: f64 = 8.0;
@@ -319,8 +319,8 @@ impl World {
 
     /// Advances one iteration: robots turn and move in index order, then moving objects move,
     /// then waiting targets reappear, then every robot senses. A missing command counts as
-    /// [`Command::default`]; extra commands are ignored.
-    pub fn step(&mut self, commands: &[Command]) -> &[SensorFrame] {
+    /// [`MotorCommand::default`]; extra commands are ignored.
+    pub fn step(&mut self, commands: &[MotorCommand]) -> &[SensorFrame] {
         self.observed = true;
         self.iteration += 1;
         self.events.clear();
@@ -340,7 +340,7 @@ impl World {
     }
 
     /// [`World::step`], returning owned frames.
-    pub fn step_vec(&mut self, commands: &[Command]) -> Vec<SensorFrame> {
+    pub fn step_vec(&mut self, commands: &[MotorCommand]) -> Vec<SensorFrame> {
         self.step(commands).to_vec()
     }
 
@@ -652,7 +652,7 @@ impl World {
         true
     }
 
-    fn move_robot(&mut self, i: usize, command: Command) {
+    fn move_robot(&mut self, i: usize, command: MotorCommand) {
         let mut turn = if command.direction_deg.is_finite() {
             command.direction_deg
         } else {
@@ -911,11 +911,10 @@ mod tests {
         let mut next = move || rng.next_f64();
         let mut robot_contacts = 0;
         for step in 0..1500 {
-            let commands: Vec<Command> = (0..with_cells.robots.len())
-                .map(|_| Command {
+            let commands: Vec<MotorCommand> = (0..with_cells.robots.len())
+                .map(|_| MotorCommand {
                     direction_deg: 60.0 * next() - 30.0,
                     velocity_delta: 0.4 * next() - 0.15,
-                    monotony: false,
                 })
                 .collect();
             let a = with_cells.step(&commands).to_vec();

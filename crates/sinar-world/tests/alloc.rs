@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use sinar_world::{Command, World};
+use sinar_world::{MotorCommand, World};
 
 #[global_allocator]
 static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
@@ -42,10 +42,10 @@ fn steps_do_not_allocate_after_warm_up() {
         let poses = crowd(&env, robots.max(all_start_poses(&env).len()));
         let mut world = World::new(&env, &poses, 9).unwrap();
         let mut rng = Xs(77);
-        let commands: Vec<Vec<Command>> = (0..4000)
+        let commands: Vec<Vec<MotorCommand>> = (0..4000)
             .map(|_| {
                 (0..poses.len())
-                    .map(|_| Command::turn(rng.range(-15.0, 15.0)))
+                    .map(|_| MotorCommand::turn(rng.range(-15.0, 15.0)))
                     .collect()
             })
             .collect();

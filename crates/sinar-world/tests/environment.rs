@@ -207,8 +207,8 @@ fn the_documented_example_is_valid() {
     let mut w = World::new(&env, &poses, 0).unwrap();
     for _ in 0..500 {
         w.step(&[
-            sinar_world::Command::turn(1.0),
-            sinar_world::Command::turn(-1.0),
+            sinar_world::MotorCommand::turn(1.0),
+            sinar_world::MotorCommand::turn(-1.0),
         ]);
     }
 }

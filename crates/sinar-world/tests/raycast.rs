@@ -74,7 +74,7 @@ proptest! {
         let mut w = World::new(&env, &[Pose::new(8.0, 8.0, 45.0)], seed).unwrap();
         // Move the moving block a little so the dynamic list is exercised after motion.
         for _ in 0..steps {
-            w.step(&[sinar_world::Command::turn(3.0)]);
+            w.step(&[sinar_world::MotorCommand::turn(3.0)]);
         }
         let mut rng = Xs(seed ^ 0xABCDEF);
         for _ in 0..200 {
@@ -137,7 +137,7 @@ proptest! {
                     prop_assert!(same, "step {step} robot {robot} ray {k}: fan {a:?} vs per-ray {b:?}");
                 }
             }
-            w.step(&[sinar_world::Command::turn(7.0), sinar_world::Command::turn(-11.0)]);
+            w.step(&[sinar_world::MotorCommand::turn(7.0), sinar_world::MotorCommand::turn(-11.0)]);
         }
     }
 }
@@ -215,7 +215,7 @@ fn step_cost() {
         let mut w = World::new(&env, &[env.start_poses()[0].pose()], 1).unwrap();
         let mut rng = Xs(99);
         let commands: Vec<_> = (0..1024)
-            .map(|_| sinar_world::Command::turn(rng.range(-10.0, 10.0)))
+            .map(|_| sinar_world::MotorCommand::turn(rng.range(-10.0, 10.0)))
             .collect();
         for c in &commands {
             w.step(std::slice::from_ref(c));

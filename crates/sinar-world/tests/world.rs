@@ -4,8 +4,8 @@ mod common;
 
 use common::*;
 use sinar_world::{
-    CONTACT_EPS, Command, ContactKind, Environment, Event, EventKind, ObjectRef, Pose, Presence,
-    Vec2, World,
+    CONTACT_EPS, ContactKind, Environment, Event, EventKind, MotorCommand, ObjectRef, Pose,
+    Presence, Vec2, World,
 };
 
 fn env(text: &str) -> Environment {
@@ -28,11 +28,10 @@ class = "attractive"
 "#;
 
 /// Stop the robot: speed 0.28 − 1 clamps to 0.
-fn stop() -> Command {
-    Command {
+fn stop() -> MotorCommand {
+    MotorCommand {
         direction_deg: 0.0,
         velocity_delta: -1.0,
-        monotony: false,
     }
 }
 
@@ -106,11 +105,11 @@ fn a_blocked_robot_stays_and_feels_one_contact_per_iteration() {
     let e = env(EMPTY_ROOM);
     // Heading straight at the left wall from 3.5 away: the second move would touch it.
     let mut w = World::new(&e, &[Pose::new(3.5, 50.0, 180.0)], 1).unwrap();
-    let f = w.step(&[Command::default()])[0].clone();
+    let f = w.step(&[MotorCommand::default()])[0].clone();
     assert_eq!(f.contact, None);
     assert!((w.robots()[0].pose.x - 3.22).abs() < 1e-12);
     for it in 2..10 {
-        let f = w.step(&[Command::default()])[0].clone();
+        let f = w.step(&[MotorCommand::default()])[0].clone();
         let c = f.contact.expect("pressed against the wall");
         assert_eq!(c.kind, ContactKind::Repulsive);
         assert_eq!(c.sensor, Some(33), "head-on contact is the middle sensor");
@@ -129,7 +128,7 @@ fn a_blocked_robot_stays_and_feels_one_contact_per_iteration() {
     let mut contact = None;
     for _ in 0..20 {
         let before = w.robots()[0].pose;
-        if let Some(c) = w.step(&[Command::default()])[0].contact {
+        if let Some(c) = w.step(&[MotorCommand::default()])[0].contact {
             contact = Some((c, before));
             break;
         }
@@ -166,7 +165,7 @@ motion = { velocity = [0.5, 0] }
     let mut w = World::new(&e, &[e.start_pose("a").unwrap()], 1).unwrap();
     let mut found = None;
     for _ in 0..40 {
-        w.step(&[Command::default()]);
+        w.step(&[MotorCommand::default()]);
         if let Some(ev) = w.events().first() {
             found = Some(*ev);
             break;
@@ -188,7 +187,7 @@ fn robots_never_overlap_anything_on_long_random_walks() {
         let mut contacts = 0usize;
         let mut captures = 0usize;
         let commands_len = poses.len();
-        let mut commands = vec![Command::default(); commands_len];
+        let mut commands = vec![MotorCommand::default(); commands_len];
         for step in 0..20_000 {
             for c in commands.iter_mut() {
                 c.direction_deg = if rng.next_f64() < 0.1 {
@@ -267,10 +266,9 @@ fn capture(w: &mut World, k: usize) -> Vec<Event> {
     let mut events = Vec::new();
     for _ in 0..10 {
         // Make sure the robot has a speed (an earlier stop may have left it at 0).
-        w.step(&[Command {
+        w.step(&[MotorCommand {
             direction_deg: 0.0,
             velocity_delta: 0.28,
-            monotony: false,
         }]);
         events.extend_from_slice(w.events());
         if events.iter().any(|e| e.kind == EventKind::Capture) {
@@ -396,14 +394,14 @@ fn a_waiting_target_appears_once_its_area_is_free() {
     let halt = [stop(), stop()];
     // Robot 0 captures target 0.
     w.set_robot_pose(0, Pose::new(30.0, 27.1, -90.0)).unwrap();
-    let go = [Command::default(), stop()];
+    let go = [MotorCommand::default(), stop()];
     while w.objects()[0].is_present() {
         w.step(&go);
     }
     // Robot 1 parks on target 0's area; robot 0 captures target 1.
     w.set_robot_pose(1, Pose::new(30.0, 20.0, 0.0)).unwrap();
     w.set_robot_pose(0, Pose::new(150.0, 27.1, -90.0)).unwrap();
-    let go = [Command::default(), stop()];
+    let go = [MotorCommand::default(), stop()];
     while w.objects()[1].is_present() {
         w.step(&go);
     }
@@ -439,7 +437,7 @@ y = 50
         1,
     )
     .unwrap();
-    let frames = w.step(&[Command::default(), stop()]).to_vec();
+    let frames = w.step(&[MotorCommand::default(), stop()]).to_vec();
     assert_eq!(frames[0].contact.unwrap().sensor, Some(33));
     // Robot 1 faces north; the hit comes from its left (bearing +90°): sensor 66.
     assert_eq!(frames[1].contact.unwrap().sensor, Some(66));
@@ -498,7 +496,7 @@ fn run_walk(
     let mut frames = w.observe().to_vec();
     let mut events = Vec::new();
     let mut rng = Xs(12345);
-    let mut commands = vec![Command::default(); poses.len()];
+    let mut commands = vec![MotorCommand::default(); poses.len()];
     for _ in 0..steps {
         for c in &mut commands {
             c.direction_deg = rng.range(-20.0, 20.0);
@@ -563,7 +561,7 @@ fn a_vertex_passed_at_a_grazing_angle_is_felt_by_a_sensor() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../environments/diverse.toml");
     let e = sinar_world::Environment::load(&path).unwrap();
     let mut w = World::new(&e, &[Pose::new(138.454, 44.657, 353.64)], 1).unwrap();
-    let f = w.step(&[Command::default()])[0].clone();
+    let f = w.step(&[MotorCommand::default()])[0].clone();
     let c = f.contact.expect("the hexagon blocks the move");
     assert_eq!(c.kind, ContactKind::Repulsive);
     assert!(c.sensor.is_some_and(|s| s > 60), "{c:?}");
@@ -583,11 +581,10 @@ fn reused_nearby_edges_give_the_readings_of_a_fresh_scan() {
         let mut rng = Xs(0xD1B5_4A32_D192_ED03 ^ name.len() as u64);
         let commands_len = poses.len();
         for step in 0..1_500 {
-            let commands: Vec<Command> = (0..commands_len)
-                .map(|_| Command {
+            let commands: Vec<MotorCommand> = (0..commands_len)
+                .map(|_| MotorCommand {
                     direction_deg: rng.range(-12.0, 12.0),
                     velocity_delta: rng.range(-0.1, 0.2),
-                    monotony: false,
                 })
                 .collect();
             if step % 100 == 99 {

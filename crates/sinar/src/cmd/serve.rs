@@ -1,20 +1,22 @@
 //! `sinar serve ENV [--robots N] [--bind ADDR] [--iterations N] [--out DIR] ...`: SINAR in
 //! networked mode. Waits for one controller per robot (see `docs/protocol.md`), runs the world in
-//! lockstep with them through the batch runner's own loop, and writes the per-run outputs of
-//! `sinar run` into `--out`: events.csv, trajectory.csv, final.png, learning.png, summary.json,
-//! plus serve.json (who drove which robot, faults, counters).
+//! lockstep with them as a lab session, and writes the per-run outputs of `sinar run` into
+//! `--out`: events.csv, trajectory.csv, final.png, learning.png, summary.json, plus serve.json
+//! (who drove which robot, faults, counters).
 
-use anyhow::{Context, Result, bail, ensure};
+use anyhow::{Context, Result, anyhow, bail, ensure};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sinar_lab::metrics::MetricConfig;
 use sinar_lab::runner::WorldRun;
-use sinar_lab::script::derive_seed;
+use sinar_lab::session::{EnvironmentRun, Session};
 use sinar_net::server::{DisconnectPolicy, RemoteController, RunInfo, Server, ServerConfig};
 use sinar_net::{Counters, Encoding, PhaseEvent, stderr_logger};
-use sinar_world::{Pose, World};
+use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
+use std::ops::ControlFlow;
 use std::path::PathBuf;
-use std::sync::atomic::Ordering;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// What to do when a controller disconnects or does not answer in time.
@@ -121,24 +123,6 @@ pub fn run(args: Args) -> Result<()> {
         "--trajectory-stride must be at least 1"
     );
     let env = super::load_environment(&args.env)?;
-    let names: Vec<String> = if args.start_poses.is_empty() {
-        env.start_poses().iter().map(|s| s.name.clone()).collect()
-    } else {
-        args.start_poses.clone()
-    };
-    if names.is_empty() {
-        bail!(
-            "{} has no start poses; name one with --start-pose",
-            args.env.display()
-        );
-    }
-    let poses: Vec<Pose> = (0..args.robots)
-        .map(|i| {
-            let name = &names[i % names.len()];
-            env.start_pose(name)
-                .with_context(|| format!("start pose `{name}` is not in {}", args.env.display()))
-        })
-        .collect::<Result<_>>()?;
     let phase = match &args.phase {
         Some(p) => p.clone(),
         None => args
@@ -148,19 +132,23 @@ pub fn run(args: Args) -> Result<()> {
             .to_string_lossy()
             .into_owned(),
     };
-    // The streams `sinar run` uses for replicate 0 of a one-phase script (see runner.rs).
-    let world_seed = derive_seed(args.seed, 0, &format!("world/{phase}/0"));
-    let seeds: Vec<u64> = (0..args.robots)
-        .map(|i| derive_seed(args.seed, 0, &format!("controller/{i}")))
-        .collect();
-    let mut world =
-        World::new(&env, &poses, world_seed).with_context(|| format!("{}", args.env.display()))?;
+    let source = args.env.display().to_string();
+    let plan = EnvironmentRun::new(
+        &env,
+        &source,
+        &phase,
+        args.seed,
+        &args.start_poses,
+        args.robots,
+    )
+    .map_err(|e| anyhow!(e))?;
+    let world = plan.world(&env).with_context(|| source.clone())?;
     let params = world.robot_params().clone();
     let info = RunInfo {
         angles_deg: world.sensor_angles_deg().to_vec(),
         range: params.range,
         radius: params.radius,
-        seeds,
+        seeds: plan.controller_seeds(),
         iterations: args.iterations,
     };
     let config = ServerConfig {
@@ -193,7 +181,6 @@ pub fn run(args: Args) -> Result<()> {
         let _ = c.phase(&phase, PhaseEvent::Start);
     }
     let bar = progress_bar(args.iterations * args.robots as u64, args.quiet);
-    let abort = server.abort_flag();
     let spec = WorldRun {
         experiment: "serve".into(),
         run: phase.clone(),
@@ -206,13 +193,19 @@ pub fn run(args: Args) -> Result<()> {
         pictures: !args.no_pictures,
         title: format!("sinar serve {} ({} robots)", env.name(), args.robots),
     };
-    let outcome = {
-        let mut refs: Vec<&mut RemoteController> = controllers.iter_mut().collect();
-        spec.run(&mut world, &mut refs, &bar, &|| {
-            abort.load(Ordering::Relaxed)
-        })
+    let robots = RemoteRobots {
+        controllers,
+        abort: server.abort_flag(),
     };
+    let mut session = Session::with_world(world, robots)?;
+    let outcome = spec.run(&mut session, &bar);
     bar.finish_and_clear();
+    let (
+        _,
+        RemoteRobots {
+            mut controllers, ..
+        },
+    ) = session.into_parts();
     let outcome = match outcome {
         Ok(outcome) => outcome,
         Err(e) => {
@@ -302,6 +295,36 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The remote controllers of the run, one per robot, as the session's controller group.
+///
+/// They answer one after the other, each within `--timeout-ms`. This is the seam for a
+/// concurrent exchange (every frame sent first, then every command gathered under one
+/// deadline): it replaces the loop in [`RemoteRobots::answer_all`] and nothing else.
+struct RemoteRobots {
+    controllers: Vec<RemoteController>,
+    /// Raised by the server when a controller failed under `--on-disconnect end-run`, or when
+    /// none is left.
+    abort: Arc<AtomicBool>,
+}
+
+impl ControllerGroup for RemoteRobots {
+    fn robots(&self) -> usize {
+        self.controllers.len()
+    }
+
+    fn answer_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]) -> ControlFlow<()> {
+        for ((controller, frame), command) in self.controllers.iter_mut().zip(frames).zip(commands)
+        {
+            *command = controller.step(frame);
+        }
+        if self.abort.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
 }
 
 fn progress_bar(total: u64, quiet: bool) -> ProgressBar {
