@@ -696,9 +696,10 @@ impl SinarApp {
             return;
         };
         for (i, driver) in sim.take_drivers().0.into_iter().enumerate() {
-            if let Brain::Remote(link) = driver.brain
+            if let Brain::Remote(mut link) = driver.brain
                 && link.is_connected()
             {
+                link.detach();
                 if self.remote.waiting.len() <= i {
                     self.remote.waiting.resize_with(i + 1, || None);
                 }

@@ -3,8 +3,10 @@
 //!
 //! * [`app::SinarApp`] is the whole app; [`app::SinarApp::show`] draws it into any `egui::Ui`,
 //!   so the tests drive it headless with `egui_kittest`.
-//! * [`sim::Sim`] steps the world on the UI thread within a time budget per frame tied to a
-//!   redraw target, so the display redraws at its own rate while the world runs ahead.
+//! * [`sim::Sim`] steps a lab session (`sinar_lab::session::Session`) on the UI thread within a
+//!   time budget per frame tied to a redraw target, so the display redraws at its own rate while
+//!   the world runs ahead; remote controllers answer on threads of their own and are waited for
+//!   only within that budget.
 //! * [`layer::TrailLayer`] keeps the trajectories and contact marks as one cached raster layer.
 //! * Robots are driven through [`sim::Brain`]: a local [`conar::Conar`], a remote controller over
 //!   TCP ([`remote`]: the listener and [`remote::RemoteLink`], on `sinar_net`'s handshake), or

@@ -232,6 +232,11 @@ pub struct RemoteLink {
     asked: Option<u64>,
     /// The command for the frame sent, back and not yet used.
     answer: Option<Command>,
+    /// Requests sent and not answered yet (frames and counters).
+    outstanding: usize,
+    /// Commands still to come for frames of a world the link has left, to be dropped.
+    stale: usize,
+    thread: Option<JoinHandle<()>>,
 }
 
 impl RemoteLink {
@@ -247,7 +252,7 @@ impl RemoteLink {
     ) -> Self {
         let (requests, inbox) = mpsc::channel();
         let (outbox, replies) = mpsc::channel();
-        let link = Self {
+        let mut link = Self {
             robot: controller.robot(),
             client: controller.client().to_string(),
             peer: controller.peer(),
@@ -261,12 +266,15 @@ impl RemoteLink {
             replies,
             asked: None,
             answer: None,
+            outstanding: 0,
+            stale: 0,
+            thread: None,
         };
-        let spawned = std::thread::Builder::new()
-            .name(format!("sinar-gui robot {}", link.robot))
-            .spawn(move || exchange(controller, inbox, outbox, wake));
         // Without its thread the link has nobody to talk to: the first wait reports it.
-        drop(spawned);
+        link.thread = std::thread::Builder::new()
+            .name(format!("sinar-gui robot {}", link.robot))
+            .spawn(move || exchange(controller, inbox, outbox, wake))
+            .ok();
         link
     }
 
@@ -316,8 +324,9 @@ impl RemoteLink {
     /// Asks the controller for its counters; they arrive between two frames (within 5 s) in
     /// [`RemoteLink::counters`].
     pub fn ask_counters(&mut self) {
-        if self.requests.send(Request::Report).is_err() {
-            self.counters = Some(Err("the connection is closed".into()));
+        match self.requests.send(Request::Report) {
+            Ok(()) => self.outstanding += 1,
+            Err(_) => self.counters = Some(Err("the connection is closed".into())),
         }
     }
 
@@ -328,8 +337,9 @@ impl RemoteLink {
             return;
         }
         self.asked = Some(frame.iteration);
-        if self.requests.send(Request::Step(frame.clone())).is_err() {
-            self.lose_thread();
+        match self.requests.send(Request::Step(frame.clone())) {
+            Ok(()) => self.outstanding += 1,
+            Err(_) => self.lose_thread(),
         }
     }
 
@@ -363,16 +373,30 @@ impl RemoteLink {
         }
     }
 
+    /// The link leaves its world (the run was reset): the command for a frame still out is
+    /// dropped when it comes, and the next world asks afresh.
+    pub fn detach(&mut self) {
+        if self.asked.take().is_some() {
+            self.stale += 1;
+        }
+        self.answer = None;
+    }
+
     fn take(&mut self, reply: Reply) {
+        self.outstanding = self.outstanding.saturating_sub(1);
         match reply {
             Reply::Command { command, fault } => {
+                if fault.is_some() {
+                    self.fault = fault;
+                }
+                if self.stale > 0 {
+                    self.stale -= 1;
+                    return;
+                }
                 self.asked = None;
-                match fault {
-                    None => {
-                        self.frames += 1;
-                        self.answer = Some(command);
-                    }
-                    Some(f) => self.fault = Some(f),
+                if self.fault.is_none() {
+                    self.frames += 1;
+                    self.answer = Some(command);
                 }
             }
             Reply::Counters(counters) => self.counters = Some(counters),
@@ -406,6 +430,29 @@ impl Controller for RemoteLink {
             }
         }
         self.answer.take().unwrap_or(STOP_COMMAND)
+    }
+}
+
+impl Drop for RemoteLink {
+    /// Lets the controller go: its exchange thread ends the session with a shutdown. The link
+    /// waits for that (a moment), so that a closing app still says goodbye; a thread still
+    /// waiting for a stalled controller after a tenth of a second finishes on its own.
+    fn drop(&mut self) {
+        let deadline = Instant::now() + Duration::from_millis(100);
+        while self.outstanding > 0 {
+            let wait = deadline.saturating_duration_since(Instant::now());
+            if self.replies.recv_timeout(wait).is_err() {
+                break;
+            }
+            self.outstanding -= 1;
+        }
+        let (closed, _) = mpsc::channel();
+        drop(std::mem::replace(&mut self.requests, closed));
+        if let Some(thread) = self.thread.take()
+            && self.outstanding == 0
+        {
+            let _ = thread.join();
+        }
     }
 }
 

@@ -6,12 +6,13 @@
 use conar::{Conar, ConarParams, Variant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use sinar_gui::remote::STEP_TIMEOUT;
+use sinar_gui::remote::{RemoteLink, STEP_TIMEOUT};
 use sinar_gui::sim::RunState;
 use sinar_gui::{Options, SinarApp};
 use sinar_net::client::{Client, ClientConfig, Plain};
+use sinar_net::server::{RunInfo, Server, ServerConfig};
 use sinar_net::{NetError, silent_logger};
-use sinar_proto::{Command, Constant};
+use sinar_proto::{Command, Constant, Controller, SensorFrame};
 use std::process::Stdio;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -341,4 +342,63 @@ fn a_stalled_remote_controller_holds_up_the_world_but_never_a_frame() {
     );
     assert!((position(h.state(), 1) - other).length() > 0.5);
     drop(silent);
+}
+
+/// Answers with the frame's iteration as the turn, slowly for iteration 0.
+struct SlowFirst;
+
+impl Controller for SlowFirst {
+    fn step(&mut self, frame: &SensorFrame) -> Command {
+        if frame.iteration == 0 {
+            std::thread::sleep(Duration::from_millis(300));
+        }
+        Command::turn(frame.iteration as f64)
+    }
+}
+
+#[test]
+fn a_link_that_leaves_its_world_drops_the_command_still_to_come() {
+    let info = RunInfo {
+        angles_deg: vec![-90.0, 0.0, 90.0],
+        range: 50.0,
+        radius: 3.0,
+        seeds: vec![1],
+        iterations: 0,
+    };
+    let config = ServerConfig {
+        robots: 1,
+        log: silent_logger(),
+        ..ServerConfig::default()
+    };
+    let server = Server::bind("127.0.0.1:0", config, info).expect("bind loopback");
+    let addr = server.local_addr();
+    let client = std::thread::spawn(move || {
+        let mut c = Client::connect(addr, &client_config()).expect("welcomed");
+        c.run(&mut Plain(SlowFirst))
+    });
+    let controller = server
+        .wait_for_controllers()
+        .expect("a controller")
+        .remove(0);
+    let mut link = RemoteLink::new(controller, 3);
+    let mut old = SensorFrame::empty(3);
+    link.ask(&old);
+    assert!(
+        !link.wait_answer(Instant::now() + Duration::from_millis(50)),
+        "still thinking"
+    );
+    link.detach();
+    old.iteration = 7;
+    link.ask(&old);
+    assert!(link.wait_answer(Instant::now() + Duration::from_secs(10)));
+    assert_eq!(
+        link.step(&old),
+        Command::turn(7.0),
+        "the new frame's command"
+    );
+    assert_eq!(link.frames, 1, "the old world's command is not counted");
+    drop(link);
+    let session = client.join().unwrap().expect("a clean shutdown");
+    assert_eq!(session.frames, 2);
+    assert!(session.reason.contains("released"), "{}", session.reason);
 }

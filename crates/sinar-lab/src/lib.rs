@@ -19,3 +19,5 @@ pub mod script;
 pub mod session;
 pub mod stats;
 pub mod summary;
+
+pub use session::Session;
