@@ -10,26 +10,32 @@
 //! ```
 //!
 //! Overrides are laid over the chosen variant's values, so a file only lists what it changes.
-//! An unknown key or a value of the wrong type is reported with the file, line and key path.
+//! An unknown key, a value of the wrong type or a syntax error is reported with the file, the
+//! line and column, and the key path (located on `toml`'s own spans by `toml-locate`).
 
 use crate::params::{ConarParams, Variant};
 use toml::Value;
-use toml::de::{DeTable, DeValue};
+use toml_locate::{Indices, Locator};
 
 /// A parameter file that could not be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ParamError {
-    #[error("{source_name}:{line}:{column}: {message}")]
+    /// The text is not TOML (or not a table).
+    #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
     Syntax {
         source_name: String,
         line: usize,
         column: usize,
+        field: String,
         message: String,
     },
-    #[error("{source_name}:{line}: field `{field}`: {message}")]
+    /// A key that is no parameter, or a value of the wrong type. Line and column are 0 when the
+    /// overrides did not come from a text.
+    #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
     Field {
         source_name: String,
         line: usize,
+        column: usize,
         field: String,
         message: String,
     },
@@ -59,19 +65,12 @@ impl ConarParams {
             toml::from_str(text).map_err(|e| syntax(e, text, source_name))?;
         let variant = match overrides.get("variant") {
             None => Variant::Full,
-            Some(Value::String(name)) => name.parse().map_err(|message| ParamError::Field {
-                source_name: source_name.into(),
-                line: locate(text, &["variant"]),
-                field: "variant".into(),
-                message,
-            })?,
+            Some(Value::String(name)) => name
+                .parse()
+                .map_err(|message| field_error(text, source_name, &["variant"], message))?,
             Some(other) => {
-                return Err(ParamError::Field {
-                    source_name: source_name.into(),
-                    line: locate(text, &["variant"]),
-                    field: "variant".into(),
-                    message: format!("expected a string, found {}", other.type_str()),
-                });
+                let message = format!("expected a string, found {}", other.type_str());
+                return Err(field_error(text, source_name, &["variant"], message));
             }
         };
         Self::for_variant(variant)
@@ -100,12 +99,7 @@ impl ConarParams {
         let mut path = Vec::new();
         merge(table, overrides, &mut path).map_err(|(path, message)| {
             let keys: Vec<&str> = path.iter().map(String::as_str).collect();
-            ParamError::Field {
-                source_name: source_name.into(),
-                line: locate(text, &keys),
-                field: path.join("."),
-                message,
-            }
+            field_error(text, source_name, &keys, message)
         })?;
         let params: ConarParams =
             base.try_into()
@@ -189,42 +183,31 @@ fn coerce(old: &Value, new: &Value) -> Value {
 }
 
 fn syntax(error: toml::de::Error, text: &str, source_name: &str) -> ParamError {
-    let offset = error.span().map(|s| s.start).unwrap_or(0);
-    let (line, column) = line_column(text, offset);
+    let locator = Locator::new(text, Indices::FromZero);
+    let (line, column) = locator.line_column(error.span().map_or(0, |s| s.start));
     ParamError::Syntax {
         source_name: source_name.into(),
         line,
         column,
-        message: error.message().to_string(),
+        field: locator.field_of_error(&error),
+        message: error.message().trim().to_string(),
     }
 }
 
-/// 1-based line and column of a byte offset.
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
-}
-
-/// The line where a key path is written (0 when it cannot be found, e.g. no source text).
-fn locate(text: &str, keys: &[&str]) -> usize {
-    let Ok(document) = DeTable::parse(text) else {
-        return 0;
-    };
-    let mut table = document.get_ref();
-    let mut found = None;
-    for key in keys {
-        let Some((spanned_key, value)) = table.get_key_value(*key) else {
-            break;
-        };
-        found = Some(spanned_key.span().start);
-        match value.get_ref() {
-            DeValue::Table(inner) => table = inner,
-            _ => break,
-        }
+/// An error about the parameter at `keys`, at the line and column where `text` writes it (or
+/// its deepest written table; 0 and 0 when it writes neither).
+fn field_error(text: &str, source_name: &str, keys: &[&str], message: String) -> ParamError {
+    let locator = Locator::new(text, Indices::FromZero);
+    let (line, column) = locator
+        .key_span(keys)
+        .map_or((0, 0), |span| locator.line_column(span.start));
+    ParamError::Field {
+        source_name: source_name.into(),
+        line,
+        column,
+        field: keys.join("."),
+        message,
     }
-    found.map_or(0, |offset| line_column(text, offset).0)
 }
 
 #[cfg(test)]
@@ -257,7 +240,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            err.starts_with("exp/p.toml:4: field `monotony.lamda_initial`"),
+            err.starts_with("exp/p.toml:4:1: field `monotony.lamda_initial`"),
             "{err}"
         );
         assert!(err.contains("unknown parameter"), "{err}");
@@ -271,7 +254,7 @@ mod tests {
             .to_string();
         assert_eq!(
             err,
-            "p.toml:2: field `reasoning_control.enabled`: expected boolean, found string"
+            "p.toml:2:1: field `reasoning_control.enabled`: expected boolean, found string"
         );
     }
 
@@ -279,6 +262,8 @@ mod tests {
     fn syntax_errors_have_a_position() {
         let err = ConarParams::from_toml_str("columns = = 3", "p.toml").unwrap_err();
         assert!(matches!(err, ParamError::Syntax { line: 1, .. }), "{err}");
+        assert!(err.to_string().starts_with("p.toml:1:"), "{err}");
+        assert!(err.to_string().contains("field `columns`"), "{err}");
     }
 
     #[test]

@@ -200,16 +200,20 @@ pub const DEFAULT_TRAJECTORY_STRIDE: u64 = 10;
 /// Turns byte spans into "file:line:column: field" errors.
 struct Locator<'a> {
     file: &'a Path,
-    text: &'a str,
+    /// `[[phase]]` blocks count from 1.
+    spans: toml_locate::Locator<'a>,
 }
 
-impl Locator<'_> {
+impl<'a> Locator<'a> {
+    fn new(file: &'a Path, text: &'a str) -> Locator<'a> {
+        Locator {
+            file,
+            spans: toml_locate::Locator::new(text, toml_locate::Indices::FromOne),
+        }
+    }
+
     fn line_column(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        (line, column)
+        self.spans.line_column(offset)
     }
 
     fn error(
@@ -228,82 +232,10 @@ impl Locator<'_> {
         }
     }
 
-    /// The dotted key path at `offset`, from the table headers above it and the key on its line.
-    fn field_at(&self, offset: usize) -> String {
-        let (table, key) = self.table_and_key_at(offset);
-        match (table.is_empty(), key) {
-            (true, Some(k)) => k,
-            (false, Some(k)) => format!("{table}.{k}"),
-            (true, None) => "(top level)".to_string(),
-            (false, None) => table,
-        }
-    }
-
-    /// The field a TOML error is about: for "missing field `x`", the table at `offset` plus `x`
-    /// (the span then covers the table, not a key); otherwise the key at `offset`.
-    fn field_for_error(&self, offset: usize, message: &str) -> String {
-        let missing = message
-            .strip_prefix("missing field `")
-            .and_then(|rest| rest.split('`').next());
-        match missing {
-            Some(name) => {
-                let (table, _) = self.table_and_key_at(offset);
-                if table.is_empty() {
-                    name.to_string()
-                } else {
-                    format!("{table}.{name}")
-                }
-            }
-            None => self.field_at(offset),
-        }
-    }
-
-    /// The table header in force at `offset` (`phase[2].controller`) and the key on its line.
-    fn table_and_key_at(&self, offset: usize) -> (String, Option<String>) {
-        let offset = offset.min(self.text.len());
-        let mut table = String::new();
-        let mut array_counts: Vec<(String, usize)> = Vec::new();
-        let mut line_start = 0;
-        for line in self.text.split_inclusive('\n') {
-            let line_end = line_start + line.len();
-            let trimmed = line.trim();
-            if let Some(name) = trimmed
-                .strip_prefix("[[")
-                .and_then(|r| r.split("]]").next())
-            {
-                let name = name.trim().to_string();
-                let count = match array_counts.iter_mut().find(|(n, _)| *n == name) {
-                    Some((_, c)) => {
-                        *c += 1;
-                        *c
-                    }
-                    None => {
-                        array_counts.push((name.clone(), 1));
-                        1
-                    }
-                };
-                table = format!("{name}[{count}]");
-            } else if let Some(name) = trimmed.strip_prefix('[').and_then(|r| r.split(']').next()) {
-                // `[phase.controller]` belongs to the latest `[[phase]]`.
-                let name = name.trim();
-                table = match array_counts
-                    .iter()
-                    .find(|(n, _)| name.starts_with(&format!("{n}.")))
-                {
-                    Some((n, c)) => format!("{n}[{c}]{}", &name[n.len()..]),
-                    None => name.to_string(),
-                };
-            }
-            if offset < line_end || line_end == self.text.len() {
-                let key = trimmed
-                    .split_once('=')
-                    .map(|(k, _)| k.trim().trim_matches('"').to_string())
-                    .filter(|k| !k.starts_with('['));
-                return (table, key);
-            }
-            line_start = line_end;
-        }
-        (table, None)
+    /// A syntax or serde error of `toml`, with the field it is about.
+    fn toml_error(&self, e: &toml::de::Error) -> ScriptError {
+        let span = e.span().unwrap_or(0..0);
+        self.error(span, self.spans.field_of_error(e), e.message().trim())
     }
 }
 
@@ -328,18 +260,8 @@ impl Script {
     /// Parses and validates script text; `source` names it in errors and anchors relative
     /// environment paths.
     pub fn from_str(text: &str, source: &Path) -> Result<Script, ScriptError> {
-        let locator = Locator { file: source, text };
-        let raw: RawScript = toml::from_str(text).map_err(|e| {
-            let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim().to_string();
-            // Missing fields have no span of their own: toml points at the table they are
-            // missing from, and the field is named from the message.
-            locator.error(
-                span.clone(),
-                locator.field_for_error(span.start, &message),
-                message,
-            )
-        })?;
+        let locator = Locator::new(source, text);
+        let raw: RawScript = toml::from_str(text).map_err(|e| locator.toml_error(&e))?;
 
         let name = raw.name.get_ref().clone();
         if !is_safe_name(&name) {
@@ -363,10 +285,9 @@ impl Script {
             None
         };
         if let Some((key, message)) = bad_metric {
-            // MetricConfig is plain data shared with the runner, so find the key's line by text.
-            let table = text.find("[metrics]").unwrap_or(0);
-            let offset = text[table..].find(key).map_or(table, |o| table + o);
-            return Err(locator.error(offset..offset, format!("metrics.{key}"), message));
+            // MetricConfig is plain data shared with the runner, without spans of its own.
+            let span = locator.spans.key_span(&["metrics", key]).unwrap_or(0..0);
+            return Err(locator.error(span, format!("metrics.{key}"), message));
         }
         if raw.phases.is_empty() {
             return Err(locator.error(0..0, "phase", "a script needs at least one [[phase]]"));
@@ -441,12 +362,9 @@ impl Script {
             .enumerate()
             .find(|(_, p)| p.robots != 1 && p.robots != controllers)
         {
-            let offset = text
-                .match_indices("[[phase]]")
-                .nth(index)
-                .map_or(0, |(o, _)| o);
+            let span = locator.spans.element_span("phase", index).unwrap_or(0..0);
             return Err(locator.error(
-                offset..offset,
+                span,
                 format!("phase[{}].robots", index + 1),
                 format!(
                     "{} robots: every phase must have 1 robot or the run's largest count ({controllers})",

@@ -19,10 +19,9 @@
 //! (`sinar-lab/tests/equivalence.rs`) check that this does not happen in random worlds nor in
 //! the bundled environments.
 
-use crate::ObjectRef;
+use crate::bodies::{ObjectRef, RobotState, body_ref};
 use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
-use crate::sensors::{RayHit, Space, body_ref};
-use crate::world::RobotState;
+use crate::sensors::{RayHit, Space};
 use std::ops::Range;
 
 /// Bins of the lookup from a pseudo-angle to the rays around it (over (−2, 2]).
@@ -90,7 +89,9 @@ impl RayFan {
         self.rel.len()
     }
 
-    /// The world-frame direction of ray `k` for a heading of sine `sin`, cosine `cos`.
+    /// The world-frame direction of ray `k` for a heading of sine `sin`, cosine `cos` (what
+    /// the per-ray reference casts along; [`RayFan::cast`] computes all of them at once).
+    #[cfg(any(test, feature = "reference"))]
     #[inline]
     pub fn direction(&self, k: usize, sin: f64, cos: f64) -> Vec2 {
         let r = self.rel[k];
@@ -781,8 +782,8 @@ fn gather_near_edges(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Pose;
     use crate::geometry::ray_circle;
+    use crate::pose::Pose;
     use crate::test_rng::Xs;
 
     /// A fan of `rays` rays evenly over a field of view of `fov` degrees, centred ahead.

@@ -1,7 +1,7 @@
 //! Plain 2-D geometry: vectors, rays against segments and circles, distances, polygon checks.
 //!
 //! Everything is exact floating-point arithmetic with no tolerance, except where a function says
-//! otherwise; the world decides what "touching" means (see [`crate::CONTACT_EPS`]).
+//! otherwise; the world decides what "touching" means (see [`crate::shapes::CONTACT_EPS`]).
 
 use serde::{Deserialize, Serialize};
 use std::ops::{Add, Mul, Neg, Sub};

@@ -1,9 +1,9 @@
 //! Where a moved disc or shape would collide: the deepest overlap among present objects and
 //! other robots.
 
-use crate::CONTACT_EPS;
+use crate::bodies::{ObjectState, RobotState};
 use crate::geometry::Vec2;
-use crate::world::{ObjectState, RobotState};
+use crate::shapes::CONTACT_EPS;
 
 /// What a blocked move ran into.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,12 +3,12 @@
 //! Static polygon edges live in a uniform grid ([`crate::grid::EdgeGrid`]); discs, moving objects
 //! and robots are few and tested one by one. `Space::cast` casts one ray through the grid;
 //! sensing casts a robot's rays together (`fan.rs`), with the same answers.
-//! `Space::cast_brute_force` tests everything and is the reference the grid is checked against.
+//! `Space::cast_brute_force` tests everything and is the reference the grid is checked against
+//! (built for tests and with the `reference` feature).
 
-use crate::ObjectRef;
+use crate::bodies::{ObjectRef, ObjectState, RobotState, body_ref};
 use crate::geometry::{Vec2, ray_circle};
 use crate::grid::EdgeGrid;
-use crate::world::{ObjectState, RobotState};
 use serde::{Deserialize, Serialize};
 
 /// The first thing a ray meets.
@@ -55,14 +55,6 @@ pub(crate) struct Space<'a> {
     pub near_robots: Option<&'a [usize]>,
     pub n_objects: usize,
     pub robot_hue: f64,
-}
-
-pub(crate) fn body_ref(index: usize, n_objects: usize) -> ObjectRef {
-    if index < n_objects {
-        ObjectRef::Object(index)
-    } else {
-        ObjectRef::Wall(index - n_objects)
-    }
 }
 
 impl Space<'_> {
@@ -122,6 +114,7 @@ impl Space<'_> {
     }
 
     /// The same answer as [`Space::cast`], by testing every edge of every present body.
+    #[cfg(any(test, feature = "reference"))]
     pub fn cast_brute_force(
         &self,
         origin: Vec2,

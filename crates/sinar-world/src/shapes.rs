@@ -6,6 +6,9 @@ use crate::geometry::{
 };
 use serde::{Deserialize, Serialize};
 
+/// Gap below which two shapes count as touching (and so as overlapping).
+pub const CONTACT_EPS: f64 = 1e-9;
+
 /// A solid shape. Polygons are stored counter-clockwise, without repeating the first vertex.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]

@@ -5,8 +5,8 @@
 //! A target that should reappear while a robot stands on its area waits ([`Presence::Waiting`])
 //! and appears at the end of the first iteration its area is free.
 
+use crate::bodies::{ObjectState, Presence};
 use crate::environment::ObjectClass;
-use crate::world::{ObjectState, Presence};
 
 /// Counts a touch of target `index`; returns true when the touch captures it.
 pub(crate) fn touch(bodies: &mut [ObjectState], index: usize) -> bool {

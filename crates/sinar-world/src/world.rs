@@ -1,19 +1,21 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
-use crate::environment::{Environment, Motion, ObjectClass, RobotParams};
+use crate::bodies::{ObjectRef, ObjectState, Presence, RobotState, body_ref};
+use crate::environment::{Environment, ObjectClass, RobotParams};
+use crate::events::{Event, EventKind};
 use crate::fan::{FanScratch, NearEdges, RayFan, RobotColumns, Viewpoint};
-use crate::geometry::{Aabb, Vec2, normalize_deg};
+use crate::geometry::{Vec2, normalize_deg};
 use crate::grid::{EdgeGrid, GridEdge};
 use crate::motion::{Blocker, deepest_overlap};
 use crate::normal::normal;
-use crate::palette::{OBSTACLE_HUE, ROBOT_HUE};
+use crate::palette::ROBOT_HUE;
+use crate::pose::Pose;
 use crate::robot_cells::{self, RobotCells};
-use crate::sensors::{RayHit, RayReport, Space, body_ref, distance_reading, sensor_for_bearing};
-use crate::shapes::Shape;
-use crate::{CONTACT_EPS, Event, EventKind, ObjectRef, Pose, targets};
+use crate::sensors::{RayHit, RayReport, Space, distance_reading, sensor_for_bearing};
+use crate::shapes::{CONTACT_EPS, Shape};
+use crate::targets;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 use sinar_proto::{Command, Contact, ContactKind, SensorFrame};
 
 /// Grid cell size in world units: a few robot diameters.
@@ -44,87 +46,10 @@ pub enum WorldError {
     ObjectOverlapsRobot { object: usize, robot: usize },
 }
 
-/// Whether an object is in the world right now (obstacles always are).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Presence {
-    Present,
-    /// Captured and gone until the round ends.
-    Captured,
-    /// Due to reappear, but a robot stands on its area.
-    Waiting,
-}
-
-/// An object or wall as it is now.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ObjectState {
-    pub(crate) name: Option<String>,
-    pub(crate) shape: Shape,
-    pub(crate) aabb: Aabb,
-    pub(crate) class: ObjectClass,
-    pub(crate) hue: f64,
-    pub(crate) touches_to_capture: u32,
-    pub(crate) touches: u32,
-    pub(crate) presence: Presence,
-    pub(crate) motion: Option<Motion>,
-    pub(crate) wall: bool,
-}
-
-impl ObjectState {
-    pub fn name(&self) -> Option<&str> {
-        self.name.as_deref()
-    }
-    /// The current shape in world coordinates.
-    pub fn shape(&self) -> &Shape {
-        &self.shape
-    }
-    pub fn aabb(&self) -> Aabb {
-        self.aabb
-    }
-    pub fn class(&self) -> ObjectClass {
-        self.class
-    }
-    /// Hue in degrees.
-    pub fn hue(&self) -> f64 {
-        self.hue
-    }
-    pub fn presence(&self) -> Presence {
-        self.presence
-    }
-    /// Whether the object can be seen and touched now.
-    pub fn is_present(&self) -> bool {
-        self.presence == Presence::Present
-    }
-    /// Touches so far towards the next capture.
-    pub fn touches(&self) -> u32 {
-        self.touches
-    }
-    pub fn touches_to_capture(&self) -> u32 {
-        self.touches_to_capture
-    }
-    /// Current motion (the velocity flips on each bounce), if the object moves.
-    pub fn motion(&self) -> Option<Motion> {
-        self.motion
-    }
-    pub fn is_wall(&self) -> bool {
-        self.wall
-    }
-
-    fn set_shape(&mut self, shape: Shape) {
-        self.aabb = shape.aabb();
-        self.shape = shape;
-    }
-}
-
-/// A robot as it is now.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RobotState {
-    pub pose: Pose,
-    pub speed: f64,
-    pub radius: f64,
-}
-
 /// The simulation. See the crate documentation for the rules.
+///
+/// Cloning a world copies its state and starts the clone with empty [`Scratch`]: the clone steps
+/// exactly as the original would.
 #[derive(Clone, Debug)]
 pub struct World {
     params: RobotParams,
@@ -139,68 +64,71 @@ pub struct World {
     angles_deg: Vec<f64>,
     /// The rays relative to a heading of 0, cast together (`fan.rs`).
     fan: RayFan,
-    fan_scratch: FanScratch,
-    /// The robots as [`RayFan::cast`] reads them, filled at the start of each sensing pass.
-    robot_columns: RobotColumns,
-    /// Each robot's static edges nearby, reused while it stays near where they were gathered.
-    near_edges: Vec<NearEdges>,
+    /// The static polygons' edges, rebuilt when one of them is moved.
     grid: EdgeGrid,
+    /// The bodies not in the grid (discs and moving objects), in index order.
     dynamic: Vec<usize>,
     rng: ChaCha8Rng,
     /// The standard deviation of the sensor noise, when there is noise.
     noise: Option<f64>,
-    scratch: Shape,
+    /// From how many robots on the cells are used ([`robot_cells::MIN_ROBOTS`]; tests compare
+    /// with a world that never uses them).
+    min_robots_for_cells: usize,
+    observed: bool,
+    scratch: Scratch,
+}
+
+/// Buffers a step reuses so that stepping does not allocate. Nothing in them outlives the phase
+/// of the step that fills them or changes an answer (a robot's `near_edges` only saves
+/// gathering its edges again), so a clone starts empty instead of copying them.
+#[derive(Debug)]
+struct Scratch {
+    fan: FanScratch,
+    /// The robots as [`RayFan::cast`] reads them, filled at the start of each sensing pass.
+    robot_columns: RobotColumns,
+    /// Each robot's static edges nearby, reused while it stays near where they were gathered.
+    near_edges: Vec<NearEdges>,
+    /// A moving polygon's trial position.
+    polygon: Shape,
     /// The robots' centres at the start of the motion phase, sorted into cells
     /// (`robot_cells.rs`), when there are enough robots; with the reused buffer of a query.
     motion_cells: RobotCells,
     /// What a query of `motion_cells` adds to the moving robot's radius; `None` without them.
     motion_reach: Option<f64>,
-    /// From how many robots on the cells are used ([`robot_cells::MIN_ROBOTS`]; tests compare
-    /// with a world that never uses them).
-    min_robots_for_cells: usize,
-    /// Reused list of the robots a moving robot could touch (no allocation per step).
+    /// The robots a moving robot could touch.
     near_motion: Vec<usize>,
-    observed: bool,
+}
+
+impl Default for Scratch {
+    fn default() -> Scratch {
+        Scratch {
+            fan: FanScratch::default(),
+            robot_columns: RobotColumns::default(),
+            near_edges: Vec::new(),
+            polygon: Shape::Polygon {
+                vertices: Vec::new(),
+            },
+            motion_cells: RobotCells::default(),
+            motion_reach: None,
+            near_motion: Vec::new(),
+        }
+    }
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Scratch {
+        Scratch::default()
+    }
 }
 
 impl World {
     /// A world of `env` with one robot per pose; `seed` drives the sensor noise.
     pub fn new(env: &Environment, poses: &[Pose], seed: u64) -> Result<World, WorldError> {
         let params = env.robot_params().clone();
-        let mut bodies: Vec<ObjectState> = env
-            .objects()
-            .iter()
-            .map(|o| {
-                let shape = o.shape.to_shape();
-                ObjectState {
-                    name: o.name.clone(),
-                    aabb: shape.aabb(),
-                    shape,
-                    class: o.class,
-                    hue: o.hue(),
-                    touches_to_capture: o.touches_to_capture.max(1),
-                    touches: 0,
-                    presence: Presence::Present,
-                    motion: o.motion,
-                    wall: false,
-                }
-            })
-            .collect();
+        let mut bodies: Vec<ObjectState> =
+            env.objects().iter().map(ObjectState::from_def).collect();
         let n_objects = bodies.len();
-        for shape in env.wall_shapes() {
-            bodies.push(ObjectState {
-                name: None,
-                aabb: shape.aabb(),
-                shape,
-                class: ObjectClass::Repulsive,
-                hue: OBSTACLE_HUE,
-                touches_to_capture: 1,
-                touches: 0,
-                presence: Presence::Present,
-                motion: None,
-                wall: true,
-            });
-        }
+        bodies.extend(env.wall_shapes().into_iter().map(ObjectState::wall));
         let mut robots: Vec<RobotState> = Vec::with_capacity(poses.len());
         for (i, p) in poses.iter().enumerate() {
             if !(p.x.is_finite() && p.y.is_finite() && p.heading_deg.is_finite()) {
@@ -231,8 +159,12 @@ impl World {
                 radius: params.radius,
             });
         }
-        let robots_len = robots.len();
         let noise = (params.noise_sigma > 0.0).then_some(params.noise_sigma);
+        let scratch = Scratch {
+            near_edges: vec![NearEdges::default(); robots.len()],
+            near_motion: Vec::with_capacity(robots.len()),
+            ..Scratch::default()
+        };
         let mut world = World {
             angles_deg: params.sensor_angles_deg(),
             fan: RayFan::new(
@@ -243,9 +175,6 @@ impl World {
                     .map(Vec2::from_angle_deg)
                     .collect(),
             ),
-            fan_scratch: FanScratch::default(),
-            robot_columns: RobotColumns::default(),
-            near_edges: vec![NearEdges::default(); robots.len()],
             frames: vec![SensorFrame::empty(params.rays); robots.len()],
             events: Vec::with_capacity(16 * robots.len().max(1)),
             params,
@@ -258,14 +187,9 @@ impl World {
             dynamic: Vec::new(),
             rng: ChaCha8Rng::seed_from_u64(seed),
             noise,
-            scratch: Shape::Polygon {
-                vertices: Vec::new(),
-            },
-            motion_cells: RobotCells::default(),
-            motion_reach: None,
             min_robots_for_cells: robot_cells::MIN_ROBOTS,
-            near_motion: Vec::with_capacity(robots_len),
             observed: false,
+            scratch,
         };
         world.rebuild_grid();
         Ok(world)
@@ -477,7 +401,9 @@ impl World {
         )
     }
 
-    /// [`World::cast_ray`] by testing every edge (the reference implementation).
+    /// [`World::cast_ray`] by testing every edge (the reference implementation; for tests and
+    /// with the `reference` feature).
+    #[cfg(any(test, feature = "reference"))]
     pub fn cast_brute_force(
         &self,
         origin: Vec2,
@@ -496,49 +422,49 @@ impl World {
     /// The true (noise-free) hit of every ray of robot `robot`, cast together as sensing does
     /// (`fan.rs`).
     pub fn scan(&self, robot: usize) -> Result<Vec<Option<RayHit>>, WorldError> {
-        self.scan_with(robot, false)
+        let from = self.viewpoint(robot)?;
+        let mut hits = vec![None; self.fan.len()];
+        let (mut scratch, mut near) = (FanScratch::default(), NearEdges::default());
+        self.fan.cast(
+            &self.space(),
+            &RobotColumns::new(&self.robots, from.max_t),
+            &from,
+            &mut scratch,
+            &mut near,
+            |k, hit| hits[k] = hit,
+        );
+        Ok(hits)
     }
 
     /// [`World::scan`] with one grid traversal per ray along the same directions: the
-    /// reference the fan is tested against.
+    /// reference the fan is tested against (for tests and with the `reference` feature).
+    #[cfg(any(test, feature = "reference"))]
     pub fn scan_per_ray(&self, robot: usize) -> Result<Vec<Option<RayHit>>, WorldError> {
-        self.scan_with(robot, true)
+        let from = self.viewpoint(robot)?;
+        // Every robot: the reference has no broad phase (the fan runs its own).
+        let space = self.space();
+        Ok((0..self.fan.len())
+            .map(|k| {
+                let dir = self.fan.direction(k, from.sin, from.cos);
+                space.cast(from.origin, dir, from.max_t, from.ignore)
+            })
+            .collect())
     }
 
-    fn scan_with(&self, robot: usize, per_ray: bool) -> Result<Vec<Option<RayHit>>, WorldError> {
+    /// Where robot `robot`'s rays are cast from, ignoring itself.
+    fn viewpoint(&self, robot: usize) -> Result<Viewpoint, WorldError> {
         let r = self
             .robots
             .get(robot)
             .ok_or(WorldError::NoSuchRobot(robot))?;
-        let max_t = r.radius + self.params.range;
-        let origin = r.pose.position();
         let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
-        // Every robot: the reference has no broad phase (the fan runs its own).
-        let space = self.space();
-        let mut hits = vec![None; self.fan.len()];
-        if per_ray {
-            for (k, hit) in hits.iter_mut().enumerate() {
-                *hit = space.cast(origin, self.fan.direction(k, sin, cos), max_t, Some(robot));
-            }
-        } else {
-            let from = Viewpoint {
-                origin,
-                sin,
-                cos,
-                max_t,
-                ignore: Some(robot),
-            };
-            let (mut scratch, mut near) = (FanScratch::default(), NearEdges::default());
-            self.fan.cast(
-                &space,
-                &RobotColumns::new(&self.robots, max_t),
-                &from,
-                &mut scratch,
-                &mut near,
-                |k, hit| hits[k] = hit,
-            );
-        }
-        Ok(hits)
+        Ok(Viewpoint {
+            origin: r.pose.position(),
+            sin,
+            cos,
+            max_t: r.radius + self.params.range,
+            ignore: Some(robot),
+        })
     }
 
     /// Every ray of robot `robot`: true geometry plus the readings of the latest frame.
@@ -606,6 +532,23 @@ impl World {
         true
     }
 
+    /// Robot `robot` touches body `b` at `bearing_deg` from its heading: the contact of the
+    /// body's class, and, when it is a target and the robot had no contact yet this iteration,
+    /// a touch towards its capture.
+    fn touch_body(&mut self, robot: usize, b: usize, bearing_deg: f64) {
+        let attractive = self.bodies[b].class == ObjectClass::Attractive;
+        let kind = if attractive {
+            ContactKind::Attractive
+        } else {
+            ContactKind::Repulsive
+        };
+        if self.register_contact(robot, kind, bearing_deg, body_ref(b, self.n_objects))
+            && attractive
+        {
+            self.touch_target(robot, b);
+        }
+    }
+
     /// Counts a touch of body `b` by `robot` and handles a capture.
     fn touch_target(&mut self, robot: usize, b: usize) {
         if targets::touch(&mut self.bodies, b) {
@@ -623,20 +566,21 @@ impl World {
     /// Rebuilds the grid of robot centres for this step's motion, when there are enough robots
     /// for it to pay (`robot_cells.rs`).
     fn sort_robots_into_cells(&mut self) {
-        self.motion_reach = None;
+        self.scratch.motion_reach = None;
         let max_speed = self.params.max_speed;
         if self.robots.len() < self.min_robots_for_cells || !max_speed.is_finite() {
             return;
         }
         let widest = self.robots.iter().map(|r| r.radius).fold(0.0, f64::max);
         let robots = &self.robots;
-        self.motion_cells.rebuild(
+        self.scratch.motion_cells.rebuild(
             robots.len(),
             |i| robots[i].pose.position(),
             2.0 * widest + max_speed + 2.0,
         );
         // `deepest_overlap`'s broad phase for the widest robot, plus the motion of the phase.
-        self.motion_reach = Some(widest + CONTACT_EPS + 1.0 + max_speed * (1.0 + 1e-9) + 1e-9);
+        self.scratch.motion_reach =
+            Some(widest + CONTACT_EPS + 1.0 + max_speed * (1.0 + 1e-9) + 1e-9);
     }
 
     /// Lists in `near_motion` the robots a disc at `centre` moving in this step's motion phase
@@ -644,11 +588,16 @@ impl World {
     /// `max_speed` in the phase, so the query around the centres at its start is widened by
     /// that much (in `motion_reach`).
     fn find_robots_near_motion(&mut self, centre: Vec2, radius: f64) -> bool {
-        let Some(extra) = self.motion_reach else {
+        let Scratch {
+            motion_cells,
+            motion_reach,
+            near_motion,
+            ..
+        } = &mut self.scratch;
+        let Some(extra) = *motion_reach else {
             return false;
         };
-        self.motion_cells
-            .near(centre, radius + extra, &mut self.near_motion);
+        motion_cells.near(centre, radius + extra, near_motion);
         true
     }
 
@@ -678,7 +627,7 @@ impl World {
         let radius = robot.radius;
         let near = self
             .find_robots_near_motion(attempted, radius)
-            .then_some(&self.near_motion[..]);
+            .then_some(&self.scratch.near_motion[..]);
         let blocker = deepest_overlap(&self.bodies, &self.robots, near, Some(i), attempted, radius);
         let Some(blocker) = blocker else {
             let robot = &mut self.robots[i];
@@ -697,17 +646,7 @@ impl World {
                 // over 90° and leave the robot pressing forward with no reflex, for ever.
                 let point = self.bodies[b].shape.closest_point(attempted);
                 let bearing = normalize_deg((point - from).angle_deg() - heading);
-                let attractive = self.bodies[b].class == ObjectClass::Attractive;
-                let kind = if attractive {
-                    ContactKind::Attractive
-                } else {
-                    ContactKind::Repulsive
-                };
-                if self.register_contact(i, kind, bearing, body_ref(b, self.n_objects))
-                    && attractive
-                {
-                    self.touch_target(i, b);
-                }
+                self.touch_body(i, b, bearing);
             }
             Blocker::Robot(j) => {
                 let other = self.robots[j];
@@ -747,7 +686,7 @@ impl World {
                 t
             } else {
                 let mut t = std::mem::replace(
-                    &mut self.scratch,
+                    &mut self.scratch.polygon,
                     Shape::Polygon {
                         vertices: Vec::new(),
                     },
@@ -769,17 +708,7 @@ impl World {
                     let point = trial.closest_point(r.pose.position());
                     let bearing =
                         normalize_deg((point - r.pose.position()).angle_deg() - r.pose.heading_deg);
-                    let attractive = self.bodies[b].class == ObjectClass::Attractive;
-                    let kind = if attractive {
-                        ContactKind::Attractive
-                    } else {
-                        ContactKind::Repulsive
-                    };
-                    if self.register_contact(j, kind, bearing, body_ref(b, self.n_objects))
-                        && attractive
-                    {
-                        self.touch_target(j, b);
-                    }
+                    self.touch_body(j, b, bearing);
                 }
             }
             if blocked {
@@ -790,14 +719,14 @@ impl World {
                     [0.0, 0.0]
                 };
                 if !is_disc {
-                    self.scratch = trial;
+                    self.scratch.polygon = trial;
                 }
             } else {
                 let body = &mut self.bodies[b];
                 let old = std::mem::replace(&mut body.shape, trial);
                 body.aabb = trial_box;
                 if !is_disc {
-                    self.scratch = old;
+                    self.scratch.polygon = old;
                 }
             }
         }
@@ -819,9 +748,16 @@ impl World {
     fn sense_all(&mut self) {
         let max_t = self.params.radius + self.params.range;
         let (radius, range) = (self.params.radius, self.params.range);
-        let mut scratch = std::mem::take(&mut self.fan_scratch);
-        self.robot_columns.fill(&self.robots, max_t);
-        for i in 0..self.robots.len() {
+        let Scratch {
+            fan: scratch,
+            robot_columns,
+            near_edges,
+            ..
+        } = &mut self.scratch;
+        robot_columns.fill(&self.robots, max_t);
+        // A clone starts without the robots' edge lists.
+        near_edges.resize_with(self.robots.len(), NearEdges::default);
+        for (i, near) in near_edges.iter_mut().enumerate() {
             let r = self.robots[i];
             let origin = r.pose.position();
             // One sin/cos per robot: the fan rotates its precomputed relative directions.
@@ -845,14 +781,8 @@ impl World {
                 max_t,
                 ignore: Some(i),
             };
-            let near_edges = &mut self.near_edges[i];
-            self.fan.cast(
-                &space,
-                &self.robot_columns,
-                &from,
-                &mut scratch,
-                near_edges,
-                |k, hit| {
+            self.fan
+                .cast(&space, robot_columns, &from, scratch, near, |k, hit| {
                     // One noise draw per ray that hits, in ray order.
                     let (d, c) = match hit {
                         Some(h) => {
@@ -866,10 +796,8 @@ impl World {
                     };
                     frame.distances[k] = d;
                     frame.colours[k] = c;
-                },
-            );
+                });
         }
-        self.fan_scratch = scratch;
     }
 }
 
@@ -899,6 +827,42 @@ mod tests {
         World::new(&env, &poses, 11).unwrap()
     }
 
+    /// A clone copies the state and none of the buffers, and steps as the original does, bit for
+    /// bit, even when the original's buffers hold the previous steps' edges and cells.
+    #[test]
+    fn a_clone_starts_with_empty_buffers_and_steps_the_same() {
+        let mut world = crowd();
+        let turn = |step: usize, robot: usize| Command {
+            direction_deg: ((step * 7 + robot * 13) % 21) as f64 - 10.0,
+            velocity_delta: 0.05,
+            monotony: false,
+        };
+        for step in 0..50 {
+            let commands: Vec<Command> = (0..world.robots.len()).map(|r| turn(step, r)).collect();
+            world.step(&commands);
+        }
+        assert!(!world.scratch.near_edges.is_empty() && world.scratch.motion_reach.is_some());
+        let mut clone = world.clone();
+        assert!(clone.scratch.near_edges.is_empty() && clone.scratch.motion_reach.is_none());
+        assert!(clone.scratch.near_motion.capacity() == 0);
+        for step in 50..300 {
+            let commands: Vec<Command> = (0..world.robots.len()).map(|r| turn(step, r)).collect();
+            let a = world.step(&commands).to_vec();
+            let b = clone.step(&commands).to_vec();
+            let bits = |frames: &[SensorFrame]| -> Vec<u64> {
+                frames
+                    .iter()
+                    .flat_map(|f| f.distances.iter().chain(&f.colours).map(|v| v.to_bits()))
+                    .collect()
+            };
+            assert_eq!(bits(&a), bits(&b), "step {step}");
+            assert_eq!(a, b, "step {step}");
+            assert_eq!(world.events(), clone.events(), "step {step}");
+            assert_eq!(world.robots, clone.robots, "step {step}");
+            assert_eq!(world.bodies, clone.bodies, "step {step}");
+        }
+    }
+
     /// The grid of robot centres changes no collision: a crowd steps as it does when every robot
     /// is tested, frame for frame and event for event.
     #[test]
@@ -920,7 +884,10 @@ mod tests {
                 .collect();
             let a = with_cells.step(&commands).to_vec();
             let b = every_robot.step(&commands).to_vec();
-            assert!(with_cells.motion_reach.is_some() && every_robot.motion_reach.is_none());
+            assert!(
+                with_cells.scratch.motion_reach.is_some()
+                    && every_robot.scratch.motion_reach.is_none()
+            );
             if let Some(r) = (0..a.len()).find(|&r| a[r] != b[r]) {
                 panic!("step {step}: robot {r}'s frame differs");
             }

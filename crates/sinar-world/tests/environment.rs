@@ -188,6 +188,25 @@ fn negative_radius_and_other_bad_values_are_rejected() {
     assert!(!message.is_empty());
 }
 
+/// Text that is not ASCII, in a key or before one, is located like any other (the field and
+/// the column count characters), not a panic.
+#[test]
+fn non_ascii_text_is_located() {
+    let diverse = std::fs::read_to_string(environments_dir().join("diverse.toml")).unwrap();
+    let line = diverse.lines().position(|l| l.starts_with("size")).unwrap() + 1;
+    let text = diverse.replacen("size", "é=,[}size", 1);
+    let (at, field, message) = error_of(&text);
+    assert_eq!((at, field.as_str()), (line, "é"), "{message}");
+    let (at, field, message) = error_of(&format!("{START}[robot]\nrayś = 3\n"));
+    assert_eq!((at, field.as_str()), (7, "robot.rayś"), "{message}");
+    let e = Environment::from_toml_str(&format!("{START}[robot]\nrays = \"é\"\n"), "bad.toml")
+        .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "bad.toml:7:8: field `robot.rays`: invalid type: string \"é\", expected i64"
+    );
+}
+
 #[test]
 fn io_errors_name_the_file() {
     let e = Environment::load("/nonexistent/none.toml").unwrap_err();

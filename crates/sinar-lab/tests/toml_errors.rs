@@ -1,0 +1,209 @@
+//! The three TOML readers (environments, experiment scripts, controller parameter files) on bad
+//! input: arbitrary bytes and mutated copies of the repository's own files give an error value
+//! that names the file, the line, the column and the field, and never a panic.
+
+use conar::{ConarParams, ParamError};
+use proptest::prelude::*;
+use sinar_lab::script::{Script, ScriptError};
+use sinar_world::{Environment, EnvironmentError};
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The repository's environment and experiment files, and a parameter file with every key.
+fn originals() -> (Vec<String>, Vec<String>, Vec<String>) {
+    let read_dir = |dir: &str| -> Vec<String> {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(repo().join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        paths.sort();
+        paths
+            .iter()
+            .map(|p| std::fs::read_to_string(p).unwrap())
+            .collect()
+    };
+    let params = vec![
+        toml::to_string(&ConarParams::full()).unwrap(),
+        "variant = \"punishment\"\ncolumns = 20\n[monotony]\nlambda_initial = 8000\n".to_string(),
+    ];
+    (read_dir("environments"), read_dir("experiments"), params)
+}
+
+/// Where an error says it is: `Some((line, column, field))` for content errors.
+type Place = Option<(usize, usize, String)>;
+
+fn environment(text: &str) -> Result<(), (String, Place)> {
+    match Environment::from_toml_str(text, "env.toml") {
+        Ok(_) => Ok(()),
+        Err(e) => Err(match &e {
+            EnvironmentError::Invalid {
+                line,
+                column,
+                field,
+                ..
+            } => (e.to_string(), Some((*line, *column, field.clone()))),
+            EnvironmentError::Io { .. } => (e.to_string(), None),
+        }),
+    }
+}
+
+fn script(text: &str) -> Result<(), (String, Place)> {
+    match Script::from_str(text, Path::new("env.toml")) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(match &e {
+            ScriptError::Invalid {
+                line,
+                column,
+                field,
+                ..
+            } => (e.to_string(), Some((*line, *column, field.clone()))),
+            _ => (e.to_string(), None),
+        }),
+    }
+}
+
+fn params(text: &str) -> Result<(), (String, Place)> {
+    match ConarParams::from_toml_str(text, "env.toml") {
+        Ok(_) => Ok(()),
+        Err(e) => Err(match &e {
+            ParamError::Syntax {
+                line,
+                column,
+                field,
+                ..
+            }
+            | ParamError::Field {
+                line,
+                column,
+                field,
+                ..
+            } => (e.to_string(), Some((*line, *column, field.clone()))),
+            _ => (e.to_string(), None),
+        }),
+    }
+}
+
+type Reader = fn(&str) -> Result<(), (String, Place)>;
+const READERS: [(&str, Reader); 3] = [
+    ("environment", environment),
+    ("script", script),
+    ("parameters", params),
+];
+
+/// An error's place lies in the text, and its message names the file and that place.
+fn check_place(text: &str, message: &str, place: &Place) -> Result<(), TestCaseError> {
+    prop_assert!(message.starts_with("env.toml"), "{message}");
+    if let Some((line, column, field)) = place {
+        let lines = text.split('\n').count();
+        prop_assert!(
+            (1..=lines).contains(line),
+            "line {line} of {lines}: {message}"
+        );
+        prop_assert!(*column >= 1, "{message}");
+        prop_assert!(!field.is_empty(), "{message}");
+        let head = format!("env.toml:{line}:{column}: field `{field}`: ");
+        prop_assert!(message.starts_with(&head), "{message}");
+    }
+    Ok(())
+}
+
+/// Text that TOML treats specially, and characters of more than one byte.
+fn piece() -> impl Strategy<Value = String> {
+    prop::sample::select(vec![
+        "é", "ü", "日本", "🦀", "\"", "'", "[", "]", "[[", "{", "}", "=", ",", ".", "#", "\n",
+        "\\", "-", "1", "x", " ", "\t", "\u{0}", "\r", "é=,[}",
+    ])
+    .prop_map(str::to_string)
+}
+
+/// `text` with `edits` applied: each (position, delete, insert) removes up to `delete`
+/// characters at the character nearest `position` and puts `insert` there.
+fn mutate(text: &str, edits: &[(usize, usize, String)]) -> String {
+    let mut chars: Vec<char> = text.chars().collect();
+    for (position, delete, insert) in edits {
+        let at = position % (chars.len() + 1);
+        let end = (at + delete).min(chars.len());
+        chars.splice(at..end, insert.chars());
+    }
+    chars.into_iter().collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    /// Any bytes, read as the loaders read files (not UTF-8: an error naming the file) and as
+    /// text: an error value or a valid file, never a panic.
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..300)) {
+        let dir = std::env::temp_dir().join(format!("sinar-toml-errors-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("env.toml");
+        std::fs::write(&path, &bytes).unwrap();
+        let utf8 = std::str::from_utf8(&bytes).is_ok();
+        let loaded = [
+            Environment::load(&path).err().map(|e| e.to_string()),
+            Script::load(&path).err().map(|e| e.to_string()),
+            ConarParams::load(&path).err().map(|e| e.to_string()),
+        ];
+        for message in loaded.iter().flatten() {
+            prop_assert!(message.contains(&path.display().to_string()), "{message}");
+        }
+        if !utf8 {
+            prop_assert!(loaded.iter().all(Option::is_some));
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        for (name, read) in READERS {
+            if let Err((message, place)) = read(&text) {
+                check_place(&text, &message, &place).map_err(|e| {
+                    TestCaseError::fail(format!("{name}: {e}"))
+                })?;
+            }
+        }
+    }
+
+    /// A repository file with a few random edits: an error that names its place, or a file
+    /// that is still valid; never a panic.
+    #[test]
+    fn mutated_files_never_panic(
+        which in any::<prop::sample::Index>(),
+        edits in prop::collection::vec((any::<usize>(), 0usize..4, piece()), 1..5),
+    ) {
+        let (environments, scripts, parameter_files) = originals();
+        let sets = [(environments, READERS[0]), (scripts, READERS[1]), (parameter_files, READERS[2])];
+        for (texts, (name, read)) in sets {
+            let text = mutate(which.get::<String>(&texts), &edits);
+            if let Err((message, place)) = read(&text) {
+                check_place(&text, &message, &place)
+                    .map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?;
+            }
+        }
+    }
+
+    /// Junk in front of any line of a repository file: always an error, on that line.
+    #[test]
+    fn junk_before_a_line_is_an_error_on_that_line(
+        which in any::<prop::sample::Index>(),
+        line in any::<prop::sample::Index>(),
+    ) {
+        let (environments, scripts, parameter_files) = originals();
+        let sets = [(environments, READERS[0]), (scripts, READERS[1]), (parameter_files, READERS[2])];
+        for (texts, (name, read)) in sets {
+            let original: &String = which.get(&texts);
+            let mut lines: Vec<&str> = original.split('\n').collect();
+            let at = line.index(lines.len());
+            let junk = format!("é=,[}}{}", lines[at]);
+            lines[at] = &junk;
+            let text = lines.join("\n");
+            let Err((message, place)) = read(&text) else {
+                return Err(TestCaseError::fail(format!("{name}: accepted junk on line {}", at + 1)));
+            };
+            check_place(&text, &message, &place)
+                .map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?;
+            prop_assert_eq!(place.map(|p| p.0), Some(at + 1), "{}: {}", name, message);
+        }
+    }
+}

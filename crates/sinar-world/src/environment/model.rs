@@ -1,0 +1,307 @@
+//! The environment model: a validated environment and what it is made of (robot parameters,
+//! start poses, objects and their shapes), as reading produces it and writing writes it.
+
+use crate::geometry::Vec2;
+use crate::palette::{Colour, OBSTACLE_HUE, TARGET_HUE};
+use crate::pose::Pose;
+use crate::shapes::Shape;
+use serde::{Deserialize, Serialize};
+
+/// Thickness of the four wall rectangles placed just outside the room.
+pub const WALL_THICKNESS: f64 = 10.0;
+
+/// Names of the walls, in the order of their indices.
+pub const WALL_NAMES: [&str; 4] = ["bottom", "right", "top", "left"];
+
+/// Robot parameters shared by every robot of an environment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotParams {
+    /// Radius R of the robot's disc.
+    pub radius: f64,
+    /// Speed at the start, in distance units per iteration (thesis: 0.28).
+    pub speed: f64,
+    /// Highest speed a velocity adjustment can reach; below `radius` so a move can never jump
+    /// over a thin obstacle.
+    pub max_speed: f64,
+    /// Sensor range D beyond the robot's rim.
+    pub range: f64,
+    /// Standard deviation of the Gaussian noise added to each true range (0 = exact readings).
+    pub noise_sigma: f64,
+    /// Number of rays (and of distance, colour and contact sensors).
+    pub rays: usize,
+    /// Angle covered by the rays, centred on the heading.
+    pub fov_deg: f64,
+    /// If set, a direction adjustment is clamped to ±this many degrees per iteration.
+    pub max_turn_deg: Option<f64>,
+}
+
+impl Default for RobotParams {
+    fn default() -> Self {
+        Self {
+            radius: 3.0,
+            speed: 0.28,
+            max_speed: 1.0,
+            range: 50.0,
+            noise_sigma: 3.0,
+            rays: 67,
+            fov_deg: 180.0,
+            max_turn_deg: None,
+        }
+    }
+}
+
+impl RobotParams {
+    /// Ray angles relative to the heading, in degrees: ray 0 on the right (−fov/2).
+    pub fn sensor_angles_deg(&self) -> Vec<f64> {
+        let n = self.rays;
+        if n == 1 {
+            return vec![0.0];
+        }
+        (0..n)
+            .map(|i| -self.fov_deg / 2.0 + i as f64 * self.fov_deg / (n - 1) as f64)
+            .collect()
+    }
+}
+
+/// A named start pose.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StartPose {
+    pub name: String,
+    pub x: f64,
+    pub y: f64,
+    pub heading_deg: f64,
+}
+
+impl StartPose {
+    pub fn pose(&self) -> Pose {
+        Pose {
+            x: self.x,
+            y: self.y,
+            heading_deg: self.heading_deg,
+        }
+    }
+}
+
+/// Whether touching an object punishes (an obstacle) or rewards (a target).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectClass {
+    Repulsive,
+    Attractive,
+}
+
+/// Linear motion of an object (ch. 6.5).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motion {
+    /// Translation per iteration.
+    pub velocity: [f64; 2],
+    /// On a blocked move: reverse the velocity (true) or stop for good (false).
+    #[serde(default = "yes")]
+    pub bounce: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// An object's shape as written in the file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "lowercase")]
+pub enum ShapeDef {
+    /// A simple polygon (convex or not), vertices in world coordinates in either winding.
+    Polygon { vertices: Vec<[f64; 2]> },
+    /// A rectangle of `size` = [width, height] centred on `centre`, rotated counter-clockwise.
+    Rectangle {
+        centre: [f64; 2],
+        size: [f64; 2],
+        #[serde(default, skip_serializing_if = "is_zero")]
+        rotation_deg: f64,
+    },
+    /// A regular polygon inscribed in a circle of `radius`; at rotation 0 a vertex points to +x.
+    Regular {
+        centre: [f64; 2],
+        radius: f64,
+        sides: usize,
+        #[serde(default, skip_serializing_if = "is_zero")]
+        rotation_deg: f64,
+    },
+    /// An exact disc.
+    Disc { centre: [f64; 2], radius: f64 },
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+impl ShapeDef {
+    /// The solid shape in world coordinates.
+    pub fn to_shape(&self) -> Shape {
+        let v = |p: [f64; 2]| Vec2::new(p[0], p[1]);
+        match self {
+            ShapeDef::Polygon { vertices } => {
+                Shape::polygon(vertices.iter().map(|&p| v(p)).collect())
+            }
+            ShapeDef::Rectangle {
+                centre,
+                size,
+                rotation_deg,
+            } => Shape::rectangle(v(*centre), *size, *rotation_deg),
+            ShapeDef::Regular {
+                centre,
+                radius,
+                sides,
+                rotation_deg,
+            } => Shape::regular(v(*centre), *radius, *sides, *rotation_deg),
+            ShapeDef::Disc { centre, radius } => Shape::disc(v(*centre), *radius),
+        }
+    }
+
+    /// Moves the definition by `d` (keeps its kind).
+    pub fn translate(&mut self, d: [f64; 2]) {
+        match self {
+            ShapeDef::Polygon { vertices } => vertices.iter_mut().for_each(|p| {
+                p[0] += d[0];
+                p[1] += d[1];
+            }),
+            ShapeDef::Rectangle { centre, .. }
+            | ShapeDef::Regular { centre, .. }
+            | ShapeDef::Disc { centre, .. } => {
+                centre[0] += d[0];
+                centre[1] += d[1];
+            }
+        }
+    }
+}
+
+/// One object of an environment file, resolved and valid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectDef {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(flatten)]
+    pub shape: ShapeDef,
+    pub class: ObjectClass,
+    /// Hue in degrees, [0, 360).
+    pub colour: Colour,
+    /// Touches needed to capture (attractive objects only; 1 for obstacles).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub touches_to_capture: u32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<Motion>,
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn is_one(x: &u32) -> bool {
+    *x == 1
+}
+
+impl ObjectDef {
+    /// The hue in degrees (validated at load time).
+    pub fn hue(&self) -> f64 {
+        self.colour.hue().unwrap_or(match self.class {
+            ObjectClass::Repulsive => OBSTACLE_HUE,
+            ObjectClass::Attractive => TARGET_HUE,
+        })
+    }
+}
+
+/// A parsed, validated environment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    pub(super) source_name: String,
+    pub(super) name: String,
+    pub(super) description: String,
+    pub(super) size: [f64; 2],
+    pub(super) walls: bool,
+    pub(super) robot: RobotParams,
+    pub(super) starts: Vec<StartPose>,
+    pub(super) objects: Vec<ObjectDef>,
+}
+
+impl Environment {
+    /// The name given in error messages (usually the file path).
+    pub fn source_name(&self) -> &str {
+        &self.source_name
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// Room size [width, height]: the room spans (0, 0) to (width, height).
+    pub fn size(&self) -> [f64; 2] {
+        self.size
+    }
+
+    /// Whether the room is closed by walls.
+    pub fn has_walls(&self) -> bool {
+        self.walls
+    }
+
+    pub fn objects(&self) -> &[ObjectDef] {
+        &self.objects
+    }
+
+    /// Mutable objects, for editors. Call [`Environment::check`] after changing them.
+    pub fn objects_mut(&mut self) -> &mut Vec<ObjectDef> {
+        &mut self.objects
+    }
+
+    pub fn robot_params(&self) -> &RobotParams {
+        &self.robot
+    }
+
+    /// Mutable robot parameters (e.g. `noise_sigma = 0` for exact readings).
+    pub fn robot_params_mut(&mut self) -> &mut RobotParams {
+        &mut self.robot
+    }
+
+    pub fn start_poses(&self) -> &[StartPose] {
+        &self.starts
+    }
+
+    /// The start pose called `name`.
+    pub fn start_pose(&self, name: &str) -> Option<Pose> {
+        self.starts
+            .iter()
+            .find(|s| s.name == name)
+            .map(StartPose::pose)
+    }
+
+    /// The four wall rectangles (bottom, right, top, left), or none without walls.
+    pub fn wall_shapes(&self) -> Vec<Shape> {
+        if !self.walls {
+            return Vec::new();
+        }
+        wall_shapes(self.size).to_vec()
+    }
+}
+
+/// The wall rectangles just outside a room of `size`: bottom, right, top, left. The bottom and
+/// top walls span the corners.
+pub fn wall_shapes(size: [f64; 2]) -> [Shape; 4] {
+    let [w, h] = size;
+    let t = WALL_THICKNESS;
+    let rect = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        Shape::polygon(vec![
+            Vec2::new(x0, y0),
+            Vec2::new(x1, y0),
+            Vec2::new(x1, y1),
+            Vec2::new(x0, y1),
+        ])
+    };
+    [
+        rect(-t, -t, w + t, 0.0),
+        rect(w, 0.0, w + t, h),
+        rect(-t, h, w + t, h + t),
+        rect(-t, 0.0, 0.0, h),
+    ]
+}
