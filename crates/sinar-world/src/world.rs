@@ -1,7 +1,7 @@
 //! The simulation state machine: robots, objects, walls; one [`World::step`] per iteration.
 
 use crate::bodies::{ObjectRef, ObjectState, Presence, RobotState, body_ref};
-use crate::environment::{Environment, ObjectClass, RobotParams};
+use crate::environment::{Environment, ObjectClass, RobotParams, disc_inside_room};
 use crate::events::{Event, EventKind};
 use crate::fan::{FanScratch, NearEdges, RayFan, RobotColumns, Viewpoint};
 use crate::geometry::{Vec2, normalize_deg};
@@ -30,6 +30,17 @@ pub enum WorldError {
         x: f64,
         y: f64,
         heading_deg: f64,
+    },
+    #[error(
+        "robot {robot}: at ({x}, {y}) its disc (radius {radius}) is not inside the {width}×{height} room"
+    )]
+    PoseOutsideRoom {
+        robot: usize,
+        x: f64,
+        y: f64,
+        radius: f64,
+        width: f64,
+        height: f64,
     },
     #[error("robot {robot}: at ({x}, {y}) its disc overlaps or touches {what}")]
     PoseOverlaps {
@@ -131,28 +142,13 @@ impl World {
         bodies.extend(env.wall_shapes().into_iter().map(ObjectState::wall));
         let mut robots: Vec<RobotState> = Vec::with_capacity(poses.len());
         for (i, p) in poses.iter().enumerate() {
-            if !(p.x.is_finite() && p.y.is_finite() && p.heading_deg.is_finite()) {
-                return Err(WorldError::PoseNotFinite {
-                    robot: i,
-                    x: p.x,
-                    y: p.y,
-                    heading_deg: p.heading_deg,
-                });
-            }
-            if let Some(b) =
-                deepest_overlap(&bodies, &robots, None, None, p.position(), params.radius)
-            {
-                let what = match b {
-                    Blocker::Body(b) => body_ref(b, n_objects),
-                    Blocker::Robot(j) => ObjectRef::Robot(j),
-                };
-                return Err(WorldError::PoseOverlaps {
-                    robot: i,
-                    x: p.x,
-                    y: p.y,
-                    what,
-                });
-            }
+            let place = Place {
+                bodies: &bodies,
+                robots: &robots,
+                n_objects,
+                size: env.size(),
+            };
+            place.check(i, None, *p, params.radius)?;
             robots.push(RobotState {
                 pose: Pose::new(p.x, p.y, p.heading_deg.rem_euclid(360.0)),
                 speed: params.speed,
@@ -356,30 +352,13 @@ impl World {
         if index >= self.robots.len() {
             return Err(WorldError::NoSuchRobot(index));
         }
-        if !(pose.x.is_finite() && pose.y.is_finite() && pose.heading_deg.is_finite()) {
-            return Err(WorldError::PoseNotFinite {
-                robot: index,
-                x: pose.x,
-                y: pose.y,
-                heading_deg: pose.heading_deg,
-            });
-        }
-        let r = self.robots[index].radius;
-        if let Some(b) = deepest_overlap(
-            &self.bodies,
-            &self.robots,
-            None,
-            Some(index),
-            pose.position(),
-            r,
-        ) {
-            return Err(WorldError::PoseOverlaps {
-                robot: index,
-                x: pose.x,
-                y: pose.y,
-                what: self.blocker_ref(b),
-            });
-        }
+        let place = Place {
+            bodies: &self.bodies,
+            robots: &self.robots,
+            n_objects: self.n_objects,
+            size: self.size,
+        };
+        place.check(index, Some(index), pose, self.robots[index].radius)?;
         self.robots[index].pose = Pose::new(pose.x, pose.y, pose.heading_deg.rem_euclid(360.0));
         Ok(())
     }
@@ -495,13 +474,6 @@ impl World {
                 }
             })
             .collect())
-    }
-
-    fn blocker_ref(&self, b: Blocker) -> ObjectRef {
-        match b {
-            Blocker::Body(b) => body_ref(b, self.n_objects),
-            Blocker::Robot(j) => ObjectRef::Robot(j),
-        }
     }
 
     /// Registers a contact for `robot` unless it already has one this iteration (first wins).
@@ -798,6 +770,53 @@ impl World {
                     frame.colours[k] = c;
                 });
         }
+    }
+}
+
+/// Where a robot could be put: the room and what stands in it.
+struct Place<'a> {
+    bodies: &'a [ObjectState],
+    robots: &'a [RobotState],
+    n_objects: usize,
+    size: [f64; 2],
+}
+
+impl Place<'_> {
+    /// Whether robot `robot`, of `radius`, may stand at `pose`: finite, inside the room, and
+    /// clear of every present body and of every robot but `me`.
+    fn check(
+        &self,
+        robot: usize,
+        me: Option<usize>,
+        pose: Pose,
+        radius: f64,
+    ) -> Result<(), WorldError> {
+        let Pose { x, y, heading_deg } = pose;
+        if !(x.is_finite() && y.is_finite() && heading_deg.is_finite()) {
+            return Err(WorldError::PoseNotFinite {
+                robot,
+                x,
+                y,
+                heading_deg,
+            });
+        }
+        if !disc_inside_room(self.size, pose.position(), radius) {
+            return Err(WorldError::PoseOutsideRoom {
+                robot,
+                x,
+                y,
+                radius,
+                width: self.size[0],
+                height: self.size[1],
+            });
+        }
+        let blocker = deepest_overlap(self.bodies, self.robots, None, me, pose.position(), radius);
+        let what = match blocker {
+            None => return Ok(()),
+            Some(Blocker::Body(b)) => body_ref(b, self.n_objects),
+            Some(Blocker::Robot(j)) => ObjectRef::Robot(j),
+        };
+        Err(WorldError::PoseOverlaps { robot, x, y, what })
     }
 }
 

@@ -617,3 +617,56 @@ fn reused_nearby_edges_give_the_readings_of_a_fresh_scan() {
         }
     }
 }
+
+/// A robot is placed only where the room has room for it: not outside the room (with or
+/// without walls), not inside or against an object, not on another robot.
+#[test]
+fn robots_are_placed_only_inside_the_room_and_clear_of_everything() {
+    use sinar_world::WorldError;
+    let room = env(EMPTY_ROOM);
+    let open = env(&EMPTY_ROOM.replace("[robot]", "walls = false\n[robot]"));
+    for e in [&room, &open] {
+        for (x, y) in [(-100.0, -100.0), (1.0, 50.0), (75.0, 99.0), (160.0, 50.0)] {
+            let err = World::new(e, &[Pose::new(x, y, 0.0)], 0).unwrap_err();
+            assert!(
+                matches!(err, WorldError::PoseOutsideRoom { robot: 0, .. }),
+                "{err}"
+            );
+            assert!(
+                err.to_string().contains("not inside the 150×100 room"),
+                "{err}"
+            );
+        }
+    }
+    let inside_target = World::new(&room, &[Pose::new(138.0, 50.0, 0.0)], 0).unwrap_err();
+    assert!(
+        matches!(
+            inside_target,
+            WorldError::PoseOverlaps {
+                what: ObjectRef::Object(0),
+                ..
+            }
+        ),
+        "{inside_target}"
+    );
+    // Touching the room's edge is inside; without walls nothing is there to touch.
+    World::new(&open, &[Pose::new(3.0, 50.0, 0.0)], 0).unwrap();
+    let mut w = World::new(
+        &room,
+        &[Pose::new(50.0, 50.0, 0.0), Pose::new(20.0, 20.0, 0.0)],
+        0,
+    )
+    .unwrap();
+    assert!(matches!(
+        w.set_robot_pose(0, Pose::new(200.0, 50.0, 0.0)),
+        Err(WorldError::PoseOutsideRoom { robot: 0, .. })
+    ));
+    assert!(matches!(
+        w.set_robot_pose(0, Pose::new(21.0, 20.0, 0.0)),
+        Err(WorldError::PoseOverlaps {
+            what: ObjectRef::Robot(1),
+            ..
+        })
+    ));
+    assert_eq!(w.robots()[0].pose, Pose::new(50.0, 50.0, 0.0));
+}

@@ -53,9 +53,85 @@ fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // The reader of our output has gone (`sinar sense ... | head`): stop quietly, with the
+        // status a shell reports for a tool the closed pipe ended (128 + SIGPIPE).
+        Err(e) if is_broken_pipe(&e) => std::process::ExitCode::from(141),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_chain(&e));
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+fn is_broken_pipe(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// An error and its causes, each said once. Many errors print their cause in their own message
+/// as well as returning it as their source, and a context often repeats the message it wraps:
+/// a cause the text so far already says is left out, and a context that the next message
+/// begins with gives way to it.
+fn error_chain(error: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if let Some(last) = parts.last() {
+            if last.contains(&text) {
+                continue;
+            }
+            if text.starts_with(last.as_str()) {
+                parts.pop();
+            }
+        }
+        parts.push(text);
+    }
+    parts.join(": ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use anyhow::Context;
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("cannot write {path}: {source}")]
+    struct WriteError {
+        path: &'static str,
+        #[source]
+        source: std::io::Error,
+    }
+
+    fn not_found() -> std::io::Error {
+        std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")
+    }
+
+    #[test]
+    fn each_cause_is_said_once() {
+        let inner = WriteError {
+            path: "x.png",
+            source: not_found(),
+        };
+        let e = Err::<(), _>(inner)
+            .context("cannot write x.png")
+            .unwrap_err();
+        assert_eq!(error_chain(&e), "cannot write x.png: no such file");
+        let e = Err::<(), _>(not_found())
+            .context("reading a.json")
+            .unwrap_err();
+        assert_eq!(error_chain(&e), "reading a.json: no such file");
+        let e = anyhow::anyhow!("plain");
+        assert_eq!(error_chain(&e), "plain");
+    }
+
+    #[test]
+    fn a_closed_pipe_is_found_behind_contexts() {
+        let pipe = std::io::Error::new(std::io::ErrorKind::BrokenPipe, "closed");
+        let e = Err::<(), _>(pipe).context("printing").unwrap_err();
+        assert!(is_broken_pipe(&e));
+        assert!(!is_broken_pipe(&anyhow::Error::new(not_found())));
     }
 }

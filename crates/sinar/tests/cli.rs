@@ -203,3 +203,109 @@ fn render_writes_a_png_for_every_bundled_environment() {
     }
     std::fs::remove_dir_all(&out_dir).ok();
 }
+
+/// When the reader of the output goes away (`sinar sense ... | head`), the command stops
+/// quietly with the status of a tool the closed pipe ended, not a panic.
+#[test]
+fn a_closed_output_pipe_ends_the_command_quietly() {
+    let path = write_temp("pipe.toml", ROOM);
+    for json in [false, true] {
+        // The reading end is closed before the command writes anything.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let mut command = sinar();
+        command.arg("sense").arg(&path).arg("--no-noise");
+        if json {
+            command.arg("--json");
+        }
+        let out = command
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr, "", "nothing on stderr");
+        assert_eq!(out.status.code(), Some(141), "{stderr}");
+    }
+}
+
+/// A pose where no robot can stand is an error naming why, with nothing on stdout.
+#[test]
+fn sense_refuses_a_pose_outside_the_room_or_inside_an_object() {
+    let path = write_temp("refuse.toml", ROOM);
+    let open_room = write_temp(
+        "open.toml",
+        &ROOM.replace("[[start]]", "walls = false\n[[start]]"),
+    );
+    for (env, pose, why) in [
+        (&path, "-100,-100,0", "is not inside the 120×80 room"),
+        (&path, "200,40,90", "is not inside the 120×80 room"),
+        (&open_room, "40,-30,0", "is not inside the 120×80 room"),
+        (&path, "70,40,0", "overlaps or touches object[0]"),
+        (&path, "40,60,0", "overlaps or touches object[1]"),
+        (&path, "117,40,0", "overlaps or touches wall:right"),
+    ] {
+        let out = sinar()
+            .arg("sense")
+            .arg(env)
+            .args(["--pose", pose])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{pose}: {stderr}");
+        assert!(out.stdout.is_empty(), "{pose}");
+        assert!(
+            stderr.starts_with("error: cannot place the robot in "),
+            "{stderr}"
+        );
+        assert!(stderr.contains(why), "{pose}: {stderr}");
+    }
+}
+
+/// Without a display the desktop app cannot open its window: an error and a failure status.
+#[test]
+fn gui_without_a_display_fails() {
+    let out = sinar()
+        .args(["gui", "--exit-after", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("cannot open the window"), "{stderr}");
+}
+
+/// An error says each of its causes once: writing a picture over a directory.
+#[test]
+fn error_messages_say_each_cause_once() {
+    let dir = std::env::temp_dir().join(format!("sinar-cli-dir-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let env = write_temp("dir.toml", ROOM);
+    let out = sinar()
+        .arg("render")
+        .arg(&env)
+        .arg("-o")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with(&format!("error: cannot write {}: ", dir.display())),
+        "{stderr}"
+    );
+    assert_eq!(stderr.matches("cannot write").count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
+    // A missing file read by a library error with a source of its own.
+    let out = sinar()
+        .args(["run", "/nonexistent/experiment.toml"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
+    assert!(stderr.contains("/nonexistent/experiment.toml"), "{stderr}");
+}

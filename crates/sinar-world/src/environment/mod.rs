@@ -15,5 +15,5 @@ mod write;
 pub use error::EnvironmentError;
 pub use model::{
     Environment, Motion, ObjectClass, ObjectDef, RobotParams, ShapeDef, StartPose, WALL_NAMES,
-    WALL_THICKNESS, wall_shapes,
+    WALL_THICKNESS, disc_inside_room, wall_shapes,
 };

@@ -285,6 +285,15 @@ impl Environment {
     }
 }
 
+/// Whether a disc at `centre` of `radius` lies within a room of `size` (touching its edge
+/// counts as inside; with walls, touching them is an overlap).
+pub fn disc_inside_room(size: [f64; 2], centre: Vec2, radius: f64) -> bool {
+    centre.x - radius >= 0.0
+        && centre.y - radius >= 0.0
+        && centre.x + radius <= size[0]
+        && centre.y + radius <= size[1]
+}
+
 /// The wall rectangles just outside a room of `size`: bottom, right, top, left. The bottom and
 /// top walls span the corners.
 pub fn wall_shapes(size: [f64; 2]) -> [Shape; 4] {

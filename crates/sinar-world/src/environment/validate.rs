@@ -3,7 +3,8 @@
 
 use super::error::{EnvironmentError, Source};
 use super::model::{
-    Environment, ObjectClass, ObjectDef, RobotParams, ShapeDef, StartPose, WALL_NAMES, wall_shapes,
+    Environment, ObjectClass, ObjectDef, RobotParams, ShapeDef, StartPose, WALL_NAMES,
+    disc_inside_room, wall_shapes,
 };
 use super::raw::{RawFile, RawObject, RawRobot};
 use crate::geometry::{Vec2, polygon_double_area, polygon_self_intersection};
@@ -94,7 +95,7 @@ pub(super) fn validate(source: &Source, raw: RawFile) -> Result<Environment, Env
         }
         let c = Vec2::new(x, y);
         let rr = robot.radius;
-        if x - rr < 0.0 || y - rr < 0.0 || x + rr > size[0] || y + rr > size[1] {
+        if !disc_inside_room(size, c, rr) {
             return Err(source.err(
                 r.x.span(),
                 format!("start[{i}]"),

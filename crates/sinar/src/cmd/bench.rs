@@ -3,6 +3,7 @@
 
 use anyhow::{Context, Result, anyhow};
 use sinar_bench::{Budget, table};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -33,7 +34,7 @@ pub fn run(args: Args) -> Result<()> {
         Budget::full()
     };
     let report = sinar_bench::run(&dir, budget, args.smoke).map_err(|e| anyhow!(e))?;
-    print!("{}", table(&report));
+    write!(std::io::stdout(), "{}", table(&report))?;
     let scaling = if args.scaling {
         let iterations = if args.smoke { 500 } else { 50_000 };
         let s = sinar_bench::scaling(&dir, iterations, budget.repeats).map_err(|e| anyhow!(e))?;
@@ -46,7 +47,11 @@ pub fn run(args: Args) -> Result<()> {
                 .iter()
                 .map(|p| format!("{}: {:.0} ns", p.x, p.ns_per_robot_iteration))
                 .collect();
-            println!("scaling by {name}: {}", points.join(", "));
+            writeln!(
+                std::io::stdout(),
+                "scaling by {name}: {}",
+                points.join(", ")
+            )?;
         }
         Some(s)
     } else {

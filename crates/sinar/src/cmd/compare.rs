@@ -2,6 +2,7 @@
 
 use anyhow::{Context, Result};
 use sinar_lab::summary::{ExperimentSummary, compare};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -17,6 +18,6 @@ pub fn run(args: Args) -> Result<()> {
         .with_context(|| format!("reading {}", args.a.display()))?;
     let b = ExperimentSummary::read(&args.b)
         .with_context(|| format!("reading {}", args.b.display()))?;
-    println!("{}", compare(&a, &b));
+    writeln!(std::io::stdout(), "{}", compare(&a, &b))?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 use anyhow::Context;
 use sinar_render::{RenderOptions, render_environment};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -37,9 +38,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    scene
-        .save_png(&args.output)
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
-    println!("wrote {}", args.output.display());
+    // The error names the file already.
+    scene.save_png(&args.output)?;
+    writeln!(std::io::stdout(), "wrote {}", args.output.display())?;
     Ok(())
 }

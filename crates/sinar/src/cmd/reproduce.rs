@@ -3,6 +3,7 @@
 use anyhow::{Context, Result};
 use sinar_lab::reproduce::{ReproduceOptions, reproduce};
 use sinar_lab::runner::RunOptions;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -70,7 +71,7 @@ pub fn run(args: Args) -> Result<()> {
             Some(false) => "DOES NOT HOLD",
             None => "not checked",
         };
-        println!("{mark}: {} ({})", v.claim, v.evidence);
+        writeln!(std::io::stdout(), "{mark}: {} ({})", v.claim, v.evidence)?;
     }
     eprintln!("report written to {}", args.report.display());
     Ok(())

@@ -3,6 +3,7 @@
 use anyhow::{Context, Result};
 use sinar_lab::runner::{RunOptions, run_experiment};
 use sinar_lab::script::Script;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The embedded default experiment: Table 4.1 (learning by punishment in the corridor).
@@ -103,7 +104,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let outcome =
         run_experiment(&script, &options).with_context(|| format!("running {}", script.name))?;
-    println!("{}", outcome.summary.to_markdown());
+    writeln!(std::io::stdout(), "{}", outcome.summary.to_markdown())?;
     if !args.quiet {
         let first = outcome.dir.join(Script::run_name(0));
         eprintln!(

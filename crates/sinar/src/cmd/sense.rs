@@ -2,6 +2,7 @@
 
 use anyhow::{Context, bail};
 use sinar_world::{ObjectRef, Pose, World};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -72,6 +73,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .with_context(|| format!("cannot place the robot in {}", args.env.display()))?;
     world.observe();
     let report = world.ray_report(0)?;
+    let mut out = std::io::stdout().lock();
     if args.json {
         let rays: Vec<serde_json::Value> = report
             .iter()
@@ -88,7 +90,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 })
             })
             .collect();
-        let out = serde_json::json!({
+        let json = serde_json::json!({
             "environment": args.env.display().to_string(),
             "pose": pose,
             "seed": args.seed,
@@ -97,9 +99,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "range": env.robot_params().range,
             "rays": rays,
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
     } else {
-        println!(
+        writeln!(
+            out,
             "{} at ({}, {}) heading {}°, noise sigma {}, seed {}",
             env.name(),
             pose.x,
@@ -107,13 +110,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             pose.heading_deg,
             env.robot_params().noise_sigma,
             args.seed
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "{:>4} {:>8} {:>10} {:>8} {:>7}  hit",
             "ray", "angle", "range", "dist", "colour"
-        );
+        )?;
         for r in &report {
-            println!(
+            writeln!(
+                out,
                 "{:>4} {:>8.2} {:>10} {:>8.4} {:>7.4}  {}",
                 r.index,
                 r.angle_deg,
@@ -121,7 +126,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 r.distance_reading,
                 r.colour_reading,
                 r.object.map_or("-".to_string(), |o| describe(&env, o)),
-            );
+            )?;
         }
     }
     Ok(())

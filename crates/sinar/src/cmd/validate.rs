@@ -2,6 +2,7 @@
 
 use sinar_world::palette::name_of_hue;
 use sinar_world::{ObjectClass, Shape, World};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -41,7 +42,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .count();
     if !args.json {
         let [w, h] = env.size();
-        println!(
+        writeln!(
+            std::io::stdout(),
             "{}: ok: {:?}, {w} x {h}, {} objects ({targets} targets), {} start poses ({})",
             args.env.display(),
             env.name(),
@@ -52,7 +54,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .map(|s| s.name.as_str())
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
+        )?;
         return Ok(());
     }
     let objects: Vec<serde_json::Value> = env
@@ -90,6 +92,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "sensor_angles_deg": env.robot_params().sensor_angles_deg(),
         "start": env.start_poses(),
     });
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    writeln!(std::io::stdout(), "{}", serde_json::to_string_pretty(&out)?)?;
     Ok(())
 }
