@@ -11,7 +11,15 @@ fn every_bundled_environment_validates_and_round_trips() {
     let names: Vec<&str> = all.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
-        ["corridor", "diverse", "dynamic", "maze", "multi", "simple"]
+        [
+            "corridor",
+            "diverse-inner",
+            "diverse",
+            "dynamic",
+            "maze",
+            "multi",
+            "simple"
+        ]
     );
     for (name, env) in &all {
         let text = env.to_toml_string();
@@ -44,15 +52,29 @@ fn bundled_environments_have_the_described_contents() {
     assert_eq!(count("corridor"), ([300.0, 125.0], 0, 2, 3));
     assert_eq!(count("maze"), ([400.0, 300.0], 6, 6, 1));
     assert_eq!(count("multi"), ([300.0, 200.0], 5, 7, 4));
-    let diverse = load("diverse");
-    assert_eq!(diverse.start_poses().len(), 2);
-    assert!(
-        diverse
-            .objects()
+    assert_eq!(count("diverse"), ([200.0, 150.0], 7, 4, 2));
+    assert_eq!(count("diverse-inner"), ([200.0, 150.0], 7, 6, 2));
+    for name in ["diverse", "diverse-inner"] {
+        let diverse = load(name);
+        assert!(
+            diverse
+                .objects()
+                .iter()
+                .filter(|o| o.class == sinar_world::ObjectClass::Attractive)
+                .all(|o| o.touches_to_capture == 2)
+        );
+    }
+    // diverse-inner keeps diverse's obstacles and start poses.
+    let (a, b) = (load("diverse"), load("diverse-inner"));
+    let obstacles = |e: &Environment| -> Vec<sinar_world::ObjectDef> {
+        e.objects()
             .iter()
-            .filter(|o| o.class == sinar_world::ObjectClass::Attractive)
-            .all(|o| o.touches_to_capture == 2)
-    );
+            .filter(|o| o.class == sinar_world::ObjectClass::Repulsive)
+            .cloned()
+            .collect()
+    };
+    assert_eq!(obstacles(&a), obstacles(&b));
+    assert_eq!(a.start_poses(), b.start_poses());
     let dynamic = load("dynamic");
     let mover = dynamic
         .objects()
@@ -186,6 +208,25 @@ fn negative_radius_and_other_bad_values_are_rejected() {
     assert_eq!(field, "object[0].touches_to_capture");
     let (_, _, message) = error_of("size = [100, 100\n");
     assert!(!message.is_empty());
+}
+
+/// Text that is not ASCII, in a key or before one, is located like any other (the field and
+/// the column count characters), not a panic.
+#[test]
+fn non_ascii_text_is_located() {
+    let diverse = std::fs::read_to_string(environments_dir().join("diverse.toml")).unwrap();
+    let line = diverse.lines().position(|l| l.starts_with("size")).unwrap() + 1;
+    let text = diverse.replacen("size", "é=,[}size", 1);
+    let (at, field, message) = error_of(&text);
+    assert_eq!((at, field.as_str()), (line, "é"), "{message}");
+    let (at, field, message) = error_of(&format!("{START}[robot]\nrayś = 3\n"));
+    assert_eq!((at, field.as_str()), (7, "robot.rayś"), "{message}");
+    let e = Environment::from_toml_str(&format!("{START}[robot]\nrays = \"é\"\n"), "bad.toml")
+        .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "bad.toml:7:8: field `robot.rays`: invalid type: string \"é\", expected i64"
+    );
 }
 
 #[test]
