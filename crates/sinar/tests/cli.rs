@@ -204,84 +204,6 @@ fn render_writes_a_png_for_every_bundled_environment() {
     std::fs::remove_dir_all(&out_dir).ok();
 }
 
-/// `sinar sweep` in two shards and `sinar merge` give the bytes of an unsharded sweep; a bad
-/// sweep file fails before anything runs, naming the file, line and field.
-#[test]
-fn sweep_shards_merge_and_bad_files() {
-    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let script = write_temp(
-        "cli-sweep-script.toml",
-        "name = \"cli-tiny\"\nseed = 5\nreplicates = 2\nvariant = \"punishment\"\n[[phase]]\nname = \"corridor\"\nenvironment = \"corridor.toml\"\niterations = 200\nstart_poses = [\"left\", \"right\"]\n",
-    );
-    let dir = script.parent().unwrap().to_path_buf();
-    let sweep = write_temp(
-        "cli-sweep.toml",
-        "name = \"cli\"\nscripts = [\"cli-sweep-script.toml\"]\n[[condition]]\nname = \"printed\"\n[[axis]]\nname = \"beta\"\nparam = \"repulsion.beta\"\nlevels = [1.1, 1.2]\n",
-    );
-    let run = |extra: &[&str], out: &str| {
-        let status = sinar()
-            .arg("sweep")
-            .arg(&sweep)
-            .args(["--quiet", "--no-pictures", "--jobs", "2", "--environments"])
-            .arg(repo.join("environments"))
-            .arg("-o")
-            .arg(dir.join(out))
-            .args(extra)
-            .status()
-            .unwrap();
-        assert!(status.success());
-    };
-    run(&[], "cli-whole");
-    run(&["--shard", "0/2"], "cli-shard-0");
-    run(&["--shard", "1/2"], "cli-shard-1");
-    let merged = sinar()
-        .args(["merge", "--quiet"])
-        .arg(dir.join("cli-merged"))
-        .arg(dir.join("cli-shard-0"))
-        .arg(dir.join("cli-shard-1"))
-        .output()
-        .unwrap();
-    assert!(
-        merged.status.success(),
-        "{}",
-        String::from_utf8_lossy(&merged.stderr)
-    );
-    for file in [
-        "results.csv",
-        "sweep.md",
-        "cli-tiny.png",
-        "design.json",
-        "beta=1.2/cli-tiny/run-001/events.csv",
-    ] {
-        let whole = std::fs::read(dir.join("cli-whole/cli").join(file)).unwrap();
-        let joined = std::fs::read(dir.join("cli-merged/cli").join(file)).unwrap();
-        assert!(whole == joined, "{file} differs");
-    }
-    let csv = std::fs::read_to_string(dir.join("cli-whole/cli/results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 3 * 2 * 10);
-
-    let bad = write_temp(
-        "cli-bad-sweep.toml",
-        "name = \"bad\"\nscripts = [\"cli-sweep-script.toml\"]\n[[condition]]\nname = \"x\"\ncontroller = { repulsion = { betta = 1 } }\n",
-    );
-    let out = sinar()
-        .arg("sweep")
-        .arg(&bad)
-        .arg("-o")
-        .arg(dir.join("cli-bad"))
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("cli-bad-sweep.toml:5:30: field `condition[1].controller.repulsion.betta`: unknown parameter"),
-        "{err}"
-    );
-    assert!(
-        !dir.join("cli-bad").exists(),
-        "nothing is written for a bad sweep file"
-    );
-
 /// When the reader of the output goes away (`sinar sense ... | head`), the command stops
 /// quietly with the status of a tool the closed pipe ended, not a panic.
 #[test]
@@ -386,4 +308,83 @@ fn error_messages_say_each_cause_once() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
     assert!(stderr.contains("/nonexistent/experiment.toml"), "{stderr}");
+}
+
+/// `sinar sweep` in two shards and `sinar merge` give the bytes of an unsharded sweep; a bad
+/// sweep file fails before anything runs, naming the file, line and field.
+#[test]
+fn sweep_shards_merge_and_bad_files() {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let script = write_temp(
+        "cli-sweep-script.toml",
+        "name = \"cli-tiny\"\nseed = 5\nreplicates = 2\nvariant = \"punishment\"\n[[phase]]\nname = \"corridor\"\nenvironment = \"corridor.toml\"\niterations = 200\nstart_poses = [\"left\", \"right\"]\n",
+    );
+    let dir = script.parent().unwrap().to_path_buf();
+    let sweep = write_temp(
+        "cli-sweep.toml",
+        "name = \"cli\"\nscripts = [\"cli-sweep-script.toml\"]\n[[condition]]\nname = \"printed\"\n[[axis]]\nname = \"beta\"\nparam = \"repulsion.beta\"\nlevels = [1.1, 1.2]\n",
+    );
+    let run = |extra: &[&str], out: &str| {
+        let status = sinar()
+            .arg("sweep")
+            .arg(&sweep)
+            .args(["--quiet", "--no-pictures", "--jobs", "2", "--environments"])
+            .arg(repo.join("environments"))
+            .arg("-o")
+            .arg(dir.join(out))
+            .args(extra)
+            .status()
+            .unwrap();
+        assert!(status.success());
+    };
+    run(&[], "cli-whole");
+    run(&["--shard", "0/2"], "cli-shard-0");
+    run(&["--shard", "1/2"], "cli-shard-1");
+    let merged = sinar()
+        .args(["merge", "--quiet"])
+        .arg(dir.join("cli-merged"))
+        .arg(dir.join("cli-shard-0"))
+        .arg(dir.join("cli-shard-1"))
+        .output()
+        .unwrap();
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    for file in [
+        "results.csv",
+        "sweep.md",
+        "cli-tiny.png",
+        "design.json",
+        "beta=1.2/cli-tiny/run-001/events.csv",
+    ] {
+        let whole = std::fs::read(dir.join("cli-whole/cli").join(file)).unwrap();
+        let joined = std::fs::read(dir.join("cli-merged/cli").join(file)).unwrap();
+        assert!(whole == joined, "{file} differs");
+    }
+    let csv = std::fs::read_to_string(dir.join("cli-whole/cli/results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 * 2 * 10);
+
+    let bad = write_temp(
+        "cli-bad-sweep.toml",
+        "name = \"bad\"\nscripts = [\"cli-sweep-script.toml\"]\n[[condition]]\nname = \"x\"\ncontroller = { repulsion = { betta = 1 } }\n",
+    );
+    let out = sinar()
+        .arg("sweep")
+        .arg(&bad)
+        .arg("-o")
+        .arg(dir.join("cli-bad"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cli-bad-sweep.toml:5:30: field `condition[1].controller.repulsion.betta`: unknown parameter"),
+        "{err}"
+    );
+    assert!(
+        !dir.join("cli-bad").exists(),
+        "nothing is written for a bad sweep file"
+    );
 }
