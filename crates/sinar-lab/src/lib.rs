@@ -14,6 +14,7 @@ pub mod font;
 pub mod metrics;
 pub mod plan;
 pub mod plot;
+pub mod probe;
 pub mod reproduce;
 pub mod runner;
 pub mod script;

@@ -375,6 +375,10 @@ pub struct PhaseMetrics {
     pub per_robot: Vec<Counts>,
     pub collisions_stabilised: bool,
     pub captures_continued: bool,
+    /// The controllers' run diagnostics over the phase, by name (in-process CONAR only; see
+    /// `probe::phase_diagnostics` and docs/experiments.md).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub diagnostics: BTreeMap<String, f64>,
 }
 
 impl PhaseMetrics {
@@ -446,6 +450,7 @@ impl PhaseMetrics {
             captures_continued: total.captures_continued(),
             total,
             per_robot,
+            diagnostics: BTreeMap::new(),
         }
     }
 }

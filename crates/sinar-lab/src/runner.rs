@@ -12,10 +12,11 @@ use crate::atomic::write_atomic;
 use crate::metrics::{EventKind, RunEvent, TrajectoryWriter, run_metrics, write_events_file};
 use crate::plan::{PlanError, ScriptPlan};
 use crate::plot::{LearningPlotOptions, write_learning_png};
+use crate::probe::{FiringProbe, PhaseRecord, phase_diagnostics};
 use crate::script::Script;
 use crate::session::{RunEnded, Session};
 use crate::summary::{ExperimentSummary, RunSummary};
-use conar::Conar;
+use conar::{Conar, Diagnostics};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sinar_proto::ControllerGroup;
@@ -210,12 +211,15 @@ impl Plan {
         let mut log =
             RunLog::new(script.trajectory_stride).map_err(|e| run_error(e.to_string()))?;
         let spans = script.phase_spans();
+        let mut diagnostics = Vec::with_capacity(script.phases.len());
         for (index, phase) in script.phases.iter().enumerate() {
             for brain in &mut brains {
                 brain
                     .set_params(plan.params(index).clone())
                     .map_err(|e| run_error(e.to_string()))?;
             }
+            let starts: Vec<Diagnostics> = brains.iter().map(|b| b.diagnostics().clone()).collect();
+            let mut probes = vec![FiringProbe::default(); controllers];
             for group in plan.groups(index) {
                 let members: Vec<&mut Conar> = brains
                     .iter_mut()
@@ -228,7 +232,11 @@ impl Plan {
                     .map_err(|e| run_error(format!("phase `{}`: {e}", phase.name)))?;
                 let marks_from = log.events.len();
                 let trail_from = log.trail_len();
-                drive(&mut session, phase.iterations, &mut log, bar)?;
+                let mut observer = Probes {
+                    probes: &mut probes,
+                    robots: &group,
+                };
+                drive(&mut session, phase.iterations, &mut log, bar, &mut observer)?;
                 if self.pictures {
                     let suffix = if phase.robots == 1 && controllers > 1 {
                         format!("{}-{}", phase.name, group[0])
@@ -250,6 +258,14 @@ impl Plan {
                     .map_err(run_error)?;
                 }
             }
+            let records: Vec<PhaseRecord> = (0..controllers)
+                .map(|i| PhaseRecord {
+                    start: &starts[i],
+                    end: &brains[i],
+                    probe: &probes[i],
+                })
+                .collect();
+            diagnostics.push(phase_diagnostics(&records));
             for (i, brain) in brains.iter().enumerate() {
                 let name = if controllers > 1 {
                     format!("controller-{}-{i}.json", phase.name)
@@ -282,6 +298,10 @@ impl Plan {
             seed: plan.seeds(replicate).controller(0),
             phases: run_metrics(&log.events, &spans, controllers, &script.metrics),
         };
+        let mut summary = summary;
+        for (phase, figures) in summary.phases.iter_mut().zip(diagnostics) {
+            phase.diagnostics = figures;
+        }
         let summary_path = dir.join("summary.json");
         summary
             .write(&summary_path)
@@ -380,6 +400,37 @@ impl RunLog {
     }
 }
 
+/// Watches a session's steps: the run diagnostics of in-process controllers.
+trait StepObserver<C> {
+    fn before_step(&mut self, _session: &Session<C>) {}
+    fn after_step(&mut self, _session: &Session<C>) {}
+}
+
+/// Remote controllers are not looked into.
+impl<C> StepObserver<C> for () {}
+
+/// The firing probes of a session's CONAR controllers; `robots[slot]` is the run-wide robot of
+/// the session's robot `slot`, and so the index of its probe.
+struct Probes<'a> {
+    probes: &'a mut [FiringProbe],
+    robots: &'a [usize],
+}
+
+impl StepObserver<Vec<&mut Conar>> for Probes<'_> {
+    fn before_step(&mut self, session: &Session<Vec<&mut Conar>>) {
+        for (slot, &robot) in self.robots.iter().enumerate() {
+            self.probes[robot].before_step(session.world(), slot);
+        }
+    }
+
+    fn after_step(&mut self, session: &Session<Vec<&mut Conar>>) {
+        for (slot, &robot) in self.robots.iter().enumerate() {
+            let brain: &Conar = session.controllers()[slot];
+            self.probes[robot].after_step(session.world(), slot, brain);
+        }
+    }
+}
+
 /// Steps `session` `iterations` times, recording its robots' positions and, at the end, its
 /// events into `log`. Returns the iterations made: fewer when the controllers ended the run.
 fn drive<C: ControllerGroup>(
@@ -387,9 +438,10 @@ fn drive<C: ControllerGroup>(
     iterations: u64,
     log: &mut RunLog,
     bar: &ProgressBar,
+    observer: &mut impl StepObserver<C>,
 ) -> Result<u64, RunError> {
     let robots = session.robot_ids().len() as u64;
-    let made = record_steps(session, iterations, log, bar);
+    let made = record_steps(session, iterations, log, bar, observer);
     log.events.append(&mut session.take_log());
     let made = made?;
     bar.inc((made % PROGRESS_CHUNK) * robots);
@@ -404,6 +456,7 @@ fn record_steps<C: ControllerGroup>(
     iterations: u64,
     log: &mut RunLog,
     bar: &ProgressBar,
+    observer: &mut impl StepObserver<C>,
 ) -> Result<u64, RunError> {
     let io = |e: std::io::Error| RunError::Run {
         run: "trajectory".into(),
@@ -412,9 +465,11 @@ fn record_steps<C: ControllerGroup>(
     let robots = session.robot_ids().len() as u64;
     log.record_positions(session).map_err(io)?;
     for n in 1..=iterations {
+        observer.before_step(session);
         if let Err(RunEnded) = session.step() {
             return Ok(n - 1);
         }
+        observer.after_step(session);
         log.record_positions(session).map_err(io)?;
         if n % PROGRESS_CHUNK == 0 {
             bar.inc(PROGRESS_CHUNK * robots);
@@ -522,7 +577,7 @@ impl WorldRun {
         };
         let mut log = RunLog::new(self.trajectory_stride).map_err(|e| run_error(e.to_string()))?;
         let robots = session.robot_ids().to_vec();
-        let done = drive(session, self.iterations, &mut log, bar)?;
+        let done = drive(session, self.iterations, &mut log, bar, &mut ())?;
         log.events.sort_by_key(|e| (e.iteration, e.robot));
         let events_path = dir.join("events.csv");
         write_events_file(&events_path, &log.events).map_err(io_error(&events_path))?;

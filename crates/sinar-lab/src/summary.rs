@@ -58,6 +58,12 @@ pub fn run_metric_values(run: &RunSummary, phase: &str) -> Vec<(String, f64)> {
             f64::from(u8::from(metrics.captures_continued)),
         ),
     ]);
+    values.extend(
+        metrics
+            .diagnostics
+            .iter()
+            .map(|(name, &value)| (format!("diagnostic.{name}"), value)),
+    );
     values
 }
 
@@ -166,12 +172,37 @@ pub struct PhaseSummary {
     pub reference_captures_continued_share: Option<f64>,
     /// Whether the thesis's figures describe this phase.
     pub is_reference_phase: bool,
+    /// The controllers' run diagnostics over runs, by name (in-process CONAR runs only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub diagnostics: Vec<MetricSummary>,
 }
 
 impl PhaseSummary {
     pub fn metric(&self, name: &str) -> Option<&MetricSummary> {
         self.metrics.iter().find(|m| m.metric == name)
     }
+}
+
+/// Each diagnostic that some run of the phase has, described over the runs that have it, in
+/// name order.
+fn diagnostics_over_runs(runs: &[&PhaseMetrics]) -> Vec<MetricSummary> {
+    let names: std::collections::BTreeSet<&String> =
+        runs.iter().flat_map(|m| m.diagnostics.keys()).collect();
+    names
+        .into_iter()
+        .map(|name| {
+            let values: Vec<f64> = runs
+                .iter()
+                .filter_map(|m| m.diagnostics.get(name).copied())
+                .collect();
+            MetricSummary {
+                metric: name.clone(),
+                describe: Describe::of(&values),
+                values,
+                reference: None,
+            }
+        })
+        .collect()
 }
 
 /// An experiment's statistics over its runs (`summary.json`).
@@ -263,6 +294,7 @@ impl ExperimentSummary {
                     reference_captures_continued_share: reference_here
                         .and_then(|r| r.captures_continued_share),
                     is_reference_phase: reference_here.is_some(),
+                    diagnostics: diagnostics_over_runs(&metrics_per_run),
                 }
             })
             .collect();
@@ -381,6 +413,26 @@ impl ExperimentSummary {
                 md.push('\n');
             }
             md.push('\n');
+            if !phase.diagnostics.is_empty() {
+                md.push_str(
+                    "Controller diagnostics over the phase (docs/experiments.md, \"Run diagnostics\"):\n\n",
+                );
+                md.push_str("| diagnostic | mean | median | min | max |\n");
+                md.push_str("|---|---:|---:|---:|---:|\n");
+                for m in &phase.diagnostics {
+                    let d = &m.describe;
+                    let _ = writeln!(
+                        md,
+                        "| {} | {} | {} | {} | {} |",
+                        m.metric.replace('_', " "),
+                        fmt_figure(d.mean),
+                        fmt_figure(d.median),
+                        fmt_figure(d.min),
+                        fmt_figure(d.max)
+                    );
+                }
+                md.push('\n');
+            }
         }
         if let Some(r) = &self.reference {
             let listed: Vec<String> = METRICS
@@ -443,6 +495,21 @@ impl ExperimentSummary {
                     cell(r.sd),
                     cell(r.max),
                     cell(r.min)
+                );
+            }
+            for m in &phase.diagnostics {
+                let d = &m.describe;
+                let _ = writeln!(
+                    csv,
+                    "{},diagnostic.{},{},{},{},{},{},{},,,,",
+                    phase.phase,
+                    m.metric,
+                    d.n,
+                    cell(d.mean),
+                    cell(d.sd),
+                    cell(d.max),
+                    cell(d.min),
+                    cell(d.median)
                 );
             }
             for (name, share, reference) in [
@@ -576,6 +643,11 @@ fn mean_sd(d: &Describe) -> String {
 /// Means and sds with two decimals, as the thesis prints them.
 fn fmt_stat(v: Option<f64>) -> String {
     v.map_or("—".into(), |v| format!("{v:.2}"))
+}
+
+/// Diagnostics are shares and rates as often as distances: three significant decimals.
+fn fmt_figure(v: Option<f64>) -> String {
+    v.map_or("—".into(), |v| format!("{v:.3}"))
 }
 
 /// Counts as whole numbers; halves (medians of even counts) keep one decimal.

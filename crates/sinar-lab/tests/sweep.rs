@@ -452,8 +452,19 @@ fn results_csv_has_one_row_per_run_and_metric() {
         ]
     );
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
-    // 4 conditions × 2 scripts × 2 replicates × 10 metrics.
-    assert_eq!(rows.len(), 160);
+    // 4 conditions × 2 scripts × 2 replicates, each with the 10 thesis measures once and its
+    // controller's diagnostics (which depend on the variant) once.
+    let mut runs: std::collections::BTreeMap<(&str, &str, &str), Vec<&str>> = Default::default();
+    for r in &rows {
+        runs.entry((&r[1], &r[5], &r[8])).or_default().push(&r[10]);
+    }
+    assert_eq!(runs.len(), 16);
+    for (run, metrics) in &runs {
+        let unique: std::collections::BTreeSet<&&str> = metrics.iter().collect();
+        assert_eq!(unique.len(), metrics.len(), "{run:?} repeats a metric");
+        let thesis = metrics.iter().filter(|m| !m.starts_with("diagnostic."));
+        assert_eq!(thesis.count(), 10, "{run:?}: {metrics:?}");
+    }
     let row = rows
         .iter()
         .find(|r| {
@@ -474,7 +485,10 @@ fn results_csv_has_one_row_per_run_and_metric() {
     assert_eq!(&simple[6], "", "no reference, no table");
     for r in &rows {
         let value: f64 = r[11].parse().unwrap();
-        assert!(value >= 0.0 && value.fract() == 0.0, "{r:?}");
+        assert!(value.is_finite() && value >= 0.0, "{r:?}");
+        if !r[10].starts_with("diagnostic.") {
+            assert!(value.fract() == 0.0, "thesis measures are counts: {r:?}");
+        }
     }
     let flags: Vec<&csv::StringRecord> = rows
         .iter()

@@ -60,5 +60,5 @@ fn every_bundled_environment_renders() {
             .draw_contacts(&marks);
         scene.save_png(out.join(format!("{name}-run.png"))).unwrap();
     }
-    assert_eq!(count, 6);
+    assert_eq!(count, 7);
 }

@@ -70,6 +70,10 @@ pub struct World {
     bodies: Vec<ObjectState>,
     robots: Vec<RobotState>,
     frames: Vec<SensorFrame>,
+    /// What the frames' distance readings came from: the true distance from each robot's centre
+    /// to each ray's hit (infinite for no hit within range), `[robot][ray]`, from the latest
+    /// sensing. Never shown to a controller; diagnostics read it.
+    true_ranges: Vec<f64>,
     events: Vec<Event>,
     iteration: u64,
     angles_deg: Vec<f64>,
@@ -179,6 +183,7 @@ impl World {
                     .collect(),
             ),
             frames: vec![SensorFrame::empty(params.rays); robots.len()],
+            true_ranges: vec![f64::INFINITY; params.rays * robots.len()],
             events: Vec::with_capacity(16 * robots.len().max(1)),
             params,
             size: env.size(),
@@ -279,6 +284,14 @@ impl World {
     /// The latest frames, one per robot.
     pub fn frames(&self) -> &[SensorFrame] {
         &self.frames
+    }
+
+    /// The true distance from robot `robot`'s centre to what each of its rays hit in the latest
+    /// sensing, before noise and clamping (infinite where nothing lies within range): what its
+    /// frame's distance readings came from.
+    pub fn true_ranges(&self, robot: usize) -> &[f64] {
+        let rays = self.params.rays;
+        &self.true_ranges[robot * rays..(robot + 1) * rays]
     }
 
     /// The events of the last step.
@@ -767,6 +780,8 @@ impl World {
                 robot_hue: ROBOT_HUE,
             };
             let frame = &mut self.frames[i];
+            let rays = frame.distances.len();
+            let true_ranges = &mut self.true_ranges[i * rays..(i + 1) * rays];
             let (noise, rng) = (self.noise, &mut self.rng);
             let from = Viewpoint {
                 origin,
@@ -778,18 +793,20 @@ impl World {
             self.fan
                 .cast(&space, robot_columns, &from, scratch, near, |k, hit| {
                     // One noise draw per ray that hits, in ray order.
-                    let (d, c) = match hit {
+                    let (d, c, t) = match hit {
                         Some(h) => {
                             let noise = noise.map_or(0.0, |sd| normal(rng, 0.0, sd));
                             (
                                 distance_reading(h.distance, noise, radius, range),
                                 h.hue / 360.0,
+                                h.distance,
                             )
                         }
-                        None => (1.0, 0.0),
+                        None => (1.0, 0.0, f64::INFINITY),
                     };
                     frame.distances[k] = d;
                     frame.colours[k] = c;
+                    true_ranges[k] = t;
                 });
         }
     }

@@ -364,7 +364,22 @@ fn sweep_shards_merge_and_bad_files() {
         assert!(whole == joined, "{file} differs");
     }
     let csv = std::fs::read_to_string(dir.join("cli-whole/cli/results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 3 * 2 * 10);
+    let metrics: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .filter_map(|line| line.split(',').nth(9))
+        .collect();
+    for measure in [
+        "collisions",
+        "captures",
+        "monotonies",
+        "collisions_stabilised",
+    ] {
+        assert!(metrics.contains(measure), "{measure} missing");
+    }
+    assert!(metrics.iter().any(|m| m.starts_with("diagnostic.")));
+    // One row per condition, replicate and metric: every run reports the same metrics.
+    assert_eq!(csv.lines().count(), 1 + 3 * 2 * metrics.len());
 
     let bad = write_temp(
         "cli-bad-sweep.toml",
