@@ -127,6 +127,17 @@ def evaluate(v, ref):
     }
 
 
+def evaluate_all(results, ref):
+    """Every condition of `results` that has all three calibration tables, in file order."""
+    values, order = load(results)
+    evals = {}
+    for c in order:
+        e = evaluate(values[c], ref)
+        if e is not None:
+            evals[c] = e
+    return evals
+
+
 def least_squares(rows, y):
     """Coefficients of y ~ X (rows of X given) by the normal equations."""
     k = len(rows[0])
@@ -147,6 +158,7 @@ def least_squares(rows, y):
 
 
 def sensitivity(evals, levels_path):
+    """The main effect of every factor level on S and on each table's log means."""
     with open(levels_path, newline="") as f:
         levels = {row["condition"]: row for row in csv.DictReader(f)}
     factors = [c for c in next(iter(levels.values())) if c != "condition"]
@@ -167,12 +179,20 @@ def sensitivity(evals, levels_path):
         ]
     responses["ln cut"] = [math.log(evals[c]["cut"]) for c in names]
     fits = {r: least_squares(x, y) for r, y in responses.items()}
-    print(f"\nMain effects ({len(names)} conditions): each level against its factor's first level.\n")
+    effects = [
+        (f, ordered[f][0], lv, {r: fits[r][i] for r in responses})
+        for i, (f, lv) in enumerate(columns, start=1)
+    ]
+    return len(names), list(responses), effects
+
+
+def print_sensitivity(conditions, responses, effects):
+    print(f"\nMain effects ({conditions} conditions): each level against its factor's first level.\n")
     print("| factor | level | " + " | ".join(responses) + " |")
     print("|---|---|" + "---:|" * len(responses))
-    for i, (f, lv) in enumerate(columns, start=1):
-        cells = " | ".join(f"{fits[r][i]:+.2f}" for r in responses)
-        print(f"| {f} | {ordered[f][0]} → {lv} | {cells} |")
+    for f, reference, lv, fit in effects:
+        cells = " | ".join(f"{fit[r]:+.2f}" for r in responses)
+        print(f"| {f} | {reference} → {lv} | {cells} |")
 
 
 def main():
@@ -182,12 +202,7 @@ def main():
     ap.add_argument("--top", type=int, default=20)
     args = ap.parse_args()
     ref = thesis_means()
-    values, order = load(args.results)
-    evals = {}
-    for c in order:
-        e = evaluate(values[c], ref)
-        if e is not None:
-            evals[c] = e
+    evals = evaluate_all(args.results, ref)
     ranked = sorted(evals, key=lambda c: evals[c]["score"])
     print(f"{len(evals)} conditions with all three calibration tables.\n")
     head = ["rank", "condition", "S", "fit", "claim 1 (share)", "claim 2 (cut, p)"]
@@ -212,7 +227,7 @@ def main():
         cells += [f"{e['means'][(t, m)]:.1f}" for t in CELLS for m in CELLS[t]]
         print("| " + " | ".join(cells) + " |")
     if args.levels:
-        sensitivity(evals, args.levels)
+        print_sensitivity(*sensitivity(evals, args.levels))
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ import os
 import random
 
 SEED = 20261219
-CONDITIONS = 160
+CONDITIONS = 126  # the printed readings and 125 draws
 
 # factor: [(level name, controller overrides, environment overrides, environment substitutions)]
 FACTORS = {
