@@ -2,6 +2,7 @@
 //!
 //! ```toml
 //! variant = "full"          # original | punishment | full (default full)
+//! readings = "study"        # study | printed (default study): the reading set of the base values
 //! columns = 22
 //! [monotony]
 //! lambda_initial = 8000
@@ -13,7 +14,7 @@
 //! An unknown key, a value of the wrong type or a syntax error is reported with the file, the
 //! line and column, and the key path (located on `toml`'s own spans by `toml-locate`).
 
-use crate::params::{ConarParams, Variant};
+use crate::params::{ConarParams, Readings, Variant};
 use toml::Value;
 use toml_locate::{Indices, Locator};
 
@@ -58,25 +59,39 @@ impl ConarParams {
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
-    /// Parses a parameter file: `variant` (default `full`) picks the base values, every other key
-    /// overrides one of them. `source_name` is used in error messages.
+    /// Parses a parameter file: `variant` (default `full`) and `readings` (default `study`) pick
+    /// the base values, every other key overrides one of them. `source_name` is used in error
+    /// messages.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, ParamError> {
         let overrides: toml::Table =
             toml::from_str(text).map_err(|e| syntax(e, text, source_name))?;
-        let variant = match overrides.get("variant") {
-            None => Variant::Full,
-            Some(Value::String(name)) => name
-                .parse()
-                .map_err(|message| field_error(text, source_name, &["variant"], message))?,
-            Some(other) => {
-                let message = format!("expected a string, found {}", other.type_str());
-                return Err(field_error(text, source_name, &["variant"], message));
+        let named = |key: &str| -> Result<Option<&str>, ParamError> {
+            match overrides.get(key) {
+                None => Ok(None),
+                Some(Value::String(name)) => Ok(Some(name)),
+                Some(other) => {
+                    let message = format!("expected a string, found {}", other.type_str());
+                    Err(field_error(text, source_name, &[key], message))
+                }
             }
         };
-        Self::for_variant(variant)
+        let variant: Variant = match named("variant")? {
+            None => Variant::Full,
+            Some(name) => name
+                .parse()
+                .map_err(|message| field_error(text, source_name, &["variant"], message))?,
+        };
+        let readings: Readings = match named("readings")? {
+            None => Readings::default(),
+            Some(name) => name
+                .parse()
+                .map_err(|message| field_error(text, source_name, &["readings"], message))?,
+        };
+        Self::with_readings(variant, readings)
             .with_overrides(&overrides, text, source_name)
             .map(|mut p| {
                 p.variant = variant;
+                p.readings = readings;
                 p
             })
     }
@@ -223,6 +238,22 @@ mod tests {
         assert_eq!(p.monotony.lambda_initial, 8000.0);
         assert!(!p.reasoning_control.enabled);
         assert_eq!(p.repulsion.beta, 1.01);
+    }
+
+    #[test]
+    fn readings_pick_the_base_set_and_bad_names_are_refused() {
+        let p = ConarParams::from_toml_str("readings = \"printed\"\nvariant = \"punishment\"", "p")
+            .unwrap();
+        assert_eq!(p, ConarParams::printed(Variant::Punishment));
+        let p = ConarParams::from_toml_str("", "p").unwrap();
+        assert_eq!(p.readings, Readings::Study);
+        let err = ConarParams::from_toml_str("\nreadings = \"literal\"", "p.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("p.toml:2:") && err.contains("unknown reading set"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -2,10 +2,13 @@
 //!
 //! Three generations share one parameter set: [`ConarParams::original`] (ch. 3, §3.6),
 //! [`ConarParams::punishment`] (ch. 4, §4.7) and [`ConarParams::full`] (ch. 5, §5.3, the
-//! default). A TOML parameter file names a variant and overrides any field; see
+//! default), each under one of two reading sets ([`Readings`]): the readings study's choice
+//! (the default) or the text's literal readings ([`ConarParams::printed`]). A TOML parameter
+//! file names a variant and a reading set and overrides any field; see
 //! [`ConarParams::from_toml_str`].
 
 use serde::{Deserialize, Serialize};
+pub use sinar_proto::Readings;
 
 /// The thesis's three generations of the controller.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -54,6 +57,8 @@ impl std::fmt::Display for Variant {
 pub struct ConarParams {
     /// The generation these parameters started from (informational once loaded).
     pub variant: Variant,
+    /// The reading set they started from (informational once loaded).
+    pub readings: Readings,
     /// Number of distance (and colour, and contact) sensors m; 67 in the thesis.
     pub sensors: usize,
     /// Number of columns q in PI and CI, and of neurons in AR and RR (25 in ch. 3, 22 from ch. 4).
@@ -553,10 +558,67 @@ impl Default for ReasoningControlParams {
 }
 
 impl ConarParams {
-    /// Ch. 3 (§3.6): 25 columns, η = 0.4 everywhere, α = 1.3, β = 1.1, no innate extras.
+    /// Ch. 3 (§3.6) under the default reading set.
     pub fn original() -> Self {
+        Self::for_variant(Variant::Original)
+    }
+
+    /// Ch. 4 (§4.7) under the default reading set.
+    pub fn punishment() -> Self {
+        Self::for_variant(Variant::Punishment)
+    }
+
+    /// Ch. 5 (§5.3) under the default reading set.
+    pub fn full() -> Self {
+        Self::for_variant(Variant::Full)
+    }
+
+    /// `variant` under the default reading set, [`Readings::Study`].
+    pub fn for_variant(variant: Variant) -> Self {
+        Self::with_readings(variant, Readings::default())
+    }
+
+    /// `variant` under the text's literal readings.
+    pub fn printed(variant: Variant) -> Self {
+        Self::with_readings(variant, Readings::Printed)
+    }
+
+    pub fn with_readings(variant: Variant, readings: Readings) -> Self {
+        let printed = match variant {
+            Variant::Original => Self::printed_original(),
+            Variant::Punishment => Self::printed_punishment(),
+            Variant::Full => Self::printed_full(),
+        };
+        match readings {
+            Readings::Printed => printed,
+            Readings::Study => printed.study_readings(),
+        }
+    }
+
+    /// The readings study's choices laid over the printed values (docs/readings-study.md,
+    /// sections 5 and 7; each reading's lines in docs/model.md).
+    fn study_readings(mut self) -> Self {
+        self.readings = Readings::Study;
+        // Eq. (14)'s x_i as the innate repertoire's activation of the contact column (§3.3).
+        self.actuator.learning_inputs = ActuatorLearningInputs::Innate;
+        // Eqs. (23)-(24) of ch. 5: the output thresholds the text does not give.
+        self.reasoning_control.y_a = 0.04;
+        self.reasoning_control.y_b = 0.04;
+        // About m/q = 67/22 sensors per column.
+        self.wiring.sensors_per_column = 3;
+        // PI's "random" initial weights in the range §3.6 gives the other repertoires.
+        self.proximity.weight_init = [0.0, 0.07];
+        // AR's threshold at RR's β0.
+        self.attraction.beta = 1.01;
+        self
+    }
+
+    /// Ch. 3 (§3.6) as printed: 25 columns, η = 0.4 everywhere, α = 1.3, β = 1.1, no innate
+    /// extras.
+    fn printed_original() -> Self {
         Self {
             variant: Variant::Original,
+            readings: Readings::Printed,
             sensors: sinar_proto::THESIS_SENSOR_COUNT,
             columns: 25,
             neurons_per_column: 12,
@@ -586,8 +648,9 @@ impl ConarParams {
         }
     }
 
-    /// Ch. 4 (§4.7): 22 columns, proud neurons, monotony and punishment, random reflexes.
-    pub fn punishment() -> Self {
+    /// Ch. 4 (§4.7) as printed: 22 columns, proud neurons, monotony and punishment, random
+    /// reflexes.
+    fn printed_punishment() -> Self {
         Self {
             variant: Variant::Punishment,
             columns: 22,
@@ -604,24 +667,16 @@ impl ConarParams {
             },
             reflex: ReflexParams::default(),
             monotony: MonotonyParams::default(),
-            ..Self::original()
+            ..Self::printed_original()
         }
     }
 
-    /// Ch. 5 (§5.3): chapter 4 plus the PI Reasoning Control Repertoire.
-    pub fn full() -> Self {
+    /// Ch. 5 (§5.3) as printed: chapter 4 plus the PI Reasoning Control Repertoire.
+    fn printed_full() -> Self {
         Self {
             variant: Variant::Full,
             reasoning_control: ReasoningControlParams::default(),
-            ..Self::punishment()
-        }
-    }
-
-    pub fn for_variant(variant: Variant) -> Self {
-        match variant {
-            Variant::Original => Self::original(),
-            Variant::Punishment => Self::punishment(),
-            Variant::Full => Self::full(),
+            ..Self::printed_punishment()
         }
     }
 
@@ -723,13 +778,13 @@ mod tests {
 
     #[test]
     fn variants_carry_the_thesis_numbers() {
-        let original = ConarParams::original();
+        let original = ConarParams::printed(Variant::Original);
         assert_eq!(original.columns, 25);
         assert_eq!(original.attraction.beta, 1.1);
         assert_eq!(original.repulsion.learning_rate, 0.4);
         assert!(!original.monotony.enabled && !original.reflex.random_extra);
 
-        let punishment = ConarParams::punishment();
+        let punishment = ConarParams::printed(Variant::Punishment);
         assert_eq!(punishment.columns, 22);
         assert_eq!(punishment.repulsion.beta, 1.01);
         assert_eq!(punishment.attraction.learning_rate, 0.8);
@@ -739,14 +794,50 @@ mod tests {
         assert_eq!(punishment.monotony.lambda_initial, 2300.0);
         assert!(!punishment.reasoning_control.enabled);
 
-        let full = ConarParams::full();
+        let full = ConarParams::printed(Variant::Full);
         assert!(full.reasoning_control.enabled);
         assert_eq!(full.reasoning_control.dispersion_low, 0.007);
-        assert_eq!(ConarParams::default(), full);
+        assert_eq!(ConarParams::default(), ConarParams::full());
         for v in Variant::ALL {
-            assert_eq!(ConarParams::for_variant(v).variant, v);
-            assert!(ConarParams::for_variant(v).validate().is_ok());
+            for r in Readings::ALL {
+                let p = ConarParams::with_readings(v, r);
+                assert_eq!((p.variant, p.readings), (v, r));
+                assert!(p.validate().is_ok());
+                assert_eq!(r.name().parse::<Readings>().unwrap(), r);
+            }
+            assert_eq!(ConarParams::for_variant(v).readings, Readings::Study);
             assert_eq!(v.name().parse::<Variant>().unwrap(), v);
+        }
+    }
+
+    #[test]
+    fn the_study_readings_differ_from_the_printed_exactly_where_chosen() {
+        for v in Variant::ALL {
+            let mut study = ConarParams::for_variant(v);
+            let printed = ConarParams::printed(v);
+            assert_eq!(
+                study.actuator.learning_inputs,
+                ActuatorLearningInputs::Innate
+            );
+            assert_eq!(
+                printed.actuator.learning_inputs,
+                ActuatorLearningInputs::All
+            );
+            assert_eq!(
+                (study.reasoning_control.y_a, study.reasoning_control.y_b),
+                (0.04, 0.04)
+            );
+            assert_eq!(study.wiring.sensors_per_column, 3);
+            assert_eq!(study.proximity.weight_init, [0.0, 0.07]);
+            assert_eq!(study.attraction.beta, 1.01);
+            study.readings = printed.readings;
+            study.actuator.learning_inputs = printed.actuator.learning_inputs;
+            study.reasoning_control.y_a = printed.reasoning_control.y_a;
+            study.reasoning_control.y_b = printed.reasoning_control.y_b;
+            study.wiring.sensors_per_column = printed.wiring.sensors_per_column;
+            study.proximity.weight_init = printed.proximity.weight_init;
+            study.attraction.beta = printed.attraction.beta;
+            assert_eq!(study, printed, "{v}: nothing else differs");
         }
     }
 

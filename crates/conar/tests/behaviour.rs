@@ -3,20 +3,32 @@
 mod common;
 
 use common::*;
-use conar::{Conar, ConarParams, LearningEvent};
+use conar::{Conar, ConarParams, LearningEvent, Readings, Variant};
 use sinar_proto::{ContactKind, Controller};
 
 /// Left side of the robot: sensors above the middle (sensor 0 is on the right).
 const LEFT: std::ops::Range<usize> = 46..62;
 const RIGHT: std::ops::Range<usize> = 5..21;
 
+/// A chapter 4 controller under the printed readings, after `contacts` contacts.
 fn trained_on(
     kind: ContactKind,
     side: std::ops::Range<usize>,
     colour: f64,
     contacts: usize,
 ) -> Conar {
-    let mut brain = Conar::new(ConarParams::punishment(), 7).unwrap();
+    trained_under(Readings::Printed, kind, side, colour, contacts)
+}
+
+fn trained_under(
+    readings: Readings,
+    kind: ContactKind,
+    side: std::ops::Range<usize>,
+    colour: f64,
+    contacts: usize,
+) -> Conar {
+    let params = ConarParams::with_readings(Variant::Punishment, readings);
+    let mut brain = Conar::new(params, 7).unwrap();
     train(&mut brain, kind, side, colour, contacts);
     brain
 }
@@ -45,7 +57,13 @@ fn train(
 
 #[test]
 fn repulsive_contacts_on_the_left_teach_a_right_turn_before_contact() {
-    let mut brain = trained_on(ContactKind::Repulsive, LEFT, BLUE, 8);
+    for readings in Readings::ALL {
+        left_contacts_teach_a_right_turn(readings);
+    }
+}
+
+fn left_contacts_teach_a_right_turn(readings: Readings) {
+    let mut brain = trained_under(readings, ContactKind::Repulsive, LEFT, BLUE, 8);
     let command = brain.step(&object_frame(LEFT, 0.05, BLUE));
     assert!(
         command.direction_deg < -2.0,
@@ -75,13 +93,36 @@ fn repulsive_contacts_on_the_left_teach_a_right_turn_before_contact() {
 
 #[test]
 fn repulsive_contacts_on_the_right_teach_a_left_turn() {
-    let mut brain = trained_on(ContactKind::Repulsive, RIGHT, BLUE, 8);
-    let command = brain.step(&object_frame(RIGHT, 0.05, BLUE));
-    assert!(
-        command.direction_deg > 2.0,
-        "turns left, away: {}",
-        command.direction_deg
+    for readings in Readings::ALL {
+        let mut brain = trained_under(readings, ContactKind::Repulsive, RIGHT, BLUE, 8);
+        let command = brain.step(&object_frame(RIGHT, 0.05, BLUE));
+        assert!(
+            command.direction_deg > 2.0,
+            "{readings}: turns left, away: {}",
+            command.direction_deg
+        );
+    }
+}
+
+#[test]
+fn the_innate_gated_actuator_saturates_less_and_still_turns_away() {
+    // The default reading of eq. (14) strengthens only the contact column's neuron, so many
+    // contacts on one side leave the other columns' weights where they started: the network
+    // saturates less than under the printed reading, and still turns away. (Each contact
+    // column's own weights still spread over every reflex direction it met, so the turn
+    // shrinks with many contacts under both readings.)
+    let many = trained_under(Readings::Study, ContactKind::Repulsive, LEFT, BLUE, 60);
+    let printed = trained_on(ContactKind::Repulsive, LEFT, BLUE, 60);
+    let (study_weight, printed_weight) = (
+        many.actuator().mean_weight(),
+        printed.actuator().mean_weight(),
     );
+    assert!(
+        study_weight < printed_weight,
+        "{study_weight} vs {printed_weight}"
+    );
+    let turn = |mut b: Conar| b.step(&object_frame(LEFT, 0.05, BLUE)).direction_deg;
+    assert!(turn(many) < 0.0, "still turns right, away");
 }
 
 #[test]
@@ -115,9 +156,10 @@ fn attractive_contacts_teach_a_turn_towards_the_target_colour() {
 
 #[test]
 fn the_actuator_saturates_under_repeated_contacts() {
-    // Design §5, finding 1: rule (14) only strengthens and h(j, v) reaches most neurons, so
-    // after many contacts the first layer is uniformly active and eq. (7) tends to the mean
-    // of the w_j. This characterises the faithful reading; it is not a goal.
+    // Under the printed eq. (14) (every active input): the rule only strengthens and h(j, v)
+    // reaches most neurons, so after many contacts the first layer is uniformly active and
+    // eq. (7) tends to the mean of the w_j. This characterises the literal reading; the
+    // default (innate-gated) reading is checked below.
     let few = trained_on(ContactKind::Repulsive, LEFT, BLUE, 8);
     let many = trained_on(ContactKind::Repulsive, LEFT, BLUE, 60);
     assert!(many.actuator().mean_weight() > 2.0 * few.actuator().mean_weight());
@@ -278,7 +320,8 @@ fn parameters_change_between_iterations() {
 
 #[test]
 fn reasoning_control_makes_pi_sparse_when_many_columns_are_active() {
-    let mut brain = Conar::new(ConarParams::full(), 5).unwrap();
+    // Under the printed readings: ψ counts outputs above ȳ_a = 0.3 and g = 7 sensors per column.
+    let mut brain = Conar::new(ConarParams::printed(Variant::Full), 5).unwrap();
     // A wall close on every side, and a collision taught to every column.
     let wall = object_frame(0..67, 0.1, BLUE);
     for s in (0..67).step_by(3) {

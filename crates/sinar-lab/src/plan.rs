@@ -46,13 +46,15 @@ impl ScriptPlan {
     pub fn new(script: &Script, environments_dir: &Path) -> Result<Self, PlanError> {
         let mut environments = Vec::new();
         let mut params = Vec::new();
-        let base = ConarParams::for_variant(script.variant);
+        let base = ConarParams::with_readings(script.variant, script.readings);
         let source = script.source.display().to_string();
         for (index, phase) in script.phases.iter().enumerate() {
             let path = script.resolve_environment(index, environments_dir)?;
-            let env = Environment::load(&path).map_err(|e| PlanError::Environment {
-                path: path.display().to_string(),
-                message: e.to_string(),
+            let env = Environment::load_with_readings(&path, script.readings).map_err(|e| {
+                PlanError::Environment {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                }
             })?;
             for pose in &phase.start_poses {
                 if env.start_pose(pose).is_none() {

@@ -6,7 +6,7 @@
 
 use crate::atomic::write_atomic;
 use crate::runner::{ExperimentOutcome, RunError, RunOptions, run_experiment};
-use crate::script::Script;
+use crate::script::{Readings, Script};
 use crate::stats::mann_whitney;
 use crate::summary::{ExperimentSummary, MetricSummary, PhaseSummary, resolved_figure};
 use std::fmt::Write as _;
@@ -54,12 +54,14 @@ pub struct Reproduced {
 pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
     let started = std::time::Instant::now();
     let main_scripts = EXPERIMENTS.map(|name| options.experiments_dir.join(format!("{name}.toml")));
-    let done = run_scripts(&main_scripts, options, "")?;
-    let readings = run_scripts(
+    let done = run_scripts(&main_scripts, options, "", None)?;
+    let mut readings = run_scripts(&main_scripts, options, PRINTED, Some(Readings::Printed))?;
+    readings.extend(run_scripts(
         &reading_scripts(&options.experiments_dir),
         options,
         " (reading)",
-    )?;
+        None,
+    )?);
     let wall = started.elapsed().as_secs_f64();
     let report = write_report(&done, &readings, options, wall)?;
     write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
@@ -70,18 +72,28 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
 }
 
 /// Loads, scales and runs each script that `options.only` admits (all when it is empty).
+/// With `readings`, each script runs under that reading set instead of its own, named with
+/// `label` as a suffix.
 fn run_scripts(
     paths: &[PathBuf],
     options: &ReproduceOptions,
     label: &str,
+    readings: Option<Readings>,
 ) -> Result<Vec<Reproduced>, RunError> {
     let mut out = Vec::new();
     for path in paths {
-        let script = Script::load(path)?;
-        let name = script.name.clone();
-        if !options.only.is_empty() && !options.only.contains(&name) {
+        let mut script = Script::load(path)?;
+        if !options.only.is_empty() && !options.only.contains(&script.name) {
             continue;
         }
+        if let Some(readings) = readings {
+            if script.readings == readings {
+                continue;
+            }
+            script.readings = readings;
+            script.name = format!("{}{label}", script.name);
+        }
+        let name = script.name.clone();
         let script = if options.scale == 1.0 {
             script
         } else {
@@ -121,12 +133,13 @@ pub fn reading_scripts(experiments_dir: &Path) -> Vec<PathBuf> {
 /// The experiment `name`, or its studied reading when `done` holds that instead.
 fn find<'a>(done: &[&'a Reproduced], name: &str) -> Option<&'a Reproduced> {
     done.iter()
-        .find(|r| r.name == name || r.name.strip_suffix(STUDIED_READING) == Some(name))
+        .find(|r| r.name == name || r.name.strip_suffix(PRINTED) == Some(name))
         .copied()
 }
 
-/// The suffix of the reading scripts whose verdicts the report also gives.
-pub const STUDIED_READING: &str = "-contact-column";
+/// The suffix of the experiments run again under the printed readings, whose verdicts the
+/// report also gives.
+pub const PRINTED: &str = "-printed";
 
 /// The experiments with each replaced by its `suffix` reading where `readings` has one.
 pub fn under_reading<'a>(
@@ -430,13 +443,13 @@ fn write_report(
     let _ = writeln!(s, "## Verdicts\n");
     let defaults: Vec<&Reproduced> = done.iter().collect();
     write_verdicts(&mut s, &verdicts(&defaults));
-    let studied = under_reading(done, readings, STUDIED_READING);
-    if readings.iter().any(|r| r.name.ends_with(STUDIED_READING)) {
+    let printed = under_reading(done, readings, PRINTED);
+    if readings.iter().any(|r| r.name.ends_with(PRINTED)) {
         let _ = writeln!(
             s,
-            "\nUnder the reading `actuator.learning_inputs = \"contact_column\"` (experiments/readings/; the original controller's runs are the same as above):\n"
+            "\nUnder the printed readings (`readings = \"printed\"`: the text's literal readings, in the same rooms; docs/readings-study.md):\n"
         );
-        write_verdicts(&mut s, &verdicts(&studied));
+        write_verdicts(&mut s, &verdicts(&printed));
     }
     let analysis = options.experiments_dir.join("analysis.md");
     if let Ok(text) = std::fs::read_to_string(&analysis) {
@@ -445,12 +458,23 @@ fn write_report(
     for r in done {
         experiment_section(&mut s, r, options, "##")?;
     }
-    if !readings.is_empty() {
+    let (printed, alternatives): (Vec<&Reproduced>, Vec<&Reproduced>) =
+        readings.iter().partition(|r| r.name.ends_with(PRINTED));
+    if !printed.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Under the printed readings\n\nThe same experiments with `readings = \"printed\"`: the controller's and the world's literal readings of the text (docs/model.md), in the same rooms.\n"
+        );
+        for r in printed {
+            experiment_section(&mut s, r, options, "###")?;
+        }
+    }
+    if !alternatives.is_empty() {
         let _ = writeln!(
             s,
             "\n## Alternative readings\n\nThe scripts of `experiments/readings/`: the thesis's experiments with one reading of the text changed (each script's description says which; docs/model.md explains them). They are not the defaults; they show which reading moves a result.\n"
         );
-        for r in readings {
+        for r in alternatives {
             experiment_section(&mut s, r, options, "###")?;
         }
     }

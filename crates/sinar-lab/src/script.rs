@@ -10,6 +10,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
+/// Which reading set of the thesis a script's controllers and worlds start from.
+pub use conar::Readings;
 /// Which controller of the thesis a script runs: the controller's own variants.
 pub use conar::Variant;
 
@@ -108,6 +110,9 @@ pub struct Script {
     pub seed: u64,
     pub replicates: usize,
     pub variant: Variant,
+    /// The reading set (`readings`, default `study`): the controllers' base parameters and
+    /// what the environment files leave out (the robot's range and noise, target removal).
+    pub readings: Readings,
     /// Controller parameter overrides for every phase, passed to the controller unchanged.
     pub controller: toml::Table,
     /// Keep every k-th iteration in `trajectory.csv`.
@@ -146,6 +151,8 @@ struct RawScript {
     seed: u64,
     replicates: Spanned<i64>,
     variant: Variant,
+    #[serde(default)]
+    readings: Readings,
     #[serde(default)]
     controller: toml::Table,
     trajectory_stride: Option<Spanned<i64>>,
@@ -378,6 +385,7 @@ impl Script {
             seed: raw.seed,
             replicates,
             variant: raw.variant,
+            readings: raw.readings,
             controller: raw.controller,
             trajectory_stride,
             metrics,

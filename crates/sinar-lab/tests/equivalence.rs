@@ -6,9 +6,10 @@
 //! fingerprints were recorded with the code before any optimisation: an optimisation that changes
 //! a single bit of any output fails here. If the *model* is changed on purpose, re-record them
 //! (`cargo test -p sinar-lab --test equivalence -- --nocapture` prints the new values) and say so
-//! in the commit.
+//! in the commit. The cases under the printed readings keep the bits recorded before the
+//! default reading set changed.
 
-use conar::{Conar, ConarParams, Variant};
+use conar::{Conar, ConarParams, Readings, Variant};
 use sinar_lab::session::Session;
 use sinar_proto::{Command, SensorFrame};
 use sinar_world::{Environment, Event, EventKind, ObjectRef, Pose};
@@ -81,17 +82,37 @@ impl Fnv {
     }
 }
 
-fn load(name: &str) -> Environment {
+fn load(name: &str, readings: Readings) -> Environment {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../environments")
         .join(format!("{name}.toml"));
-    Environment::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    Environment::load_with_readings(&path, readings).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Runs `iterations` of world + `variant` controllers (one per start pose used) and returns
-/// the fingerprint.
-fn fingerprint(env_name: &str, variant: Variant, robots: usize, iterations: u64, seed: u64) -> u64 {
-    let env = load(env_name);
+/// One recorded case: its world, controllers, length and fingerprint.
+struct Case {
+    env: &'static str,
+    variant: Variant,
+    readings: Readings,
+    robots: usize,
+    iterations: u64,
+    seed: u64,
+    expected: u64,
+}
+
+/// Runs `iterations` of world + controllers (one per start pose used) and returns the
+/// fingerprint.
+fn fingerprint(case: &Case) -> u64 {
+    let &Case {
+        env: env_name,
+        variant,
+        readings,
+        robots,
+        iterations,
+        seed,
+        ..
+    } = case;
+    let env = load(env_name, readings);
     let poses: Vec<Pose> = env
         .start_poses()
         .iter()
@@ -100,7 +121,10 @@ fn fingerprint(env_name: &str, variant: Variant, robots: usize, iterations: u64,
         .collect();
     assert_eq!(poses.len(), robots, "{env_name} has too few start poses");
     let brains: Vec<Conar> = (0..robots)
-        .map(|r| Conar::new(ConarParams::for_variant(variant), seed * 1000 + r as u64).unwrap())
+        .map(|r| {
+            let params = ConarParams::with_readings(variant, readings);
+            Conar::new(params, seed * 1000 + r as u64).unwrap()
+        })
         .collect();
     let mut session = Session::new(&env, &poses, brains, seed).unwrap();
     let mut h = Fnv::new();
@@ -134,47 +158,203 @@ fn fingerprint(env_name: &str, variant: Variant, robots: usize, iterations: u64,
         h.u64(b.proximity().proud_count() as u64);
         h.u64(b.diagnostics().monotonies);
     }
-    println!("{env_name} {variant}: {events} events");
+    println!("{env_name} {variant} {readings}: {events} events");
     h.0
 }
 
-/// (environment, variant, robots, iterations, seed, expected fingerprint).
-const CASES: &[(&str, Variant, usize, u64, u64, u64)] = &[
-    ("simple", Variant::Full, 1, 4000, 1, 0xeb636ca0e1351708),
-    ("simple", Variant::Original, 1, 4000, 2, 0xc32e1f64a53c69a4),
-    (
-        "simple",
-        Variant::Punishment,
-        1,
-        4000,
-        3,
-        0xd576d90042d63be9,
-    ),
-    ("corridor", Variant::Full, 1, 4000, 4, 0xe69dbe8a650dd53c),
-    ("diverse", Variant::Full, 1, 4000, 5, 0x0b057a24196bb74b),
-    (
-        "diverse",
-        Variant::Punishment,
-        1,
-        4000,
-        6,
-        0xd84ecefa13ae1292,
-    ),
-    ("maze", Variant::Full, 1, 4000, 7, 0xacb130a6b17cac9d),
-    ("dynamic", Variant::Full, 1, 4000, 8, 0x89aa548c48628ead),
-    ("multi", Variant::Full, 4, 3000, 9, 0x39bff2c888ffbd7c),
-    ("multi", Variant::Original, 4, 2000, 10, 0xddc4c93ab5b4bf79),
+/// The recorded cases: under the printed readings (bits from before the default reading set
+/// changed) and under the default set.
+const CASES: &[Case] = &[
+    Case {
+        env: "simple",
+        variant: Variant::Full,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 1,
+        expected: 0xeb636ca0e1351708,
+    },
+    Case {
+        env: "simple",
+        variant: Variant::Original,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 2,
+        expected: 0xc32e1f64a53c69a4,
+    },
+    Case {
+        env: "simple",
+        variant: Variant::Punishment,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 3,
+        expected: 0xd576d90042d63be9,
+    },
+    Case {
+        env: "corridor",
+        variant: Variant::Full,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 4,
+        expected: 0xe69dbe8a650dd53c,
+    },
+    Case {
+        env: "diverse",
+        variant: Variant::Full,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 5,
+        expected: 0x0b057a24196bb74b,
+    },
+    Case {
+        env: "diverse",
+        variant: Variant::Punishment,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 6,
+        expected: 0xd84ecefa13ae1292,
+    },
+    Case {
+        env: "maze",
+        variant: Variant::Full,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 7,
+        expected: 0xacb130a6b17cac9d,
+    },
+    Case {
+        env: "dynamic",
+        variant: Variant::Full,
+        readings: Readings::Printed,
+        robots: 1,
+        iterations: 4000,
+        seed: 8,
+        expected: 0x89aa548c48628ead,
+    },
+    Case {
+        env: "multi",
+        variant: Variant::Full,
+        readings: Readings::Printed,
+        robots: 4,
+        iterations: 3000,
+        seed: 9,
+        expected: 0x39bff2c888ffbd7c,
+    },
+    Case {
+        env: "multi",
+        variant: Variant::Original,
+        readings: Readings::Printed,
+        robots: 4,
+        iterations: 2000,
+        seed: 10,
+        expected: 0xddc4c93ab5b4bf79,
+    },
+    Case {
+        env: "simple",
+        variant: Variant::Full,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 1,
+        expected: 0xde49d1a20a1bc436,
+    },
+    Case {
+        env: "simple",
+        variant: Variant::Original,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 2,
+        expected: 0x2bcdf92dcc531d26,
+    },
+    Case {
+        env: "corridor",
+        variant: Variant::Punishment,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 3,
+        expected: 0x9687934bf4cf579a,
+    },
+    Case {
+        env: "corridor",
+        variant: Variant::Full,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 4,
+        expected: 0xe6889d0901482622,
+    },
+    Case {
+        env: "diverse-inner",
+        variant: Variant::Full,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 5,
+        expected: 0xa65b4f47038c5572,
+    },
+    Case {
+        env: "diverse-inner",
+        variant: Variant::Punishment,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 6,
+        expected: 0x28d6142b4df46669,
+    },
+    Case {
+        env: "maze",
+        variant: Variant::Full,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 7,
+        expected: 0x5a3d11cb87721ab1,
+    },
+    Case {
+        env: "dynamic",
+        variant: Variant::Full,
+        readings: Readings::Study,
+        robots: 1,
+        iterations: 4000,
+        seed: 8,
+        expected: 0x6965aaaa27fd90e2,
+    },
+    Case {
+        env: "multi",
+        variant: Variant::Full,
+        readings: Readings::Study,
+        robots: 4,
+        iterations: 3000,
+        seed: 9,
+        expected: 0x9e7d8696736535b3,
+    },
 ];
 
 #[test]
 fn world_and_controller_outputs_are_bit_identical_to_the_recorded_fingerprints() {
     let mut failures = Vec::new();
-    for &(env, variant, robots, iterations, seed, expected) in CASES {
-        let got = fingerprint(env, variant, robots, iterations, seed);
-        println!("(\"{env}\", Variant::{variant:?}, {robots}, {iterations}, {seed}, {got:#018x}),");
-        if got != expected {
+    for case in CASES {
+        let got = fingerprint(case);
+        let Case {
+            env,
+            variant,
+            readings,
+            robots,
+            expected,
+            ..
+        } = case;
+        println!("{env} {variant} {readings} x{robots}: {got:#018x}");
+        if got != *expected {
             failures.push(format!(
-                "{env} {variant} x{robots}: got {got:#018x}, expected {expected:#018x}"
+                "{env} {variant} {readings} x{robots}: got {got:#018x}, expected {expected:#018x}"
             ));
         }
     }

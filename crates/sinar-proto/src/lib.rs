@@ -256,6 +256,50 @@ impl Controller for Constant {
     }
 }
 
+/// Which reading of the thesis a controller's parameters and a world's defaults start from,
+/// where the text is ambiguous, misprinted or silent (docs/model.md lists each reading,
+/// docs/readings-study.md how the set was chosen). Shared so that the controller and the
+/// simulator agree on one name without depending on each other.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Readings {
+    /// The set the readings study chose. Controller: eq. (14) gated by the innate repertoire,
+    /// ȳ_a = ȳ_b = 0.04, 3 sensors per column, PI weights drawn in [0, 0.07], AR's β = 1.01.
+    /// World: sensors reaching 70 units with noise σ = 6, a captured target removed after the
+    /// capturing frame. The printed readings elsewhere.
+    #[default]
+    Study,
+    /// The text's literal readings (and the project's first guesses where it is silent).
+    Printed,
+}
+
+impl Readings {
+    pub const ALL: [Readings; 2] = [Readings::Study, Readings::Printed];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Readings::Study => "study",
+            Readings::Printed => "printed",
+        }
+    }
+}
+
+impl std::str::FromStr for Readings {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Readings::ALL
+            .into_iter()
+            .find(|r| r.name() == s)
+            .ok_or_else(|| format!("unknown reading set `{s}` (expected study or printed)"))
+    }
+}
+
+impl std::fmt::Display for Readings {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -253,3 +253,30 @@ fn the_documented_example_is_valid() {
         ]);
     }
 }
+
+#[test]
+fn what_a_file_leaves_out_follows_the_reading_set_and_what_it_says_wins() {
+    use sinar_proto::Readings;
+    use sinar_world::TargetRemoval;
+    let bare = "size = [50, 50]\n[[start]]\nname = \"a\"\nx = 25\ny = 25\n";
+    let study = Environment::from_toml_str(bare, "bare.toml").unwrap();
+    let printed =
+        Environment::from_toml_str_with_readings(bare, "bare.toml", Readings::Printed).unwrap();
+    let params = |e: &Environment| (e.robot_params().range, e.robot_params().noise_sigma);
+    assert_eq!(params(&study), (70.0, 6.0));
+    assert_eq!(study.target_removal(), TargetRemoval::AfterFrame);
+    assert_eq!(params(&printed), (50.0, 3.0));
+    assert_eq!(printed.target_removal(), TargetRemoval::BeforeFrame);
+    let explicit = format!("target_removal = \"after_frame\"\n{bare}[robot]\nrange = 40\n");
+    let e =
+        Environment::from_toml_str_with_readings(&explicit, "e.toml", Readings::Printed).unwrap();
+    assert_eq!(
+        (e.robot_params().range, e.robot_params().noise_sigma),
+        (40.0, 3.0)
+    );
+    assert_eq!(e.target_removal(), TargetRemoval::AfterFrame);
+    // Written out, a world read under the printed set keeps its values under the default set.
+    let again = Environment::from_toml_str(&printed.to_toml_string(), "again.toml").unwrap();
+    assert_eq!(params(&again), (50.0, 3.0));
+    assert_eq!(again.target_removal(), TargetRemoval::BeforeFrame);
+}

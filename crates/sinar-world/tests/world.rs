@@ -15,6 +15,7 @@ fn env(text: &str) -> Environment {
 const EMPTY_ROOM: &str = r#"
 size = [150, 100]
 [robot]
+range = 50
 noise_sigma = 0
 [[start]]
 name = "a"
@@ -495,6 +496,7 @@ fn robot_robot_contacts_are_felt_by_both() {
     let text = r#"
 size = [100, 100]
 [robot]
+range = 50
 noise_sigma = 0
 [[start]]
 name = "a"
@@ -669,6 +671,10 @@ fn reused_nearby_edges_give_the_readings_of_a_fresh_scan() {
                     .or_else(|_| w.move_object(k, -dx, -10.0));
             }
             let frames = w.step(&commands).to_vec();
+            // A target captured this step was sensed and has left since (`after_frame`).
+            if w.events().iter().any(|e| e.kind == EventKind::Capture) {
+                continue;
+            }
             for (i, frame) in frames.iter().enumerate() {
                 let scan = w.scan(i).unwrap();
                 for (k, hit) in scan.iter().enumerate() {

@@ -16,6 +16,7 @@ fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
 
 const ROOM: &str = r#"
 size = [120, 80]
+robot = { range = 50 }
 [[start]]
 name = "a"
 x = 40
@@ -177,7 +178,7 @@ fn validate_explains_errors_and_prints_the_resolved_world() {
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("bad.toml:17:10") && err.contains("object[1].radius"),
+        err.contains("bad.toml:18:10") && err.contains("object[1].radius"),
         "{err}"
     );
 }

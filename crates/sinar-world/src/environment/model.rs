@@ -6,6 +6,7 @@ use crate::palette::{Colour, OBSTACLE_HUE, TARGET_HUE};
 use crate::pose::Pose;
 use crate::shapes::Shape;
 use serde::{Deserialize, Serialize};
+use sinar_proto::Readings;
 
 /// Thickness of the four wall rectangles placed just outside the room.
 pub const WALL_THICKNESS: f64 = 10.0;
@@ -37,12 +38,25 @@ pub struct RobotParams {
 
 impl Default for RobotParams {
     fn default() -> Self {
+        Self::for_readings(Readings::default())
+    }
+}
+
+impl RobotParams {
+    /// The robot under a reading set. The thesis gives neither the sensors' range nor the
+    /// noise's σ beyond "σ ≅ size of the robot" (ch. 3.6): the study's set reads the size as
+    /// the diameter (σ = 6) and reaches 70 units; the printed set, the radius (σ = 3) and 50.
+    pub fn for_readings(readings: Readings) -> Self {
+        let (range, noise_sigma) = match readings {
+            Readings::Study => (70.0, 6.0),
+            Readings::Printed => (50.0, 3.0),
+        };
         Self {
             radius: 3.0,
             speed: 0.28,
             max_speed: 1.0,
-            range: 50.0,
-            noise_sigma: 3.0,
+            range,
+            noise_sigma,
             rays: 67,
             fov_deg: 180.0,
             max_turn_deg: None,
@@ -217,15 +231,22 @@ impl ObjectDef {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TargetRemoval {
-    /// Removed as soon as it is captured, before the robots sense.
-    #[default]
+    /// Removed as soon as it is captured, before the robots sense (the printed reading set).
     BeforeFrame,
     /// Removed after the robots have sensed: the capturing frame still shows it, and it is gone
-    /// from the next iteration on (for sensing, touches and motion alike).
+    /// from the next iteration on (for sensing, touches and motion alike). The study's set.
+    #[default]
     AfterFrame,
 }
 
 impl TargetRemoval {
+    pub fn for_readings(readings: Readings) -> Self {
+        match readings {
+            Readings::Study => Self::AfterFrame,
+            Readings::Printed => Self::BeforeFrame,
+        }
+    }
+
     pub(super) fn is_default(&self) -> bool {
         *self == Self::default()
     }

@@ -14,8 +14,7 @@ pub(super) struct RawFile {
     pub(super) size: Spanned<Vec<f64>>,
     /// Default: walls.
     pub(super) walls: Option<bool>,
-    #[serde(default)]
-    pub(super) target_removal: TargetRemoval,
+    pub(super) target_removal: Option<TargetRemoval>,
     pub(super) robot: Option<RawRobot>,
     #[serde(default)]
     pub(super) start: Vec<Spanned<RawStart>>,

@@ -3,18 +3,23 @@
 
 use super::error::{EnvironmentError, Source};
 use super::model::{
-    Environment, ObjectClass, ObjectDef, RobotParams, ShapeDef, StartPose, WALL_NAMES,
-    disc_inside_room, wall_shapes,
+    Environment, ObjectClass, ObjectDef, RobotParams, ShapeDef, StartPose, TargetRemoval,
+    WALL_NAMES, disc_inside_room, wall_shapes,
 };
 use super::raw::{RawFile, RawObject, RawRobot};
 use crate::geometry::{Vec2, polygon_double_area, polygon_self_intersection};
 use crate::palette::{Colour, PALETTE};
 use crate::shapes::{CONTACT_EPS, Shape};
+use sinar_proto::Readings;
 use std::ops::Range;
 use std::path::Path;
 use toml::Spanned;
 
-pub(super) fn validate(source: &Source, raw: RawFile) -> Result<Environment, EnvironmentError> {
+pub(super) fn validate(
+    source: &Source,
+    raw: RawFile,
+    readings: Readings,
+) -> Result<Environment, EnvironmentError> {
     let size = pair(source, &raw.size, "size")?;
     if !(size[0] > 0.0 && size[1] > 0.0 && size.iter().all(|v| v.is_finite())) {
         return Err(source.err(
@@ -24,7 +29,7 @@ pub(super) fn validate(source: &Source, raw: RawFile) -> Result<Environment, Env
         ));
     }
 
-    let robot = robot_params(source, raw.robot)?;
+    let robot = robot_params(source, raw.robot, readings)?;
 
     let mut objects = Vec::with_capacity(raw.object.len());
     for (i, obj) in raw.object.iter().enumerate() {
@@ -130,7 +135,9 @@ pub(super) fn validate(source: &Source, raw: RawFile) -> Result<Environment, Env
         description: raw.description.unwrap_or_default(),
         size,
         walls: has_walls,
-        target_removal: raw.target_removal,
+        target_removal: raw
+            .target_removal
+            .unwrap_or(TargetRemoval::for_readings(readings)),
         robot,
         starts,
         objects,
@@ -149,8 +156,12 @@ fn pair(source: &Source, v: &Spanned<Vec<f64>>, field: &str) -> Result<[f64; 2],
     }
 }
 
-fn robot_params(source: &Source, raw: Option<RawRobot>) -> Result<RobotParams, EnvironmentError> {
-    let mut p = RobotParams::default();
+fn robot_params(
+    source: &Source,
+    raw: Option<RawRobot>,
+    readings: Readings,
+) -> Result<RobotParams, EnvironmentError> {
+    let mut p = RobotParams::for_readings(readings);
     let Some(raw) = raw else { return Ok(p) };
     let get = |v: &Option<Spanned<f64>>,
                field: &str,
