@@ -67,7 +67,9 @@ def main():
         kind = message["type"]
         if kind == "frame":
             turn = braitenberg(message["frame"], angles)
-            send({"type": "command", "command": {"direction_deg": turn, "velocity_delta": 0}})
+            # Echoing the frame's iteration lets the server catch an answer out of step.
+            send({"type": "command", "command": {"direction_deg": turn, "velocity_delta": 0},
+                  "iteration": message["frame"]["iteration"]})
             frames += 1
         elif kind == "report":
             send({"type": "counters", "counters": {"frames": frames}})

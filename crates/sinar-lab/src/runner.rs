@@ -16,7 +16,7 @@ use crate::summary::{ExperimentSummary, RunSummary};
 use conar::{Conar, ConarParams, Variant};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use sinar_proto::{Command, Controller};
+use sinar_proto::{Command, ControllerGroup};
 use sinar_render::{ContactMark, RenderOptions, Scene};
 use sinar_world::{Environment, EventKind as WorldEvent, Pose, World};
 use std::path::{Path, PathBuf};
@@ -454,14 +454,15 @@ fn simulate(
 /// The lockstep loop: every controller answers its robot's frame, then the world steps.
 /// `robots[slot]` is the run-wide robot index of the world's robot `slot`.
 ///
-/// Generic over [`Controller`] so that in-process brains and remote ones (`sinar serve`) run
-/// exactly the same loop. `abort` is asked after the controllers answered and before the world
-/// steps: when it says yes the iteration is not made (a remote controller failed and the run is
-/// to end), and the number of iterations completed is returned.
+/// Generic over [`ControllerGroup`] so that in-process brains (a slice, stepped one after
+/// another) and remote ones (`sinar serve`'s group, which sends every frame before it awaits
+/// any command) run exactly the same loop. `abort` is asked after the controllers answered and
+/// before the world steps: when it says yes the iteration is not made (a remote controller
+/// failed and the run is to end), and the number of iterations completed is returned.
 #[allow(clippy::too_many_arguments)]
-fn lockstep<C: Controller + ?Sized>(
+fn lockstep<G: ControllerGroup + ?Sized>(
     world: &mut World,
-    brains: &mut [&mut C],
+    brains: &mut G,
     robots: &[usize],
     iterations: u64,
     offset: u64,
@@ -473,7 +474,7 @@ fn lockstep<C: Controller + ?Sized>(
         run: "trajectory".into(),
         message: e.to_string(),
     };
-    let mut commands = vec![Command::default(); brains.len()];
+    let mut commands = vec![Command::default(); brains.robots()];
     world.observe();
     for (slot, &robot) in robots.iter().enumerate() {
         log.record_position(offset, robot, world.robots()[slot].pose)
@@ -481,11 +482,9 @@ fn lockstep<C: Controller + ?Sized>(
     }
     const CHUNK: u64 = 4096;
     for n in 1..=iterations {
-        for (slot, brain) in brains.iter_mut().enumerate() {
-            commands[slot] = brain.step(&world.frames()[slot]);
-        }
+        brains.step_all(world.frames(), &mut commands);
         if abort() {
-            bar.inc((n - 1) % CHUNK * brains.len() as u64);
+            bar.inc((n - 1) % CHUNK * brains.robots() as u64);
             return Ok(n - 1);
         }
         world.step(&commands);
@@ -520,13 +519,13 @@ fn lockstep<C: Controller + ?Sized>(
                 .map_err(io)?;
         }
         if n % CHUNK == 0 {
-            bar.inc(CHUNK * brains.len() as u64);
+            bar.inc(CHUNK * brains.robots() as u64);
             if STOP.load(Ordering::Relaxed) {
                 return Err(RunError::Interrupted);
             }
         }
     }
-    bar.inc((iterations % CHUNK) * brains.len() as u64);
+    bar.inc((iterations % CHUNK) * brains.robots() as u64);
     Ok(iterations)
 }
 
@@ -611,12 +610,13 @@ pub struct WorldRunOutcome {
 }
 
 impl WorldRun {
-    /// Runs `world` with `controllers[slot]` driving robot `slot`, then writes the files. When
-    /// `abort` ends the run early, the files describe the iterations completed (and are valid).
-    pub fn run<C: Controller + ?Sized>(
+    /// Runs `world` with the group's slot `slot` driving robot `slot`, then writes the files.
+    /// When `abort` ends the run early, the files describe the iterations completed (and are
+    /// valid).
+    pub fn run<G: ControllerGroup + ?Sized>(
         &self,
         world: &mut World,
-        controllers: &mut [&mut C],
+        controllers: &mut G,
         bar: &ProgressBar,
         abort: &dyn Fn() -> bool,
     ) -> Result<WorldRunOutcome, RunError> {
@@ -627,7 +627,7 @@ impl WorldRun {
             message,
         };
         let mut log = RunLog::new(self.trajectory_stride).map_err(|e| run_error(e.to_string()))?;
-        let robots: Vec<usize> = (0..controllers.len()).collect();
+        let robots: Vec<usize> = (0..controllers.robots()).collect();
         let done = lockstep(
             world,
             controllers,

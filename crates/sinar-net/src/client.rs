@@ -1,9 +1,13 @@
 //! The controller's side: connect, handshake, then answer frames with a wrapped
 //! [`Controller`] and control messages with its [`NetController`] hooks until the server
 //! shuts the session down.
+//!
+//! The server is not trusted with the client's files: a `save` request names a path, but the
+//! client writes only where its user said ([`SaveTarget`]).
 
 use crate::codec::{CodecError, DEFAULT_MAX_FRAME, Encoding};
 use crate::conn::Connection;
+use crate::log_limit::LogLimiter;
 use crate::messages::{
     ClientMessage, Counters, Hello, PROTOCOL_VERSION, PhaseEvent, ServerMessage, Welcome,
     decode_server, encode_client, encode_command, excerpt,
@@ -11,7 +15,7 @@ use crate::messages::{
 use crate::{Logger, NetError, stderr_logger};
 use sinar_proto::{Command, ContactKind, Controller, SensorFrame};
 use std::net::{TcpStream, ToSocketAddrs};
-use std::path::Path;
+use std::path::{Component, Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// A [`Controller`] that can also answer the protocol's control messages. Every method has a
@@ -44,6 +48,37 @@ impl<C: Controller> Controller for Plain<C> {
 
 impl<C: Controller> NetController for Plain<C> {}
 
+/// Where the server's `save` requests write. The path in a request is the server's wish, never
+/// taken as it is: a server could otherwise overwrite any file the client's user can write.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum SaveTarget {
+    /// Requests are answered with an error and nothing is written.
+    #[default]
+    Refuse,
+    /// Every request writes this file.
+    File(PathBuf),
+    /// A request writes the file it names (its last component only) inside this directory.
+    Directory(PathBuf),
+}
+
+impl SaveTarget {
+    /// The local file a request for `requested` writes, or why none.
+    pub fn resolve(&self, requested: &str) -> Result<PathBuf, String> {
+        match self {
+            SaveTarget::Refuse => Err(
+                "this controller does not save on the server's request (its user names a file \
+                 or a directory for that)"
+                    .into(),
+            ),
+            SaveTarget::File(path) => Ok(path.clone()),
+            SaveTarget::Directory(dir) => match Path::new(requested).components().next_back() {
+                Some(Component::Normal(name)) => Ok(dir.join(name)),
+                _ => Err(format!("`{requested}` does not end in a file name")),
+            },
+        }
+    }
+}
+
 /// How the client behaves.
 #[derive(Clone)]
 pub struct ClientConfig {
@@ -57,6 +92,8 @@ pub struct ClientConfig {
     /// How long to wait for the server's next message (`None`: for ever). The server may wait
     /// for other controllers before the first frame, so this should exceed its accept timeout.
     pub idle_timeout: Option<Duration>,
+    /// Where `save` requests write.
+    pub saves: SaveTarget,
     pub log: Logger,
 }
 
@@ -68,6 +105,7 @@ impl Default for ClientConfig {
             max_message: DEFAULT_MAX_FRAME,
             handshake_timeout: Duration::from_secs(10),
             idle_timeout: Some(Duration::from_secs(600)),
+            saves: SaveTarget::Refuse,
             log: stderr_logger(""),
         }
     }
@@ -131,7 +169,9 @@ pub struct Client {
     conn: Connection,
     welcome: Welcome,
     idle_timeout: Option<Duration>,
-    log: Logger,
+    saves: SaveTarget,
+    /// The server's own messages are logged within a rate limit.
+    log: LogLimiter,
 }
 
 impl Client {
@@ -160,7 +200,10 @@ impl Client {
                 }));
             }
         };
-        let mut conn = Connection::new(stream, config.max_message)
+        // A server that stops reading must not hang the client for longer than it would wait
+        // for the server's next message.
+        let write_timeout = config.idle_timeout.max(Some(config.handshake_timeout));
+        let mut conn = Connection::new(stream, config.max_message, write_timeout)
             .map_err(NetError::io("cannot set up the socket"))?;
         let hello = ClientMessage::Hello(Hello {
             protocol: PROTOCOL_VERSION,
@@ -171,6 +214,7 @@ impl Client {
         conn.flush()
             .map_err(NetError::io("cannot send the hello"))?;
         conn.set_deadline(Some(config.handshake_timeout));
+        let mut log = LogLimiter::new(config.log.clone(), String::new());
         let welcome = loop {
             let message = match conn.read() {
                 Ok(line) => decode_server(line, Encoding::Json).map_err(|e| {
@@ -191,7 +235,7 @@ impl Client {
                 ServerMessage::Welcome(welcome) => break welcome,
                 ServerMessage::Refused { reason } => return Err(NetError::Refused(reason)),
                 // The server explains a rejection before refusing; keep reading for the reason.
-                ServerMessage::Error { message } => (config.log)(&format!("server: {message}")),
+                ServerMessage::Error { message } => log.line(&format!("server: {message}")),
                 other => {
                     return Err(NetError::Protocol(format!(
                         "expected a welcome, got {other:?}"
@@ -210,7 +254,8 @@ impl Client {
             conn,
             welcome,
             idle_timeout: config.idle_timeout,
-            log: config.log.clone(),
+            saves: config.saves.clone(),
+            log,
         })
     }
 
@@ -224,6 +269,33 @@ impl Client {
         self.conn
             .flush()
             .map_err(|e| NetError::Closed(e.to_string()))
+    }
+
+    /// Answers a `save` request for `requested`: saves where [`SaveTarget`] says, and reports
+    /// the path written (or why nothing was).
+    fn save<C: NetController + ?Sized>(
+        &mut self,
+        controller: &mut C,
+        requested: &str,
+    ) -> ClientMessage {
+        let path = match self.saves.resolve(requested) {
+            Ok(path) => path,
+            Err(message) => {
+                self.log
+                    .line(&format!("not saving to {requested}: {message}"));
+                return ClientMessage::Error {
+                    message: format!("not saved: {message}"),
+                };
+            }
+        };
+        match controller.save_state(&path) {
+            Ok(()) => ClientMessage::Saved {
+                path: path.display().to_string(),
+            },
+            Err(message) => ClientMessage::Error {
+                message: format!("cannot save to {}: {message}", path.display()),
+            },
+        }
     }
 
     /// Drives `controller` until the server shuts the session down. A connection that closes
@@ -243,13 +315,14 @@ impl Client {
                     Ok(message) => message,
                     Err(e) => {
                         let message = format!("{e} in `{}`", excerpt(payload));
-                        (self.log)(&format!("bad message from the server: {message}"));
+                        self.log
+                            .line(&format!("bad message from the server: {message}"));
                         self.send(&ClientMessage::Error { message })?;
                         continue;
                     }
                 },
                 Err(e @ CodecError::TooLarge { .. }) => {
-                    (self.log)(&format!("bad message from the server: {e}"));
+                    self.log.line(&format!("bad message from the server: {e}"));
                     self.send(&ClientMessage::Error {
                         message: e.to_string(),
                     })?;
@@ -286,24 +359,20 @@ impl Client {
                                     frame.sensor_count()
                                 ),
                             };
-                            (self.log)(&message);
+                            self.log.line(&message);
                             self.send(&ClientMessage::Error { message })?;
                             Command::default()
                         }
                     };
                     tally.record(&frame, &command, started.elapsed());
-                    encode_command(&command, self.conn.encoding, &mut self.conn.out);
+                    let echo = Some(frame.iteration);
+                    encode_command(&command, echo, self.conn.encoding, &mut self.conn.out);
                     self.conn
                         .flush()
                         .map_err(|e| NetError::Closed(e.to_string()))?;
                 }
                 ServerMessage::Save { path } => {
-                    let reply = match controller.save_state(Path::new(&path)) {
-                        Ok(()) => ClientMessage::Saved { path },
-                        Err(message) => ClientMessage::Error {
-                            message: format!("cannot save to {path}: {message}"),
-                        },
-                    };
+                    let reply = self.save(controller, &path);
                     self.send(&reply)?;
                 }
                 ServerMessage::Report => {
@@ -319,13 +388,44 @@ impl Client {
                         counters: tally.counters(controller.counters()),
                     });
                 }
-                ServerMessage::Error { message } => (self.log)(&format!("server: {message}")),
+                ServerMessage::Error { message } => self.log.line(&format!("server: {message}")),
                 other @ (ServerMessage::Welcome(_) | ServerMessage::Refused { .. }) => {
                     let message = format!("unexpected message after the handshake: {other:?}");
-                    (self.log)(&message);
+                    self.log.line(&message);
                     self.send(&ClientMessage::Error { message })?;
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_save_request_writes_only_where_the_user_said() {
+        let dir = SaveTarget::Directory(PathBuf::from("mine"));
+        assert_eq!(
+            dir.resolve("/etc/passwd").unwrap(),
+            Path::new("mine/passwd")
+        );
+        assert_eq!(
+            dir.resolve("../../x/controller-0.json").unwrap(),
+            Path::new("mine/controller-0.json")
+        );
+        assert_eq!(
+            dir.resolve("plain.json").unwrap(),
+            Path::new("mine/plain.json")
+        );
+        for no_name in ["", "/", "..", "/tmp/..", "."] {
+            assert!(dir.resolve(no_name).is_err(), "{no_name:?}");
+        }
+        let file = SaveTarget::File(PathBuf::from("brain.json"));
+        assert_eq!(
+            file.resolve("/etc/passwd").unwrap(),
+            Path::new("brain.json")
+        );
+        assert!(SaveTarget::Refuse.resolve("x.json").is_err());
     }
 }

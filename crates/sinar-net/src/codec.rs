@@ -283,15 +283,22 @@ pub enum BinaryError {
     },
     #[error("binary frame has an unknown contact code {0}")]
     Contact(u8),
+    #[error("binary command has a monotony byte of {0} (0 or 1 expected)")]
+    Monotony(u8),
 }
 
-/// Size of a binary frame payload of `n` rays: tag, iteration, count, 2n readings, contact.
+/// Size of a binary frame payload of `n` rays: tag, iteration, count, 2n readings, contact
+/// code and sensor (18 + 16n bytes).
 pub fn binary_frame_len(n: usize) -> usize {
     1 + 8 + 4 + 16 * n + 1 + 4
 }
 
 /// Size of a binary command payload: tag, direction, velocity, monotony.
 pub const BINARY_COMMAND_LEN: usize = 1 + 8 + 8 + 1;
+
+/// Size of a binary command payload that echoes the iteration of the frame it answers: the
+/// same bytes as [`BINARY_COMMAND_LEN`], then that iteration as a `u64`.
+pub const BINARY_COMMAND_ECHO_LEN: usize = BINARY_COMMAND_LEN + 8;
 
 /// Starts a length-prefixed binary message in `out`; [`finish_binary`] writes its length.
 fn begin_binary(out: &mut Vec<u8>) -> usize {
@@ -337,13 +344,17 @@ pub fn encode_binary_frame(frame: &SensorFrame, out: &mut Vec<u8>) {
     finish_binary(out, at);
 }
 
-/// Appends a framed binary command to `out`.
-pub fn encode_binary_command(command: &Command, out: &mut Vec<u8>) {
+/// Appends a framed binary command to `out`, echoing `iteration` (the iteration of the frame it
+/// answers) if given.
+pub fn encode_binary_command(command: &Command, iteration: Option<u64>, out: &mut Vec<u8>) {
     let at = begin_binary(out);
     out.push(TAG_COMMAND);
     out.extend_from_slice(&command.direction_deg.to_le_bytes());
     out.extend_from_slice(&command.velocity_delta.to_le_bytes());
     out.push(u8::from(command.monotony));
+    if let Some(iteration) = iteration {
+        out.extend_from_slice(&iteration.to_le_bytes());
+    }
     finish_binary(out, at);
 }
 
@@ -421,25 +432,37 @@ pub fn decode_binary_frame_into(
     Ok(())
 }
 
-/// Decodes a binary command payload (tag included).
-pub fn decode_binary_command(payload: &[u8]) -> Result<Command, BinaryError> {
+/// Decodes a binary command payload (tag included): the command, and the iteration it echoes
+/// if it is the longer form.
+pub fn decode_binary_command(payload: &[u8]) -> Result<(Command, Option<u64>), BinaryError> {
     match payload.first() {
         None => return Err(BinaryError::Empty),
         Some(&TAG_COMMAND) => {}
         Some(&tag) => return Err(BinaryError::UnknownTag(tag)),
     }
-    if payload.len() != BINARY_COMMAND_LEN {
+    if payload.len() != BINARY_COMMAND_LEN && payload.len() != BINARY_COMMAND_ECHO_LEN {
         return Err(BinaryError::Length {
             what: "command",
             got: payload.len(),
             expected: BINARY_COMMAND_LEN,
         });
     }
-    Ok(Command {
+    let monotony = match payload[17] {
+        0 => false,
+        1 => true,
+        byte => return Err(BinaryError::Monotony(byte)),
+    };
+    let command = Command {
         direction_deg: f64_at(payload, 1),
         velocity_delta: f64_at(payload, 9),
-        monotony: payload[17] != 0,
-    })
+        monotony,
+    };
+    let iteration = (payload.len() == BINARY_COMMAND_ECHO_LEN).then(|| {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(&payload[BINARY_COMMAND_LEN..]);
+        u64::from_le_bytes(b)
+    });
+    Ok((command, iteration))
 }
 
 #[cfg(test)]
@@ -495,7 +518,8 @@ mod tests {
         };
         let mut bytes = Vec::new();
         encode_binary_frame(&frame, &mut bytes);
-        encode_binary_command(&command, &mut bytes);
+        encode_binary_command(&command, None, &mut bytes);
+        encode_binary_command(&command, Some(12345), &mut bytes);
         encode_binary_json(b"{\"type\":\"report\"}", &mut bytes);
         let mut r = reader(&bytes, 1 << 20);
         let mut back = SensorFrame::empty(0);
@@ -503,7 +527,11 @@ mod tests {
         assert_eq!(back, frame);
         assert_eq!(
             decode_binary_command(r.read_binary().unwrap()).unwrap(),
-            command
+            (command, None)
+        );
+        assert_eq!(
+            decode_binary_command(r.read_binary().unwrap()).unwrap(),
+            (command, Some(12345))
         );
         assert_eq!(r.read_binary().unwrap(), b"\0{\"type\":\"report\"}");
         assert!(matches!(r.read_binary(), Err(CodecError::Closed)));
@@ -513,7 +541,7 @@ mod tests {
     fn an_oversized_binary_payload_is_skipped() {
         let mut bytes = 2000u32.to_le_bytes().to_vec();
         bytes.extend(vec![7u8; 2000]);
-        encode_binary_command(&Command::turn(1.0), &mut bytes);
+        encode_binary_command(&Command::turn(1.0), None, &mut bytes);
         let mut r = reader(&bytes, 100);
         assert!(matches!(
             r.read_binary(),
@@ -521,7 +549,7 @@ mod tests {
         ));
         assert_eq!(
             decode_binary_command(r.read_binary().unwrap()).unwrap(),
-            Command::turn(1.0)
+            (Command::turn(1.0), None)
         );
     }
 
@@ -546,5 +574,36 @@ mod tests {
             decode_binary_command(&[TAG_COMMAND, 1]),
             Err(BinaryError::Length { .. })
         ));
+        let mut monotony_2 = vec![TAG_COMMAND; BINARY_COMMAND_LEN];
+        monotony_2[17] = 2;
+        assert_eq!(
+            decode_binary_command(&monotony_2),
+            Err(BinaryError::Monotony(2))
+        );
+    }
+
+    /// The worked example of `docs/protocol.md`: a 2-ray frame, byte for byte.
+    #[test]
+    fn the_documented_binary_frame_is_these_bytes() {
+        let mut frame = SensorFrame::empty(2);
+        frame.iteration = 7;
+        frame.distances = vec![1.0, 0.5];
+        frame.colours = vec![0.0, 0.25];
+        frame.contact = Some(Contact {
+            kind: ContactKind::Repulsive,
+            sensor: Some(1),
+        });
+        let mut bytes = Vec::new();
+        encode_binary_frame(&frame, &mut bytes);
+        let hex: Vec<String> = bytes.iter().map(|b| format!("{b:02x}")).collect();
+        assert_eq!(bytes.len(), 4 + binary_frame_len(2));
+        assert_eq!(binary_frame_len(2), 50);
+        assert_eq!(
+            hex.join(" "),
+            "32 00 00 00 01 07 00 00 00 00 00 00 00 02 00 00 00 \
+             00 00 00 00 00 00 f0 3f 00 00 00 00 00 00 e0 3f \
+             00 00 00 00 00 00 00 00 00 00 00 00 00 00 d0 3f \
+             02 01 00 00 00"
+        );
     }
 }

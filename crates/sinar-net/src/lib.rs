@@ -4,23 +4,31 @@
 //! - [`codec`]: framing (newline-delimited JSON, or length-prefixed binary) within a size limit.
 //! - [`messages`]: the protocol's messages and their encodings; [`PROTOCOL_VERSION`].
 //! - [`server`]: the simulator's side. [`server::Server`] accepts controllers (bounded wait,
-//!   refusing extra, late or malformed ones) and hands out one [`server::RemoteController`] per
-//!   robot. A remote controller implements [`sinar_proto::Controller`], so the lockstep loop
-//!   that drives in-process brains drives remote ones unchanged. [`server::Handshake`] is the
-//!   same handshake in two steps, for simulators that assign robots themselves (the desktop app).
+//!   capped connections, refusing extra, late or malformed ones) and hands out one
+//!   [`server::RemoteController`] per robot. A remote controller implements
+//!   [`sinar_proto::Controller`]; [`group::RemoteGroup`] holds all of a run's and implements
+//!   [`sinar_proto::ControllerGroup`], stepping them concurrently, so the lockstep loop that
+//!   drives in-process brains drives remote ones unchanged. [`server::Handshake`] is the same
+//!   handshake in two steps, for simulators that assign robots themselves (the desktop app).
 //! - [`client`]: the controller's side. [`client::Client`] wraps any [`sinar_proto::Controller`]
-//!   and answers the server's frames and control messages.
+//!   and answers the server's frames and control messages; it writes only where its user said
+//!   ([`client::SaveTarget`]).
 //!
-//! The wire format is specified in `docs/protocol.md`. Plain `std::net` with one thread per
-//! connection during the handshake only: lockstep is sequential by nature, so an async runtime
-//! would add nothing but weight.
+//! The wire format is specified in `docs/protocol.md`. Plain `std::net`, blocking, with a
+//! thread per connection during the handshake only: a lockstep iteration sends every frame and
+//! then reads every command on one thread, the socket buffers doing the overlap (see
+//! [`group`]), so neither an async runtime nor a thread per controller would buy anything.
 
 #![forbid(unsafe_code)]
 
 pub mod client;
 pub mod codec;
+mod config;
 mod conn;
+pub mod group;
+pub mod log_limit;
 pub mod messages;
+mod remote;
 pub mod server;
 
 pub use codec::{CodecError, DEFAULT_MAX_FRAME, Encoding};

@@ -106,6 +106,11 @@ pub enum ClientMessage {
     Hello(Hello),
     Command {
         command: Command,
+        /// The iteration of the frame this command answers (optional): when present, the
+        /// server rejects a command that answers another frame instead of taking it for the
+        /// current one.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        iteration: Option<u64>,
     },
     Saved {
         path: String,
@@ -117,6 +122,19 @@ pub enum ClientMessage {
     Error {
         message: String,
     },
+}
+
+impl ClientMessage {
+    /// The message's `"type"`, for messages about it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ClientMessage::Hello(_) => "hello",
+            ClientMessage::Command { .. } => "command",
+            ClientMessage::Saved { .. } => "saved",
+            ClientMessage::Counters { .. } => "counters",
+            ClientMessage::Error { .. } => "error",
+        }
+    }
 }
 
 /// Why a message could not be decoded.
@@ -134,6 +152,7 @@ pub enum DecodeError {
 // general path; both give the same result.
 const FRAME_PREFIX: &[u8] = br#"{"type":"frame","frame":"#;
 const COMMAND_PREFIX: &[u8] = br#"{"type":"command","command":"#;
+const ITERATION_KEY: &[u8] = br#","iteration":"#;
 
 fn inner<'a>(line: &'a [u8], prefix: &[u8]) -> Option<&'a [u8]> {
     line.strip_prefix(prefix)?.strip_suffix(b"}")
@@ -161,16 +180,43 @@ pub fn encode_frame(frame: &SensorFrame, encoding: Encoding, out: &mut Vec<u8>) 
     }
 }
 
-/// Appends a command message to `out`.
-pub fn encode_command(command: &Command, encoding: Encoding, out: &mut Vec<u8>) {
+/// Appends a command message to `out`, echoing `iteration` (the iteration of the frame it
+/// answers) if given.
+pub fn encode_command(
+    command: &Command,
+    iteration: Option<u64>,
+    encoding: Encoding,
+    out: &mut Vec<u8>,
+) {
     match encoding {
         Encoding::Json => {
             out.extend_from_slice(COMMAND_PREFIX);
             serde_json::to_writer(&mut *out, command).expect("commands always serialize");
+            if let Some(iteration) = iteration {
+                out.extend_from_slice(ITERATION_KEY);
+                out.extend_from_slice(iteration.to_string().as_bytes());
+            }
             out.extend_from_slice(b"}\n");
         }
-        Encoding::Binary => encode_binary_command(command, out),
+        Encoding::Binary => encode_binary_command(command, iteration, out),
     }
+}
+
+/// The fast path for a command written by [`encode_command`]: the command object (which holds
+/// no nested object, so its first `}` closes it), then nothing or the echoed iteration.
+fn decode_own_command(payload: &[u8]) -> Option<(Command, Option<u64>)> {
+    let body = payload.strip_prefix(COMMAND_PREFIX)?.strip_suffix(b"}")?;
+    let end = body.iter().position(|&b| b == b'}')? + 1;
+    let command = serde_json::from_slice::<Command>(&body[..end]).ok()?;
+    let rest = &body[end..];
+    if rest.is_empty() {
+        return Some((command, None));
+    }
+    let digits = std::str::from_utf8(rest.strip_prefix(ITERATION_KEY)?).ok()?;
+    if !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some((command, Some(digits.parse().ok()?)))
 }
 
 /// Appends any server message to `out`.
@@ -185,7 +231,9 @@ pub fn encode_server(message: &ServerMessage, encoding: Encoding, out: &mut Vec<
 /// Appends any client message to `out`.
 pub fn encode_client(message: &ClientMessage, encoding: Encoding, out: &mut Vec<u8>) {
     match (message, encoding) {
-        (ClientMessage::Command { command }, _) => encode_command(command, encoding, out),
+        (ClientMessage::Command { command, iteration }, _) => {
+            encode_command(command, *iteration, encoding, out)
+        }
         (_, Encoding::Json) => to_json_line(message, out),
         (_, Encoding::Binary) => to_binary_json(message, out),
     }
@@ -195,17 +243,16 @@ pub fn encode_client(message: &ClientMessage, encoding: Encoding, out: &mut Vec<
 pub fn decode_client(payload: &[u8], encoding: Encoding) -> Result<ClientMessage, DecodeError> {
     match encoding {
         Encoding::Json => {
-            if let Some(body) = inner(payload, COMMAND_PREFIX)
-                && let Ok(command) = serde_json::from_slice::<Command>(body)
-            {
-                return Ok(ClientMessage::Command { command });
+            if let Some((command, iteration)) = decode_own_command(payload) {
+                return Ok(ClientMessage::Command { command, iteration });
             }
             Ok(serde_json::from_slice(payload)?)
         }
         Encoding::Binary => match payload.first() {
-            Some(&TAG_COMMAND) => Ok(ClientMessage::Command {
-                command: decode_binary_command(payload)?,
-            }),
+            Some(&TAG_COMMAND) => {
+                let (command, iteration) = decode_binary_command(payload)?;
+                Ok(ClientMessage::Command { command, iteration })
+            }
             Some(&TAG_JSON) => Ok(serde_json::from_slice(&payload[1..])?),
             Some(&tag) => Err(BinaryError::UnknownTag(tag).into()),
             None => Err(BinaryError::Empty.into()),
@@ -298,7 +345,20 @@ mod tests {
         assert_eq!(
             command,
             ClientMessage::Command {
-                command: Command::turn(5.0)
+                command: Command::turn(5.0),
+                iteration: None
+            }
+        );
+        let echoed = decode_client(
+            br#"{"type": "command", "command": {"direction_deg": 5.0, "velocity_delta": 0}, "iteration": 9}"#,
+            Encoding::Json,
+        )
+        .unwrap();
+        assert_eq!(
+            echoed,
+            ClientMessage::Command {
+                command: Command::turn(5.0),
+                iteration: Some(9)
             }
         );
         let report: ServerMessage = serde_json::from_str(r#"{"type":"report"}"#).unwrap();
@@ -340,22 +400,26 @@ mod tests {
                     }
                 );
             }
-            let mut out = Vec::new();
             let command = Command {
                 direction_deg: 1.5,
                 velocity_delta: -0.25,
                 monotony: true,
             };
-            encode_command(&command, encoding, &mut out);
-            let payload = if encoding == Encoding::Json {
-                &out[..out.len() - 1]
-            } else {
-                &out[4..]
-            };
-            assert_eq!(
-                decode_client(payload, encoding).unwrap(),
-                ClientMessage::Command { command }
-            );
+            for iteration in [None, Some(0), Some(u64::MAX)] {
+                let mut out = Vec::new();
+                encode_command(&command, iteration, encoding, &mut out);
+                let payload = if encoding == Encoding::Json {
+                    &out[..out.len() - 1]
+                } else {
+                    &out[4..]
+                };
+                let expected = ClientMessage::Command { command, iteration };
+                assert_eq!(decode_client(payload, encoding).unwrap(), expected);
+                if encoding == Encoding::Json {
+                    let general: ClientMessage = serde_json::from_slice(payload).unwrap();
+                    assert_eq!(general, expected);
+                }
+            }
         }
     }
 
@@ -396,6 +460,14 @@ mod tests {
             .is_err()
         );
         assert!(decode_client(&[], Encoding::Binary).is_err());
+        // The fast path declines what it does not fully understand; the general path decides.
+        assert!(
+            decode_client(
+                br#"{"type":"command","command":{"direction_deg":1,"velocity_delta":0},"iteration":-1}"#,
+                Encoding::Json
+            )
+            .is_err()
+        );
         assert!(decode_server(&[TAG_JSON, 0xff], Encoding::Binary).is_err());
         assert_eq!(excerpt(b"a\nb"), "a.b");
     }

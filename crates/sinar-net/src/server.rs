@@ -1,20 +1,25 @@
 //! The simulator's side: accept controllers, then drive each robot's one through a
-//! [`RemoteController`], which implements [`Controller`].
+//! [`RemoteController`], which implements [`sinar_proto::Controller`], or all of them at once
+//! through a [`RemoteGroup`].
 //!
 //! Connections are accepted on a background thread for the server's whole life: until the run
 //! has all its controllers they are handshaken (each on its own thread, so a silent peer cannot
 //! hold up the others) and queued; afterwards they get a clear refusal (`full`, later
-//! `finished`). Waiting for controllers is bounded by [`ServerConfig::accept_timeout`], and
-//! every read from a controller by a deadline, so the server never hangs.
+//! `finished`). Waiting for controllers is bounded by [`ServerConfig::accept_timeout`], every
+//! read from a controller by a deadline and every write by [`ServerConfig::write_timeout`], so
+//! the server never hangs; connections and handshakes in progress are capped
+//! ([`ServerConfig::max_connections`], [`ServerConfig::max_pending`]), so a flood of idle
+//! connections costs neither threads nor descriptors beyond the caps.
 
-use crate::codec::{CodecError, DEFAULT_MAX_FRAME, Encoding};
-use crate::conn::Connection;
+use crate::NetError;
+use crate::codec::{CodecError, Encoding};
+use crate::conn::{Connection, Slot};
+use crate::log_limit::shared_limited;
 use crate::messages::{
-    ClientMessage, Counters, Hello, PROTOCOL_VERSION, PhaseEvent, ServerMessage, Welcome,
-    decode_client, encode_frame, encode_server, excerpt,
+    ClientMessage, Hello, PROTOCOL_VERSION, ServerMessage, Welcome, decode_client, encode_server,
+    excerpt,
 };
-use crate::{Logger, NetError, stderr_logger};
-use sinar_proto::{Command, Controller, SensorFrame};
+use std::io::Write;
 use std::net::{SocketAddr, TcpListener, TcpStream, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
@@ -22,80 +27,9 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// What happens when a controller disconnects or stops answering.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum DisconnectPolicy {
-    /// Its robot stops (speed 0, no turns) and stays in the world as an obstacle; the run goes
-    /// on with the others (and ends when no controller is left).
-    #[default]
-    StopRobot,
-    /// The run ends before the iteration that could not be completed.
-    EndRun,
-}
-
-/// The command a robot whose controller is gone receives for the rest of the run: no turn, and
-/// a velocity adjustment the world clamps to speed 0.
-pub const STOP_COMMAND: Command = Command {
-    direction_deg: 0.0,
-    velocity_delta: f64::MIN,
-    monotony: false,
-};
-
-/// How the server behaves.
-#[derive(Clone)]
-pub struct ServerConfig {
-    /// Controllers (= robots) the run needs.
-    pub robots: usize,
-    /// How long to wait for all of them.
-    pub accept_timeout: Duration,
-    /// How long a new connection may take to send its hello.
-    pub handshake_timeout: Duration,
-    /// How long a controller may take to answer a frame.
-    pub step_timeout: Duration,
-    /// How long a controller may take to answer a control message (saving may be slow).
-    pub control_timeout: Duration,
-    /// Bound on one received message, bytes.
-    pub max_message: usize,
-    pub on_disconnect: DisconnectPolicy,
-    /// Grant `"encoding":"binary"` when asked (otherwise JSON is used).
-    pub allow_binary: bool,
-    pub log: Logger,
-}
-
-impl Default for ServerConfig {
-    fn default() -> Self {
-        Self {
-            robots: 1,
-            accept_timeout: Duration::from_secs(120),
-            handshake_timeout: Duration::from_secs(5),
-            step_timeout: Duration::from_secs(5),
-            control_timeout: Duration::from_secs(30),
-            max_message: DEFAULT_MAX_FRAME,
-            on_disconnect: DisconnectPolicy::StopRobot,
-            allow_binary: true,
-            log: stderr_logger(""),
-        }
-    }
-}
-
-/// What every welcome says about the run (the robot number and seed differ per robot).
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunInfo {
-    /// The rays' angles from the heading, ray 0 first; their count is the number of sensors.
-    pub angles_deg: Vec<f64>,
-    pub range: f64,
-    pub radius: f64,
-    /// The suggested controller seed of each robot; its length is the number of robots.
-    pub seeds: Vec<u64>,
-    pub iterations: u64,
-}
-
-impl RunInfo {
-    /// Number of sensors of every robot.
-    pub fn sensors(&self) -> usize {
-        self.angles_deg.len()
-    }
-}
+pub use crate::config::{DisconnectPolicy, RunInfo, STOP_COMMAND, ServerConfig};
+pub use crate::group::RemoteGroup;
+pub use crate::remote::{Fault, FaultKind, RemoteController};
 
 /// Why a connection is no longer taken.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,7 +45,14 @@ struct Lobby {
 
 struct Shared {
     config: ServerConfig,
+    /// The same, logging through one rate limit: for the handshakes and refusals, which come
+    /// from any number of peers.
+    lobby_config: ServerConfig,
     info: RunInfo,
+    /// Connections held: controllers, and handshakes in progress.
+    open: Arc<AtomicUsize>,
+    /// Handshakes in progress.
+    pending: Arc<AtomicUsize>,
     lobby: Mutex<Lobby>,
     stopping: AtomicBool,
     /// Set when the run must end (a controller failed under [`DisconnectPolicy::EndRun`], or
@@ -124,6 +65,24 @@ struct Shared {
 impl Shared {
     fn log(&self, line: &str) {
         (self.config.log)(line)
+    }
+
+    /// Why a new connection cannot be taken now, if it cannot.
+    fn over_capacity(&self) -> Option<String> {
+        let config = &self.config;
+        if self.pending.load(Ordering::SeqCst) >= config.max_pending {
+            Some(format!(
+                "busy: {} handshakes are already in progress (the limit)",
+                config.max_pending
+            ))
+        } else if self.open.load(Ordering::SeqCst) >= config.max_connections {
+            Some(format!(
+                "busy: {} connections are already open (the limit)",
+                config.max_connections
+            ))
+        } else {
+            None
+        }
     }
 }
 
@@ -147,13 +106,27 @@ impl Server {
             info.seeds.len(),
             "one suggested seed per robot"
         );
+        if config.max_connections <= config.robots || config.max_pending == 0 {
+            return Err(NetError::Protocol(format!(
+                "a server for {} robots needs room for more than {} connections and at least \
+                 one handshake in progress (max_connections {}, max_pending {})",
+                config.robots, config.robots, config.max_connections, config.max_pending
+            )));
+        }
         let listener = TcpListener::bind(addr).map_err(NetError::io("cannot listen"))?;
         let addr = listener
             .local_addr()
             .map_err(NetError::io("cannot listen"))?;
+        let lobby_config = ServerConfig {
+            log: shared_limited(Arc::clone(&config.log)),
+            ..config.clone()
+        };
         let shared = Arc::new(Shared {
             config,
+            lobby_config,
             info,
+            open: Arc::new(AtomicUsize::new(0)),
+            pending: Arc::new(AtomicUsize::new(0)),
             lobby: Mutex::new(Lobby {
                 next_robot: 0,
                 closed: None,
@@ -200,8 +173,8 @@ impl Server {
                 Ok(controller) => {
                     self.shared.log(&format!(
                         "robot {}: controller `{}` connected from {} ({} of {wanted})",
-                        controller.robot,
-                        controller.client,
+                        controller.robot(),
+                        controller.client(),
                         controller.peer(),
                         controllers.len() + 1
                     ));
@@ -226,7 +199,7 @@ impl Server {
         }
         lobby.closed = Some(Closed::Full);
         drop(lobby);
-        controllers.sort_by_key(|c| c.robot);
+        controllers.sort_by_key(RemoteController::robot);
         self.shared.live.store(controllers.len(), Ordering::SeqCst);
         Ok(controllers)
     }
@@ -259,11 +232,16 @@ fn accept_loop(listener: TcpListener, shared: Arc<Shared>, joined: Sender<Remote
         }
         match stream {
             Ok(stream) => {
+                if let Some(reason) = shared.over_capacity() {
+                    refuse_at_once(stream, &shared.lobby_config, reason);
+                    continue;
+                }
+                let slots = (Slot::take(&shared.open), Slot::take(&shared.pending));
                 let worker = Arc::clone(&shared);
                 let joined = joined.clone();
                 let spawned = std::thread::Builder::new()
                     .name("sinar-net handshake".into())
-                    .spawn(move || handshake(stream, &worker, &joined));
+                    .spawn(move || handshake(stream, slots, &worker, &joined));
                 if let Err(e) = spawned {
                     shared.log(&format!("cannot start a handshake thread: {e}"));
                 }
@@ -275,6 +253,27 @@ fn accept_loop(listener: TcpListener, shared: Arc<Shared>, joined: Sender<Remote
             }
         }
     }
+}
+
+/// Refuses a connection from the accept thread, which must not block: one write that does not
+/// wait, then close. Unlike other refusals the hello is not read first, so if the peer already
+/// sent it the refusal may be lost to a TCP reset; the peer sees the connection close either
+/// way.
+fn refuse_at_once(stream: TcpStream, config: &ServerConfig, reason: String) {
+    let peer = stream
+        .peer_addr()
+        .map_or_else(|_| "a peer".to_string(), |a| a.to_string());
+    (config.log)(&format!("refused {peer}: {reason}"));
+    let mut line = Vec::new();
+    encode_server(
+        &ServerMessage::Refused { reason },
+        Encoding::Json,
+        &mut line,
+    );
+    if stream.set_nonblocking(true).is_ok() {
+        let _ = (&stream).write(&line);
+    }
+    let _ = stream.shutdown(std::net::Shutdown::Write);
 }
 
 /// Sends one message on a connection that is about to be closed; errors are irrelevant then.
@@ -291,12 +290,20 @@ fn refuse(conn: &mut Connection, config: &ServerConfig, reason: String) {
     send_and_close(conn, &[ServerMessage::Refused { reason }]);
 }
 
-fn handshake(stream: TcpStream, shared: &Shared, joined: &Sender<RemoteController>) {
-    let config = &shared.config;
+/// One connection's handshake, on a thread of its own; `slots` count it as open and as
+/// pending, the first for as long as the connection lives, the second until this returns.
+fn handshake(
+    stream: TcpStream,
+    (open, _pending): (Slot, Slot),
+    shared: &Shared,
+    joined: &Sender<RemoteController>,
+) {
+    let config = &shared.lobby_config;
     // Errors are answered and logged by `Handshake::read`.
-    let Ok(pending) = Handshake::read(stream, config) else {
+    let Ok(mut pending) = Handshake::read(stream, config) else {
         return;
     };
+    pending.conn.hold(open);
     // The robot number is taken and the welcome sent under the lock, so that robots are
     // numbered in the order their welcomes went out and none is given twice.
     let mut lobby = shared.lobby.lock().unwrap_or_else(|e| e.into_inner());
@@ -314,7 +321,7 @@ fn handshake(stream: TcpStream, shared: &Shared, joined: &Sender<RemoteControlle
     let welcomed = pending.welcome_with(
         robot,
         &shared.info,
-        config,
+        &shared.config,
         Arc::clone(&shared.abort),
         Arc::clone(&shared.live),
     );
@@ -346,7 +353,8 @@ impl Handshake {
     /// says why. This blocks (up to the timeout): call it on a thread of its own.
     pub fn read(stream: TcpStream, config: &ServerConfig) -> Result<Handshake, NetError> {
         let log = |line: &str| (config.log)(line);
-        let mut conn = match Connection::new(stream, config.max_message) {
+        let write_timeout = Some(config.write_timeout);
+        let mut conn = match Connection::new(stream, config.max_message, write_timeout) {
             Ok(conn) => conn,
             Err(e) => {
                 log(&format!("dropped a connection: {e}"));
@@ -364,8 +372,7 @@ impl Handshake {
             Ok(line) => match decode_client(line, Encoding::Json) {
                 Ok(ClientMessage::Hello(hello)) => hello,
                 Ok(other) => {
-                    let message =
-                        format!("expected a hello, got a {} message", client_type(&other));
+                    let message = format!("expected a hello, got a {} message", other.kind());
                     return Err(reject_hello(&mut conn, config, message));
                 }
                 Err(e) => {
@@ -479,18 +486,10 @@ impl Handshake {
             return Err(NetError::Closed(format!("during the handshake: {e}")));
         }
         self.conn.encoding = self.encoding;
-        Ok(RemoteController {
-            robot,
-            client: hello_name(&self.hello),
-            conn: self.conn,
-            step_timeout: config.step_timeout,
-            control_timeout: config.control_timeout,
-            policy: config.on_disconnect,
-            fault: None,
-            abort,
-            live,
-            log: Arc::clone(&config.log),
-        })
+        let client = hello_name(&self.hello);
+        Ok(RemoteController::new(
+            robot, client, self.conn, config, abort, live,
+        ))
     }
 }
 
@@ -527,268 +526,5 @@ fn closed_reason(closed: Closed, robots: usize) -> String {
     match closed {
         Closed::Full => format!("full: all {robots} robots of this run already have controllers"),
         Closed::Finished => "finished: this server's run is over".into(),
-    }
-}
-
-fn client_type(message: &ClientMessage) -> &'static str {
-    match message {
-        ClientMessage::Hello(_) => "hello",
-        ClientMessage::Command { .. } => "command",
-        ClientMessage::Saved { .. } => "saved",
-        ClientMessage::Counters { .. } => "counters",
-        ClientMessage::Error { .. } => "error",
-    }
-}
-
-/// How a controller failed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FaultKind {
-    /// The connection closed or broke.
-    Disconnected,
-    /// No command within the step timeout.
-    Timeout,
-}
-
-impl std::fmt::Display for FaultKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            FaultKind::Disconnected => "disconnected",
-            FaultKind::Timeout => "timeout",
-        })
-    }
-}
-
-/// A controller's failure, reported by robot.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Fault {
-    pub robot: usize,
-    /// The iteration that could not be computed with this controller's command.
-    pub iteration: u64,
-    pub kind: FaultKind,
-    pub message: String,
-}
-
-/// A robot's controller in another process, seen from the simulator: a [`Controller`] whose
-/// `step` sends the frame and waits for the command.
-///
-/// `Controller::step` cannot fail, so a failure (disconnection, timeout) is recorded as a
-/// [`Fault`], logged, and answered with [`STOP_COMMAND`] from then on; under
-/// [`DisconnectPolicy::EndRun`] it also raises the server's abort flag.
-pub struct RemoteController {
-    robot: usize,
-    client: String,
-    conn: Connection,
-    step_timeout: Duration,
-    control_timeout: Duration,
-    policy: DisconnectPolicy,
-    fault: Option<Fault>,
-    abort: Arc<AtomicBool>,
-    live: Arc<AtomicUsize>,
-    log: Logger,
-}
-
-impl RemoteController {
-    /// The robot it drives.
-    pub fn robot(&self) -> usize {
-        self.robot
-    }
-
-    /// The name the client gave in its hello.
-    pub fn client(&self) -> &str {
-        &self.client
-    }
-
-    pub fn peer(&self) -> SocketAddr {
-        self.conn.peer
-    }
-
-    pub fn encoding(&self) -> Encoding {
-        self.conn.encoding
-    }
-
-    /// The failure that stopped this robot, if any.
-    pub fn fault(&self) -> Option<&Fault> {
-        self.fault.as_ref()
-    }
-
-    fn log(&self, line: &str) {
-        (self.log)(&format!(
-            "robot {} (`{}` at {}): {line}",
-            self.robot, self.client, self.conn.peer
-        ))
-    }
-
-    fn send(&mut self, message: &ServerMessage) -> Result<(), NetError> {
-        encode_server(message, self.conn.encoding, &mut self.conn.out);
-        self.conn
-            .flush()
-            .map_err(|e| NetError::Closed(e.to_string()))
-    }
-
-    /// Tells the peer what was wrong with its message, and logs it.
-    fn reject(&mut self, message: String) {
-        self.log(&message);
-        // If the peer is gone, the next read reports it.
-        let _ = self.send(&ServerMessage::Error { message });
-    }
-
-    /// Waits for the first message `accept` takes, answering everything else with an error.
-    fn await_reply<T>(
-        &mut self,
-        timeout: Duration,
-        what: &str,
-        mut accept: impl FnMut(ClientMessage) -> Result<T, ClientMessage>,
-    ) -> Result<T, NetError> {
-        self.conn.set_deadline(Some(timeout));
-        loop {
-            let encoding = self.conn.encoding;
-            let decoded = match self.conn.read() {
-                Ok(payload) => decode_client(payload, encoding)
-                    .map_err(|e| format!("{e} in `{}`", excerpt(payload))),
-                Err(e @ CodecError::TooLarge { .. }) => Err(e.to_string()),
-                Err(CodecError::Timeout) => {
-                    return Err(NetError::Timeout(format!(
-                        "no {what} within {} ms",
-                        timeout.as_millis()
-                    )));
-                }
-                Err(e) => return Err(NetError::Closed(e.to_string())),
-            };
-            match decoded {
-                Ok(message) => match accept(message) {
-                    Ok(value) => return Ok(value),
-                    Err(ClientMessage::Error { message }) => {
-                        self.log(&format!("the controller reports: {message}"))
-                    }
-                    Err(other) => {
-                        let message =
-                            format!("expected a {what}, got a {} message", client_type(&other));
-                        self.reject(message);
-                    }
-                },
-                Err(message) => self.reject(message),
-            }
-        }
-    }
-
-    /// One lockstep exchange: the frame out, the command back.
-    pub fn try_step(&mut self, frame: &SensorFrame) -> Result<Command, NetError> {
-        if self.fault.is_some() {
-            return Err(NetError::Stopped(self.robot));
-        }
-        encode_frame(frame, self.conn.encoding, &mut self.conn.out);
-        self.conn
-            .flush()
-            .map_err(|e| NetError::Closed(e.to_string()))?;
-        self.await_reply(self.step_timeout, "command", |m| match m {
-            ClientMessage::Command { command } => Ok(command),
-            other => Err(other),
-        })
-    }
-
-    fn fail(&mut self, error: &NetError, iteration: u64) {
-        let kind = match error {
-            NetError::Timeout(_) => FaultKind::Timeout,
-            _ => FaultKind::Disconnected,
-        };
-        let message = error.to_string();
-        let consequence = match self.policy {
-            DisconnectPolicy::StopRobot => "its robot stops",
-            DisconnectPolicy::EndRun => "the run ends",
-        };
-        self.log(&format!(
-            "{kind} at iteration {iteration}: {message}; {consequence}"
-        ));
-        // Tell a peer that is merely slow why it is being dropped (best effort).
-        let _ = self.send(&ServerMessage::Shutdown {
-            reason: format!("{message}; {consequence}"),
-        });
-        self.conn.close();
-        self.fault = Some(Fault {
-            robot: self.robot,
-            iteration,
-            kind,
-            message,
-        });
-        let left = self.live.fetch_sub(1, Ordering::SeqCst).saturating_sub(1);
-        if self.policy == DisconnectPolicy::EndRun || left == 0 {
-            self.abort.store(true, Ordering::SeqCst);
-        }
-    }
-
-    /// Asks the controller to save its state at `path` (on its machine); returns the path it
-    /// reports.
-    pub fn save(&mut self, path: &str) -> Result<String, NetError> {
-        self.control(
-            ServerMessage::Save { path: path.into() },
-            "saved",
-            |m| match m {
-                ClientMessage::Saved { path } => Ok(Ok(path)),
-                ClientMessage::Error { message } => Ok(Err(NetError::Remote(message))),
-                other => Err(other),
-            },
-        )?
-    }
-
-    /// Asks the controller for its performance counters.
-    pub fn report(&mut self) -> Result<Counters, NetError> {
-        self.control(ServerMessage::Report, "counters", |m| match m {
-            ClientMessage::Counters { counters } => Ok(counters),
-            other => Err(other),
-        })
-    }
-
-    fn control<T>(
-        &mut self,
-        request: ServerMessage,
-        what: &str,
-        accept: impl FnMut(ClientMessage) -> Result<T, ClientMessage>,
-    ) -> Result<T, NetError> {
-        if self.fault.is_some() {
-            return Err(NetError::Stopped(self.robot));
-        }
-        self.send(&request)?;
-        self.await_reply(self.control_timeout, what, accept)
-    }
-
-    /// Announces the start or end of a phase (no answer expected).
-    pub fn phase(&mut self, name: &str, event: PhaseEvent) -> Result<(), NetError> {
-        if self.fault.is_some() {
-            return Err(NetError::Stopped(self.robot));
-        }
-        self.send(&ServerMessage::Phase {
-            name: name.into(),
-            event,
-        })
-    }
-
-    /// Ends the session: a shutdown message, then the connection closes.
-    pub fn shutdown(&mut self, reason: &str) {
-        if self.fault.is_none() {
-            let _ = self.send(&ServerMessage::Shutdown {
-                reason: reason.into(),
-            });
-        }
-        self.conn.close();
-    }
-
-    /// Bound on received messages (bytes).
-    pub fn max_message(&self) -> usize {
-        self.conn.limit()
-    }
-}
-
-impl Controller for RemoteController {
-    fn step(&mut self, frame: &SensorFrame) -> Command {
-        if self.fault.is_some() {
-            return STOP_COMMAND;
-        }
-        match self.try_step(frame) {
-            Ok(command) => command,
-            Err(error) => {
-                self.fail(&error, frame.iteration + 1);
-                STOP_COMMAND
-            }
-        }
     }
 }

@@ -2,7 +2,7 @@
 //! control messages, and every fault the issue lists (disconnect, silence, garbage, oversized
 //! messages, a wrong version, a full or finished server). Every wait is bounded.
 
-use sinar_net::client::{Client, ClientConfig, NetController, Plain};
+use sinar_net::client::{Client, ClientConfig, NetController, Plain, SaveTarget};
 use sinar_net::server::{
     DisconnectPolicy, FaultKind, RemoteController, RunInfo, STOP_COMMAND, Server, ServerConfig,
 };
@@ -74,7 +74,7 @@ impl NetController for Echo {
         if path.to_string_lossy().contains("forbidden") {
             Err("not here".into())
         } else {
-            Ok(())
+            std::fs::write(path, "state").map_err(|e| e.to_string())
         }
     }
 
@@ -89,8 +89,15 @@ fn spawn_echo(
     addr: SocketAddr,
     encoding: Encoding,
 ) -> JoinHandle<Result<sinar_net::client::Session, NetError>> {
+    spawn_echo_with(addr, client_config(encoding))
+}
+
+fn spawn_echo_with(
+    addr: SocketAddr,
+    config: ClientConfig,
+) -> JoinHandle<Result<sinar_net::client::Session, NetError>> {
     std::thread::spawn(move || {
-        let mut client = Client::connect(addr, &client_config(encoding))?;
+        let mut client = Client::connect(addr, &config)?;
         let mut echo = Echo {
             robot: client.welcome().robot,
         };
@@ -136,10 +143,26 @@ impl Raw {
     }
 }
 
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir()
+        .join(format!("sinar-net-loopback-{}", std::process::id()))
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 #[test]
 fn one_remote_controller_runs_in_lockstep_and_answers_control_messages() {
     let server = server(config(1));
-    let client = spawn_echo(server.local_addr(), Encoding::Json);
+    let saves = scratch("saves");
+    let client = spawn_echo_with(
+        server.local_addr(),
+        ClientConfig {
+            saves: SaveTarget::Directory(saves.clone()),
+            ..client_config(Encoding::Json)
+        },
+    );
     let mut controllers = server.wait_for_controllers().unwrap();
     assert_eq!(controllers.len(), 1);
     let c = &mut controllers[0];
@@ -153,10 +176,17 @@ fn one_remote_controller_runs_in_lockstep_and_answers_control_messages() {
         assert_eq!(c.step(&frame(i, value)), Command::turn(value));
     }
     c.phase("test", PhaseEvent::End).unwrap();
-    assert_eq!(c.save("/tmp/state.json").unwrap(), "/tmp/state.json");
-    assert!(
-        matches!(c.save("/forbidden/x.json"), Err(NetError::Remote(m)) if m.contains("not here"))
+    // The client saves inside its own directory, whatever directory the server names.
+    let saved = saves.join("state.json");
+    assert_eq!(
+        c.save("/tmp/state.json").unwrap(),
+        saved.display().to_string()
     );
+    assert!(saved.is_file());
+    assert!(
+        matches!(c.save("/elsewhere/forbidden.json"), Err(NetError::Remote(m)) if m.contains("not here"))
+    );
+    assert!(c.fault().is_none(), "a refusal to save is not a fault");
     let counters = c.report().unwrap();
     assert_eq!(counters["frames"], 200);
     assert_eq!(counters["robot"], 0);

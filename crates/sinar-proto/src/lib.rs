@@ -175,6 +175,32 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
     }
 }
 
+/// The controllers of all the robots of one world, stepped together once per iteration.
+///
+/// A lockstep loop asks the group for every robot's command before it steps the world, so a
+/// group may compute them in any order or all at once (remote controllers get every frame
+/// before any command is awaited), as long as slot `i`'s command answers slot `i`'s frame.
+/// A slice of controllers is a group that steps them one after another.
+pub trait ControllerGroup {
+    /// Robots (slots) in the group.
+    fn robots(&self) -> usize;
+
+    /// Answers `frames[slot]` with `commands[slot]` for every slot.
+    fn step_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]);
+}
+
+impl<C: Controller + ?Sized> ControllerGroup for [&mut C] {
+    fn robots(&self) -> usize {
+        self.len()
+    }
+
+    fn step_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]) {
+        for ((brain, frame), command) in self.iter_mut().zip(frames).zip(commands) {
+            *command = brain.step(frame);
+        }
+    }
+}
+
 /// A controller that always sends the same command; useful in tests and as a baseline.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Constant(pub Command);
@@ -258,6 +284,19 @@ mod tests {
         let bare: Command =
             serde_json::from_str(r#"{"direction_deg":3,"velocity_delta":0}"#).unwrap();
         assert_eq!(bare, Command::turn(3.0));
+    }
+
+    #[test]
+    fn a_slice_of_controllers_is_a_group_answering_slot_by_slot() {
+        let (mut a, mut b) = (Constant(Command::turn(1.0)), Constant(Command::turn(2.0)));
+        let group: &mut [&mut Constant] = &mut [&mut a, &mut b];
+        let mut commands = [Command::default(); 2];
+        group.step_all(
+            &[SensorFrame::empty(1), SensorFrame::empty(1)],
+            &mut commands,
+        );
+        assert_eq!(group.robots(), 2);
+        assert_eq!(commands, [Command::turn(1.0), Command::turn(2.0)]);
     }
 
     #[test]

@@ -1,6 +1,8 @@
 //! `sinar serve` and `sinar connect` as processes on loopback: networked runs reproduce
-//! `sinar run` byte for byte, faults leave valid outputs, and the Python example works.
-//! Every child process is waited for with a deadline and killed past it.
+//! `sinar run` byte for byte, faults leave valid outputs, hostile peers (one that never reads,
+//! one that pipelines, a log flood, 1,000 idle connections, a server that names where to save)
+//! neither stall the good robots' run nor write outside the output directory, and the Python
+//! example works. Every child process is waited for with a deadline and killed past it.
 
 use std::io::{BufRead, BufReader, Write};
 use std::net::TcpStream;
@@ -59,7 +61,14 @@ struct Serve {
 
 impl Serve {
     fn start(args: &[&str]) -> Serve {
+        Serve::start_in(&repo(), args)
+    }
+
+    /// Starts `sinar serve` in the working directory `cwd` (so that a stray relative write
+    /// would land there).
+    fn start_in(cwd: &Path, args: &[&str]) -> Serve {
         let mut child = Command::new(bin())
+            .current_dir(cwd)
             .arg("serve")
             .args(args)
             .args(["--bind", "127.0.0.1:0", "--quiet"])
@@ -96,6 +105,24 @@ impl Serve {
         }
     }
 
+    /// Waits (at most 20 s) until serve logged a line containing `pattern`.
+    fn wait_for_line(&self, pattern: &str) {
+        let started = Instant::now();
+        while !self
+            .stderr
+            .lock()
+            .unwrap()
+            .iter()
+            .any(|l| l.contains(pattern))
+        {
+            assert!(
+                started.elapsed() < Duration::from_secs(20),
+                "serve never logged `{pattern}`"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
     fn finish(mut self) -> (ExitStatus, String) {
         let status = wait(&mut self.child, "sinar serve");
         // Let the reader thread collect the last lines.
@@ -106,7 +133,12 @@ impl Serve {
 }
 
 fn connect(addr: &str, extra: &[&str]) -> Child {
+    connect_in(&repo(), addr, extra)
+}
+
+fn connect_in(cwd: &Path, addr: &str, extra: &[&str]) -> Child {
     Command::new(bin())
+        .current_dir(cwd)
         .args(["connect", addr, "--quiet"])
         .args(extra)
         .stdout(Stdio::null())
@@ -186,7 +218,10 @@ fn one_remote_conar_reproduces_sinar_run_byte_for_byte() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    let mut client = connect(&serve.addr, &["--variant", "full"]);
+    let mut client = connect(
+        &serve.addr,
+        &["--variant", "full", "--save-dir", out.to_str().unwrap()],
+    );
     assert!(wait(&mut client, "sinar connect").success());
     let (status, log) = serve.finish();
     assert!(status.success(), "{log}");
@@ -203,8 +238,11 @@ fn one_remote_conar_reproduces_sinar_run_byte_for_byte() {
     let record = read_json(&out.join("serve.json"));
     assert_eq!(record["robots"][0]["status"], "ok");
     assert_eq!(record["robots"][0]["counters"]["frames"], 3000);
-    // The server asked the controller to save its state next to the outputs.
+    // The server asked the controller to save its state next to the outputs, and the
+    // controller had been told to save there.
     assert!(out.join("controller-0.json").is_file());
+    let saved = record["robots"][0]["saved"].as_str().unwrap();
+    assert!(saved.ends_with("controller-0.json"), "{saved}");
     assert!(out.join("summary.json").is_file());
 }
 
@@ -468,4 +506,353 @@ fn the_python_example_completes_a_short_run() {
     assert_eq!(record["iterations_run"], 1500);
     assert_eq!(record["robots"][0]["client"], "python braitenberg");
     assert_eq!(record["robots"][0]["counters"]["frames"], 1500);
+}
+
+/// Every file under `dir` (relative paths), sorted.
+fn files_under(dir: &Path) -> Vec<String> {
+    let mut files = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for entry in std::fs::read_dir(&d).unwrap().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                todo.push(path);
+            } else {
+                let relative = path.strip_prefix(dir).unwrap();
+                files.push(relative.display().to_string());
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// Nothing was written in `dir` outside its `out` directory.
+fn assert_only_out_written(dir: &Path) {
+    let outside: Vec<String> = files_under(dir)
+        .into_iter()
+        .filter(|f| !f.starts_with("out/"))
+        .collect();
+    assert!(outside.is_empty(), "written outside out/: {outside:?}");
+}
+
+/// A peer that says hello and then runs `act` on the raw socket (on a thread of its own).
+fn hostile_peer(
+    addr: &str,
+    name: &str,
+    act: impl FnOnce(BufReader<TcpStream>, TcpStream) + Send + 'static,
+) -> std::thread::JoinHandle<()> {
+    let stream = TcpStream::connect(addr).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(30)))
+        .unwrap();
+    let mut writer = stream.try_clone().unwrap();
+    let hello = format!("{{\"type\":\"hello\",\"protocol\":1,\"client\":\"{name}\"}}\n");
+    writer.write_all(hello.as_bytes()).unwrap();
+    std::thread::spawn(move || act(BufReader::new(stream), writer))
+}
+
+/// Writes `chunk` again and again, never reading, until the server closes or `limit` bytes.
+fn write_without_reading(mut writer: TcpStream, chunk: &[u8], limit: usize) {
+    let batch = chunk.repeat((64 * 1024 / chunk.len()).max(1));
+    let mut sent = 0;
+    while sent < limit && writer.write_all(&batch).is_ok() {
+        sent += batch.len();
+    }
+}
+
+/// A 2-robot `sinar serve` run in `dir` with small deadlines, one good `sinar connect`
+/// (saving into out/) and one hostile peer; returns serve.json, serve's stderr and the wall
+/// time of the whole run. The run must complete, with the good robot ok.
+fn run_with_hostile_peer(
+    dir: &Path,
+    iterations: &str,
+    peer: impl FnOnce(&str) -> std::thread::JoinHandle<()>,
+) -> (serde_json::Value, String, Duration) {
+    let out = dir.join("out");
+    let started = Instant::now();
+    let serve = Serve::start_in(
+        dir,
+        &[
+            &environment("multi.toml"),
+            "--robots",
+            "2",
+            "--iterations",
+            iterations,
+            "--timeout-ms",
+            "2000",
+            "--write-timeout-ms",
+            "300",
+            "--no-pictures",
+            "--out",
+            "out",
+        ],
+    );
+    let hostile = peer(&serve.addr);
+    let mut good = connect_in(dir, &serve.addr, &["--save-dir", "out"]);
+    assert!(wait(&mut good, "sinar connect").success());
+    let (status, log) = serve.finish();
+    let took = started.elapsed();
+    hostile.join().unwrap();
+    assert!(status.success(), "{log}");
+    let record = read_json(&out.join("serve.json"));
+    assert_eq!(record["iterations_run"].as_u64(), iterations.parse().ok());
+    let robots = record["robots"].as_array().unwrap();
+    let good = robots.iter().find(|r| r["client"] != "hostile").unwrap();
+    assert_eq!(good["status"], "ok", "{record:#}");
+    assert!(
+        out.join(format!("controller-{}.json", good["robot"]))
+            .is_file()
+    );
+    assert_only_out_written(dir);
+    (record, log, took)
+}
+
+fn hostile_record(record: &serde_json::Value) -> &serde_json::Value {
+    record["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["client"] == "hostile")
+        .unwrap()
+}
+
+#[test]
+fn a_peer_that_sends_junk_and_never_reads_is_dropped_and_the_run_completes() {
+    let dir = scratch("never-reads");
+    let (record, log, took) = run_with_hostile_peer(&dir, "2000", |addr| {
+        hostile_peer(addr, "hostile", |_reader, writer| {
+            write_without_reading(writer, b"this is not json\n", 50 << 20)
+        })
+    });
+    let hostile = hostile_record(&record);
+    assert_eq!(hostile["status"], "protocol", "{record:#}");
+    assert_eq!(hostile["fault_iteration"], 1);
+    assert!(took < Duration::from_secs(30), "{took:?}");
+    assert!(log.lines().count() < 40, "{log}");
+}
+
+#[test]
+fn a_pipelining_peer_is_dropped_and_costs_the_others_the_write_timeout() {
+    let dir = scratch("pipelining");
+    let command =
+        b"{\"type\":\"command\",\"command\":{\"direction_deg\":1,\"velocity_delta\":0}}\n";
+    let (record, log, took) = run_with_hostile_peer(&dir, "4000", |addr| {
+        hostile_peer(addr, "hostile", |_reader, writer| {
+            write_without_reading(writer, command, 200 << 20)
+        })
+    });
+    // Its commands are taken as answers until the frames it does not read fill its socket's
+    // buffers (a write timeout); if the run ends first, its commands are no answer to the
+    // control messages (too many stray messages).
+    let hostile = hostile_record(&record);
+    let status = hostile["status"].as_str().unwrap();
+    assert!(status == "timeout" || status == "protocol", "{record:#}");
+    if status == "timeout" {
+        assert!(log.contains("does not read"), "{log}");
+    }
+    assert!(took < Duration::from_secs(30), "{took:?}");
+}
+
+#[test]
+fn a_flood_of_rejected_messages_is_logged_within_the_rate_limit() {
+    let dir = scratch("log-flood");
+    let (record, log, took) = run_with_hostile_peer(&dir, "3000", |addr| {
+        // In lockstep, but every command comes after 15 bad messages: never dropped (the cap
+        // is 16), 45,000 rejections in all.
+        hostile_peer(addr, "hostile", |mut reader, mut writer| {
+            let mut answer = b"junk\n".repeat(15);
+            answer.extend_from_slice(
+                b"{\"type\":\"command\",\"command\":{\"direction_deg\":2,\"velocity_delta\":0}}\n",
+            );
+            let mut line = String::new();
+            let mut frames = 0;
+            while reader.read_line(&mut line).unwrap_or(0) > 0 {
+                let reply = if line.contains("\"frame\"") {
+                    frames += 1;
+                    answer.clone()
+                } else if line.contains("\"save\"") {
+                    b"{\"type\":\"error\",\"message\":\"no state\"}\n".to_vec()
+                } else if line.contains("\"report\"") {
+                    format!("{{\"type\":\"counters\",\"counters\":{{\"frames\":{frames}}}}}\n")
+                        .into_bytes()
+                } else {
+                    Vec::new()
+                };
+                if writer.write_all(&reply).is_err() {
+                    return;
+                }
+                line.clear();
+            }
+        })
+    });
+    let hostile = hostile_record(&record);
+    assert_eq!(hostile["status"], "ok", "{record:#}");
+    assert_eq!(hostile["counters"]["frames"], 3000);
+    let seconds = took.as_secs() as usize + 1;
+    let lines = log.lines().count();
+    assert!(
+        lines <= 11 * seconds + 20,
+        "{lines} lines in {took:?}:\n{log}"
+    );
+    assert!(log.contains("suppressed"), "{log}");
+}
+
+#[test]
+fn a_thousand_idle_connections_do_not_stall_the_run_or_multiply_threads() {
+    let dir = scratch("idle");
+    let started = Instant::now();
+    let serve = Serve::start_in(
+        &dir,
+        &[
+            &environment("simple.toml"),
+            "--iterations",
+            "50000",
+            "--handshake-timeout-ms",
+            "500",
+            "--no-pictures",
+            "--out",
+            "out",
+        ],
+    );
+    let mut good = connect_in(&dir, &serve.addr, &["--save-dir", "out"]);
+    // The flood starts once the run has its controller (a flood before would fill the
+    // handshake slots and have the good controller refused as `busy`, as it should).
+    serve.wait_for_line("connected from");
+    let threads = |pid: u32| -> Option<usize> {
+        let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+        let line = status.lines().find(|l| l.starts_with("Threads:"))?;
+        line.split_whitespace().nth(1)?.parse().ok()
+    };
+    let pid = serve.child.id();
+    let addr: std::net::SocketAddr = serve.addr.parse().unwrap();
+    let mut idle = Vec::new();
+    let mut most = 0;
+    for _ in 0..20 {
+        for _ in 0..50 {
+            match TcpStream::connect_timeout(&addr, Duration::from_secs(5)) {
+                Ok(stream) => idle.push(stream),
+                Err(e) => panic!("connection {} failed: {e}", idle.len()),
+            }
+        }
+        most = most.max(threads(pid).unwrap_or(0));
+    }
+    // The flood came during the run (and the run is still going).
+    assert!(!exited(&mut good), "the run was over before the flood");
+    assert!(wait(&mut good, "sinar connect").success());
+    let (status, log) = serve.finish();
+    let took = started.elapsed();
+    assert!(status.success(), "{log}");
+    // The default cap on handshakes in progress is 32; the main, accept and stderr threads
+    // come on top.
+    assert!(most <= 40, "{most} threads");
+    assert!(took < Duration::from_secs(40), "{took:?}");
+    assert!(log.lines().count() < 100, "{log}");
+    assert_eq!(
+        read_json(&dir.join("out/serve.json"))["iterations_run"],
+        50000
+    );
+    assert_only_out_written(&dir);
+}
+
+/// Whether a child has already exited (without waiting).
+fn exited(child: &mut Child) -> bool {
+    child.try_wait().unwrap().is_some()
+}
+
+/// A fake server for one `sinar connect`: welcome, two frames, then the given `save`
+/// requests; returns each request's answer.
+fn malicious_server(
+    listener: &std::net::TcpListener,
+    requests: &[String],
+) -> Vec<serde_json::Value> {
+    let (stream, _) = listener.accept().unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(20)))
+        .unwrap();
+    let mut writer = stream.try_clone().unwrap();
+    let mut reader = BufReader::new(stream);
+    let mut line = String::new();
+    reader.read_line(&mut line).unwrap();
+    assert!(line.contains("\"hello\""), "{line}");
+    let angles: Vec<f64> = (0..67).map(|i| -90.0 + 180.0 * i as f64 / 66.0).collect();
+    let welcome = serde_json::json!({"type": "welcome", "protocol": 1, "robot": 0, "robots": 1,
+        "sensors": 67, "angles_deg": angles, "range": 50.0, "radius": 3.0, "encoding": "json",
+        "seed": 1, "iterations": 2});
+    let frame = |i: u64| {
+        serde_json::json!({"type": "frame", "frame": {"iteration": i,
+            "distances": vec![1.0; 67], "colours": vec![0.0; 67], "contact": null}})
+    };
+    writer.write_all(format!("{welcome}\n").as_bytes()).unwrap();
+    let mut answer = |message: serde_json::Value| {
+        writer.write_all(format!("{message}\n").as_bytes()).unwrap();
+        line.clear();
+        reader.read_line(&mut line).unwrap();
+        serde_json::from_str::<serde_json::Value>(&line).unwrap()
+    };
+    for i in 0..2 {
+        assert_eq!(answer(frame(i))["type"], "command");
+    }
+    let answers = requests
+        .iter()
+        .map(|path| answer(serde_json::json!({"type": "save", "path": path})))
+        .collect();
+    let shutdown = serde_json::json!({"type": "shutdown", "reason": "done"});
+    let mut writer = reader.into_inner();
+    writer
+        .write_all(format!("{shutdown}\n").as_bytes())
+        .unwrap();
+    answers
+}
+
+#[test]
+fn connect_never_saves_where_the_server_says() {
+    let dir = scratch("malicious-server");
+    let outside = dir.join("outside");
+    std::fs::create_dir_all(&outside).unwrap();
+    let victim = outside.join("victim.json");
+    std::fs::write(&victim, "precious").unwrap();
+    let requests = [
+        victim.display().to_string(),
+        "../../escaped.json".to_string(),
+        outside.join("..").display().to_string(),
+    ];
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap().to_string();
+    // Without --save or --save-dir, every request is refused.
+    let mut client = connect_in(&dir, &addr, &[]);
+    let answers = malicious_server(&listener, &requests);
+    assert!(wait(&mut client, "sinar connect").success());
+    assert!(answers.iter().all(|a| a["type"] == "error"), "{answers:?}");
+    // With --save-dir, a request writes its file name inside the directory, nothing else.
+    let mut client = connect_in(&dir, &addr, &["--save-dir", "out"]);
+    let answers = malicious_server(&listener, &requests);
+    assert!(wait(&mut client, "sinar connect").success());
+    let saved = |a: &serde_json::Value| a["path"].as_str().unwrap_or_default().to_string();
+    assert_eq!(answers[0]["type"], "saved", "{answers:?}");
+    assert_eq!(saved(&answers[0]), "out/victim.json");
+    assert_eq!(saved(&answers[1]), "out/escaped.json");
+    assert_eq!(answers[2]["type"], "error", "{answers:?}");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    assert!(dir.join("out/victim.json").is_file());
+    let written: Vec<String> = files_under(&dir)
+        .into_iter()
+        .filter(|f| f != "outside/victim.json")
+        .collect();
+    assert_eq!(written, ["out/escaped.json", "out/victim.json"]);
+    // With --save, every request writes that one file.
+    let mut client = connect_in(&dir, &addr, &["--save", "out/brain.json"]);
+    let answers = malicious_server(&listener, &requests[..1]);
+    assert!(wait(&mut client, "sinar connect").success());
+    assert_eq!(saved(&answers[0]), "out/brain.json");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    assert_only_out_written_except(&dir, "outside/victim.json");
+}
+
+fn assert_only_out_written_except(dir: &Path, existing: &str) {
+    let outside: Vec<String> = files_under(dir)
+        .into_iter()
+        .filter(|f| !f.starts_with("out/") && f != existing)
+        .collect();
+    assert!(outside.is_empty(), "written outside out/: {outside:?}");
 }

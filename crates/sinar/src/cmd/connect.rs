@@ -1,9 +1,11 @@
-//! `sinar connect ADDR [--variant full] [--params FILE] [--load STATE] [--save STATE] [--seed S]`:
-//! a CONAR controller process driving one robot of a `sinar serve` run (appendix B.3).
+//! `sinar connect ADDR [--variant full] [--params FILE] [--load STATE] [--save STATE | --save-dir
+//! DIR] [--seed S]`: a CONAR controller process driving one robot of a `sinar serve` run
+//! (appendix B.3). It writes only where its user says: the server's `save` requests go to
+//! `--save`, or into `--save-dir`, and are refused without either.
 
 use anyhow::{Context, Result, ensure};
 use conar::{Conar, ConarParams, Variant};
-use sinar_net::client::{Client, ClientConfig, NetController};
+use sinar_net::client::{Client, ClientConfig, NetController, SaveTarget};
 use sinar_net::{Counters, Encoding, NetError, stderr_logger};
 use sinar_proto::{Command, Controller, SensorFrame};
 use std::path::{Path, PathBuf};
@@ -22,9 +24,14 @@ pub struct Args {
     /// Start from a saved controller state (controller.json) instead of a new network.
     #[arg(long)]
     pub load: Option<PathBuf>,
-    /// Save the controller's state here when the session ends.
-    #[arg(long)]
+    /// Save the controller's state here when the session ends, and when the server asks.
+    #[arg(long, conflicts_with = "save_dir")]
     pub save: Option<PathBuf>,
+    /// When the server asks for the state to be saved, save it in this directory, under the
+    /// file name the server gives (its last component only). Without this or --save, the
+    /// server's requests are refused.
+    #[arg(long)]
+    pub save_dir: Option<PathBuf>,
     /// Controller seed (default: the one the server suggests, which reproduces `sinar run`).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -78,9 +85,17 @@ pub fn run(args: Args) -> Result<()> {
         encoding: args.encoding,
         idle_timeout: (args.idle_timeout_ms > 0)
             .then(|| Duration::from_millis(args.idle_timeout_ms)),
+        saves: match (&args.save, &args.save_dir) {
+            (Some(file), _) => SaveTarget::File(file.clone()),
+            (None, Some(dir)) => SaveTarget::Directory(dir.clone()),
+            (None, None) => SaveTarget::Refuse,
+        },
         log: stderr_logger("sinar connect: "),
         ..ClientConfig::default()
     };
+    if let Some(dir) = &args.save_dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
     let mut client = Client::connect(args.addr.as_str(), &config)
         .with_context(|| format!("connecting to {}", args.addr))?;
     let welcome = client.welcome().clone();

@@ -10,8 +10,8 @@ use serde::Serialize;
 use sinar_lab::metrics::MetricConfig;
 use sinar_lab::runner::WorldRun;
 use sinar_lab::script::derive_seed;
-use sinar_net::server::{DisconnectPolicy, RemoteController, RunInfo, Server, ServerConfig};
-use sinar_net::{Counters, Encoding, PhaseEvent, stderr_logger};
+use sinar_net::server::{DisconnectPolicy, RemoteGroup, RunInfo, Server, ServerConfig};
+use sinar_net::{Counters, Encoding, NetError, PhaseEvent, stderr_logger};
 use sinar_world::{Pose, World};
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
@@ -63,6 +63,21 @@ pub struct Args {
     /// How long a new connection may take to say hello, milliseconds.
     #[arg(long, default_value_t = 5000)]
     pub handshake_timeout_ms: u64,
+    /// How long one message to a controller may take to leave, milliseconds: a controller that
+    /// stops reading is faulted after this wait, as one that stops answering is.
+    #[arg(long, default_value_t = 2000)]
+    pub write_timeout_ms: u64,
+    /// Messages other than the answer awaited a controller may send while one answer is
+    /// awaited; one more faults it.
+    #[arg(long, default_value_t = 16)]
+    pub max_rejected: usize,
+    /// Connections held at once (controllers and handshakes in progress); beyond it new ones
+    /// are refused at once.
+    #[arg(long, default_value_t = 256)]
+    pub max_connections: usize,
+    /// Handshakes in progress at once; beyond it new connections are refused at once.
+    #[arg(long, default_value_t = 32)]
+    pub max_pending: usize,
     #[arg(long, value_enum, default_value_t = OnDisconnect::StopRobot)]
     pub on_disconnect: OnDisconnect,
     /// Largest message accepted from a controller, bytes.
@@ -104,9 +119,10 @@ struct RobotRecord {
     client: String,
     peer: String,
     encoding: Encoding,
-    /// `ok`, `disconnected` or `timeout`.
+    /// `ok`, `disconnected`, `timeout` or `protocol`.
     status: String,
-    /// The first iteration computed without this controller.
+    /// The first iteration computed without this controller (`iterations_run + 1` for a fault
+    /// after the last iteration, while the control messages were exchanged).
     fault_iteration: Option<u64>,
     fault: Option<String>,
     saved: Option<String>,
@@ -169,6 +185,10 @@ pub fn run(args: Args) -> Result<()> {
         handshake_timeout: Duration::from_millis(args.handshake_timeout_ms),
         step_timeout: Duration::from_millis(args.timeout_ms),
         control_timeout: Duration::from_millis(args.timeout_ms.max(30_000)),
+        write_timeout: Duration::from_millis(args.write_timeout_ms),
+        max_rejected: args.max_rejected,
+        max_connections: args.max_connections.max(args.robots + 1),
+        max_pending: args.max_pending.max(1),
         max_message: args.max_message,
         on_disconnect: match args.on_disconnect {
             OnDisconnect::StopRobot => DisconnectPolicy::StopRobot,
@@ -186,12 +206,9 @@ pub fn run(args: Args) -> Result<()> {
         args.accept_timeout_ms / 1000,
         args.robots
     );
-    let mut controllers = server.wait_for_controllers()?;
+    let mut group = RemoteGroup::new(server.wait_for_controllers()?);
     let started = Instant::now();
-    for c in &mut controllers {
-        // A failure here shows up as a fault at the first step.
-        let _ = c.phase(&phase, PhaseEvent::Start);
-    }
+    group.phase_all(&phase, PhaseEvent::Start);
     let bar = progress_bar(args.iterations * args.robots as u64, args.quiet);
     let abort = server.abort_flag();
     let spec = WorldRun {
@@ -206,57 +223,19 @@ pub fn run(args: Args) -> Result<()> {
         pictures: !args.no_pictures,
         title: format!("sinar serve {} ({} robots)", env.name(), args.robots),
     };
-    let outcome = {
-        let mut refs: Vec<&mut RemoteController> = controllers.iter_mut().collect();
-        spec.run(&mut world, &mut refs, &bar, &|| {
-            abort.load(Ordering::Relaxed)
-        })
-    };
+    let outcome = spec.run(&mut world, &mut group, &bar, &|| {
+        abort.load(Ordering::Relaxed)
+    });
     bar.finish_and_clear();
     let outcome = match outcome {
         Ok(outcome) => outcome,
         Err(e) => {
-            for c in &mut controllers {
-                c.shutdown(&format!("the server failed: {e}"));
-            }
+            group.shutdown_all(|_| format!("the server failed: {e}"));
             return Err(e).context("running the networked simulation");
         }
     };
     let ended_early = outcome.iterations < args.iterations;
-    let mut robots = Vec::new();
-    for c in &mut controllers {
-        let _ = c.phase(&phase, PhaseEvent::End);
-        let saved = if args.no_save || c.fault().is_some() {
-            None
-        } else {
-            let path =
-                std::path::absolute(args.out.join(format!("controller-{}.json", c.robot())))?;
-            match c.save(&path.display().to_string()) {
-                Ok(p) => Some(p),
-                Err(e) => {
-                    eprintln!("sinar serve: robot {}: state not saved: {e}", c.robot());
-                    None
-                }
-            }
-        };
-        let counters = c.report().ok();
-        c.shutdown(&format!(
-            "run complete after {} iterations",
-            outcome.iterations
-        ));
-        let fault = c.fault();
-        robots.push(RobotRecord {
-            robot: c.robot(),
-            client: c.client().to_string(),
-            peer: c.peer().to_string(),
-            encoding: c.encoding(),
-            status: fault.map_or("ok".to_string(), |f| f.kind.to_string()),
-            fault_iteration: fault.map(|f| f.iteration),
-            fault: fault.map(|f| f.message.clone()),
-            saved,
-            counters,
-        });
-    }
+    let robots = end_sessions(&mut group, &args, &phase, outcome.iterations)?;
     server.finish();
     let record = ServeRecord {
         environment: args.env.display().to_string(),
@@ -302,6 +281,75 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The control messages after the run, to every controller at once (one control timeout in
+/// all, not one per robot): phase end, save (unless `--no-save`), report, then shutdown with the
+/// run's outcome. Returns each robot's record.
+fn end_sessions(
+    group: &mut RemoteGroup,
+    args: &Args,
+    phase: &str,
+    iterations_run: u64,
+) -> Result<Vec<RobotRecord>> {
+    group.phase_all(phase, PhaseEvent::End);
+    let saves: Vec<Option<String>> = if args.no_save {
+        vec![None; args.robots]
+    } else {
+        let dir = std::path::absolute(&args.out)?;
+        let path = |robot| {
+            dir.join(format!("controller-{robot}.json"))
+                .display()
+                .to_string()
+        };
+        let saved = group.save_all(path).into_iter().enumerate();
+        saved
+            .map(|(robot, saved)| match saved {
+                Ok(p) => Some(p),
+                Err(NetError::Stopped(_)) => None,
+                Err(e) => {
+                    eprintln!("sinar serve: robot {robot}: state not saved: {e}");
+                    None
+                }
+            })
+            .collect()
+    };
+    let counters = group.report_all();
+    let reason = if iterations_run < args.iterations {
+        let faulted: Vec<String> = group
+            .controllers()
+            .iter()
+            .filter_map(|c| c.fault())
+            .map(|f| format!("robot {}: {}", f.robot, f.kind))
+            .collect();
+        format!(
+            "the run ended early, after {iterations_run} of {} iterations ({})",
+            args.iterations,
+            faulted.join(", ")
+        )
+    } else {
+        format!("run complete after {iterations_run} iterations")
+    };
+    group.shutdown_all(|_| reason.clone());
+    let controllers = group.controllers().iter();
+    let records = controllers
+        .zip(saves)
+        .zip(counters)
+        .map(|((c, saved), counters)| {
+            let fault = c.fault();
+            RobotRecord {
+                robot: c.robot(),
+                client: c.client().to_string(),
+                peer: c.peer().to_string(),
+                encoding: c.encoding(),
+                status: fault.map_or("ok".to_string(), |f| f.kind.to_string()),
+                fault_iteration: fault.map(|f| f.iteration),
+                fault: fault.map(|f| f.message.clone()),
+                saved,
+                counters: counters.ok(),
+            }
+        });
+    Ok(records.collect())
 }
 
 fn progress_bar(total: u64, quiet: bool) -> ProgressBar {

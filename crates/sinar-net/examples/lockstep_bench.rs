@@ -1,0 +1,139 @@
+//! Lockstep throughput with 1 and 2 remote CONAR controllers over loopback:
+//!
+//! ```text
+//! cargo run --release -p sinar-net --example lockstep_bench [-- ITERATIONS [REPEATS]]
+//! ```
+//!
+//! Each controller is CONAR (`full`, the seed the server suggests) in a client thread of this
+//! process; the world is `environments/multi.toml` with its first one or two start poses. The
+//! figure is lockstep iterations per second (an iteration answers every robot's frame, then
+//! steps the world), the median of REPEATS runs, for both encodings and both ways of gathering
+//! the commands: one round trip after another, and the group exchange (every frame sent, then
+//! every command gathered). The ratio is the 2-client rate over the 1-client rate.
+
+use conar::{Conar, ConarParams, Variant};
+use sinar_net::client::{Client, ClientConfig, Plain};
+use sinar_net::server::{RemoteGroup, RunInfo, Server, ServerConfig};
+use sinar_net::{Encoding, silent_logger};
+use sinar_proto::{Command, Controller};
+use sinar_world::{Environment, World};
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Copy, PartialEq)]
+enum Gather {
+    OneAfterAnother,
+    Group,
+}
+
+fn world(robots: usize) -> World {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../environments/multi.toml");
+    let env = Environment::load(path).expect("environments/multi.toml");
+    let poses: Vec<_> = env.start_poses()[..robots]
+        .iter()
+        .map(|s| s.pose())
+        .collect();
+    World::new(&env, &poses, 1).expect("a world")
+}
+
+fn run(robots: usize, encoding: Encoding, gather: Gather, iterations: u64) -> f64 {
+    let mut world = world(robots);
+    let params = world.robot_params().clone();
+    let info = RunInfo {
+        angles_deg: world.sensor_angles_deg().to_vec(),
+        range: params.range,
+        radius: params.radius,
+        seeds: (0..robots as u64).map(|i| 1000 + i).collect(),
+        iterations,
+    };
+    let config = ServerConfig {
+        robots,
+        log: silent_logger(),
+        ..ServerConfig::default()
+    };
+    let server = Server::bind("127.0.0.1:0", config, info).expect("bind");
+    let addr = server.local_addr();
+    let clients: Vec<_> = (0..robots)
+        .map(|_| {
+            std::thread::spawn(move || {
+                let config = ClientConfig {
+                    encoding,
+                    log: silent_logger(),
+                    idle_timeout: Some(Duration::from_secs(60)),
+                    ..ClientConfig::default()
+                };
+                let mut client = Client::connect(addr, &config).expect("connect");
+                let seed = client.welcome().seed;
+                let conar = Conar::new(ConarParams::for_variant(Variant::Full), seed)
+                    .expect("CONAR's defaults");
+                client.run(&mut Plain(conar)).expect("session").frames
+            })
+        })
+        .collect();
+    let controllers = server.wait_for_controllers().expect("the controllers");
+    let mut group = RemoteGroup::new(controllers);
+    let mut commands = vec![Command::default(); robots];
+    world.observe();
+    let started = Instant::now();
+    for _ in 0..iterations {
+        match gather {
+            Gather::OneAfterAnother => {
+                for (slot, c) in group.controllers_mut().iter_mut().enumerate() {
+                    commands[slot] = c.step(&world.frames()[slot]);
+                }
+            }
+            Gather::Group => {
+                let faults = group.exchange(world.frames(), &mut commands);
+                assert!(faults.is_empty(), "a controller failed: {faults:?}");
+            }
+        }
+        world.step(&commands);
+    }
+    let rate = iterations as f64 / started.elapsed().as_secs_f64();
+    for c in group.controllers() {
+        assert!(
+            c.fault().is_none(),
+            "the controller failed: {:?}",
+            c.fault()
+        );
+    }
+    group.shutdown_all(|_| "bench done".into());
+    for client in clients {
+        assert_eq!(client.join().expect("client thread"), iterations);
+    }
+    rate
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let iterations: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(20_000);
+    let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+    println!(
+        "{iterations} lockstep iterations of remote CONAR (full) over loopback, median of {repeats}"
+    );
+    println!("  encoding  gathering          1 client    2 clients   ratio");
+    for encoding in [Encoding::Json, Encoding::Binary] {
+        for (gather, name) in [
+            (Gather::OneAfterAnother, "one after another"),
+            (Gather::Group, "group exchange"),
+        ] {
+            let mut rates = [Vec::new(), Vec::new()];
+            // Interleaved, so that a change in the machine's load hits both alike.
+            for _ in 0..repeats {
+                for robots in 1..=2 {
+                    rates[robots - 1].push(run(robots, encoding, gather, iterations));
+                }
+            }
+            let [one, two] = rates.map(median);
+            println!(
+                "  {:<8}  {name:<17}  {one:>8.0}/s  {two:>8.0}/s   {:.2}",
+                encoding.to_string(),
+                two / one
+            );
+        }
+    }
+}
