@@ -11,8 +11,8 @@
 //! in robot order and then reading in robot order already overlaps the controllers' work; a
 //! thread per connection would add a hand-over between threads to every message of the hot
 //! path and nothing else. Reads use the deadline's remaining time, and input that arrived
-//! before the deadline is still read after it, so a controller that used
-//! up the wait does not make the others late.
+//! before the deadline is still read after it, so a controller that used up the wait does not
+//! make the others late.
 //!
 //! # The seam for a simulation loop
 //!

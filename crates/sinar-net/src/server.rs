@@ -243,11 +243,11 @@ fn accept_loop(listener: TcpListener, shared: Arc<Shared>, joined: Sender<Remote
                     .name("sinar-net handshake".into())
                     .spawn(move || handshake(stream, slots, &worker, &joined));
                 if let Err(e) = spawned {
-                    shared.log(&format!("cannot start a handshake thread: {e}"));
+                    (shared.lobby_config.log)(&format!("cannot start a handshake thread: {e}"));
                 }
             }
             Err(e) => {
-                shared.log(&format!("accept failed: {e}"));
+                (shared.lobby_config.log)(&format!("accept failed: {e}"));
                 // Out of file descriptors and the like: don't spin.
                 std::thread::sleep(Duration::from_millis(50));
             }

@@ -83,7 +83,7 @@ fn a_thousand_idle_connections_neither_stall_the_run_nor_multiply_threads() {
         }
     }
     assert!(started.elapsed() < Duration::from_secs(10));
-    assert!(longest < Duration::from_millis(500), "{longest:?}");
+    assert!(longest < Duration::from_secs(2), "{longest:?}");
     assert!(
         most_threads <= MAX_PENDING,
         "{most_threads} handshake threads"

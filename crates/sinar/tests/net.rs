@@ -637,7 +637,8 @@ fn a_pipelining_peer_is_dropped_and_costs_the_others_the_write_timeout() {
     let dir = scratch("pipelining");
     let command =
         b"{\"type\":\"command\",\"command\":{\"direction_deg\":1,\"velocity_delta\":0}}\n";
-    let (record, log, took) = run_with_hostile_peer(&dir, "4000", |addr| {
+    // About 3,000 frames fill the buffers on Linux's defaults.
+    let (record, log, took) = run_with_hostile_peer(&dir, "8000", |addr| {
         hostile_peer(addr, "hostile", |_reader, writer| {
             write_without_reading(writer, command, 200 << 20)
         })
