@@ -1,7 +1,7 @@
 //! Lockstep throughput with 1 and 2 remote CONAR controllers over loopback:
 //!
 //! ```text
-//! cargo run --release -p sinar-net --example lockstep_bench [-- ITERATIONS [REPEATS]]
+//! cargo run --release -p sinar-net --example lockstep_bench [-- ITERATIONS [REPEATS [LATENCY_US]]]
 //! ```
 //!
 //! Each controller is CONAR (`full`, the seed the server suggests) in a client thread of this
@@ -10,6 +10,12 @@
 //! steps the world), the median of REPEATS runs, for both encodings and both ways of gathering
 //! the commands: one round trip after another, and the group exchange (every frame sent, then
 //! every command gathered). The ratio is the 2-client rate over the 1-client rate.
+//!
+//! Over loopback a round trip is all CPU (system calls and wake-ups), so whether two clients
+//! overlap depends on a core being free for each: on a busy host the scheduler runs them one
+//! after the other whatever the server does. LATENCY_US > 0 makes each client wait that long
+//! before it answers, as a controller on another machine would (the wire's round trip), which
+//! the group exchange overlaps and one round trip after another adds up.
 
 use conar::{Conar, ConarParams, Variant};
 use sinar_net::client::{Client, ClientConfig, Plain};
@@ -35,7 +41,29 @@ fn world(robots: usize) -> World {
     World::new(&env, &poses, 1).expect("a world")
 }
 
-fn run(robots: usize, encoding: Encoding, gather: Gather, iterations: u64) -> f64 {
+/// CONAR on a machine `latency` away: the answer comes one round trip's wire time later.
+struct Distant {
+    conar: Conar,
+    latency: Duration,
+}
+
+impl Controller for Distant {
+    fn step(&mut self, frame: &sinar_proto::SensorFrame) -> Command {
+        let command = self.conar.step(frame);
+        if !self.latency.is_zero() {
+            std::thread::sleep(self.latency);
+        }
+        command
+    }
+}
+
+fn run(
+    robots: usize,
+    encoding: Encoding,
+    gather: Gather,
+    iterations: u64,
+    latency: Duration,
+) -> f64 {
     let mut world = world(robots);
     let params = world.robot_params().clone();
     let info = RunInfo {
@@ -65,7 +93,8 @@ fn run(robots: usize, encoding: Encoding, gather: Gather, iterations: u64) -> f6
                 let seed = client.welcome().seed;
                 let conar = Conar::new(ConarParams::for_variant(Variant::Full), seed)
                     .expect("CONAR's defaults");
-                client.run(&mut Plain(conar)).expect("session").frames
+                let mut brain = Plain(Distant { conar, latency });
+                client.run(&mut brain).expect("session").frames
             })
         })
         .collect();
@@ -112,9 +141,13 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let iterations: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(20_000);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+    let latency = Duration::from_micros(args.next().and_then(|a| a.parse().ok()).unwrap_or(0));
     println!(
-        "{iterations} lockstep iterations of remote CONAR (full) over loopback, median of {repeats}"
+        "{iterations} lockstep iterations of remote CONAR (full) over loopback, median of {repeats}, \
+         {} µs of simulated wire latency per round trip",
+        latency.as_micros()
     );
+    print_load("before");
     println!("  encoding  gathering          1 client    2 clients   ratio");
     for encoding in [Encoding::Json, Encoding::Binary] {
         for (gather, name) in [
@@ -125,7 +158,7 @@ fn main() {
             // Interleaved, so that a change in the machine's load hits both alike.
             for _ in 0..repeats {
                 for robots in 1..=2 {
-                    rates[robots - 1].push(run(robots, encoding, gather, iterations));
+                    rates[robots - 1].push(run(robots, encoding, gather, iterations, latency));
                 }
             }
             let [one, two] = rates.map(median);
@@ -135,5 +168,13 @@ fn main() {
                 two / one
             );
         }
+    }
+    print_load("after");
+}
+
+/// The host's load average (Linux), since the 2-client figure depends on a core being free.
+fn print_load(when: &str) {
+    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+        println!("  load average {when}: {}", load.trim());
     }
 }
