@@ -133,6 +133,13 @@ pub fn run(args: Args) -> Result<()> {
     ensure!(args.robots >= 1, "--robots must be at least 1");
     ensure!(args.iterations >= 1, "--iterations must be at least 1");
     ensure!(
+        args.max_connections > args.robots,
+        "--max-connections ({}) must exceed --robots ({})",
+        args.max_connections,
+        args.robots
+    );
+    ensure!(args.max_pending >= 1, "--max-pending must be at least 1");
+    ensure!(
         args.trajectory_stride >= 1,
         "--trajectory-stride must be at least 1"
     );
@@ -187,8 +194,8 @@ pub fn run(args: Args) -> Result<()> {
         control_timeout: Duration::from_millis(args.timeout_ms.max(30_000)),
         write_timeout: Duration::from_millis(args.write_timeout_ms),
         max_rejected: args.max_rejected,
-        max_connections: args.max_connections.max(args.robots + 1),
-        max_pending: args.max_pending.max(1),
+        max_connections: args.max_connections,
+        max_pending: args.max_pending,
         max_message: args.max_message,
         on_disconnect: match args.on_disconnect {
             OnDisconnect::StopRobot => DisconnectPolicy::StopRobot,
