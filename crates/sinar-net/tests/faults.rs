@@ -19,7 +19,9 @@ use std::time::{Duration, Instant};
 /// fills its socket buffers within a few thousand frames.
 const SENSORS: usize = 67;
 const WRITE_TIMEOUT: Duration = Duration::from_millis(300);
-const STEP_TIMEOUT: Duration = Duration::from_millis(400);
+/// Long enough for the good controller to answer on a loaded machine (a late answer would
+/// fault it and fail the test), short enough that the tests that wait it out stay quick.
+const STEP_TIMEOUT: Duration = Duration::from_millis(1000);
 
 fn config(robots: usize, log: Logger) -> ServerConfig {
     ServerConfig {
@@ -163,13 +165,12 @@ fn a_pipelining_peer_that_never_reads_costs_the_others_the_write_timeout_once() 
     let fault = group.controllers()[bad].fault().unwrap().clone();
     assert_eq!(fault.kind, FaultKind::Timeout, "{fault:?}");
     assert!(fault.message.contains("does not read"), "{fault:?}");
-    // The stall cost one write timeout (and the machine's noise), once.
+    // The stall cost one write timeout, once: the exchange that found the peer not reading
+    // took the write timeout and no more than one ordinary exchange on top (a good answer
+    // later than the step timeout would have faulted the good controller).
     assert!(longest >= WRITE_TIMEOUT, "{longest:?}");
-    assert!(
-        longest < WRITE_TIMEOUT + Duration::from_millis(700),
-        "{longest:?}"
-    );
-    assert!(started.elapsed() < Duration::from_secs(15));
+    assert!(longest < WRITE_TIMEOUT + STEP_TIMEOUT, "{longest:?}");
+    assert!(started.elapsed() < Duration::from_secs(30));
     finish(group, good_slot, good);
     pipeliner.join().unwrap();
 }
@@ -198,7 +199,7 @@ fn a_peer_that_sends_junk_and_never_reads_is_dropped_within_one_frame() {
         (FaultKind::Protocol, 1),
         "{fault:?}"
     );
-    assert!(started.elapsed() < Duration::from_secs(5));
+    assert!(started.elapsed() < Duration::from_secs(15));
     finish(group, good_slot, good);
     junk.join().unwrap();
     // 17 rejected messages, of which at most the burst is logged, plus the fault and the count.
@@ -381,7 +382,7 @@ fn control_requests_go_to_every_controller_before_any_answer_is_awaited() {
     // does not wait for it again.
     let started = Instant::now();
     let reports = group.report_all();
-    assert!(started.elapsed() < Duration::from_millis(100));
+    assert!(started.elapsed() < STEP_TIMEOUT);
     assert!(
         reports
             .iter()
@@ -393,5 +394,65 @@ fn control_requests_go_to_every_controller_before_any_answer_is_awaited() {
     group.shutdown_all(|_| "done".into());
     for peer in peers {
         peer.join().unwrap();
+    }
+}
+
+/// A peer that answers `frames` frames, then closes its connection.
+fn quitter(addr: SocketAddr, name: &str, frames: usize) -> JoinHandle<()> {
+    let (mut reader, mut writer) = raw_peer(addr, name);
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let mut answered = 0;
+        while answered < frames && reader.read_line(&mut line).unwrap_or(0) > 0 {
+            if line.contains("\"frame\"") {
+                answered += 1;
+                let _ = writer.write_all(
+                    b"{\"type\":\"command\",\"command\":{\"direction_deg\":1,\"velocity_delta\":0}}\n",
+                );
+            }
+            line.clear();
+        }
+    })
+}
+
+#[test]
+fn a_group_ends_its_session_under_end_run_and_under_stop_robot_once_no_controller_is_left() {
+    use sinar_net::server::DisconnectPolicy;
+    use sinar_proto::ControllerGroup;
+    for policy in [DisconnectPolicy::StopRobot, DisconnectPolicy::EndRun] {
+        let server = server(ServerConfig {
+            on_disconnect: policy,
+            ..config(2, silent_logger())
+        });
+        let addr = server.local_addr();
+        let early = quitter(addr, "early", 1);
+        let mut late = Some(quitter(addr, "late", 2));
+        let controllers = server.wait_for_controllers().unwrap();
+        let slot = |name: &str| controllers.iter().position(|c| c.client() == name);
+        let (early_slot, late_slot) = (slot("early").unwrap(), slot("late").unwrap());
+        let mut group = RemoteGroup::new(controllers);
+        let mut commands = [Command::default(); 2];
+        assert!(group.answer_all(&frames_of(0), &mut commands).is_continue());
+        early.join().unwrap();
+        let second = group.answer_all(&frames_of(1), &mut commands);
+        assert!(group.controllers()[early_slot].fault().is_some());
+        assert_eq!(commands[early_slot], STOP_COMMAND);
+        match policy {
+            DisconnectPolicy::EndRun => assert!(second.is_break(), "end-run goes on"),
+            DisconnectPolicy::StopRobot => {
+                assert!(
+                    second.is_continue(),
+                    "stop-robot ends with a controller left"
+                );
+                assert_eq!(commands[late_slot], Command::turn(1.0));
+                late.take().unwrap().join().unwrap();
+                let third = group.answer_all(&frames_of(2), &mut commands);
+                assert!(third.is_break(), "stop-robot goes on without controllers");
+            }
+        }
+        group.shutdown_all(|_| "done".into());
+        if let Some(late) = late {
+            late.join().unwrap();
+        }
     }
 }

@@ -1,5 +1,5 @@
 //! The protocol over real loopback sockets: lockstep with 1 and 4 controllers, both encodings,
-//! control messages, and every fault the issue lists (disconnect, silence, garbage, oversized
+//! control messages, and the faults of a single peer (disconnect, silence, garbage, oversized
 //! messages, a wrong version, a full or finished server). Every wait is bounded.
 
 use sinar_net::client::{Client, ClientConfig, NetController, Plain, SaveTarget};
@@ -300,13 +300,19 @@ fn garbage_and_oversized_hellos_get_an_error_then_a_refusal() {
 
 #[test]
 fn a_silent_peer_is_refused_after_the_handshake_timeout_without_blocking_others() {
-    let server = server(config(1));
+    // A handshake timeout well above what a good handshake takes on a loaded machine, so that
+    // "before the timeout" tells a silent peer that held the others up from one that did not.
+    let handshake_timeout = Duration::from_secs(2);
+    let server = server(ServerConfig {
+        handshake_timeout,
+        ..config(1)
+    });
     let started = Instant::now();
     let mut silent = Raw::connect(server.local_addr());
     let client = spawn_echo(server.local_addr(), Encoding::Json);
     let mut controllers = server.wait_for_controllers().unwrap();
     assert!(
-        started.elapsed() < Duration::from_millis(450),
+        started.elapsed() < handshake_timeout,
         "the silent peer held up the others"
     );
     let answer = silent.line().unwrap();

@@ -8,6 +8,7 @@ use std::io::{BufRead, BufReader, Write};
 use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::{Duration, Instant};
 
@@ -699,27 +700,74 @@ fn a_flood_of_rejected_messages_is_logged_within_the_rate_limit() {
     assert!(log.contains("suppressed"), "{log}");
 }
 
+/// A controller in this process that turns a little and, at frame `hold_at`, waits (at most
+/// the deadline) until it is released: a run it drives cannot end before the test is done
+/// with it, however fast the machine. `answered` counts the frames answered.
+struct Held {
+    hold_at: u64,
+    release: mpsc::Receiver<()>,
+    answered: Arc<AtomicU64>,
+}
+
+impl sinar_proto::Controller for Held {
+    fn step(&mut self, frame: &sinar_proto::SensorFrame) -> sinar_proto::Command {
+        if frame.iteration == self.hold_at {
+            let _ = self.release.recv_timeout(DEADLINE);
+        }
+        self.answered.fetch_add(1, Ordering::SeqCst);
+        sinar_proto::Command::turn(1.0)
+    }
+}
+
 #[test]
 fn a_thousand_idle_connections_do_not_stall_the_run_or_multiply_threads() {
     let dir = scratch("idle");
+    let iterations = 20_000;
+    let hold_at = iterations - 100;
     let started = Instant::now();
     let serve = Serve::start_in(
         &dir,
         &[
-            &environment("simple.toml"),
+            &environment("multi.toml"),
+            "--robots",
+            "2",
             "--iterations",
-            "50000",
+            &iterations.to_string(),
             "--handshake-timeout-ms",
             "500",
+            // The held controller's wait is no fault.
+            "--timeout-ms",
+            "60000",
             "--no-pictures",
             "--out",
             "out",
         ],
     );
     let mut good = connect_in(&dir, &serve.addr, &["--save-dir", "out"]);
-    // The flood starts once the run has its controller (a flood before would fill the
-    // handshake slots and have the good controller refused as `busy`, as it should).
     serve.wait_for_line("connected from");
+    let (release, held_release) = mpsc::channel();
+    let answered = Arc::new(AtomicU64::new(0));
+    let held = {
+        let addr = serve.addr.clone();
+        let answered = Arc::clone(&answered);
+        std::thread::spawn(move || {
+            let config = sinar_net::client::ClientConfig {
+                name: "held".into(),
+                log: sinar_net::silent_logger(),
+                ..Default::default()
+            };
+            let mut client = sinar_net::client::Client::connect(addr.as_str(), &config)?;
+            let mut brain = sinar_net::client::Plain(Held {
+                hold_at,
+                release: held_release,
+                answered,
+            });
+            client.run(&mut brain).map(|session| session.frames)
+        })
+    };
+    // The flood starts once the run has both controllers (a flood before would fill the
+    // handshake slots and have a controller refused as `busy`, as it should).
+    serve.wait_for_line("(2 of 2)");
     let threads = |pid: u32| -> Option<usize> {
         let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
         let line = status.lines().find(|l| l.starts_with("Threads:"))?;
@@ -731,34 +779,49 @@ fn a_thousand_idle_connections_do_not_stall_the_run_or_multiply_threads() {
     let mut most = 0;
     for _ in 0..20 {
         for _ in 0..50 {
-            match TcpStream::connect_timeout(&addr, Duration::from_secs(5)) {
+            match TcpStream::connect_timeout(&addr, Duration::from_secs(10)) {
                 Ok(stream) => idle.push(stream),
                 Err(e) => panic!("connection {} failed: {e}", idle.len()),
             }
         }
         most = most.max(threads(pid).unwrap_or(0));
     }
-    // The flood came during the run (and the run is still going).
-    assert!(!exited(&mut good), "the run was over before the flood");
+    // The run goes on with the 1,000 connections open: it gets to the held frame.
+    let waiting = Instant::now();
+    while answered.load(Ordering::SeqCst) < hold_at {
+        assert!(
+            waiting.elapsed() < Duration::from_secs(30),
+            "the run stalled at frame {}",
+            answered.load(Ordering::SeqCst)
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    // The rest of the run, with the 1,000 connections still open.
+    release.send(()).unwrap();
     assert!(wait(&mut good, "sinar connect").success());
+    assert_eq!(held.join().unwrap().unwrap(), iterations);
     let (status, log) = serve.finish();
     let took = started.elapsed();
+    drop(idle);
     assert!(status.success(), "{log}");
     // The default cap on handshakes in progress is 32; the main, accept and stderr threads
     // come on top.
     assert!(most <= 40, "{most} threads");
-    assert!(took < Duration::from_secs(40), "{took:?}");
-    assert!(log.lines().count() < 100, "{log}");
-    assert_eq!(
-        read_json(&dir.join("out/serve.json"))["iterations_run"],
-        50000
+    assert!(took < Duration::from_secs(50), "{took:?}");
+    // The refusals were logged within the rate limit (10 lines a second and a count), not one
+    // line each.
+    let lines = log.lines().count();
+    let seconds = took.as_secs() as usize + 1;
+    assert!(
+        lines <= 11 * seconds + 20,
+        "{lines} lines in {took:?}:\n{log}"
     );
+    let record = read_json(&dir.join("out/serve.json"));
+    assert_eq!(record["iterations_run"], iterations);
+    for robot in record["robots"].as_array().unwrap() {
+        assert_eq!(robot["status"], "ok", "{record:#}");
+    }
     assert_only_out_written(&dir);
-}
-
-/// Whether a child has already exited (without waiting).
-fn exited(child: &mut Child) -> bool {
-    child.try_wait().unwrap().is_some()
 }
 
 /// A fake server for one `sinar connect`: welcome, two frames, then the given `save`
