@@ -10,13 +10,9 @@ use serde::Serialize;
 use sinar_lab::metrics::MetricConfig;
 use sinar_lab::runner::WorldRun;
 use sinar_lab::session::{EnvironmentRun, Session};
-use sinar_net::server::{DisconnectPolicy, RemoteController, RunInfo, Server, ServerConfig};
-use sinar_net::{Counters, Encoding, PhaseEvent, stderr_logger};
-use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
-use std::ops::ControlFlow;
+use sinar_net::server::{DisconnectPolicy, RemoteGroup, RunInfo, Server, ServerConfig};
+use sinar_net::{Counters, Encoding, NetError, PhaseEvent, stderr_logger};
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// What to do when a controller disconnects or does not answer in time.
@@ -65,6 +61,21 @@ pub struct Args {
     /// How long a new connection may take to say hello, milliseconds.
     #[arg(long, default_value_t = 5000)]
     pub handshake_timeout_ms: u64,
+    /// How long one message to a controller may take to leave, milliseconds: a controller that
+    /// stops reading is faulted after this wait, as one that stops answering is.
+    #[arg(long, default_value_t = 2000)]
+    pub write_timeout_ms: u64,
+    /// Messages other than the answer awaited a controller may send while one answer is
+    /// awaited; one more faults it.
+    #[arg(long, default_value_t = 16)]
+    pub max_rejected: usize,
+    /// Connections held at once (controllers and handshakes in progress); beyond it new ones
+    /// are refused at once.
+    #[arg(long, default_value_t = 256)]
+    pub max_connections: usize,
+    /// Handshakes in progress at once; beyond it new connections are refused at once.
+    #[arg(long, default_value_t = 32)]
+    pub max_pending: usize,
     #[arg(long, value_enum, default_value_t = OnDisconnect::StopRobot)]
     pub on_disconnect: OnDisconnect,
     /// Largest message accepted from a controller, bytes.
@@ -106,9 +117,10 @@ struct RobotRecord {
     client: String,
     peer: String,
     encoding: Encoding,
-    /// `ok`, `disconnected` or `timeout`.
+    /// `ok`, `disconnected`, `timeout` or `protocol`.
     status: String,
-    /// The first iteration computed without this controller.
+    /// The first iteration computed without this controller (`iterations_run + 1` for a fault
+    /// after the last iteration, while the control messages were exchanged).
     fault_iteration: Option<u64>,
     fault: Option<String>,
     saved: Option<String>,
@@ -118,6 +130,13 @@ struct RobotRecord {
 pub fn run(args: Args) -> Result<()> {
     ensure!(args.robots >= 1, "--robots must be at least 1");
     ensure!(args.iterations >= 1, "--iterations must be at least 1");
+    ensure!(
+        args.max_connections > args.robots,
+        "--max-connections ({}) must exceed --robots ({})",
+        args.max_connections,
+        args.robots
+    );
+    ensure!(args.max_pending >= 1, "--max-pending must be at least 1");
     ensure!(
         args.trajectory_stride >= 1,
         "--trajectory-stride must be at least 1"
@@ -157,6 +176,10 @@ pub fn run(args: Args) -> Result<()> {
         handshake_timeout: Duration::from_millis(args.handshake_timeout_ms),
         step_timeout: Duration::from_millis(args.timeout_ms),
         control_timeout: Duration::from_millis(args.timeout_ms.max(30_000)),
+        write_timeout: Duration::from_millis(args.write_timeout_ms),
+        max_rejected: args.max_rejected,
+        max_connections: args.max_connections,
+        max_pending: args.max_pending,
         max_message: args.max_message,
         on_disconnect: match args.on_disconnect {
             OnDisconnect::StopRobot => DisconnectPolicy::StopRobot,
@@ -174,12 +197,9 @@ pub fn run(args: Args) -> Result<()> {
         args.accept_timeout_ms / 1000,
         args.robots
     );
-    let mut controllers = server.wait_for_controllers()?;
+    let mut group = RemoteGroup::new(server.wait_for_controllers()?);
     let started = Instant::now();
-    for c in &mut controllers {
-        // A failure here shows up as a fault at the first step.
-        let _ = c.phase(&phase, PhaseEvent::Start);
-    }
+    group.phase_all(&phase, PhaseEvent::Start);
     let bar = progress_bar(args.iterations * args.robots as u64, args.quiet);
     let spec = WorldRun {
         experiment: "serve".into(),
@@ -193,63 +213,19 @@ pub fn run(args: Args) -> Result<()> {
         pictures: !args.no_pictures,
         title: format!("sinar serve {} ({} robots)", env.name(), args.robots),
     };
-    let robots = RemoteRobots {
-        controllers,
-        abort: server.abort_flag(),
-    };
-    let mut session = Session::with_world(world, robots)?;
+    let mut session = Session::with_world(world, group)?;
     let outcome = spec.run(&mut session, &bar);
     bar.finish_and_clear();
-    let (
-        _,
-        RemoteRobots {
-            mut controllers, ..
-        },
-    ) = session.into_parts();
+    let (_, mut group) = session.into_parts();
     let outcome = match outcome {
         Ok(outcome) => outcome,
         Err(e) => {
-            for c in &mut controllers {
-                c.shutdown(&format!("the server failed: {e}"));
-            }
+            group.shutdown_all(|_| format!("the server failed: {e}"));
             return Err(e).context("running the networked simulation");
         }
     };
     let ended_early = outcome.iterations < args.iterations;
-    let mut robots = Vec::new();
-    for c in &mut controllers {
-        let _ = c.phase(&phase, PhaseEvent::End);
-        let saved = if args.no_save || c.fault().is_some() {
-            None
-        } else {
-            let path =
-                std::path::absolute(args.out.join(format!("controller-{}.json", c.robot())))?;
-            match c.save(&path.display().to_string()) {
-                Ok(p) => Some(p),
-                Err(e) => {
-                    eprintln!("sinar serve: robot {}: state not saved: {e}", c.robot());
-                    None
-                }
-            }
-        };
-        let counters = c.report().ok();
-        c.shutdown(&format!(
-            "run complete after {} iterations",
-            outcome.iterations
-        ));
-        let fault = c.fault();
-        robots.push(RobotRecord {
-            robot: c.robot(),
-            client: c.client().to_string(),
-            peer: c.peer().to_string(),
-            encoding: c.encoding(),
-            status: fault.map_or("ok".to_string(), |f| f.kind.to_string()),
-            fault_iteration: fault.map(|f| f.iteration),
-            fault: fault.map(|f| f.message.clone()),
-            saved,
-            counters,
-        });
-    }
+    let robots = end_sessions(&mut group, &args, &phase, outcome.iterations)?;
     server.finish();
     let record = ServeRecord {
         environment: args.env.display().to_string(),
@@ -297,34 +273,73 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// The remote controllers of the run, one per robot, as the session's controller group.
-///
-/// They answer one after the other, each within `--timeout-ms`. This is the seam for a
-/// concurrent exchange (every frame sent first, then every command gathered under one
-/// deadline): it replaces the loop in [`RemoteRobots::answer_all`] and nothing else.
-struct RemoteRobots {
-    controllers: Vec<RemoteController>,
-    /// Raised by the server when a controller failed under `--on-disconnect end-run`, or when
-    /// none is left.
-    abort: Arc<AtomicBool>,
-}
-
-impl ControllerGroup for RemoteRobots {
-    fn robots(&self) -> usize {
-        self.controllers.len()
-    }
-
-    fn answer_all(&mut self, frames: &[SensorFrame], commands: &mut [Command]) -> ControlFlow<()> {
-        for ((controller, frame), command) in self.controllers.iter_mut().zip(frames).zip(commands)
-        {
-            *command = controller.step(frame);
-        }
-        if self.abort.load(Ordering::Relaxed) {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
-        }
-    }
+/// The control messages after the run, to every controller at once (one control timeout in
+/// all, not one per robot): phase end, save (unless `--no-save`), report, then shutdown with the
+/// run's outcome. Returns each robot's record.
+fn end_sessions(
+    group: &mut RemoteGroup,
+    args: &Args,
+    phase: &str,
+    iterations_run: u64,
+) -> Result<Vec<RobotRecord>> {
+    group.phase_all(phase, PhaseEvent::End);
+    let saves: Vec<Option<String>> = if args.no_save {
+        vec![None; args.robots]
+    } else {
+        let dir = std::path::absolute(&args.out)?;
+        let path = |robot| {
+            dir.join(format!("controller-{robot}.json"))
+                .display()
+                .to_string()
+        };
+        let saved = group.save_all(path).into_iter().enumerate();
+        saved
+            .map(|(robot, saved)| match saved {
+                Ok(p) => Some(p),
+                Err(NetError::Stopped(_)) => None,
+                Err(e) => {
+                    eprintln!("sinar serve: robot {robot}: state not saved: {e}");
+                    None
+                }
+            })
+            .collect()
+    };
+    let counters = group.report_all();
+    let reason = if iterations_run < args.iterations {
+        let faulted: Vec<String> = group
+            .controllers()
+            .iter()
+            .filter_map(|c| c.fault())
+            .map(|f| format!("robot {}: {}", f.robot, f.kind))
+            .collect();
+        format!(
+            "the run ended early, after {iterations_run} of {} iterations ({})",
+            args.iterations,
+            faulted.join(", ")
+        )
+    } else {
+        format!("run complete after {iterations_run} iterations")
+    };
+    group.shutdown_all(|_| reason.clone());
+    let controllers = group.controllers().iter();
+    let records = controllers
+        .zip(saves)
+        .zip(counters)
+        .map(|((c, saved), counters)| {
+            let fault = c.fault();
+            RobotRecord {
+                robot: c.robot(),
+                client: c.client().to_string(),
+                peer: c.peer().to_string(),
+                encoding: c.encoding(),
+                status: fault.map_or("ok".to_string(), |f| f.kind.to_string()),
+                fault_iteration: fault.map(|f| f.iteration),
+                fault: fault.map(|f| f.message.clone()),
+                saved,
+                counters: counters.ok(),
+            }
+        });
+    Ok(records.collect())
 }
 
 fn progress_bar(total: u64, quiet: bool) -> ProgressBar {
