@@ -113,7 +113,8 @@ struct DerivedWeights {
 }
 
 /// Eq. (7)'s constant weights: w_j = 15(2j − r)/r as printed, or the symmetric reading
-/// 15(2j − r − 1)/(r − 1) (design §2), for j = 1..r, scaled to `max_turn`.
+/// 15(2j − r − 1)/(r − 1), whose mean is 0, so a saturated network goes straight rather than
+/// curving left for ever (docs/model.md section 7.3); for j = 1..r, scaled to `max_turn`.
 pub fn direction_weights(neurons: usize, max_turn: f64, reading: OutputWeights) -> Vec<f64> {
     let r = neurons as f64;
     (1..=neurons)

@@ -382,7 +382,8 @@ impl Conar {
         }
     }
 
-    /// The learning events of a contact, in the order of design §2, and the reflex it fires:
+    /// The learning events of a contact, in the order of ch. 3.5 (docs/model.md section 9), and
+    /// the reflex it fires:
     /// CI learning (eqs. 11-12), PI learning (eqs. 8-10 or 18-20; repulsive only from ch. 4),
     /// AR or RR learning (eq. 13), recomputed outputs, actuator learning (eq. 14) under the
     /// innate activation h(j, v), and the reflex turn (with ch. 4's random extra).

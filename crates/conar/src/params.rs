@@ -81,7 +81,8 @@ impl Default for ConarParams {
     }
 }
 
-/// How each PI/CI column is wired to the sensors (ch. 3.3, fig. 3.3; design §2).
+/// How each PI/CI column is wired to the sensors (ch. 3.3; fig. 3.3 is lost, so the
+/// distribution and g are not given by the thesis: docs/model.md section 2.3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WiringParams {
@@ -341,7 +342,8 @@ impl Default for RepulsionActivityParams {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum OutputWeights {
-    /// w_j = 15(2j − r − 1)/(r − 1): −15..+15, mean 0 (our default; design §2).
+    /// w_j = 15(2j − r − 1)/(r − 1): −15..+15, mean 0, so a saturated network goes straight
+    /// (our default; docs/model.md section 7.3).
     Symmetric,
     /// w_j = 15(2j − r)/r as printed: −14..+15 for r = 30, mean +0.5.
     Printed,
@@ -376,11 +378,12 @@ pub enum ActuatorLearningOutputs {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActuatorParams {
-    /// r, neurons in the first layer (30; the thesis does not give it, design §2).
+    /// r, neurons in the first layer (30; not given by the thesis).
     pub neurons: usize,
     /// Slope of the hyperbolic tangent in eq. (6) (2.5).
     pub slope: f64,
-    /// Eq. (14): learning rate (0.4; kept at 0.4 in ch. 4, design §2).
+    /// Eq. (14): learning rate (0.4; kept in ch. 4, whose §4.7 gives new rates only for AR, RR
+    /// and CI).
     pub learning_rate: f64,
     /// The largest learned direction adjustment, degrees (15).
     pub max_turn_deg: f64,
@@ -521,7 +524,8 @@ pub struct ReasoningControlParams {
     pub acceptance_high: f64,
     /// β1 of eq. (25, ch. 5) (0.08).
     pub beta1: f64,
-    /// ψ̄ as a fraction of the number of columns (printed "ȳ_a = 0.55 l", design §2).
+    /// ψ̄ as a fraction of the number of columns (printed "ȳ_a = 0.55 l", read as a count
+    /// threshold since PI outputs never exceed 0.6: docs/model.md section 12.3).
     pub psi_bar_fraction: f64,
     /// v̄ as a fraction of the number of columns (printed "ȳ_b = 0.93 l").
     pub v_bar_fraction: f64,

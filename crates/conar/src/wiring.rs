@@ -1,7 +1,8 @@
 //! How PI and CI columns are wired to the sensors (ch. 3.3, fig. 3.3).
 //!
 //! "Each neuron of a column establishes connections with a group of sensors defined according to
-//! a specific probability distribution." The figure is lost; design §2 fixes the distribution:
+//! a specific probability distribution." The figure is lost, so the distribution is ours
+//! (docs/model.md section 2.3):
 //! column k is centred at sensor c_k = (k + 0.5)·m/q − 0.5 and draws g distinct sensors with
 //! probability ∝ exp(−(i − c_k)² / (2 s²)), s = spread·m/q, once, at construction. By default all
 //! neurons of a column share the group, since eq. (2) compares one input vector x^k with every

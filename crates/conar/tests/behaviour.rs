@@ -115,7 +115,7 @@ fn attractive_contacts_teach_a_turn_towards_the_target_colour() {
 
 #[test]
 fn the_actuator_saturates_under_repeated_contacts() {
-    // Design §5, finding 1: rule (14) only strengthens and h(j, v) reaches most neurons, so
+    // Rule (14) only strengthens and h(j, v) reaches most neurons, so
     // after many contacts the first layer is uniformly active and eq. (7) tends to the mean
     // of the w_j. This characterises the faithful reading; it is not a goal.
     let few = trained_on(ContactKind::Repulsive, LEFT, BLUE, 8);

@@ -1,4 +1,5 @@
-//! Speed measurements of SINAR (world) and CONAR (controller), for `sinar bench` (issue 7).
+//! Speed measurements of SINAR (world) and CONAR (controller), for `sinar bench`, against the
+//! speed targets of docs/performance.md.
 //!
 //! Every figure is a rate measured with [`std::time::Instant`] on one thread: world-only steps,
 //! controller-only steps on recorded frames, the whole loop with 1, 10 and 100 robots in one

@@ -1,7 +1,8 @@
 //! The lab: SINAR/CONAR runs and everything around them: the [`session::Session`] every front
 //! end steps its worlds through, experiment scripts resolved into sessions ([`plan`]), the batch
-//! runner, event logs and the thesis's metrics, statistics, summaries, atomic output files and
-//! the learning evolution graphic.
+//! runner, event logs and the thesis's metrics, run diagnostics ([`probe`]), statistics,
+//! summaries, sweeps of conditions ([`sweep`]), the reproduction report ([`reproduce`]), atomic
+//! output files and the learning evolution graphic.
 //!
 //! A session turns what the world and the controllers report into [`metrics::RunEvent`]s;
 //! everything downstream of them is plain data.

@@ -1,8 +1,8 @@
-//! Run events and the thesis's metrics (design.md §3).
+//! Run events and the thesis's metrics (docs/experiments.md, "How metrics are counted").
 //!
-//! The runner converts what the world and the controller report into [`RunEvent`]s; this module
-//! writes and reads them (`events.csv`), writes trajectories (`trajectory.csv`) and counts, per
-//! phase, exactly what the thesis's tables count.
+//! A [`crate::session::Session`] turns what the world and the controllers report into
+//! [`RunEvent`]s; this module writes and reads them (`events.csv`), writes trajectories
+//! (`trajectory.csv`) and counts, per phase, exactly what the thesis's tables count.
 //!
 //! Iterations are numbered over the whole run, 1-based and across phases: a run of a
 //! 150,000-iteration training phase and a test phase numbers the test's iterations
@@ -26,8 +26,9 @@ pub enum EventKind {
     Capture,
     /// The controller detected a monotony (and punished).
     Monotony,
-    /// A repulsive contact behind the robot (|bearing| > 90°): no contact sensor fires, but it is
-    /// a collision all the same (design §2). Logged as its own kind, never also as `Repulsive`.
+    /// A repulsive contact behind the robot (|bearing| > 90°, outside the sensors' −90°..+90° of
+    /// ch. 3.2): no contact sensor fires, but the robot was blocked all the same, so it counts as
+    /// a collision. Logged as its own kind, never also as `Repulsive`.
     Rear,
 }
 
@@ -302,7 +303,7 @@ impl PhaseSpan {
     }
 }
 
-/// The knobs of counting (design §3 defaults); a script's `[metrics]` table.
+/// The knobs of counting, which the thesis does not give; a script's `[metrics]` table.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MetricConfig {
@@ -341,12 +342,13 @@ pub struct Counts {
 }
 
 impl Counts {
-    /// No collision in the final part of the phase (design §3).
+    /// No collision in the final part of the phase: the thesis's "the blue curve stabilizes"
+    /// (ch. 4.7), made a count.
     pub fn collisions_stabilised(&self) -> bool {
         self.tail_collisions == 0
     }
 
-    /// At least one capture in the final part of the phase (design §3).
+    /// At least one capture in the final part of the phase: "the yellow curve goes up" (ch. 4.7).
     pub fn captures_continued(&self) -> bool {
         self.tail_captures > 0
     }

@@ -1,6 +1,7 @@
-//! The learning evolution graphic (thesis fig. 3.9 c/d, design §4): accumulated collisions
+//! The learning evolution graphic (thesis fig. 3.9 c/d, ch. 3.7): accumulated collisions
 //! (blue) and accumulated attractive contacts (yellow) over iterations, with a red vertical line
-//! at each monotony. A run with several robots gets one panel per robot or one combined panel.
+//! at each monotony (ch. 4.7, fig. 4.1). A run with several robots gets one panel per robot or
+//! one combined panel.
 
 use crate::font::{self, Align};
 use crate::metrics::{EventKind, RunEvent};

@@ -1,8 +1,9 @@
 //! `sinar reproduce`: every experiment of the thesis, and `docs/reproduction.md`.
 //!
 //! Runs the scripts of `experiments/` in the thesis's order, then writes a report with each
-//! table beside ours, the pictures of the best and the worst run, and a plain verdict per claim
-//! of the issue ("what the reproduction must show"). The verdicts are computed, never typed.
+//! table beside ours, the pictures of the best and the worst run, and a plain verdict on each of
+//! the thesis's central claims, stated as a threshold our runs must pass. The verdicts are
+//! computed, never typed.
 
 use crate::atomic::write_atomic;
 use crate::runner::{ExperimentOutcome, RunError, RunOptions, run_experiment};
@@ -166,14 +167,14 @@ fn total(r: &Reproduced, name: &str) -> Option<f64> {
     metric(r, name).map(|m| m.values.iter().sum())
 }
 
-/// A claim of the issue and whether our runs bear it out.
+/// A claim of the thesis, as a threshold on our runs, and whether the runs bear it out.
 pub struct Verdict {
     pub claim: String,
     pub holds: Option<bool>,
     pub evidence: String,
 }
 
-/// The claims of issue 4, checked on the outcomes (None when an experiment was not run).
+/// The thesis's central claims, checked on the outcomes (None when an experiment was not run).
 pub fn verdicts(done: &[&Reproduced]) -> Vec<Verdict> {
     let mut out = Vec::new();
     let corridor = find(done, "ch3.7-corridor");

@@ -5,9 +5,10 @@
 //! - [`messages`]: the protocol's messages and their encodings; [`PROTOCOL_VERSION`].
 //! - [`server`]: the simulator's side. [`server::Server`] accepts controllers (bounded wait,
 //!   refusing extra, late or malformed ones) and hands out one [`server::RemoteController`] per
-//!   robot. A remote controller implements [`sinar_proto::Controller`], so the lockstep loop
-//!   that drives in-process brains drives remote ones unchanged. [`server::Handshake`] is the
-//!   same handshake in two steps, for simulators that assign robots themselves (the desktop app).
+//!   robot. A remote controller implements [`sinar_proto::Controller`], so a lab session
+//!   (`sinar_lab::Session`) drives remote ones as it drives in-process brains.
+//!   [`server::Handshake`] is the same handshake in two steps, for simulators that assign robots
+//!   themselves (the desktop app).
 //! - [`client`]: the controller's side. [`client::Client`] wraps any [`sinar_proto::Controller`]
 //!   and answers the server's frames and control messages.
 //!

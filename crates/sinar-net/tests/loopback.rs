@@ -1,6 +1,6 @@
 //! The protocol over real loopback sockets: lockstep with 1 and 4 controllers, both encodings,
-//! control messages, and every fault the issue lists (disconnect, silence, garbage, oversized
-//! messages, a wrong version, a full or finished server). Every wait is bounded.
+//! control messages, and every fault a server must survive (disconnect, silence, garbage,
+//! oversized messages, a wrong version, a full or finished server). Every wait is bounded.
 
 use sinar_net::client::{Client, ClientConfig, NetController, Plain};
 use sinar_net::server::{

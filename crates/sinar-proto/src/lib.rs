@@ -3,8 +3,9 @@
 //! The thesis's two programs meet only at the robot's senses and motors (appendix B, fig. B.1):
 //! the simulator sends a [`SensorFrame`] (distances, colours, contact) and receives a [`Command`]
 //! (direction adjustment, velocity adjustment). Anything that can turn frames into commands is a
-//! [`Controller`]: the neural controller in-process, a TCP client, a scripted test double. The
-//! simulator steps the controllers of all its robots together, as a [`ControllerGroup`].
+//! [`Controller`]: the neural controller in-process, a TCP client, a scripted test double. A
+//! simulation session steps the controllers of all its robots together, as a
+//! [`ControllerGroup`], so that remote ones can be asked all at once.
 //!
 //! This crate has no dependency on either side, so both can evolve independently.
 
@@ -30,7 +31,8 @@ pub enum ContactKind {
 pub struct Contact {
     pub kind: ContactKind,
     /// Index of the contact sensor nearest the contact's bearing, or `None` for a contact behind
-    /// the robot (|bearing| > 90°), which no contact sensor detects (design §2).
+    /// the robot (|bearing| > 90°), which no contact sensor detects: the sensors cover −90°..+90°
+    /// (ch. 3.2).
     pub sensor: Option<usize>,
 }
 

@@ -1,4 +1,4 @@
-//! Pictures in the thesis's style (ch. 3.6, design §4): white background, obstacles blue,
+//! Pictures in the thesis's style (ch. 3.6): white background, obstacles blue,
 //! targets yellow (captured ones outlined), robots as green semicircles showing their heading,
 //! a black trajectory, repulsive contacts as green circles and attractive ones as red circles.
 //!

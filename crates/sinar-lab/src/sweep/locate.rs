@@ -1,7 +1,8 @@
 //! Positions in a sweep file: byte offsets as `line:column`, TOML key paths as spans and back.
 //!
 //! Everything a sweep error needs to point into its file is here, on top of toml's spanned
-//! document (`toml::de::DeTable`), so that it can join the other files' locating code later.
+//! document (`toml::de::DeTable`), as the `toml-locate` crate does for environment, script and
+//! parameter-file errors.
 
 use super::SweepError;
 use std::ops::Range;

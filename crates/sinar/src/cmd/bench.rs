@@ -1,4 +1,4 @@
-//! `sinar bench`: how fast the world and the controller run on this machine (issue 7).
+//! `sinar bench`: how fast the world and the controller run on this machine (docs/performance.md).
 //! The measuring code lives in the `sinar-bench` crate; this is the command line around it.
 
 use anyhow::{Context, Result, anyhow};
