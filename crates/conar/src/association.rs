@@ -24,8 +24,10 @@ pub fn ramp(s: f64, alpha: f64, beta: f64) -> f64 {
 pub struct AssociationRepertoire {
     columns: usize,
     neurons_per_column: usize,
-    /// `[neuron k][CI neuron j]`: the learnable weights from CI column k.
-    color_weights: Vec<f64>,
+    /// `[neuron k][CI neuron j]`: the learnable weights from CI column k (state files that
+    /// spell it `color_weights` still load).
+    #[serde(alias = "color_weights")]
+    colour_weights: Vec<f64>,
     /// s_k of the last reasoning.
     sum: Vec<f64>,
     /// y_k of the last reasoning (eq. 5).
@@ -42,7 +44,7 @@ impl AssociationRepertoire {
         Self {
             columns,
             neurons_per_column,
-            color_weights: uniform_weights(
+            colour_weights: uniform_weights(
                 columns * neurons_per_column,
                 [0.0, params.weight_init_max],
                 rng,
@@ -65,7 +67,7 @@ impl AssociationRepertoire {
         // Absent inputs add +0.0, as they did column by column.
         let (pi, ci) = (pi_outputs.map(|y| &y[..q]), ci_winners.map(|c| &c[..q]));
         let weights = self
-            .color_weights
+            .colour_weights
             .chunks_exact(self.neurons_per_column.max(1));
         let columns = self.sum.iter_mut().zip(&mut self.output).zip(weights);
         for (k, ((sum, output), weights)) in columns.enumerate() {
@@ -79,13 +81,13 @@ impl AssociationRepertoire {
     /// Eq. (13): w_k += η x (1 − w_k), with x the one-hot output of CI column k whose winner is
     /// `ci_winner`: only that weight moves.
     pub fn learn(&mut self, column: usize, ci_winner: usize, rate: f64) {
-        let w = &mut self.color_weights[column * self.neurons_per_column + ci_winner];
+        let w = &mut self.colour_weights[column * self.neurons_per_column + ci_winner];
         *w += rate * 1.0 * (1.0 - *w);
     }
 
     /// Eq. (23, ch. 4): w_k += η (e_k/5)(0 − w_k), every CI weight of neuron k.
     pub fn punish(&mut self, column: usize, rate: f64) {
-        for w in &mut self.color_weights
+        for w in &mut self.colour_weights
             [column * self.neurons_per_column..(column + 1) * self.neurons_per_column]
         {
             *w += rate * (0.0 - *w);
@@ -100,8 +102,8 @@ impl AssociationRepertoire {
         &self.sum
     }
 
-    pub fn color_weights(&self, column: usize) -> &[f64] {
-        &self.color_weights
+    pub fn colour_weights(&self, column: usize) -> &[f64] {
+        &self.colour_weights
             [column * self.neurons_per_column..(column + 1) * self.neurons_per_column]
     }
 
@@ -153,7 +155,7 @@ mod tests {
         let params = AssociationParams::default();
         let mut rr = AssociationRepertoire::new(2, 3, &params, &mut rng);
         rr.learn(1, 2, 0.65);
-        let w = rr.color_weights(1)[2];
+        let w = rr.colour_weights(1)[2];
         assert!(w > 0.65 && w < 0.7);
         rr.reason(Some(&[0.0, 0.5]), Some(&[0, 2]), 1.3, 1.01);
         assert!((rr.sums()[1] - (0.5 + w)).abs() < 1e-15);
@@ -168,13 +170,13 @@ mod tests {
     fn learning_and_punishment_move_only_their_neuron() {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let mut ar = AssociationRepertoire::new(2, 2, &AssociationParams::default(), &mut rng);
-        let before = ar.color_weights(0).to_vec();
-        let w = ar.color_weights(1)[0];
+        let before = ar.colour_weights(0).to_vec();
+        let w = ar.colour_weights(1)[0];
         ar.learn(1, 0, 0.8);
-        assert!((ar.color_weights(1)[0] - (w + 0.8 * (1.0 - w))).abs() < 1e-15);
+        assert!((ar.colour_weights(1)[0] - (w + 0.8 * (1.0 - w))).abs() < 1e-15);
         ar.punish(1, 0.45 * 2.5 / 5.0);
-        assert!((ar.color_weights(1)[0] - (w + 0.8 * (1.0 - w)) * (1.0 - 0.225)).abs() < 1e-15);
-        assert_eq!(ar.color_weights(0), &before[..]);
+        assert!((ar.colour_weights(1)[0] - (w + 0.8 * (1.0 - w)) * (1.0 - 0.225)).abs() < 1e-15);
+        assert_eq!(ar.colour_weights(0), &before[..]);
     }
 
     #[test]

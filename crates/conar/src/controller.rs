@@ -2,7 +2,7 @@
 
 use crate::actuator::ActuatorNetwork;
 use crate::association::{AssociationRepertoire, update_repulsion_activity};
-use crate::color::ColorIdentifier;
+use crate::colour::ColourIdentifier;
 use crate::derived::Derived;
 pub use crate::diagnostics::Diagnostics;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
@@ -81,7 +81,7 @@ pub struct Conar {
     pi_wiring: ColumnWiring,
     ci_wiring: ColumnWiring,
     pi: ProximityIdentifier,
-    ci: ColorIdentifier,
+    ci: ColourIdentifier,
     ar: AssociationRepertoire,
     rr: AssociationRepertoire,
     /// e_k of RR neurons, eq. (21).
@@ -142,7 +142,7 @@ impl Conar {
         };
         let g = pi_wiring.per_column();
         let pi = ProximityIdentifier::new(q, l, g, own_inputs, &params.proximity, &mut rng);
-        let ci = ColorIdentifier::new(q, l, g, own_inputs, &params.color, &mut rng);
+        let ci = ColourIdentifier::new(q, l, g, own_inputs, &params.colour, &mut rng);
         let ar = AssociationRepertoire::new(q, l, &params.attraction, &mut rng);
         let rr = AssociationRepertoire::new(q, l, &params.repulsion, &mut rng);
         let actuator = ActuatorNetwork::new(2 * q, &params.actuator, &mut rng);
@@ -394,9 +394,9 @@ impl Conar {
             self.keep_outputs_for_actuator_learning();
         }
         let p = &self.params;
-        let ci_learning = self.ci.learn_outcome(column, &self.ci_inputs, &p.color);
+        let ci_learning = self.ci.learn_outcome(column, &self.ci_inputs, &p.colour);
         self.diagnostics
-            .color_learning
+            .colour_learning
             .record(ci_learning.map(|(_, outcome)| outcome));
         let ci_neuron = ci_learning.map(|(neuron, _)| neuron);
         let ci_winner = ci_neuron.unwrap_or(self.ci.winners()[column]);
@@ -578,7 +578,7 @@ impl Conar {
         &self.pi
     }
 
-    pub fn color(&self) -> &ColorIdentifier {
+    pub fn colour(&self) -> &ColourIdentifier {
         &self.ci
     }
 

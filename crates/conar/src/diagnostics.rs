@@ -38,9 +38,9 @@ pub struct Diagnostics {
     /// How PI's learning events went.
     #[serde(default)]
     pub proximity_learning: LearningCounts,
-    /// How CI's learning events went.
-    #[serde(default)]
-    pub color_learning: LearningCounts,
+    /// How CI's learning events went (state files that spell it `color_learning` still load).
+    #[serde(default, alias = "color_learning")]
+    pub colour_learning: LearningCounts,
     /// ψ(n), v(n) and the PI winners' outputs, every reasoning-control period.
     #[serde(default)]
     pub pi_activity: PiActivity,

@@ -57,7 +57,7 @@ impl Conar {
             pi_outputs: pi.outputs().to_vec(),
             pi_proud: (0..columns).map(|k| pi.proud(k).to_vec()).collect(),
             pi_potentials: (0..columns).map(|k| pi.potentials(k).to_vec()).collect(),
-            ci_winners: self.color().winners().to_vec(),
+            ci_winners: self.colour().winners().to_vec(),
             ar_sums: self.attraction().sums().to_vec(),
             ar_outputs: self.attraction().outputs().to_vec(),
             rr_sums: self.repulsion().sums().to_vec(),

@@ -30,7 +30,7 @@
 
 pub mod actuator;
 pub mod association;
-pub mod color;
+pub mod colour;
 mod column_weights;
 pub mod controller;
 mod derived;

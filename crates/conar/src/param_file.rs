@@ -117,14 +117,35 @@ impl ConarParams {
 
 type MergeError = (Vec<String>, String);
 
+/// Keys a file may write for a parameter whose serialised name is spelt otherwise: the thesis's
+/// `color` for the `colour` table (the serde aliases of [`ConarParams`], which `merge` matches
+/// by name and so must know too).
+const KEY_ALIASES: &[(&str, &str)] = &[("color", "colour")];
+
+/// The parameter a written key names.
+fn canonical(key: &str) -> &str {
+    KEY_ALIASES
+        .iter()
+        .find(|(alias, _)| *alias == key)
+        .map_or(key, |(_, name)| name)
+}
+
 /// Replaces every leaf of `base` named in `overrides`, refusing unknown keys and type changes.
+/// Errors name keys as written, so that they can be located in the text.
 fn merge(
     base: &mut toml::Table,
     overrides: &toml::Table,
     path: &mut Vec<String>,
 ) -> Result<(), MergeError> {
-    for (key, new) in overrides {
-        path.push(key.clone());
+    for (written, new) in overrides {
+        path.push(written.clone());
+        let key = canonical(written);
+        if key != written && overrides.contains_key(key) {
+            return Err((
+                path.clone(),
+                format!("`{written}` and `{key}` are the same parameters: write one of them"),
+            ));
+        }
         let Some(old) = base.get_mut(key) else {
             let known: Vec<&str> = base.keys().map(String::as_str).collect();
             return Err((
@@ -280,11 +301,41 @@ mod tests {
 
     #[test]
     fn tagged_learning_rates_can_be_switched() {
-        let text = "[color.learning_rate]\nkind = \"fixed\"\nrate = 0.4\n";
+        let text = "[colour.learning_rate]\nkind = \"fixed\"\nrate = 0.4\n";
         let p = ConarParams::from_toml_str(text, "p").unwrap();
         assert_eq!(
-            p.color.learning_rate,
+            p.colour.learning_rate,
             crate::params::LearningRate::Fixed { rate: 0.4 }
+        );
+    }
+
+    #[test]
+    fn the_thesis_spelling_color_names_the_colour_table() {
+        let text = "[color]\nacceptance_distance = \"after_update\"\nweight_init = [0, 0.5]\n";
+        let p = ConarParams::from_toml_str(text, "p").unwrap();
+        assert_eq!(
+            p.colour.acceptance_distance,
+            crate::params::AcceptanceDistance::AfterUpdate
+        );
+        assert_eq!(p.colour.weight_init, [0.0, 0.5]);
+        let err = ConarParams::from_toml_str("[color]\nweight_int = [0, 1]\n", "p.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("p.toml:2:1: field `color.weight_int`: unknown parameter"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn both_spellings_of_one_table_are_refused() {
+        let text = "[color]\nweight_init = [0, 0.5]\n[colour]\nweight_init = [0, 0.2]\n";
+        let err = ConarParams::from_toml_str(text, "p.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("`color` and `colour` are the same parameters"),
+            "{err}"
         );
     }
 }

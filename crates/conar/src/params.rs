@@ -62,7 +62,10 @@ pub struct ConarParams {
     pub neurons_per_column: usize,
     pub wiring: WiringParams,
     pub proximity: ProximityParams,
-    pub color: ColorParams,
+    /// Also read as `color`, the thesis's spelling, which parameter files and saved states may
+    /// use.
+    #[serde(alias = "color")]
+    pub colour: ColourParams,
     /// AR: attraction repertoire (eq. 5, 13).
     pub attraction: AssociationParams,
     /// RR: repulsion repertoire (eq. 5, 13, 21).
@@ -225,10 +228,10 @@ pub enum LearningRate {
     },
 }
 
-/// Color Identifier repertoire (CI).
+/// Colour Identifier repertoire (CI; the thesis's "Color Identifier").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct ColorParams {
+pub struct ColourParams {
     /// m_j(0), the initial acceptance of each neuron (50).
     pub initial_acceptance: f64,
     /// Eq. (12): η = 0.4 in ch. 3; from ch. 4 "like in (19)" with η_j(0) = 0.9.
@@ -250,7 +253,7 @@ pub enum AcceptanceDistance {
     AfterUpdate,
 }
 
-impl Default for ColorParams {
+impl Default for ColourParams {
     fn default() -> Self {
         Self {
             initial_acceptance: 50.0,
@@ -566,9 +569,9 @@ impl ConarParams {
             neurons_per_column: 12,
             wiring: WiringParams::default(),
             proximity: ProximityParams::chapter3(),
-            color: ColorParams {
+            colour: ColourParams {
                 learning_rate: LearningRate::Fixed { rate: 0.4 },
-                ..ColorParams::default()
+                ..ColourParams::default()
             },
             attraction: AssociationParams::chapter3(),
             repulsion: AssociationParams::chapter3(),
@@ -596,7 +599,7 @@ impl ConarParams {
             variant: Variant::Punishment,
             columns: 22,
             proximity: ProximityParams::chapter4(),
-            color: ColorParams::default(),
+            colour: ColourParams::default(),
             attraction: AssociationParams {
                 learning_rate: 0.8,
                 ..AssociationParams::chapter3()
@@ -679,7 +682,7 @@ impl ConarParams {
         );
         for (name, [lo, hi]) in [
             ("proximity.weight_init", self.proximity.weight_init),
-            ("color.weight_init", self.color.weight_init),
+            ("colour.weight_init", self.colour.weight_init),
             ("proximity.activity_bounds", self.proximity.activity_bounds),
             ("repulsion_activity.bounds", self.repulsion_activity.bounds),
         ] {

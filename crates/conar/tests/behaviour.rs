@@ -181,7 +181,7 @@ fn a_long_run_without_contacts_punishes_exactly_the_active_neurons() {
         .collect();
     assert!(active.contains(&column), "{active:?}");
     let before_rr: Vec<Vec<f64>> = (0..22)
-        .map(|k| brain.repulsion().color_weights(k).to_vec())
+        .map(|k| brain.repulsion().colour_weights(k).to_vec())
         .collect();
     let before_pi: Vec<Vec<f64>> = (0..22)
         .map(|k| brain.proximity().potentials(k).to_vec())
@@ -200,7 +200,7 @@ fn a_long_run_without_contacts_punishes_exactly_the_active_neurons() {
         "monotony after λ quiet iterations"
     );
     for k in 0..22 {
-        let rr = brain.repulsion().color_weights(k);
+        let rr = brain.repulsion().colour_weights(k);
         let pi = brain.proximity().potentials(k);
         if active.contains(&k) {
             assert!(
@@ -257,8 +257,8 @@ fn disabled_outputs_are_zero_and_learning_goes_on() {
     // Without PI, s = w_CI alone.
     let rr = brain.repulsion();
     for k in 0..22 {
-        let c = brain.color().winners()[k];
-        assert_eq!(rr.sums()[k], rr.color_weights(k)[c]);
+        let c = brain.colour().winners()[k];
+        assert_eq!(rr.sums()[k], rr.colour_weights(k)[c]);
     }
 }
 

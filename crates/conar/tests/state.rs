@@ -106,6 +106,49 @@ fn state_files_with_the_former_distances_still_load() {
     }
 }
 
+/// State files that spell the colour fields as the thesis does (`color`, `color_weights`,
+/// `color_learning`) load as the same controller, and it continues as one never saved.
+#[test]
+fn state_files_with_the_thesis_spelling_color_still_load() {
+    let mut frames = RandomFrames::new(6);
+    let mut brain = Conar::new(ConarParams::for_variant(Variant::Full), 8).unwrap();
+    for _ in 0..2000 {
+        brain.step(&frames.next_frame());
+    }
+    let mut state: serde_json::Value = serde_json::from_str(&brain.to_json()).unwrap();
+    let controller = &mut state["controller"];
+    let respell = |object: &mut serde_json::Value, from: &str, to: &str| {
+        let object = object.as_object_mut().expect("an object");
+        let value = object
+            .remove(from)
+            .unwrap_or_else(|| panic!("`{from}` is saved"));
+        object.insert(to.into(), value);
+    };
+    respell(&mut controller["params"], "colour", "color");
+    respell(&mut controller["ar"], "colour_weights", "color_weights");
+    respell(&mut controller["rr"], "colour_weights", "color_weights");
+    respell(
+        &mut controller["diagnostics"],
+        "colour_learning",
+        "color_learning",
+    );
+    let text = state.to_string();
+    for key in ["\"colour\"", "colour_weights", "colour_learning"] {
+        assert!(!text.contains(key), "{key} respelt");
+    }
+    let mut loaded = Conar::from_json(&text, "color.json").unwrap();
+    assert_eq!(loaded, brain);
+    for n in 0..3000 {
+        let frame = frames.next_frame();
+        let (a, b) = (brain.step(&frame), loaded.step(&frame));
+        assert_eq!(
+            a.direction_deg.to_bits(),
+            b.direction_deg.to_bits(),
+            "iteration {n}"
+        );
+    }
+}
+
 #[test]
 fn the_same_seed_gives_the_same_controller_and_another_seed_differs() {
     let a = Conar::new(ConarParams::full(), 1).unwrap();

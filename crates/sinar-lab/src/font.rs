@@ -247,9 +247,9 @@ pub fn text_height(scale: u32) -> u32 {
 }
 
 /// Draws `text` with its top-left corner at (x, y).
-pub fn draw_text(pixmap: &mut Pixmap, text: &str, x: f32, y: f32, scale: u32, color: Color) {
+pub fn draw_text(pixmap: &mut Pixmap, text: &str, x: f32, y: f32, scale: u32, colour: Color) {
     let mut paint = Paint::default();
-    paint.set_color(color);
+    paint.set_color(colour);
     // Crisp squares: no anti-aliasing on pixel-aligned rectangles.
     paint.anti_alias = false;
     let s = scale as f32;
@@ -281,7 +281,7 @@ pub fn draw_text_aligned(
     x: f32,
     y: f32,
     scale: u32,
-    color: Color,
+    colour: Color,
     align: Align,
 ) {
     let width = text_width(text, scale) as f32;
@@ -290,7 +290,7 @@ pub fn draw_text_aligned(
         Align::Center => x - width / 2.0,
         Align::Right => x - width,
     };
-    draw_text(pixmap, text, left, y, scale, color);
+    draw_text(pixmap, text, left, y, scale, colour);
 }
 
 #[cfg(test)]

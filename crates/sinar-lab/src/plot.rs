@@ -425,8 +425,8 @@ fn draw_legend(pixmap: &mut Pixmap, frame: &Frame, series: &LearningSeries, left
     };
     let mut x = frame.right - width_at(scale);
     let text_top = y + (14.0 - font::text_height(scale) as f32) / 2.0;
-    for (text, color) in &entries {
-        line(pixmap, x, y + 7.0, x + swatch, y + 7.0, *color, 3.0, None);
+    for (text, colour) in &entries {
+        line(pixmap, x, y + 7.0, x + swatch, y + 7.0, *colour, 3.0, None);
         x += swatch + gap;
         font::draw_text(pixmap, text, x, text_top, scale, Color::BLACK);
         x += font::text_width(text, scale) as f32 + between;
@@ -434,7 +434,7 @@ fn draw_legend(pixmap: &mut Pixmap, frame: &Frame, series: &LearningSeries, left
 }
 
 /// The accumulated count as a staircase: it steps up by one at each event's iteration.
-fn step_curve(pixmap: &mut Pixmap, frame: &Frame, iterations: &[u64], color: Color) {
+fn step_curve(pixmap: &mut Pixmap, frame: &Frame, iterations: &[u64], colour: Color) {
     let mut path = PathBuilder::new();
     path.move_to(frame.x(frame.first), frame.y(0.0));
     let mut count = 0.0;
@@ -447,7 +447,7 @@ fn step_curve(pixmap: &mut Pixmap, frame: &Frame, iterations: &[u64], color: Col
     path.line_to(frame.x(frame.last), frame.y(count));
     if let Some(path) = path.finish() {
         let mut paint = Paint::default();
-        paint.set_color(color);
+        paint.set_color(colour);
         paint.anti_alias = true;
         let stroke = Stroke {
             width: 2.5,
@@ -465,7 +465,7 @@ fn line(
     y0: f32,
     x1: f32,
     y1: f32,
-    color: Color,
+    colour: Color,
     width: f32,
     dash: Option<[f32; 2]>,
 ) {
@@ -474,7 +474,7 @@ fn line(
     path.line_to(x1, y1);
     let Some(path) = path.finish() else { return };
     let mut paint = Paint::default();
-    paint.set_color(color);
+    paint.set_color(colour);
     let stroke = Stroke {
         width,
         line_cap: LineCap::Butt,

@@ -229,9 +229,9 @@ impl Pooled {
         {
             self.pi[i] += a - b;
         }
-        for (i, (a, b)) in outcomes(&e.color_learning)
+        for (i, (a, b)) in outcomes(&e.colour_learning)
             .iter()
-            .zip(outcomes(&s.color_learning))
+            .zip(outcomes(&s.colour_learning))
             .enumerate()
         {
             self.ci[i] += a - b;

@@ -299,13 +299,13 @@ mod tests {
     #[test]
     fn tagged_tables_replace_whole() {
         let text =
-            "[controller.color]\nlearning_rate = { kind = \"decay\", from = 0.5, to = 0.1 }\n";
+            "[controller.colour]\nlearning_rate = { kind = \"decay\", from = 0.5, to = 0.1 }\n";
         let out = edited(
             text,
-            "controller = { color = { learning_rate = { kind = \"constant\", value = 0.2 } } }",
+            "controller = { colour = { learning_rate = { kind = \"constant\", value = 0.2 } } }",
         );
         let back: toml::Table = toml::from_str(&out).unwrap();
-        let rate = back["controller"]["color"]["learning_rate"]
+        let rate = back["controller"]["colour"]["learning_rate"]
             .as_table()
             .unwrap();
         assert_eq!(rate.len(), 2, "{out}");

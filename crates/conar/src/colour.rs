@@ -1,4 +1,5 @@
-//! Color Identifier repertoire (CI): q columns of l neurons reading colour sensors.
+//! Colour Identifier repertoire (CI; the thesis's "Color Identifier"): q columns of l neurons
+//! reading colour sensors.
 //!
 //! Reasoning, eq. (4): the nearest neuron of each column outputs 1, the others 0.
 //! Learning, eqs. (11), (12): among the neurons whose acceptance m_j admits the pattern, the
@@ -7,14 +8,14 @@
 use crate::column_weights::{ColumnWeights, squared_euclidean};
 use crate::derived::Derived;
 use crate::diagnostics::LearningOutcome;
-use crate::params::{AcceptanceDistance, ColorParams, LearningRate};
+use crate::params::{AcceptanceDistance, ColourParams, LearningRate};
 use crate::proximity::kernel_shape;
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ColorIdentifier {
+pub struct ColourIdentifier {
     columns: usize,
     neurons: usize,
     inputs: usize,
@@ -35,14 +36,14 @@ pub struct ColorIdentifier {
     winner: Vec<usize>,
 }
 
-impl ColorIdentifier {
+impl ColourIdentifier {
     /// `own_inputs`: each neuron reads a sensor group of its own (inputs `[column][neuron][input]`).
     pub fn new(
         columns: usize,
         neurons: usize,
         inputs: usize,
         own_inputs: bool,
-        params: &ColorParams,
+        params: &ColourParams,
         rng: &mut impl Rng,
     ) -> Self {
         let cells = columns * neurons;
@@ -112,18 +113,18 @@ impl ColorIdentifier {
     /// Eqs. (11), (12) on `column`, with the distances of the last reasoning (same input).
     /// Returns the neuron that learned, or `None` when no neuron's acceptance admits the
     /// pattern (eq. 11's set is empty; docs/model.md).
-    pub fn learn(&mut self, column: usize, inputs: &[f64], params: &ColorParams) -> Option<usize> {
+    pub fn learn(&mut self, column: usize, inputs: &[f64], params: &ColourParams) -> Option<usize> {
         self.learn_outcome(column, inputs, params)
             .map(|(neuron, _)| neuron)
     }
 
-    /// [`ColorIdentifier::learn`], also saying whether the neuron had learned before (refined)
+    /// [`ColourIdentifier::learn`], also saying whether the neuron had learned before (refined)
     /// or learned for the first time (recruited: its acceptance was still m(0)).
     pub fn learn_outcome(
         &mut self,
         column: usize,
         inputs: &[f64],
-        params: &ColorParams,
+        params: &ColourParams,
     ) -> Option<(usize, LearningOutcome)> {
         let base = column * self.neurons;
         let distance = |j: usize| self.squared_distance.0[base + j].sqrt();
@@ -190,9 +191,9 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    fn ci(params: &ColorParams) -> ColorIdentifier {
+    fn ci(params: &ColourParams) -> ColourIdentifier {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut ci = ColorIdentifier::new(1, 3, 1, false, params, &mut rng);
+        let mut ci = ColourIdentifier::new(1, 3, 1, false, params, &mut rng);
         ci.set_weights(0, 0, &[0.1]);
         ci.set_weights(0, 1, &[0.5]);
         ci.set_weights(0, 2, &[0.9]);
@@ -201,7 +202,7 @@ mod tests {
 
     #[test]
     fn the_nearest_neuron_outputs_one() {
-        let mut ci = ci(&ColorParams::default());
+        let mut ci = ci(&ColourParams::default());
         ci.reason(&[0.66]);
         assert_eq!(ci.winners(), &[1]);
         ci.reason(&[0.8]);
@@ -210,9 +211,9 @@ mod tests {
 
     #[test]
     fn learning_moves_the_winner_and_sets_its_acceptance() {
-        let params = ColorParams {
+        let params = ColourParams {
             learning_rate: LearningRate::Fixed { rate: 0.4 },
-            ..ColorParams::default()
+            ..ColourParams::default()
         };
         let mut ci = ci(&params);
         ci.reason(&[0.66]);
@@ -227,10 +228,10 @@ mod tests {
 
     #[test]
     fn acceptance_after_the_update_is_what_is_left_of_the_distance() {
-        let params = ColorParams {
+        let params = ColourParams {
             learning_rate: LearningRate::Fixed { rate: 0.4 },
             acceptance_distance: AcceptanceDistance::AfterUpdate,
-            ..ColorParams::default()
+            ..ColourParams::default()
         };
         let mut ci = ci(&params);
         ci.reason(&[0.66]);
@@ -241,7 +242,7 @@ mod tests {
 
     #[test]
     fn decaying_rate_follows_eq_19_and_an_empty_set_learns_nothing() {
-        let params = ColorParams::default();
+        let params = ColourParams::default();
         let mut ci = ci(&params);
         for c in 0..3 {
             ci.acceptance[c] = 0.01;
