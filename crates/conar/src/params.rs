@@ -67,7 +67,10 @@ pub struct ConarParams {
     pub neurons_per_column: usize,
     pub wiring: WiringParams,
     pub proximity: ProximityParams,
-    pub color: ColorParams,
+    /// Also read as `color`, the thesis's spelling, which parameter files and saved states may
+    /// use.
+    #[serde(alias = "color")]
+    pub colour: ColourParams,
     /// AR: attraction repertoire (eq. 5, 13).
     pub attraction: AssociationParams,
     /// RR: repulsion repertoire (eq. 5, 13, 21).
@@ -86,7 +89,8 @@ impl Default for ConarParams {
     }
 }
 
-/// How each PI/CI column is wired to the sensors (ch. 3.3, fig. 3.3; design §2).
+/// How each PI/CI column is wired to the sensors (ch. 3.3; fig. 3.3 is lost, so the
+/// distribution and g are not given by the thesis: docs/model.md section 2.3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WiringParams {
@@ -229,10 +233,10 @@ pub enum LearningRate {
     },
 }
 
-/// Color Identifier repertoire (CI).
+/// Colour Identifier repertoire (CI; the thesis's "Color Identifier").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct ColorParams {
+pub struct ColourParams {
     /// m_j(0), the initial acceptance of each neuron (50).
     pub initial_acceptance: f64,
     /// Eq. (12): η = 0.4 in ch. 3; from ch. 4 "like in (19)" with η_j(0) = 0.9.
@@ -254,7 +258,7 @@ pub enum AcceptanceDistance {
     AfterUpdate,
 }
 
-impl Default for ColorParams {
+impl Default for ColourParams {
     fn default() -> Self {
         Self {
             initial_acceptance: 50.0,
@@ -346,7 +350,8 @@ impl Default for RepulsionActivityParams {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum OutputWeights {
-    /// w_j = 15(2j − r − 1)/(r − 1): −15..+15, mean 0 (our default; design §2).
+    /// w_j = 15(2j − r − 1)/(r − 1): −15..+15, mean 0, so a saturated network goes straight
+    /// (our default; docs/model.md section 7.3).
     Symmetric,
     /// w_j = 15(2j − r)/r as printed: −14..+15 for r = 30, mean +0.5.
     Printed,
@@ -381,11 +386,12 @@ pub enum ActuatorLearningOutputs {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActuatorParams {
-    /// r, neurons in the first layer (30; the thesis does not give it, design §2).
+    /// r, neurons in the first layer (30; not given by the thesis).
     pub neurons: usize,
     /// Slope of the hyperbolic tangent in eq. (6) (2.5).
     pub slope: f64,
-    /// Eq. (14): learning rate (0.4; kept at 0.4 in ch. 4, design §2).
+    /// Eq. (14): learning rate (0.4; kept in ch. 4, whose §4.7 gives new rates only for AR, RR
+    /// and CI).
     pub learning_rate: f64,
     /// The largest learned direction adjustment, degrees (15).
     pub max_turn_deg: f64,
@@ -526,7 +532,8 @@ pub struct ReasoningControlParams {
     pub acceptance_high: f64,
     /// β1 of eq. (25, ch. 5) (0.08).
     pub beta1: f64,
-    /// ψ̄ as a fraction of the number of columns (printed "ȳ_a = 0.55 l", design §2).
+    /// ψ̄ as a fraction of the number of columns (printed "ȳ_a = 0.55 l", read as a count
+    /// threshold since PI outputs never exceed 0.6: docs/model.md section 12.3).
     pub psi_bar_fraction: f64,
     /// v̄ as a fraction of the number of columns (printed "ȳ_b = 0.93 l").
     pub v_bar_fraction: f64,
@@ -624,9 +631,9 @@ impl ConarParams {
             neurons_per_column: 12,
             wiring: WiringParams::default(),
             proximity: ProximityParams::chapter3(),
-            color: ColorParams {
+            colour: ColourParams {
                 learning_rate: LearningRate::Fixed { rate: 0.4 },
-                ..ColorParams::default()
+                ..ColourParams::default()
             },
             attraction: AssociationParams::chapter3(),
             repulsion: AssociationParams::chapter3(),
@@ -655,7 +662,7 @@ impl ConarParams {
             variant: Variant::Punishment,
             columns: 22,
             proximity: ProximityParams::chapter4(),
-            color: ColorParams::default(),
+            colour: ColourParams::default(),
             attraction: AssociationParams {
                 learning_rate: 0.8,
                 ..AssociationParams::chapter3()
@@ -730,7 +737,7 @@ impl ConarParams {
         );
         for (name, [lo, hi]) in [
             ("proximity.weight_init", self.proximity.weight_init),
-            ("color.weight_init", self.color.weight_init),
+            ("colour.weight_init", self.colour.weight_init),
             ("proximity.activity_bounds", self.proximity.activity_bounds),
             ("repulsion_activity.bounds", self.repulsion_activity.bounds),
         ] {
