@@ -28,6 +28,8 @@ fn threads_named(prefix: &str) -> Option<usize> {
 
 #[test]
 fn a_thousand_idle_connections_neither_stall_the_run_nor_multiply_threads() {
+    // A thousand sockets in this process: more than the common soft limit of 1,024 open files.
+    rlimit::increase_nofile_limit(4096).expect("raise the open-files limit");
     let lines = Arc::new(Mutex::new(0usize));
     let counter = Arc::clone(&lines);
     let log: Logger = Arc::new(move |_: &str| *counter.lock().unwrap() += 1);

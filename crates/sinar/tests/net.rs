@@ -721,6 +721,8 @@ impl sinar_proto::Controller for Held {
 
 #[test]
 fn a_thousand_idle_connections_do_not_stall_the_run_or_multiply_threads() {
+    // A thousand sockets in this process: more than the common soft limit of 1,024 open files.
+    rlimit::increase_nofile_limit(4096).expect("raise the open-files limit");
     let dir = scratch("idle");
     let iterations = 20_000;
     let hold_at = iterations - 100;
