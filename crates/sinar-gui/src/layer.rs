@@ -20,7 +20,8 @@
 //! and 5,000 marks takes milliseconds, where a general 2D library's per-span pipeline took half
 //! a second.
 
-use crate::sim::{RobotRun, Sim};
+use crate::robot_run::RobotRun;
+use crate::sim::Sim;
 use crate::view::{self, ViewTransform};
 use egui::{Color32, ColorImage, Rect, TextureHandle, TextureOptions, pos2};
 use sinar_world::Vec2;
@@ -81,10 +82,128 @@ impl TrailLayer {
     ) {
         self.uploaded_pixels = 0;
         let ppp = ctx.pixels_per_point();
-        // The room on the pixel grid (the walls, painted next, cover a rounded-out pixel).
         let area = room.intersect(painter.clip_rect());
-        if area.width() < 1.0 || area.height() < 1.0 {
+        let Some(placed) = Placed::on_pixels(area, t, ppp, mark_radius, sim.id()) else {
             return;
+        };
+        self.follow_halvings(sim);
+        let full = self.needs_full_repaint(sim, placed.geometry);
+        let started = std::time::Instant::now();
+        if full {
+            self.start_over(sim, placed.geometry);
+        }
+        let Some(pixmap) = &mut self.pixmap else {
+            return;
+        };
+        let pen = Pen::new(placed.geometry);
+        let dirty: Vec<PixelRect> = sim
+            .robots
+            .iter()
+            .zip(&mut self.drawn)
+            .filter_map(|(robot, drawn)| pen.update(pixmap, robot, drawn))
+            .collect();
+        if full || self.texture.is_none() {
+            self.upload_all(ctx, placed.geometry.size);
+            self.last_full_repaint = started.elapsed();
+        } else {
+            self.upload_changes(dirty);
+        }
+        if let Some(texture) = &self.texture {
+            painter.image(texture.id(), placed.rect, FULL_UV, Color32::WHITE);
+        }
+    }
+
+    /// A trail halved at its cap keeps the points at odd indices, all of them on the path
+    /// already drawn: of `n` points drawn, the first `n / 2` are left, and drawing goes on from
+    /// there (no repaint, which would stall a frame on a long run).
+    fn follow_halvings(&mut self, sim: &Sim) {
+        for (r, d) in sim.robots.iter().zip(&mut self.drawn) {
+            while d.trail_halvings < r.trail_halvings {
+                d.trail_points /= 2;
+                d.trail_halvings += 1;
+            }
+        }
+    }
+
+    /// Whether the pixels must be drawn anew: another geometry, or a history rewritten.
+    fn needs_full_repaint(&self, sim: &Sim, geometry: Geometry) -> bool {
+        let rewritten = self.drawn.len() != sim.robots.len()
+            || sim.robots.iter().zip(&self.drawn).any(|(r, d)| {
+                r.trail_generation != d.trail_generation || r.trail.len() < d.trail_points
+            });
+        self.geometry != Some(geometry) || rewritten || self.pixmap.is_none()
+    }
+
+    /// An empty pixmap of `geometry`, nothing of `sim`'s histories drawn yet.
+    fn start_over(&mut self, sim: &Sim, geometry: Geometry) {
+        self.full_repaints += 1;
+        let [w, h] = geometry.size;
+        let pixmap = match self.pixmap.take() {
+            Some(p) if p.width == w && p.height == h => self.pixmap.insert(p),
+            _ => self.pixmap.insert(Canvas::new(w, h)),
+        };
+        pixmap.clear();
+        self.drawn = sim
+            .robots
+            .iter()
+            .map(|r| Drawn {
+                trail_halvings: r.trail_halvings,
+                ..Drawn::default()
+            })
+            .collect();
+        self.geometry = Some(geometry);
+    }
+
+    /// Uploads the whole pixmap, `[w, h]` pixels.
+    fn upload_all(&mut self, ctx: &egui::Context, [w, h]: [u32; 2]) {
+        let Some(pixmap) = &self.pixmap else {
+            return;
+        };
+        self.uploaded_pixels = (w * h) as usize;
+        let all = region(pixmap, [0, 0, w, h]);
+        match &mut self.texture {
+            Some(texture) => texture.set(all, OPTIONS),
+            None => self.texture = Some(ctx.load_texture("trail layer", all, OPTIONS)),
+        }
+    }
+
+    /// Uploads the rectangles that changed.
+    fn upload_changes(&mut self, dirty: Vec<PixelRect>) {
+        let (Some(pixmap), Some(texture)) = (&self.pixmap, &mut self.texture) else {
+            return;
+        };
+        for r in merge(dirty) {
+            self.uploaded_pixels += ((r[2] - r[0]) * (r[3] - r[1])) as usize;
+            texture.set_partial([r[0] as usize, r[1] as usize], region(pixmap, r), OPTIONS);
+        }
+    }
+}
+
+/// The whole texture.
+const FULL_UV: Rect = Rect {
+    min: pos2(0.0, 0.0),
+    max: pos2(1.0, 1.0),
+};
+
+/// Where the layer lies on the pixel grid this frame.
+struct Placed {
+    geometry: Geometry,
+    /// Where the layer is drawn, in points: the room rounded out to whole pixels.
+    rect: Rect,
+}
+
+impl Placed {
+    /// The layer over `area` (the visible room), none if nothing of it is visible. The walls,
+    /// painted next, cover the rounded-out pixel.
+    fn on_pixels(
+        area: Rect,
+        t: &ViewTransform,
+        ppp: f32,
+        mark_radius: f32,
+        sim: u64,
+    ) -> Option<Self> {
+        if area.width() < 1.0 || area.height() < 1.0 {
+            return None;
         }
         let x0 = (area.min.x * ppp).floor();
         let y0 = (area.min.y * ppp).floor();
@@ -95,82 +214,13 @@ impl TrailLayer {
             transform: [t.origin.x * ppp - x0, t.origin.y * ppp - y0, t.scale * ppp],
             ppp,
             mark_radius,
-            sim: sim.id(),
+            sim,
         };
-        // A trail halved at its cap keeps the points at odd indices, all of them on the path
-        // already drawn: of `n` points drawn, the first `n / 2` are left, and drawing goes on from
-        // there (no repaint, which would stall a frame on a long run).
-        for (r, d) in sim.robots.iter().zip(&mut self.drawn) {
-            while d.trail_halvings < r.trail_halvings {
-                d.trail_points /= 2;
-                d.trail_halvings += 1;
-            }
-        }
-        let rewritten = self.drawn.len() != sim.robots.len()
-            || sim.robots.iter().zip(&self.drawn).any(|(r, d)| {
-                r.trail_generation != d.trail_generation || r.trail.len() < d.trail_points
-            });
-        let full = self.geometry != Some(geometry) || rewritten || self.pixmap.is_none();
-        let started = std::time::Instant::now();
-        if full {
-            self.full_repaints += 1;
-            let resized = self
-                .pixmap
-                .as_ref()
-                .is_none_or(|p| p.width != w || p.height != h);
-            if resized {
-                self.pixmap = Some(Canvas::new(w, h));
-            }
-            let Some(pixmap) = &mut self.pixmap else {
-                return;
-            };
-            pixmap.clear();
-            self.drawn = sim
-                .robots
-                .iter()
-                .map(|r| Drawn {
-                    trail_halvings: r.trail_halvings,
-                    ..Drawn::default()
-                })
-                .collect();
-            self.geometry = Some(geometry);
-        }
-        let Some(pixmap) = &mut self.pixmap else {
-            return;
-        };
-        let pen = Pen::new(geometry);
-        let mut dirty: Vec<PixelRect> = Vec::new();
-        for (robot, drawn) in sim.robots.iter().zip(&mut self.drawn) {
-            if let Some(r) = pen.update(pixmap, robot, drawn) {
-                dirty.push(r);
-            }
-        }
-        let image = |r: PixelRect| region(pixmap, r);
-        match &mut self.texture {
-            Some(texture) if !full => {
-                for r in merge(dirty) {
-                    self.uploaded_pixels += ((r[2] - r[0]) * (r[3] - r[1])) as usize;
-                    texture.set_partial([r[0] as usize, r[1] as usize], image(r), OPTIONS);
-                }
-            }
-            _ => {
-                self.uploaded_pixels = (w * h) as usize;
-                let all = image([0, 0, w, h]);
-                match &mut self.texture {
-                    Some(texture) => texture.set(all, OPTIONS),
-                    None => self.texture = Some(ctx.load_texture("trail layer", all, OPTIONS)),
-                }
-                self.last_full_repaint = started.elapsed();
-            }
-        }
-        if let Some(texture) = &self.texture {
-            let rect = Rect::from_min_size(
-                pos2(x0 / ppp, y0 / ppp),
-                egui::vec2(w as f32 / ppp, h as f32 / ppp),
-            );
-            let uv = Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0));
-            painter.image(texture.id(), rect, uv, Color32::WHITE);
-        }
+        let rect = Rect::from_min_size(
+            pos2(x0 / ppp, y0 / ppp),
+            egui::vec2(w as f32 / ppp, h as f32 / ppp),
+        );
+        Some(Self { geometry, rect })
     }
 }
 

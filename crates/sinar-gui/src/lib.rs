@@ -23,6 +23,7 @@ pub mod doc;
 pub mod layer;
 pub mod panels;
 pub mod remote;
+pub mod robot_run;
 pub mod script;
 pub mod sim;
 pub mod view;

@@ -3,7 +3,8 @@
 
 use crate::a11y::{self, Named};
 use crate::app::{RobotConfig, SinarApp};
-use crate::sim::{Brain, RobotRun};
+use crate::robot_run::RobotRun;
+use crate::sim::Brain;
 use crate::view;
 use conar::{Conar, ConarParams, Variant};
 use egui::{Color32, Sense, Stroke};
