@@ -1,13 +1,19 @@
 //! The SINAR desktop app (thesis appendix B.2-B.3): an environment editor, the live simulation
 //! ("ordinary mode") with counters and plots, and CONAR's controller panel and neural views.
 //!
-//! * [`app::SinarApp`] is the whole app; [`app::SinarApp::show`] draws it into any `egui::Ui`,
-//!   so the tests drive it headless with `egui_kittest`.
+//! * [`app::SinarApp`] holds the app's parts and lays out the frame; [`app::SinarApp::show`]
+//!   draws it into any `egui::Ui`, so the tests drive it headless with `egui_kittest`. The
+//!   parts: [`editor::Editor`] (the document [`doc::Doc`], the tools and their [`gesture`]s),
+//!   [`run::RunControl`] (the simulation, the robots' [`robot_config::RobotConfig`]s, the
+//!   [`remote_robots::RemoteRobots`], the [`script`]), [`view_state::ViewState`] (what is
+//!   shown), [`status::Status`] and [`frames::FrameClock`].
+//! * [`panels`]: one module per panel, each handed the parts it shows.
 //! * [`sim::Sim`] steps a lab session (`sinar_lab::session::Session`) on the UI thread within a
 //!   time budget per frame tied to a redraw target, so the display redraws at its own rate while
 //!   the world runs ahead; remote controllers answer on threads of their own and are waited for
-//!   only within that budget.
-//! * [`layer::TrailLayer`] keeps the trajectories and contact marks as one cached raster layer.
+//!   only within that budget. [`robot_run::RobotRun`] keeps each robot's counters and histories.
+//! * [`layer::TrailLayer`] keeps the trajectories and contact marks as one cached raster layer;
+//!   [`view`] paints shapes and robots.
 //! * Robots are driven through [`sim::Brain`]: a local [`conar::Conar`], a remote controller over
 //!   TCP ([`remote`]: the listener and [`remote::RemoteLink`], on `sinar_net`'s handshake), or
 //!   any `Box<dyn sinar_proto::Controller>`.
@@ -20,15 +26,27 @@
 pub mod a11y;
 pub mod app;
 pub mod doc;
+pub mod editor;
+pub mod frames;
+pub mod gesture;
 pub mod layer;
+pub mod live_drag;
+pub mod measure;
+pub mod options;
 pub mod panels;
 pub mod remote;
+pub mod remote_robots;
+pub mod robot_config;
 pub mod robot_run;
+pub mod run;
 pub mod script;
 pub mod sim;
+pub mod status;
 pub mod view;
+pub mod view_state;
 
-pub use app::{Options, SinarApp};
+pub use app::SinarApp;
+pub use options::Options;
 
 /// Opens the window and runs the app until it is closed (glow backend: OpenGL, works with
 /// Mesa's software renderer under Xvfb).

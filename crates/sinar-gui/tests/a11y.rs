@@ -4,8 +4,8 @@
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use sinar_gui::SinarApp;
-use sinar_gui::app::RightTab;
 use sinar_gui::doc::Selection;
+use sinar_gui::view_state::RightTab;
 
 mod common;
 
@@ -29,10 +29,10 @@ fn every_input_widget_has_a_name() {
         }
     };
     check(&h, "editor");
-    h.state_mut().selection = Some(Selection::Object(1));
+    h.state_mut().editor.selection = Some(Selection::Object(1));
     settle(&mut h);
     check(&h, "object selected");
-    h.state_mut().selection = Some(Selection::Start(0));
+    h.state_mut().editor.selection = Some(Selection::Start(0));
     settle(&mut h);
     check(&h, "robot selected");
     h.state_mut().step();
@@ -60,7 +60,7 @@ fn every_input_widget_has_a_name() {
         "every section open"
     );
     check(&h, "parameter tree open");
-    h.state_mut().right_tab = RightTab::Neural;
+    h.state_mut().view.right_tab = RightTab::Neural;
     settle(&mut h);
     check(&h, "neural views");
     assert!(
@@ -109,12 +109,12 @@ fn key_controls_are_found_and_used_by_their_names() {
     stop.focus();
     stop.type_text("25");
     settle(&mut h);
-    assert_eq!(h.state().limit_text, "25");
+    assert_eq!(h.state().run.limit_text, "25");
     // Set by name, the AccessKit way (a screen reader's "set value").
     h.get_by_label("Room width").set_value_accesskit(180.0);
     settle(&mut h);
-    assert_eq!(h.state().doc.size[0], 180.0);
-    h.state_mut().doc.undo();
+    assert_eq!(h.state().editor.doc.size[0], 180.0);
+    h.state_mut().editor.doc.undo();
 
     // Running: the plots, the networks and a parameter of the tree by its path.
     h.get_by_label("Step").click();

@@ -47,11 +47,12 @@ fn raster_load(prims: &[egui::ClippedPrimitive], screen: egui::Rect) -> (usize, 
 /// The darkest layer pixel around `p` (3 × 3 pixels): a trajectory is one pixel wide and
 /// anti-aliased, so it covers at least half of the pixel nearest to its centre line.
 fn darkest(app: &SinarApp, p: Vec2) -> [u8; 4] {
-    let px = 1.0 / app.view.scale as f64;
+    let px = 1.0 / app.view.transform.scale as f64;
     (-1..=1)
         .flat_map(|i| (-1..=1).map(move |j| (i, j)))
         .filter_map(|(i, j)| {
-            app.layer
+            app.view
+                .layer
                 .pixel_at(p + Vec2::new(i as f64 * px, j as f64 * px))
         })
         .min_by_key(|c| c[0])
@@ -72,9 +73,9 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
     // 200,000 iterations, a frame drawn every 10,000: the trails reach their cap and are halved
     // between two frames; thousands of marks.
     let pre = Instant::now();
-    let repaints = h.state().layer.full_repaints;
+    let repaints = h.state().view.layer.full_repaints;
     for _ in 0..20 {
-        let sim = h.state_mut().sim.as_mut().unwrap();
+        let sim = h.state_mut().run.sim.as_mut().unwrap();
         let until = sim.world().iteration() + 10_000;
         while sim.world().iteration() < until {
             sim.step_once();
@@ -88,20 +89,27 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
     // The measured frames advance a fixed 500 iterations each, stepped here, with the app's own
     // stepping held at 0 iterations per second (still running): how much of the floor changes
     // per frame, and so what is uploaded, must not depend on how fast this machine steps.
-    h.state_mut().speed_max = false;
-    h.state_mut().speed_rate = 0.0;
+    h.state_mut().run.speed_max = false;
+    h.state_mut().run.speed_rate = 0.0;
     for _ in 0..30 {
-        let sim = h.state_mut().sim.as_mut().unwrap();
+        let sim = h.state_mut().run.sim.as_mut().unwrap();
         for _ in 0..500 {
             sim.step_once();
         }
         let t = Instant::now();
         h.step();
         let w = t.elapsed().as_secs_f64();
-        let stepping = h.state().sim.as_ref().unwrap().last_advance.as_secs_f64();
+        let stepping = h
+            .state()
+            .run
+            .sim
+            .as_ref()
+            .unwrap()
+            .last_advance
+            .as_secs_f64();
         work.push(w);
         ui.push(w - stepping);
-        uploads.push(h.state().layer.uploaded_pixels as f64);
+        uploads.push(h.state().view.layer.uploaded_pixels as f64);
         let shapes = h.output().shapes.clone();
         let t = Instant::now();
         let prims = h.ctx.tessellate(shapes, h.ctx.pixels_per_point());
@@ -109,22 +117,22 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
         load = raster_load(&prims, screen);
     }
     let app = h.state();
-    let sim = app.sim.as_ref().unwrap();
+    let sim = app.run.sim.as_ref().unwrap();
     assert_eq!(sim.state, RunState::Running);
     let trail: usize = sim.robots.iter().map(|r| r.trail.len()).sum();
     let marks: usize = sim.robots.iter().map(|r| r.marks.len()).sum();
-    let [lw, lh] = app.layer.size();
+    let [lw, lh] = app.view.layer.size();
     let (ui_ms, tess_ms) = (median(&mut ui) * 1e3, median(&mut tess) * 1e3);
-    let repainted = app.layer.full_repaints - repaints;
+    let repainted = app.view.layer.full_repaints - repaints;
     // What a full repaint costs now (it happens on a resize): force one.
     let full = {
-        h.state_mut().layer = Default::default();
+        h.state_mut().view.layer = Default::default();
         h.step();
-        assert_eq!(h.state().layer.full_repaints, 1);
-        h.state().layer.last_full_repaint
+        assert_eq!(h.state().view.layer.full_repaints, 1);
+        h.state().view.layer.last_full_repaint
     };
     let app = h.state();
-    let sim = app.sim.as_ref().unwrap();
+    let sim = app.run.sim.as_ref().unwrap();
     let upload = median(&mut uploads) / (lw * lh) as f64;
     eprintln!(
         "headless 1400x900 after {} iterations (pre-run in {pre:.1?}; {trail} trail points, {marks} marks): \
@@ -136,7 +144,7 @@ fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
         load.0,
         load.1,
         upload * 100.0,
-        sinar_gui::app::load_average(),
+        sinar_gui::measure::load_average(),
     );
     // Before the trail layer: ~300,000 vertices and 11 ms of tessellation after 100,000
     // iterations, and the room painted three times over.
@@ -177,10 +185,10 @@ fn the_layer_shows_the_trajectories_on_a_white_floor() {
     h.step();
     h.step();
     let app = h.state();
-    let sim = app.sim.as_ref().unwrap();
+    let sim = app.run.sim.as_ref().unwrap();
     assert!(sim.robots[0].trail.len() > 10, "the robot went somewhere");
     // Every trail point is on the black line.
-    let px = 1.0 / app.view.scale as f64;
+    let px = 1.0 / app.view.transform.scale as f64;
     for r in &sim.robots {
         for p in r.trail.iter().step_by(7) {
             let c = darkest(app, Vec2::new(p[0] as f64, p[1] as f64));
@@ -189,7 +197,7 @@ fn the_layer_shows_the_trajectories_on_a_white_floor() {
     }
     // Inside an obstacle (the hexagon at (145, 58)) no robot ever went: bare white floor.
     assert_eq!(
-        app.layer.pixel_at(Vec2::new(145.0, 58.0)),
+        app.view.layer.pixel_at(Vec2::new(145.0, 58.0)),
         Some([255, 255, 255, 255])
     );
     // A contact mark is a green or red ring around the robot's centre at the contact.
@@ -197,7 +205,7 @@ fn the_layer_shows_the_trajectories_on_a_white_floor() {
         .marks
         .front()
         .expect("a contact within 40 frames");
-    let r = ((1.2 * app.view.scale).max(2.0) / app.view.scale) as f64;
+    let r = ((1.2 * app.view.transform.scale).max(2.0) / app.view.transform.scale) as f64;
     let centre = Vec2::new(m.position[0] as f64, m.position[1] as f64);
     let ringed = (0..16).any(|k| {
         let on_ring = centre + Vec2::from_angle_deg(k as f64 * 22.5) * r;
@@ -205,6 +213,7 @@ fn the_layer_shows_the_trajectories_on_a_white_floor() {
             .flat_map(|i| (-1..=1).map(move |j| (i, j)))
             .any(|(i, j)| {
                 let c = app
+                    .view
                     .layer
                     .pixel_at(on_ring + Vec2::new(i as f64 * px, j as f64 * px))
                     .unwrap()
@@ -227,7 +236,7 @@ fn the_layer_shows_the_trajectories_on_a_white_floor() {
 fn the_stepping_budget_yields_to_a_slow_display() {
     let mut app = SinarApp::new(diverse());
     app.start();
-    let sim = app.sim.as_mut().unwrap();
+    let sim = app.run.sim.as_mut().unwrap();
     assert_eq!(sim.budget, BUDGET_MAX);
     // A display costing 30 ms a frame (software rendering): the world gets the minimum.
     for _ in 0..40 {
@@ -268,11 +277,14 @@ fn learning_curves_are_thinned_for_drawing() {
     let long: Vec<PlotPoint> = (0..100_000)
         .map(|i| PlotPoint::new(i as f64, (i / 3) as f64))
         .collect();
-    let thin = sinar_gui::panels::decimate(&long, 1024);
+    let thin = sinar_gui::panels::plots::decimate(&long, 1024);
     assert!(thin.len() <= 1025, "{}", thin.len());
     assert_eq!(thin.first(), long.first());
     assert_eq!(thin.last(), long.last());
     assert!(thin.windows(2).all(|w| w[0].x < w[1].x));
     let short = &long[..500];
-    assert_eq!(sinar_gui::panels::decimate(short, 1024), short.to_vec());
+    assert_eq!(
+        sinar_gui::panels::plots::decimate(short, 1024),
+        short.to_vec()
+    );
 }

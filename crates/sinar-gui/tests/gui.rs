@@ -4,9 +4,10 @@
 use egui::Pos2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use sinar_gui::app::{RightTab, Tool};
 use sinar_gui::doc::Selection;
+use sinar_gui::gesture::Tool;
 use sinar_gui::sim::RunState;
+use sinar_gui::view_state::RightTab;
 use sinar_gui::{Options, SinarApp};
 use sinar_world::{Environment, ShapeDef, Vec2};
 
@@ -14,7 +15,7 @@ mod common;
 use common::{diverse, harness, repo};
 
 fn screen(h: &Harness<'_, SinarApp>, x: f64, y: f64) -> Pos2 {
-    h.state().view.to_screen(Vec2::new(x, y))
+    h.state().view.transform.to_screen(Vec2::new(x, y))
 }
 
 /// Presses at `a`, moves through a few points to `b` and releases, a frame per event.
@@ -59,12 +60,12 @@ fn create_move_rotate_save_and_reload_an_obstacle() {
     let mut h = harness(Options::default());
     h.step();
     click(&mut h, "Rectangle");
-    assert_eq!(h.state().tool, Tool::Rectangle);
+    assert_eq!(h.state().editor.tool, Tool::Rectangle);
     let (a, b) = (screen(&h, 50.0, 30.0), screen(&h, 80.0, 50.0));
     drag(&mut h, a, b);
-    assert_eq!(h.state().doc.objects.len(), 1, "one obstacle drawn");
+    assert_eq!(h.state().editor.doc.objects.len(), 1, "one obstacle drawn");
     assert_eq!(
-        h.state().doc.objects[0].shape,
+        h.state().editor.doc.objects[0].shape,
         ShapeDef::Rectangle {
             centre: [65.0, 40.0],
             size: [30.0, 20.0],
@@ -76,14 +77,14 @@ fn create_move_rotate_save_and_reload_an_obstacle() {
     click(&mut h, "Select");
     let (a, b) = (screen(&h, 65.0, 40.0), screen(&h, 75.0, 45.0));
     drag(&mut h, a, b);
-    assert_eq!(h.state().selection, Some(Selection::Object(0)));
-    let ShapeDef::Rectangle { centre, .. } = h.state().doc.objects[0].shape else {
+    assert_eq!(h.state().editor.selection, Some(Selection::Object(0)));
+    let ShapeDef::Rectangle { centre, .. } = h.state().editor.doc.objects[0].shape else {
         panic!()
     };
     assert_eq!(centre, [75.0, 45.0]);
 
     // Rotate it: drag the round handle (above the centre) 45° clockwise.
-    let handle = sinar_gui::doc::rotate_handle(&h.state().doc.objects[0].shape).unwrap();
+    let handle = sinar_gui::doc::rotate_handle(&h.state().editor.doc.objects[0].shape).unwrap();
     let c = Vec2::new(75.0, 45.0);
     let r = (handle - c).length();
     let target = c + Vec2::from_angle_deg(45.0) * r;
@@ -96,7 +97,7 @@ fn create_move_rotate_save_and_reload_an_obstacle() {
         rotation_deg,
         centre,
         size,
-    } = h.state().doc.objects[0].shape
+    } = h.state().editor.doc.objects[0].shape
     else {
         panic!()
     };
@@ -108,7 +109,7 @@ fn create_move_rotate_save_and_reload_an_obstacle() {
     // Undo takes the rotation back, redo restores it.
     click(&mut h, "Undo");
     assert!(matches!(
-        h.state().doc.objects[0].shape,
+        h.state().editor.doc.objects[0].shape,
         ShapeDef::Rectangle {
             rotation_deg: 0.0,
             ..
@@ -116,7 +117,7 @@ fn create_move_rotate_save_and_reload_an_obstacle() {
     ));
     click(&mut h, "Redo");
     assert!(matches!(
-        h.state().doc.objects[0].shape,
+        h.state().editor.doc.objects[0].shape,
         ShapeDef::Rectangle {
             rotation_deg: 315.0,
             ..
@@ -127,17 +128,17 @@ fn create_move_rotate_save_and_reload_an_obstacle() {
     let dir = std::env::temp_dir().join(format!("sinar-gui-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("drawn.toml");
-    h.state_mut().file_path = path.display().to_string();
+    h.state_mut().editor.file_path = path.display().to_string();
     click(&mut h, "Save");
-    assert_eq!(h.state().error, None);
+    assert_eq!(h.state().status.error, None);
     let text = std::fs::read_to_string(&path).unwrap();
     let env = Environment::load(&path).unwrap();
-    assert_eq!(env.objects(), h.state().doc.objects.as_slice());
+    assert_eq!(env.objects(), h.state().editor.doc.objects.as_slice());
     assert_eq!(env.to_toml_string(), text, "the file round-trips unchanged");
-    let edited = h.state().doc.objects.clone();
-    h.state_mut().doc = sinar_gui::doc::Doc::empty();
+    let edited = h.state().editor.doc.objects.clone();
+    h.state_mut().editor.doc = sinar_gui::doc::Doc::empty();
     click(&mut h, "Open");
-    assert_eq!(h.state().doc.objects, edited);
+    assert_eq!(h.state().editor.doc.objects, edited);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -150,12 +151,12 @@ fn polygons_discs_and_robots_by_mouse() {
         let p = screen(&h, x, y);
         click_at(&mut h, p);
     }
-    assert_eq!(h.state().polygon_points.len(), 3);
+    assert_eq!(h.state().editor.polygon_points.len(), 3);
     let first = screen(&h, 60.0, 20.0);
     click_at(&mut h, first);
-    assert_eq!(h.state().doc.objects.len(), 1);
+    assert_eq!(h.state().editor.doc.objects.len(), 1);
     assert_eq!(
-        h.state().doc.objects[0].shape,
+        h.state().editor.doc.objects[0].shape,
         ShapeDef::Polygon {
             vertices: vec![[60.0, 20.0], [90.0, 20.0], [75.0, 45.0]]
         }
@@ -164,7 +165,7 @@ fn polygons_discs_and_robots_by_mouse() {
     click(&mut h, "Disc");
     let (a, b) = (screen(&h, 120.0, 70.0), screen(&h, 125.0, 70.0));
     drag(&mut h, a, b);
-    let target = &h.state().doc.objects[1];
+    let target = &h.state().editor.doc.objects[1];
     assert_eq!(
         target.shape,
         ShapeDef::Disc {
@@ -176,9 +177,9 @@ fn polygons_discs_and_robots_by_mouse() {
     click(&mut h, "Robot");
     let p = screen(&h, 30.0, 80.0);
     click_at(&mut h, p);
-    assert_eq!(h.state().doc.starts.len(), 2);
-    assert_eq!(h.state().configs.len(), 2, "a controller per robot");
-    assert!(h.state().doc.build().is_ok());
+    assert_eq!(h.state().editor.doc.starts.len(), 2);
+    assert_eq!(h.state().run.configs.len(), 2, "a controller per robot");
+    assert!(h.state().editor.doc.build().is_ok());
 }
 
 #[test]
@@ -189,25 +190,28 @@ fn start_pause_and_step_move_the_iteration_counter() {
     for _ in 0..5 {
         h.step();
     }
-    let running = h.state().iteration();
+    let running = h.state().run.iteration();
     assert!(running > 0, "the world ran");
-    assert_eq!(h.state().sim.as_ref().unwrap().state, RunState::Running);
-    h.get_by_label(&format!("Iterations: {}", h.state().iteration()));
+    assert_eq!(h.state().run.sim.as_ref().unwrap().state, RunState::Running);
+    h.get_by_label(&format!("Iterations: {}", h.state().run.iteration()));
     click(&mut h, "Pause");
-    let paused = h.state().iteration();
+    let paused = h.state().run.iteration();
     for _ in 0..3 {
         h.step();
     }
-    assert_eq!(h.state().iteration(), paused, "paused: no iterations");
+    assert_eq!(h.state().run.iteration(), paused, "paused: no iterations");
     click(&mut h, "Step");
-    assert_eq!(h.state().iteration(), paused + 1);
+    assert_eq!(h.state().run.iteration(), paused + 1);
     click(&mut h, "Step");
-    assert_eq!(h.state().iteration(), paused + 2);
+    assert_eq!(h.state().run.iteration(), paused + 2);
     click(&mut h, "Finish");
-    assert_eq!(h.state().sim.as_ref().unwrap().state, RunState::Finished);
+    assert_eq!(
+        h.state().run.sim.as_ref().unwrap().state,
+        RunState::Finished
+    );
     click(&mut h, "Reset");
-    assert!(h.state().sim.is_none());
-    assert_eq!(h.state().iteration(), 0);
+    assert!(h.state().run.sim.is_none());
+    assert_eq!(h.state().run.iteration(), 0);
 }
 
 #[test]
@@ -219,19 +223,19 @@ fn disabling_rr_zeroes_its_outputs() {
         h.step();
     }
     click(&mut h, "RR");
-    let before = h.state().iteration();
+    let before = h.state().run.iteration();
     for _ in 0..5 {
         h.step();
     }
-    assert!(h.state().iteration() > before);
-    let sim = h.state().sim.as_ref().unwrap();
+    assert!(h.state().run.iteration() > before);
+    let sim = h.state().run.sim.as_ref().unwrap();
     let c = sim.brain(0).unwrap().conar().unwrap();
     assert!(!c.switches().repulsion);
     assert!(c.switches().proximity && c.switches().color && c.switches().attraction);
     assert!(c.repulsion().outputs().iter().all(|&o| o == 0.0));
     assert!(c.introspect().rr_outputs.iter().all(|&o| o == 0.0));
     // The neural views draw with the switch off.
-    h.state_mut().right_tab = RightTab::Neural;
+    h.state_mut().view.right_tab = RightTab::Neural;
     h.step();
     h.step();
 }
@@ -242,25 +246,33 @@ fn parameters_change_while_running() {
     h.step();
     click(&mut h, "Start");
     h.step();
-    h.state_mut().configs[0].draft["monotony"]["lambda_initial"] = serde_json::json!(1234.0);
+    h.state_mut().run.configs[0].draft["monotony"]["lambda_initial"] = serde_json::json!(1234.0);
     click(&mut h, "Apply");
-    let before = h.state().iteration();
+    let before = h.state().run.iteration();
     for _ in 0..3 {
         h.step();
     }
     let app = h.state();
     assert!(
-        matches!(app.configs[0].message, Some(Ok(_))),
+        matches!(app.run.configs[0].message, Some(Ok(_))),
         "{:?}",
-        app.configs[0].message
+        app.run.configs[0].message
     );
-    let c = app.sim.as_ref().unwrap().brain(0).unwrap().conar().unwrap();
+    let c = app
+        .run
+        .sim
+        .as_ref()
+        .unwrap()
+        .brain(0)
+        .unwrap()
+        .conar()
+        .unwrap();
     assert_eq!(c.params().monotony.lambda_initial, 1234.0);
-    assert!(app.iteration() > before, "still running");
+    assert!(app.run.iteration() > before, "still running");
     // A structural change is refused and the error shown.
-    h.state_mut().configs[0].draft["columns"] = serde_json::json!(10);
+    h.state_mut().run.configs[0].draft["columns"] = serde_json::json!(10);
     click(&mut h, "Apply");
-    let msg = h.state().configs[0].message.clone();
+    let msg = h.state().run.configs[0].message.clone();
     assert!(
         matches!(&msg, Some(Err(e)) if e.contains("columns")),
         "{msg:?}"
@@ -273,20 +285,20 @@ fn objects_can_be_dragged_while_running() {
     h.step();
     click(&mut h, "Start");
     h.step();
-    let before = h.state().sim.as_ref().unwrap().world().objects()[0]
+    let before = h.state().run.sim.as_ref().unwrap().world().objects()[0]
         .shape()
         .centre();
     // The barrier at (100, 20) (8 × 40): drag it 10 units left.
     let (a, b) = (screen(&h, 100.0, 20.0), screen(&h, 90.0, 20.0));
     drag(&mut h, a, b);
-    let after = h.state().sim.as_ref().unwrap().world().objects()[0]
+    let after = h.state().run.sim.as_ref().unwrap().world().objects()[0]
         .shape()
         .centre();
     assert!(
         (after.x - (before.x - 10.0)).abs() < 0.5,
         "{before:?} -> {after:?}"
     );
-    assert_eq!(h.state().sim.as_ref().unwrap().state, RunState::Running);
+    assert_eq!(h.state().run.sim.as_ref().unwrap().state, RunState::Running);
 }
 
 #[test]
@@ -330,19 +342,23 @@ start_poses = ["centre"]
         ..Options::default()
     });
     h.step();
-    assert!(h.state().script.is_some(), "{:?}", h.state().error);
-    h.state_mut().speed_max = false;
-    h.state_mut().speed_rate = 1.0e6;
+    assert!(
+        h.state().run.script.is_some(),
+        "{:?}",
+        h.state().status.error
+    );
+    h.state_mut().run.speed_max = false;
+    h.state_mut().run.speed_rate = 1.0e6;
     click(&mut h, "Start");
     for _ in 0..10 {
         h.step();
     }
     let app = h.state();
-    assert_eq!(app.error, None);
-    assert_eq!(app.script.as_ref().unwrap().phase, 1);
-    assert_eq!(app.iteration(), 65);
-    assert_eq!(app.sim.as_ref().unwrap().state, RunState::Finished);
-    assert_eq!(app.doc.name(), simple.name());
+    assert_eq!(app.status.error, None);
+    assert_eq!(app.run.script.as_ref().unwrap().phase, 1);
+    assert_eq!(app.run.iteration(), 65);
+    assert_eq!(app.run.sim.as_ref().unwrap().state, RunState::Finished);
+    assert_eq!(app.editor.doc.name(), simple.name());
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -355,14 +371,14 @@ fn frame_work_stays_within_a_frame_at_full_speed() {
         h.step();
     }
     let app = h.state();
-    let mut work: Vec<f64> = app.stats.work.iter().copied().collect();
+    let mut work: Vec<f64> = app.frames.stats.work.iter().copied().collect();
     work.sort_by(f64::total_cmp);
     let median = work[work.len() / 2];
     eprintln!(
         "headless frame work median {:.1} ms (stepping budget {:?}), {} iterations",
         median * 1e3,
-        app.sim.as_ref().unwrap().budget,
-        app.iteration()
+        app.run.sim.as_ref().unwrap().budget,
+        app.run.iteration()
     );
     assert!(median < 0.1, "median frame work {median} s");
 }

@@ -52,9 +52,9 @@ fn step_until(
         assert!(
             Instant::now() < deadline,
             "{what}: not within {secs} s; status: {}; error: {:?}; log: {:?}",
-            h.state().status,
-            h.state().error,
-            h.state().remote.log
+            h.state().status.line,
+            h.state().status.error,
+            h.state().run.remote.log
         );
         std::thread::sleep(Duration::from_millis(5));
         h.step();
@@ -62,7 +62,7 @@ fn step_until(
 }
 
 fn position(app: &SinarApp, robot: usize) -> sinar_world::Vec2 {
-    app.sim.as_ref().unwrap().world().robots()[robot]
+    app.run.sim.as_ref().unwrap().world().robots()[robot]
         .pose
         .position()
 }
@@ -86,7 +86,7 @@ fn remote_controller_process() {
 fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
     let mut h = harness(listening_diverse());
     h.step();
-    let addr = h.state().remote_addr().expect("listening");
+    let addr = h.state().run.remote.local_addr().expect("listening");
     let mut child = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "remote_controller_process",
@@ -101,9 +101,9 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
 
     // The connection takes the first robot without a remote, while the app is still editing.
     step_until(&mut h, 60, "the remote controller connects", |app| {
-        app.remote_of(0).is_some()
+        app.run.remote_of(0).is_some()
     });
-    assert!(h.state().remote_of(1).is_none(), "one robot taken");
+    assert!(h.state().run.remote_of(1).is_none(), "one robot taken");
     h.get_by_label_contains(&format!("robot 0: `{CLIENT_NAME}`"));
 
     h.get_by_label("Start").click();
@@ -111,11 +111,11 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
     let start = position(h.state(), 0);
     let other_start = position(h.state(), 1);
     step_until(&mut h, 60, "200 remote frames", |app| {
-        app.remote_of(0).is_some_and(|l| l.frames >= 200)
+        app.run.remote_of(0).is_some_and(|l| l.frames >= 200)
     });
     {
         let app = h.state();
-        let sim = app.sim.as_ref().unwrap();
+        let sim = app.run.sim.as_ref().unwrap();
         let link = sim.brain(0).unwrap().remote().expect("robot 0 is remote");
         assert!(link.is_connected(), "{}", link.status());
         assert_eq!(link.client(), CLIENT_NAME);
@@ -138,20 +138,20 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
     child.kill().unwrap();
     child.wait().unwrap();
     step_until(&mut h, 30, "the disconnection is noticed", |app| {
-        app.remote_of(0).is_some_and(|l| !l.is_connected())
+        app.run.remote_of(0).is_some_and(|l| !l.is_connected())
     });
     assert!(
-        h.state().status.starts_with(&format!(
+        h.state().status.line.starts_with(&format!(
             "robot 0: remote controller `{CLIENT_NAME}` disconnected"
         )),
         "{}",
-        h.state().status
+        h.state().status.line
     );
     h.step();
     h.get_by_label_contains("the robot stops");
     h.get_by_label_contains("Status: Disconnected");
     let (it, stopped, other) = (
-        h.state().iteration(),
+        h.state().run.iteration(),
         position(h.state(), 0),
         position(h.state(), 1),
     );
@@ -159,8 +159,8 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
         h.step();
     }
     let app = h.state();
-    assert_eq!(app.sim.as_ref().unwrap().state, RunState::Running);
-    assert!(app.iteration() > it + 10, "the world goes on");
+    assert_eq!(app.run.sim.as_ref().unwrap().state, RunState::Running);
+    assert!(app.run.iteration() > it + 10, "the world goes on");
     assert_eq!(position(app, 0), stopped, "the orphaned robot stands still");
     assert!(
         (position(app, 1) - other).length() > 0.5,
@@ -176,7 +176,8 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
     }
     let app = h.state();
     assert!(
-        app.sim
+        app.run
+            .sim
             .as_ref()
             .unwrap()
             .brain(0)
@@ -194,7 +195,7 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
 fn connections_beyond_the_robots_are_refused_and_reset_keeps_remotes() {
     let mut h = harness(listening_diverse());
     h.step();
-    let addr = h.state().remote_addr().expect("listening");
+    let addr = h.state().run.remote.local_addr().expect("listening");
     let (tx, rx) = mpsc::channel();
     for _ in 0..3 {
         let tx = tx.clone();
@@ -235,7 +236,7 @@ fn connections_beyond_the_robots_are_refused_and_reset_keeps_remotes() {
     );
 
     // Both wait for the start, run, and wait again after a reset (still connected).
-    h.state_mut().limit_text = "3".into();
+    h.state_mut().run.limit_text = "3".into();
     h.get_by_label("Start").click();
     h.step();
     let sessions: Vec<_> = clients
@@ -252,19 +253,20 @@ fn connections_beyond_the_robots_are_refused_and_reset_keeps_remotes() {
         })
         .collect();
     step_until(&mut h, 30, "the run reaches its limit", |app| {
-        app.sim
+        app.run
+            .sim
             .as_ref()
             .is_some_and(|s| s.state == RunState::Finished)
     });
-    assert_eq!(h.state().iteration(), 3);
+    assert_eq!(h.state().run.iteration(), 3);
     for i in 0..2 {
-        assert_eq!(h.state().remote_of(i).unwrap().frames, 3);
+        assert_eq!(h.state().run.remote_of(i).unwrap().frames, 3);
     }
     h.get_by_label("Reset").click();
     h.step();
-    assert!(h.state().sim.is_none());
-    assert!(h.state().remote_of(0).is_some_and(|l| l.is_connected()));
-    assert!(h.state().remote_of(1).is_some_and(|l| l.is_connected()));
+    assert!(h.state().run.sim.is_none());
+    assert!(h.state().run.remote_of(0).is_some_and(|l| l.is_connected()));
+    assert!(h.state().run.remote_of(1).is_some_and(|l| l.is_connected()));
     // Closing the app lets them go with a shutdown: each session ends cleanly.
     drop(h);
     for s in sessions {
@@ -278,14 +280,14 @@ fn connections_beyond_the_robots_are_refused_and_reset_keeps_remotes() {
 fn a_stalled_remote_controller_holds_up_the_world_but_never_a_frame() {
     let mut h = harness(listening_diverse());
     h.step();
-    let addr = h.state().remote_addr().expect("listening");
+    let addr = h.state().run.remote.local_addr().expect("listening");
     // A client that is welcomed and then never answers a frame.
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
         let _ = tx.send(Client::connect(addr, &client_config()));
     });
     step_until(&mut h, 60, "the silent controller connects", |app| {
-        app.remote_of(0).is_some()
+        app.run.remote_of(0).is_some()
     });
     let silent = rx
         .recv_timeout(Duration::from_secs(60))
@@ -312,28 +314,28 @@ fn a_stalled_remote_controller_holds_up_the_world_but_never_a_frame() {
         STEP_TIMEOUT / 2
     );
     let app = h.state();
-    assert_eq!(app.sim.as_ref().unwrap().state, RunState::Running);
-    assert_eq!(app.iteration(), 0, "the world waits for every robot");
-    assert!(app.remote_of(0).is_some_and(|l| l.is_connected()));
+    assert_eq!(app.run.sim.as_ref().unwrap().state, RunState::Running);
+    assert_eq!(app.run.iteration(), 0, "the world waits for every robot");
+    assert!(app.run.remote_of(0).is_some_and(|l| l.is_connected()));
 
     // After the step timeout its robot stops and the others go on.
     step_until(&mut h, 30, "the timeout is noticed", |app| {
-        app.remote_of(0).is_some_and(|l| !l.is_connected())
+        app.run.remote_of(0).is_some_and(|l| !l.is_connected())
     });
     assert!(
-        h.state().status.starts_with(&format!(
+        h.state().status.line.starts_with(&format!(
             "robot 0: remote controller `{CLIENT_NAME}` timeout at iteration 1"
         )),
         "{}",
-        h.state().status
+        h.state().status.line
     );
     let (it, stopped, other) = (
-        h.state().iteration(),
+        h.state().run.iteration(),
         position(h.state(), 0),
         position(h.state(), 1),
     );
     step_until(&mut h, 30, "the world goes on", |app| {
-        app.iteration() > it + 20
+        app.run.iteration() > it + 20
     });
     assert_eq!(
         position(h.state(), 0),

@@ -12,15 +12,15 @@
 
 use egui_kittest::Harness;
 use sinar_gui::SinarApp;
-use sinar_gui::app::RightTab;
+use sinar_gui::view_state::RightTab;
 
 mod common;
 
 fn harness() -> Harness<'static, SinarApp> {
     let mut app = SinarApp::new(common::diverse());
-    app.show_frame_rate = false;
+    app.view.show_frame_rate = false;
     // The file box shows the path as given; keep it the same on every machine.
-    app.file_path = "environments/diverse.toml".into();
+    app.editor.file_path = "environments/diverse.toml".into();
     let mut h = common::builder()
         .wgpu()
         .build_ui_state(|ui, app: &mut SinarApp| app.show(ui), app);
@@ -50,7 +50,7 @@ fn editor_with_the_diverse_environment() {
 fn live_run_with_the_controller_panel() {
     let mut h = harness();
     step_world(&mut h, 3000);
-    assert_eq!(h.state().iteration(), 3000);
+    assert_eq!(h.state().run.iteration(), 3000);
     h.snapshot("run_diverse_controller_panel");
 }
 
@@ -58,7 +58,7 @@ fn live_run_with_the_controller_panel() {
 fn live_run_with_the_neural_views() {
     let mut h = harness();
     step_world(&mut h, 3000);
-    h.state_mut().right_tab = RightTab::Neural;
+    h.state_mut().view.right_tab = RightTab::Neural;
     h.step();
     h.step();
     h.snapshot("run_diverse_neural_views");

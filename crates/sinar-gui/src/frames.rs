@@ -1,0 +1,224 @@
+//! The frames themselves: how long they take and how often they come (the redraw rate in the
+//! status bar, `--frame-stats`, `--measure-fps`), and the timed exit with its screenshot
+//! (`--exit-after`, `--screenshot`).
+
+use crate::measure::{MEASURE_WARMUP, Measurement, percentile};
+use crate::options::Options;
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Frames kept for the redraw rate shown.
+const RECENT: usize = 120;
+
+/// Frame timing, to check that the view stays smooth.
+#[derive(Default)]
+pub struct FrameStats {
+    last: Option<Instant>,
+    /// Intervals between frames, seconds.
+    pub intervals: VecDeque<f64>,
+    /// Time spent in one frame's update (stepping + building the UI), seconds.
+    pub work: VecDeque<f64>,
+    /// All intervals while the simulation was running (for `--frame-stats`).
+    pub running_intervals: Vec<f64>,
+    pub running_work: Vec<f64>,
+    pub iterations_running: u64,
+}
+
+impl FrameStats {
+    pub fn fps(&self) -> f64 {
+        let n = self.intervals.len();
+        if n == 0 {
+            return 0.0;
+        }
+        n as f64 / self.intervals.iter().sum::<f64>().max(1e-9)
+    }
+
+    /// A one-line summary of the frames while running: count, mean fps, percentiles.
+    pub fn summary(&self) -> String {
+        summarise(
+            &self.running_intervals,
+            &self.running_work,
+            self.iterations_running,
+        )
+    }
+}
+
+pub fn summarise(intervals: &[f64], work: &[f64], iterations: u64) -> String {
+    if intervals.is_empty() {
+        return "no frames while running".into();
+    }
+    let ms = |v: &[f64], q: f64| percentile(v, q) * 1000.0;
+    let total: f64 = intervals.iter().sum();
+    format!(
+        "{} frames in {:.1} s while running: {:.1} redraws/s; frame interval median {:.1} ms, p95 {:.1} ms, max {:.1} ms; update work median {:.1} ms, p95 {:.1} ms; {} iterations ({:.0}/s)",
+        intervals.len(),
+        total,
+        intervals.len() as f64 / total.max(1e-9),
+        ms(intervals, 0.5),
+        ms(intervals, 0.95),
+        ms(intervals, 1.0),
+        ms(work, 0.5),
+        ms(work, 0.95),
+        iterations,
+        iterations as f64 / total.max(1e-9),
+    )
+}
+
+/// What a frame did, told to the clock at its end.
+pub struct FrameWork {
+    /// Iterations the world made.
+    pub iterations: u64,
+    /// Whether the world ran all through the frame.
+    pub running: bool,
+    /// Of the frame's work, the time spent stepping the world.
+    pub stepping: Duration,
+}
+
+/// Times the frames, and closes the window when the command line said so.
+pub struct FrameClock {
+    pub stats: FrameStats,
+    /// `--measure-fps` in progress.
+    pub measurement: Option<Measurement>,
+    started_at: Instant,
+    frame_started: Instant,
+    /// The interval before the current frame, seconds.
+    interval: f64,
+    exit_after: Option<f64>,
+    screenshot: Option<PathBuf>,
+    screenshot_requested: bool,
+    print_stats_on_exit: bool,
+}
+
+impl FrameClock {
+    pub fn new(options: &Options) -> Self {
+        let now = Instant::now();
+        Self {
+            stats: FrameStats::default(),
+            measurement: options.measure_fps.map(Measurement::new),
+            started_at: now,
+            frame_started: now,
+            interval: 0.0,
+            exit_after: options.exit_after,
+            screenshot: options.screenshot.clone(),
+            screenshot_requested: false,
+            print_stats_on_exit: options.frame_stats,
+        }
+    }
+
+    /// A frame begins: the time since the last one began, in seconds (a 60th of a second for
+    /// the first).
+    pub fn begin(&mut self) -> f64 {
+        let now = Instant::now();
+        self.frame_started = now;
+        let dt = self
+            .stats
+            .last
+            .map_or(1.0 / 60.0, |l| (now - l).as_secs_f64());
+        self.stats.last = Some(now);
+        if self.stats.intervals.len() >= RECENT {
+            self.stats.intervals.pop_front();
+        }
+        self.stats.intervals.push_back(dt);
+        self.interval = dt;
+        dt
+    }
+
+    /// The frame's work is done: counts it, and measures or closes as asked.
+    pub fn end(&mut self, ctx: &egui::Context, frame: FrameWork, environment: &str) {
+        let work = self.frame_started.elapsed().as_secs_f64();
+        if self.stats.work.len() >= RECENT {
+            self.stats.work.pop_front();
+        }
+        self.stats.work.push_back(work);
+        if frame.running {
+            self.stats.running_intervals.push(self.interval);
+            self.stats.running_work.push(work);
+            self.stats.iterations_running += frame.iterations;
+        }
+        self.measure(ctx, &frame, work, environment);
+        self.exit_when_due(ctx);
+    }
+
+    /// The app's work in the last frame, milliseconds.
+    pub fn last_work_ms(&self) -> f64 {
+        self.stats.work.back().copied().unwrap_or(0.0) * 1000.0
+    }
+
+    /// `--measure-fps`: counts frames after the warm-up, then prints the report and closes.
+    fn measure(&mut self, ctx: &egui::Context, frame: &FrameWork, work: f64, environment: &str) {
+        let Some(m) = &mut self.measurement else {
+            return;
+        };
+        ctx.request_repaint();
+        if m.done {
+            return;
+        }
+        let t = self.started_at.elapsed().as_secs_f64();
+        if frame.running && t > MEASURE_WARMUP {
+            let stepping = frame.stepping.as_secs_f64();
+            m.record(self.interval, work, stepping, frame.iterations);
+        }
+        if t > MEASURE_WARMUP + m.seconds {
+            m.done = true;
+            let window = ctx.content_rect().size();
+            println!("{}", m.report(window, environment));
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    /// `--exit-after`: closes the window once the time is up, with `--screenshot` saving it
+    /// first.
+    fn exit_when_due(&mut self, ctx: &egui::Context) {
+        let Some(t) = self.exit_after else {
+            return;
+        };
+        if self.started_at.elapsed().as_secs_f64() > t {
+            match self.screenshot.clone() {
+                Some(path) if !self.screenshot_requested => {
+                    self.screenshot_requested = true;
+                    save_and_close(ctx, path);
+                }
+                Some(_) => {}
+                None => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+            }
+        }
+        ctx.request_repaint();
+    }
+
+    /// `--frame-stats`: what the frames were like, printed when the window closes.
+    pub fn print_on_exit(&self) {
+        if self.print_stats_on_exit {
+            eprintln!("frame stats: {}", self.stats.summary());
+            eprintln!(
+                "last {} frames: {:.1} redraws/s",
+                self.stats.intervals.len(),
+                self.stats.fps()
+            );
+        }
+    }
+}
+
+/// Asks for a screenshot of the window, saves it at `path` and closes the window.
+fn save_and_close(ctx: &egui::Context, path: PathBuf) {
+    let window = ctx.clone();
+    ctx.request_screenshot(move |image| {
+        if let Err(e) = save_png(&image, &path) {
+            eprintln!("error: {e}");
+        } else {
+            eprintln!("screenshot saved to {}", path.display());
+        }
+        window.send_viewport_cmd(egui::ViewportCommand::Close);
+        window.request_repaint();
+    });
+}
+
+/// Writes a screenshot as PNG.
+pub fn save_png(image: &egui::ColorImage, path: &Path) -> Result<(), String> {
+    let [w, h] = image.size;
+    let data: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let size = tiny_skia::IntSize::from_wh(w as u32, h as u32).ok_or("empty screenshot")?;
+    let pixmap = tiny_skia::Pixmap::from_vec(data, size).ok_or("bad screenshot size")?;
+    let png = pixmap.encode_png().map_err(|e| e.to_string())?;
+    std::fs::write(path, png).map_err(|e| format!("{}: {e}", path.display()))
+}

@@ -1,0 +1,112 @@
+//! Ordinary mode (B.2): dragging the objects and robots of the running world with the mouse.
+
+use crate::sim::Sim;
+use crate::status::Status;
+use crate::view::ViewTransform;
+use sinar_world::{Pose, Vec2, World};
+
+/// A drag of the running world's object or robot.
+#[derive(Clone, Copy, Debug)]
+pub enum LiveDrag {
+    /// An object, moved by the pointer's motion since `from` (a move the world refuses, into a
+    /// robot, leaves `from` where it was).
+    Object { index: usize, from: Vec2 },
+    /// A robot, at its position when pressed plus the pointer's motion since `press`.
+    Robot {
+        index: usize,
+        press: Vec2,
+        origin: Vec2,
+    },
+}
+
+impl LiveDrag {
+    /// The drag a press at `press` begins: the robot there, else the topmost object there.
+    fn at(world: &World, press: Vec2) -> Option<Self> {
+        if let Some(index) = robot_at(world, press) {
+            let origin = world.robots()[index].pose.position();
+            return Some(LiveDrag::Robot {
+                index,
+                press,
+                origin,
+            });
+        }
+        world
+            .objects()
+            .iter()
+            .rposition(|o| o.is_present() && o.shape().contains(press))
+            .map(|index| LiveDrag::Object { index, from: press })
+    }
+
+    /// Follows the pointer to `p`; the world says why if it refuses the move.
+    fn follow(&mut self, world: &mut World, p: Vec2) -> Result<(), String> {
+        match self {
+            LiveDrag::Object { index, from } => {
+                let d = p - *from;
+                world
+                    .move_object(*index, d.x, d.y)
+                    .map_err(|e| e.to_string())?;
+                *from = p;
+                Ok(())
+            }
+            LiveDrag::Robot {
+                index,
+                press,
+                origin,
+            } => {
+                let q = *origin + (p - *press);
+                let heading = world.robots()[*index].pose.heading_deg;
+                world
+                    .set_robot_pose(*index, Pose::new(q.x, q.y, heading))
+                    .map_err(|e| e.to_string())
+            }
+        }
+    }
+}
+
+/// The robot whose body is at `p`, if any.
+fn robot_at(world: &World, p: Vec2) -> Option<usize> {
+    world
+        .robots()
+        .iter()
+        .position(|r| (r.pose.position() - p).length() <= r.radius + 0.5)
+}
+
+/// What the pointer does to the running world this frame: a press on a robot selects it and
+/// drags it, a press on an object drags that, a click on a robot selects it.
+pub fn interact(
+    drag: &mut Option<LiveDrag>,
+    response: &egui::Response,
+    t: &ViewTransform,
+    sim: &mut Sim,
+    selected_robot: &mut usize,
+    status: &mut Status,
+) {
+    let Some(screen) = response.interact_pointer_pos().or(response.hover_pos()) else {
+        return;
+    };
+    let p = t.to_world(screen);
+    if response.drag_started() {
+        let press_screen = response
+            .ctx
+            .input(|i| i.pointer.press_origin())
+            .unwrap_or(screen);
+        *drag = LiveDrag::at(sim.world(), t.to_world(press_screen));
+        if let Some(LiveDrag::Robot { index, .. }) = drag {
+            *selected_robot = *index;
+        }
+    }
+    if response.dragged()
+        && let Some(d) = drag
+        && let Err(e) = d.follow(sim.world_mut(), p)
+    {
+        status.say(e);
+    }
+    if response.drag_stopped() {
+        *drag = None;
+    }
+    if response.clicked()
+        && let Some(i) = robot_at(sim.world(), p)
+    {
+        *selected_robot = i;
+    }
+}

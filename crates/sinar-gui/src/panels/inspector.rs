@@ -1,0 +1,139 @@
+//! The left panel's *Environment* section (the room, the selected object or robot, whether the
+//! environment is valid) and its *Experiment script* section.
+
+use crate::a11y::Named;
+use crate::doc::{Doc, Selection};
+use crate::editor::Editor;
+use crate::panels::object_editor;
+use crate::run::RunControl;
+use crate::status::Status;
+use egui::{Color32, Ui};
+use std::path::PathBuf;
+
+const NOTHING_SELECTED: &str = "Nothing selected. Select tool: click an object or robot; drag its body to move it, the square handle to resize, the round handle to rotate. Delete removes it; Ctrl+Z / Ctrl+Y undo and redo.";
+
+/// The environment being edited (read-only while a simulation runs: `editing` false).
+/// Whether a robot was deleted.
+pub fn environment(ui: &mut Ui, editor: &mut Editor, editing: bool) -> bool {
+    ui.heading("Environment");
+    ui.label(format!(
+        "{}{}",
+        editor.doc.name(),
+        if editor.doc.dirty { " (modified)" } else { "" }
+    ));
+    if !editing {
+        ui.label("Running: drag objects and robots in the world; edits to the file take effect on Reset.");
+    }
+    editor.settle_field_gesture(ui.ctx());
+    room(ui, editor, editing);
+    ui.label(format!(
+        "{} objects, {} robots",
+        editor.doc.objects.len(),
+        editor.doc.starts.len()
+    ));
+    ui.separator();
+    let robot_deleted = match editor.selection {
+        Some(Selection::Object(i)) if i < editor.doc.objects.len() => {
+            object(ui, editor, i, editing);
+            false
+        }
+        Some(Selection::Start(i)) if i < editor.doc.starts.len() => robot(ui, editor, i, editing),
+        _ => {
+            ui.label(NOTHING_SELECTED);
+            false
+        }
+    };
+    if editing && let Err(e) = editor.doc.build() {
+        ui.separator();
+        ui.colored_label(Color32::from_rgb(200, 0, 0), format!("Not valid yet: {e}"));
+    }
+    robot_deleted
+}
+
+fn room(ui: &mut Ui, editor: &mut Editor, editing: bool) {
+    let mut size = editor.doc.size;
+    ui.horizontal(|ui| {
+        ui.label("Room");
+        ui.add(egui::DragValue::new(&mut size[0]).range(10.0..=5000.0))
+            .named("Room width");
+        ui.label("×");
+        ui.add(egui::DragValue::new(&mut size[1]).range(10.0..=5000.0))
+            .named("Room height");
+    });
+    if size != editor.doc.size && editing {
+        editor.begin_field_edit();
+        editor.doc.size = size;
+    }
+}
+
+fn object(ui: &mut Ui, editor: &mut Editor, i: usize, editing: bool) {
+    let mut obj = editor.doc.objects[i].clone();
+    ui.heading(format!("Object {i}"));
+    ui.add_enabled_ui(editing, |ui| object_editor::show(ui, &mut obj));
+    if obj != editor.doc.objects[i] && editing {
+        editor.begin_field_edit();
+        editor.doc.objects[i] = obj;
+    }
+    if editing && ui.button("Delete object").clicked() {
+        editor.doc.delete(Selection::Object(i));
+        editor.selection = None;
+    }
+}
+
+/// Robot `i`'s start pose; whether it was deleted.
+fn robot(ui: &mut Ui, editor: &mut Editor, i: usize, editing: bool) -> bool {
+    let mut s = editor.doc.starts[i].clone();
+    ui.heading(format!("Robot {i}"));
+    ui.add_enabled_ui(editing, |ui| {
+        ui.horizontal(|ui| {
+            ui.label("Name");
+            ui.text_edit_singleline(&mut s.name).named("Robot name");
+        });
+        ui.horizontal(|ui| {
+            ui.label("x");
+            ui.add(egui::DragValue::new(&mut s.x).speed(0.5))
+                .named("Robot x");
+            ui.label("y");
+            ui.add(egui::DragValue::new(&mut s.y).speed(0.5))
+                .named("Robot y");
+        });
+        ui.horizontal(|ui| {
+            ui.label("Heading");
+            ui.add(
+                egui::DragValue::new(&mut s.heading_deg)
+                    .speed(1.0)
+                    .suffix("°"),
+            )
+            .named("Robot heading");
+        });
+    });
+    if s != editor.doc.starts[i] && editing {
+        editor.begin_field_edit();
+        editor.doc.starts[i] = s;
+    }
+    let deleted = editing && ui.button("Delete robot").clicked();
+    if deleted {
+        editor.doc.delete(Selection::Start(i));
+        editor.selection = None;
+    }
+    deleted
+}
+
+/// The script file box, Load and Close. A script's phases are shown in `doc`.
+pub fn script(ui: &mut Ui, run: &mut RunControl, doc: &mut Doc, status: &mut Status) {
+    ui.heading("Experiment script");
+    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(&mut run.script_path).desired_width(150.0))
+            .named("Script file");
+        if ui.button("Load script").clicked() {
+            let p = PathBuf::from(run.script_path.trim());
+            run.load_script(&p, doc, status);
+        }
+    });
+    if run.script.is_some() {
+        ui.label("Start runs replicate 0 phase by phase in the live view.");
+        if ui.button("Close script").clicked() {
+            run.close_script();
+        }
+    }
+}

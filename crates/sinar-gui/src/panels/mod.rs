@@ -1,0 +1,13 @@
+//! The window's panels. Each draws the part of the app it shows, handed to it, and returns
+//! what it asks of the other parts (the app carries that out).
+
+pub mod controller;
+pub mod inspector;
+pub mod neural;
+pub mod object_editor;
+pub mod param_tree;
+pub mod plots;
+pub mod remote_robots;
+pub mod simbar;
+pub mod toolbar;
+pub mod world;

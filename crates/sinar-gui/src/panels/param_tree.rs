@@ -1,0 +1,76 @@
+//! An editor for a JSON tree (the controller's parameters): numbers, booleans, strings and
+//! arrays of them, objects as collapsible sections.
+
+use crate::a11y::Named;
+use egui::Ui;
+use serde_json::Value;
+
+/// The tree `v`, its sections named after `id` and their keys.
+pub fn show(ui: &mut Ui, id: &str, v: &mut Value) {
+    match v {
+        Value::Object(map) => {
+            for (k, child) in map.iter_mut() {
+                let child_id = format!("{id}.{k}");
+                if matches!(child, Value::Object(_)) {
+                    egui::CollapsingHeader::new(k.as_str())
+                        .id_salt(&child_id)
+                        .show(ui, |ui| show(ui, &child_id, child));
+                } else {
+                    ui.horizontal(|ui| {
+                        ui.label(k.as_str());
+                        leaf(ui, &child_id, child);
+                    });
+                }
+            }
+        }
+        other => leaf(ui, id, other),
+    }
+}
+
+/// One value of the tree; its accessible name is its path (`monotony.lambda_initial`).
+fn leaf(ui: &mut Ui, id: &str, v: &mut Value) {
+    let name = id.strip_prefix("params.").unwrap_or(id);
+    match v {
+        Value::Bool(b) => {
+            ui.checkbox(b, "").named(name);
+        }
+        Value::Number(n) => {
+            if let Some(x) = number(ui, name, n) {
+                *v = x;
+            }
+        }
+        Value::String(s) => {
+            ui.add(egui::TextEdit::singleline(s).desired_width(100.0))
+                .named(name);
+        }
+        Value::Array(items) => {
+            for (k, item) in items.iter_mut().enumerate() {
+                leaf(ui, &format!("{id}[{k}]"), item);
+            }
+        }
+        Value::Null => {
+            ui.label("none");
+        }
+        Value::Object(_) => show(ui, id, v),
+    }
+}
+
+/// A number's field (a whole number stays whole); the new value if it was changed.
+fn number(ui: &mut Ui, name: &str, n: &serde_json::Number) -> Option<Value> {
+    if let Some(i) = n.as_u64() {
+        let mut x = i;
+        let changed = ui.add(egui::DragValue::new(&mut x)).named(name).changed();
+        return changed.then(|| Value::from(x));
+    }
+    let mut x = n.as_f64().unwrap_or(0.0);
+    let speed = (x.abs() * 0.01).max(0.001);
+    let changed = ui
+        .add(egui::DragValue::new(&mut x).speed(speed).max_decimals(6))
+        .named(name)
+        .changed();
+    if changed {
+        serde_json::Number::from_f64(x).map(Value::Number)
+    } else {
+        None
+    }
+}

@@ -1,0 +1,97 @@
+//! The top bar: the file box with Open and Save, Undo and Redo, the tools, snapping, rays.
+
+use crate::a11y::Named;
+use crate::editor::Editor;
+use crate::gesture::Tool;
+use crate::status::Status;
+use egui::Ui;
+use sinar_world::ObjectClass;
+
+/// What the bar did beyond the editor.
+#[derive(Default)]
+pub struct ToolbarOutcome {
+    /// Another document was opened: the run and the script are dropped.
+    pub opened: bool,
+    /// The document's robots may have changed (an undo or redo).
+    pub robots_changed: bool,
+}
+
+/// The bar; `editing` while no simulation runs.
+pub fn show(
+    ui: &mut Ui,
+    editor: &mut Editor,
+    editing: bool,
+    show_rays: &mut bool,
+    status: &mut Status,
+) -> ToolbarOutcome {
+    let mut outcome = ToolbarOutcome::default();
+    ui.horizontal_wrapped(|ui| {
+        outcome.opened = file_buttons(ui, editor, status);
+        ui.separator();
+        // An opened document drops the run: it is edited from now on.
+        let editing = editing || outcome.opened;
+        outcome.robots_changed = undo_buttons(ui, editor, editing);
+        ui.separator();
+        ui.add_enabled_ui(editing, |ui| tool_buttons(ui, editor));
+        ui.separator();
+        ui.checkbox(&mut editor.snap, "Snap");
+        ui.add(
+            egui::DragValue::new(&mut editor.grid)
+                .range(0.5..=50.0)
+                .speed(0.5)
+                .suffix(" grid"),
+        )
+        .named("Grid size");
+        ui.checkbox(show_rays, "Rays");
+    });
+    outcome
+}
+
+/// The file box, Open and Save; whether a document was opened.
+fn file_buttons(ui: &mut Ui, editor: &mut Editor, status: &mut Status) -> bool {
+    ui.label("File:");
+    ui.add(egui::TextEdit::singleline(&mut editor.file_path).desired_width(200.0))
+        .named("Environment file");
+    let opened = ui.button("Open").clicked() && editor.open(status);
+    if ui.button("Save").clicked() {
+        editor.save(status);
+    }
+    opened
+}
+
+/// Undo and Redo; whether either was used.
+fn undo_buttons(ui: &mut Ui, editor: &mut Editor, editing: bool) -> bool {
+    let mut used = false;
+    if ui
+        .add_enabled(editing && editor.doc.can_undo(), egui::Button::new("Undo"))
+        .clicked()
+    {
+        editor.undo();
+        used = true;
+    }
+    if ui
+        .add_enabled(editing && editor.doc.can_redo(), egui::Button::new("Redo"))
+        .clicked()
+    {
+        editor.redo();
+        used = true;
+    }
+    used
+}
+
+fn tool_buttons(ui: &mut Ui, editor: &mut Editor) {
+    for (tool, label) in [
+        (Tool::Select, "Select"),
+        (Tool::Rectangle, "Rectangle"),
+        (Tool::Polygon, "Polygon"),
+        (Tool::Disc, "Disc"),
+        (Tool::Robot, "Robot"),
+    ] {
+        if ui.selectable_label(editor.tool == tool, label).clicked() {
+            editor.choose(tool);
+        }
+    }
+    ui.label("as");
+    ui.selectable_value(&mut editor.insert_class, ObjectClass::Repulsive, "Obstacle");
+    ui.selectable_value(&mut editor.insert_class, ObjectClass::Attractive, "Target");
+}

@@ -1,0 +1,183 @@
+//! The world view: the room with the running world in it, or the document being edited.
+//!
+//! Each pixel is painted as few times as possible: grey only around the walls, the walls as a
+//! stroke, the room's floor once (white, or the trail layer, which is white too).
+
+use crate::a11y;
+use crate::doc::Doc;
+use crate::layer::TrailLayer;
+use crate::remote::RemoteLink;
+use crate::sim::{Brain, Sim};
+use crate::view::{self, ViewTransform};
+use egui::{Color32, Rect, Sense, Stroke, StrokeKind, Ui};
+use sinar_world::Vec2;
+
+/// Points kept free around the room.
+const MARGIN: f64 = 6.0;
+
+/// The world view's area this frame, fitted to a room.
+pub struct Canvas {
+    pub response: egui::Response,
+    pub painter: egui::Painter,
+    pub transform: ViewTransform,
+    /// The room's floor on screen.
+    room: Rect,
+    room_size: [f64; 2],
+    /// The walls' thickness on screen.
+    wall: f32,
+}
+
+impl Canvas {
+    /// Takes the rest of `ui` for a room of `room_size`, and paints around the walls.
+    pub fn new(ui: &mut Ui, room_size: [f64; 2]) -> Self {
+        let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+        a11y::describe(&response, egui::Role::Canvas, "World view");
+        let t = ViewTransform::fit(response.rect, room_size, MARGIN);
+        let room = Rect::from_two_pos(
+            t.to_screen(Vec2::new(0.0, 0.0)),
+            t.to_screen(Vec2::new(room_size[0], room_size[1])),
+        );
+        let wall = 4.0 * t.scale;
+        view::fill_around(
+            &painter,
+            response.rect,
+            room.expand(wall),
+            Color32::from_gray(235),
+        );
+        Self {
+            response,
+            painter,
+            transform: t,
+            room,
+            room_size,
+            wall,
+        }
+    }
+
+    /// The floor of a run: the trail layer, brought up to date with `sim`.
+    pub fn paint_trails(&self, ctx: &egui::Context, layer: &mut TrailLayer, sim: &Sim) {
+        let t = &self.transform;
+        let mark_radius = (1.2 * t.scale).max(2.0);
+        layer.paint(ctx, &self.painter, t, self.room, mark_radius, sim);
+    }
+
+    /// The floor while editing.
+    pub fn paint_floor(&self) {
+        self.painter.rect_filled(self.room, 0.0, Color32::WHITE);
+    }
+
+    pub fn paint_walls(&self) {
+        self.painter.rect_stroke(
+            self.room.expand(self.wall / 2.0),
+            0.0,
+            Stroke::new(self.wall, view::OBSTACLE_BLUE),
+            StrokeKind::Middle,
+        );
+    }
+
+    /// The snapping grid, every `grid` units (unless its lines would crowd together).
+    pub fn paint_grid(&self, grid: f64) {
+        let t = &self.transform;
+        if grid * (t.scale as f64) < 4.0 {
+            return;
+        }
+        let [w, h] = self.room_size;
+        let stroke = Stroke::new(0.5, Color32::from_gray(225));
+        let line = |a: Vec2, b: Vec2| {
+            self.painter
+                .line_segment([t.to_screen(a), t.to_screen(b)], stroke)
+        };
+        let mut x = 0.0;
+        while x <= w {
+            line(Vec2::new(x, 0.0), Vec2::new(x, h));
+            x += grid;
+        }
+        let mut y = 0.0;
+        while y <= h {
+            line(Vec2::new(0.0, y), Vec2::new(w, y));
+            y += grid;
+        }
+    }
+
+    /// The running world's objects (a captured one as an outline) and robots, with the rays
+    /// of `selected_robot` if `rays`.
+    pub fn paint_run(&self, sim: &Sim, selected_robot: usize, rays: bool) {
+        let (painter, t) = (&self.painter, &self.transform);
+        for o in sim.world().objects() {
+            let fill = view::hue_colour(o.hue());
+            if o.is_present() {
+                view::paint_shape(painter, t, o.shape(), fill, outline());
+            } else {
+                let ghost = Stroke::new(1.0, fill);
+                view::paint_shape(painter, t, o.shape(), Color32::TRANSPARENT, ghost);
+            }
+        }
+        for (i, rs) in sim.world().robots().iter().enumerate() {
+            if rays && i == selected_robot {
+                self.paint_rays(sim, i);
+            }
+            let p = rs.pose;
+            let selected = i == selected_robot;
+            view::paint_robot(painter, t, p.x, p.y, p.heading_deg, rs.radius, selected);
+            if let Some(link) = sim.brain(i).and_then(Brain::remote) {
+                let connected = link.is_connected();
+                view::paint_remote_label(painter, t, p.position(), rs.radius, connected);
+            }
+        }
+    }
+
+    /// Robot `i`'s rays: orange up to what each one sees, grey where it sees nothing.
+    fn paint_rays(&self, sim: &Sim, i: usize) {
+        let world = sim.world();
+        let rs = &world.robots()[i];
+        let frame = &world.frames()[i];
+        let range = world.robot_params().range;
+        for (k, a) in world.sensor_angles_deg().iter().enumerate() {
+            let d = frame.distances.get(k).copied().unwrap_or(1.0);
+            let len = rs.radius + d * range;
+            let dir = Vec2::from_angle_deg(rs.pose.heading_deg + a);
+            let col = if d < 1.0 {
+                Color32::from_rgba_unmultiplied(255, 80, 0, 90)
+            } else {
+                Color32::from_rgba_unmultiplied(120, 120, 120, 40)
+            };
+            let from = rs.pose.position();
+            self.painter.line_segment(
+                [
+                    self.transform.to_screen(from),
+                    self.transform.to_screen(from + dir * len),
+                ],
+                Stroke::new(1.0, col),
+            );
+        }
+    }
+
+    /// The document's objects and robots (`robot_radius` big), tagging the robots whose
+    /// remote controllers wait for the start.
+    pub fn paint_document(
+        &self,
+        doc: &Doc,
+        robot_radius: f64,
+        selected_robot: usize,
+        waiting: &[Option<Box<RemoteLink>>],
+    ) {
+        let (painter, t) = (&self.painter, &self.transform);
+        for o in &doc.objects {
+            let fill = view::hue_colour(o.hue());
+            view::paint_shape(painter, t, &o.shape.to_shape(), fill, outline());
+        }
+        for (i, s) in doc.starts.iter().enumerate() {
+            let selected = i == selected_robot;
+            view::paint_robot(painter, t, s.x, s.y, s.heading_deg, robot_radius, selected);
+            if let Some(link) = waiting.get(i).and_then(|w| w.as_deref()) {
+                let at = Vec2::new(s.x, s.y);
+                view::paint_remote_label(painter, t, at, robot_radius, link.is_connected());
+            }
+        }
+    }
+}
+
+/// The objects' outline.
+fn outline() -> Stroke {
+    Stroke::new(1.0, Color32::from_gray(40))
+}
