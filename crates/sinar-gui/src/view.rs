@@ -1,5 +1,5 @@
 //! Drawing the world: the room, objects, robots, trajectories and contact marks, in the thesis's
-//! colours (design §4): black trajectory, blue obstacles, yellow targets, green robots, green
+//! colours (ch. 3.6): black trajectory, blue obstacles, yellow targets, green robots, green
 //! circles at repulsive contacts and red circles at attractive ones.
 
 use egui::{Color32, Mesh, Painter, Pos2, Rect, Shape, Stroke, pos2};
