@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Takes docs/gui.png: runs `sinar gui` on the diverse environment at full speed under Xvfb
+# Takes docs/gui.png: runs `sinar gui` on the rich room of the experiments (diverse-inner) at full speed under Xvfb
 # (Mesa's software OpenGL), lets it run a few seconds, and has the app save a screenshot of its
 # own window before it closes. Also prints the frame-time statistics of the run.
 #
@@ -28,7 +28,7 @@ sleep 1
 
 # Software rendering through Mesa (llvmpipe); no GPU needed.
 DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 WINIT_UNIX_BACKEND=x11 \
-    "$bin" gui environments/diverse.toml --run --frame-stats \
+    "$bin" gui environments/diverse-inner.toml --run --frame-stats \
     --exit-after "$seconds" --screenshot "$out"
 # Lossless recompression: the same pixels in well under half the bytes.
 optipng -quiet -o2 -strip all "$out"
