@@ -6,7 +6,7 @@
 //! their levels. Every error names the file, line, column and field, and controller overrides
 //! are checked by the controller's own parameter parser before anything runs.
 
-use super::SweepError;
+use super::error::SweepError;
 use super::locate::{Located, Step, field_name};
 use crate::script::Script;
 use conar::{ConarParams, ParamError};
@@ -269,7 +269,7 @@ const ENVIRONMENT_PARAM: &str = "environment.";
 impl Sweep {
     /// Reads, checks and expands the sweep file at `path`.
     pub fn load(path: &Path) -> Result<Sweep, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(super::io_error(path))?;
+        let text = std::fs::read_to_string(path).map_err(super::error::io_error(path))?;
         Sweep::from_str(&text, path)
     }
 
@@ -808,7 +808,7 @@ impl DesignRecord {
     }
 
     pub fn read(path: &Path) -> Result<Self, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(super::io_error(path))?;
+        let text = std::fs::read_to_string(path).map_err(super::error::io_error(path))?;
         serde_json::from_str(&text).map_err(|e| {
             SweepError::Mismatch(format!(
                 "{}:{}:{}: not a sweep's design.json: {e}",

@@ -4,7 +4,7 @@
 //! document (`toml::de::DeTable`), as the `toml-locate` crate does for environment, script and
 //! parameter-file errors.
 
-use super::SweepError;
+use super::error::SweepError;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;

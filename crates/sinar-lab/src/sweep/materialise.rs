@@ -8,8 +8,8 @@
 //! `environment` points at the condition's copy in `environments/`, and `replicates` and the
 //! phases' `iterations` are the ones run. Seeds are never touched.
 
-use super::SweepError;
 use super::design::{Condition, ENVIRONMENTS_DIR, Sweep, SweepScript, flatten};
+use super::error::SweepError;
 use std::path::{Path, PathBuf};
 use toml_edit::{DocumentMut, Item, TableLike};
 
@@ -57,7 +57,7 @@ pub fn materialise(
                     phase.environment.clone(),
                 ),
             };
-            let text = std::fs::read_to_string(&source).map_err(super::io_error(&source))?;
+            let text = std::fs::read_to_string(&source).map_err(super::error::io_error(&source))?;
             let text = environment_text(sweep, condition, &origin, &text)?;
             let name = source.file_name().map_or("environment.toml".into(), |n| {
                 n.to_string_lossy().into_owned()

@@ -7,10 +7,10 @@
 //! whole sweep uses, so the result is byte-identical to an unsharded run.
 
 use super::design::{DesignRecord, ENVIRONMENTS_DIR};
+use super::error::{SweepError, io_error};
 use super::materialise::script_path;
 use super::report::{ReportOutcome, write_reports};
 use super::run::read_design;
-use super::{SweepError, io_error};
 use crate::atomic::write_atomic;
 use crate::script::Script;
 use std::collections::BTreeMap;

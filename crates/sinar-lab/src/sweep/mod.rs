@@ -9,9 +9,11 @@
 //!
 //! Modules by job: [`design`] parses and expands the sweep file, [`materialise`] writes the
 //! conditions' scripts and environments, [`run`] runs a sweep or a shard of it, [`merge`] joins
-//! shards, [`report`] writes `results.csv` and `sweep.md`, [`plot`] the box plots.
+//! shards, [`report`] writes `results.csv` and `sweep.md`, [`plot`] the box plots; `error` holds their
+//! one error type.
 
 pub mod design;
+mod error;
 mod locate;
 pub mod materialise;
 pub mod merge;
@@ -20,43 +22,6 @@ pub mod report;
 pub mod run;
 
 pub use design::{Condition, Settings, Sweep};
+pub use error::SweepError;
 pub use merge::merge;
 pub use run::{Shard, SweepOptions, run_sweep};
-
-use std::path::PathBuf;
-
-/// Why a sweep could not be loaded, run or merged.
-#[derive(Debug, thiserror::Error)]
-pub enum SweepError {
-    #[error("{}:{line}:{column}: field `{field}`: {message}", file.display())]
-    Invalid {
-        file: PathBuf,
-        line: usize,
-        column: usize,
-        field: String,
-        message: String,
-    },
-    #[error(transparent)]
-    Script(#[from] crate::script::ScriptError),
-    #[error("{context}: {error}")]
-    Run {
-        context: String,
-        error: crate::runner::RunError,
-    },
-    #[error("{}: {error}", path.display())]
-    Io {
-        path: PathBuf,
-        error: std::io::Error,
-    },
-    /// Output directories that do not fit together (a changed design, shards of other sweeps).
-    #[error("{0}")]
-    Mismatch(String),
-}
-
-/// An I/O error naming its path.
-pub(crate) fn io_error(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
-    move |error| SweepError::Io {
-        path: path.to_path_buf(),
-        error,
-    }
-}

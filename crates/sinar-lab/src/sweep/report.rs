@@ -7,9 +7,9 @@
 //! its shards write the same bytes.
 
 use super::design::{ConditionRecord, DesignRecord};
+use super::error::{SweepError, io_error};
 use super::materialise::script_path;
 use super::plot::{self, ATTRACTIVE, COLLISIONS, Panel};
-use super::{SweepError, io_error};
 use crate::atomic::write_atomic;
 use crate::script::{Reference, Script};
 use crate::stats::{mann_whitney, quantile};

@@ -6,9 +6,9 @@
 //! job array spreads a sweep over machines and `sinar merge` joins the shards.
 
 use super::design::{DesignRecord, Sweep};
+use super::error::{SweepError, io_error};
 use super::materialise::{File, Lengths, materialise, script_path};
 use super::report::{ReportOutcome, write_reports};
-use super::{SweepError, io_error};
 use crate::atomic::write_atomic;
 use crate::runner::{RunOptions, check_experiment, run_replicates};
 use crate::script::Script;
