@@ -11,7 +11,6 @@
 
 pub mod atomic;
 pub mod chart;
-pub mod font;
 pub mod metrics;
 pub mod plan;
 pub mod plot;

@@ -1,16 +1,21 @@
 //! The learning evolution graphic (thesis fig. 3.9 c/d, ch. 3.7): accumulated collisions
 //! (blue) and accumulated attractive contacts (yellow) over iterations, with a red vertical line
 //! at each monotony (ch. 4.7, fig. 4.1). A run with several robots gets one panel per robot or
-//! one combined panel.
+//! one combined panel. Drawn with plotters through [`crate::chart`], as PNG or SVG.
 
-use crate::font::{self, Align};
+use crate::chart::{
+    ATTRACTIVE, Area, COLLISIONS, FONT, GRID, MONOTONY, MUTED, drawing_error, render_png,
+    render_svg,
+};
 use crate::metrics::{EventKind, RunEvent};
-use tiny_skia::{Color, LineCap, Paint, PathBuilder, Pixmap, Stroke, StrokeDash, Transform};
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Colours of the thesis's graphic; the yellow is darkened so it reads on white.
-pub const COLLISION_BLUE: (u8, u8, u8) = (20, 60, 220);
-pub const ATTRACTIVE_YELLOW: (u8, u8, u8) = (215, 165, 0);
-pub const MONOTONY_RED: (u8, u8, u8) = (220, 20, 20);
+/// Colours of the thesis's graphic, as RGB triples.
+pub const COLLISION_BLUE: (u8, u8, u8) = (COLLISIONS.0, COLLISIONS.1, COLLISIONS.2);
+pub const ATTRACTIVE_YELLOW: (u8, u8, u8) = (ATTRACTIVE.0, ATTRACTIVE.1, ATTRACTIVE.2);
+pub const MONOTONY_RED: (u8, u8, u8) = (MONOTONY.0, MONOTONY.1, MONOTONY.2);
 
 /// Why a plot could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -19,8 +24,8 @@ pub enum PlotError {
     Size { width: u32, height: u32 },
     #[error("iteration range {first}..={last} is empty")]
     Range { first: u64, last: u64 },
-    #[error("PNG encoding failed: {0}")]
-    Encode(String),
+    #[error("cannot draw the plot: {0}")]
+    Draw(String),
 }
 
 /// One robot per panel, or every robot summed in one panel.
@@ -148,11 +153,14 @@ pub fn learning_series(events: &[RunEvent], options: &LearningPlotOptions) -> Ve
     }
 }
 
-/// Renders the graphic.
-pub fn render_learning(
+/// Height of the title strip above the panels, in pixels.
+const TITLE_HEIGHT: u32 = 44;
+
+/// Checks the options and gathers the panels; the picture's size follows from them.
+fn layout(
     events: &[RunEvent],
     options: &LearningPlotOptions,
-) -> Result<Pixmap, PlotError> {
+) -> Result<(Vec<LearningSeries>, u32, u32), PlotError> {
     if options.last_iteration <= options.first_iteration {
         return Err(PlotError::Range {
             first: options.first_iteration,
@@ -160,31 +168,14 @@ pub fn render_learning(
         });
     }
     let panels = learning_series(events, options);
-    let title_height = 44;
-    let height = title_height + options.panel_height * panels.len() as u32;
-    let size_error = PlotError::Size {
-        width: options.width,
-        height,
-    };
+    let height = TITLE_HEIGHT + options.panel_height * panels.len() as u32;
     if options.width < 300 || options.panel_height < 150 {
-        return Err(size_error);
+        return Err(PlotError::Size {
+            width: options.width,
+            height,
+        });
     }
-    let mut pixmap = Pixmap::new(options.width, height).ok_or(size_error)?;
-    pixmap.fill(Color::WHITE);
-    font::draw_text_aligned(
-        &mut pixmap,
-        &options.title,
-        options.width as f32 / 2.0,
-        14.0,
-        3,
-        Color::BLACK,
-        Align::Center,
-    );
-    for (index, series) in panels.iter().enumerate() {
-        let top = (title_height + options.panel_height * index as u32) as f32;
-        draw_panel(&mut pixmap, series, options, top);
-    }
-    Ok(pixmap)
+    Ok((panels, options.width, height))
 }
 
 /// Renders the graphic as PNG bytes.
@@ -192,12 +183,20 @@ pub fn learning_png(
     events: &[RunEvent],
     options: &LearningPlotOptions,
 ) -> Result<Vec<u8>, PlotError> {
-    render_learning(events, options)?
-        .encode_png()
-        .map_err(|e| PlotError::Encode(e.to_string()))
+    let (panels, width, height) = layout(events, options)?;
+    render_png(width, height, |root| draw_learning(root, &panels, options)).map_err(PlotError::Draw)
 }
 
-/// Error of [`write_learning_png`].
+/// Renders the graphic as an SVG document, for pictures that are scaled after drawing.
+pub fn learning_svg(
+    events: &[RunEvent],
+    options: &LearningPlotOptions,
+) -> Result<String, PlotError> {
+    let (panels, width, height) = layout(events, options)?;
+    render_svg(width, height, |root| draw_learning(root, &panels, options)).map_err(PlotError::Draw)
+}
+
+/// Error of [`write_learning_png`] and [`write_learning_svg`].
 #[derive(Debug, thiserror::Error)]
 pub enum WritePlotError {
     #[error(transparent)]
@@ -216,276 +215,258 @@ pub fn write_learning_png(
     events: &[RunEvent],
     options: &LearningPlotOptions,
 ) -> Result<(), WritePlotError> {
-    let png = learning_png(events, options)?;
-    crate::atomic::write_atomic(path, &png).map_err(|source| WritePlotError::Io {
+    write(path, &learning_png(events, options)?)
+}
+
+/// Renders the graphic as SVG and writes it to `path` (`learning.svg`) atomically.
+pub fn write_learning_svg(
+    path: &std::path::Path,
+    events: &[RunEvent],
+    options: &LearningPlotOptions,
+) -> Result<(), WritePlotError> {
+    write(path, learning_svg(events, options)?.as_bytes())
+}
+
+fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), WritePlotError> {
+    crate::atomic::write_atomic(path, bytes).map_err(|source| WritePlotError::Io {
         path: path.display().to_string(),
         source,
     })
 }
 
-/// Pixel box of a panel's plotting area.
-struct Frame {
-    left: f32,
-    right: f32,
-    top: f32,
-    bottom: f32,
-    first: u64,
-    last: u64,
-    y_max: f64,
+fn draw_learning<DB: DrawingBackend>(
+    root: &Area<DB>,
+    panels: &[LearningSeries],
+    options: &LearningPlotOptions,
+) -> Result<(), String> {
+    let (title, body) = root.split_vertically(TITLE_HEIGHT);
+    let (width, height) = title.dim_in_pixel();
+    title
+        .draw_text(
+            &options.title,
+            &(FONT, 20)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Center)),
+            (width as i32 / 2, height as i32 / 2 + 2),
+        )
+        .map_err(drawing_error)?;
+    for (series, area) in panels.iter().zip(body.split_evenly((panels.len(), 1))) {
+        draw_panel(&area, series, options)?;
+    }
+    Ok(())
 }
 
-impl Frame {
-    fn x(&self, iteration: u64) -> f32 {
-        let t = (iteration.saturating_sub(self.first)) as f64 / (self.last - self.first) as f64;
-        self.left + (t.min(1.0) as f32) * (self.right - self.left)
-    }
+/// Text sizes, in pixels.
+const LABEL: u32 = 15;
+const TICK: u32 = 13;
+const LEGEND: u32 = 14;
 
-    fn y(&self, count: f64) -> f32 {
-        self.bottom - (count / self.y_max) as f32 * (self.bottom - self.top)
-    }
-}
-
-fn draw_panel(
-    pixmap: &mut Pixmap,
+fn draw_panel<DB: DrawingBackend>(
+    area: &Area<DB>,
     series: &LearningSeries,
     options: &LearningPlotOptions,
-    top: f32,
-) {
+) -> Result<(), String> {
     let highest = series.collisions.len().max(series.attractive.len()).max(1) as f64;
-    let y_ticks = nice_ticks(0.0, highest, 5);
-    let y_max = y_ticks.last().copied().unwrap_or(1.0).max(highest);
-    let y_labels: Vec<String> = y_ticks.iter().map(|&v| format_count(v)).collect();
-    let label_width = y_labels
-        .iter()
-        .map(|l| font::text_width(l, 2))
-        .max()
-        .unwrap_or(0) as f32;
-    let header = if series.label.is_empty() { 30.0 } else { 52.0 };
-    let frame = Frame {
-        left: 30.0 + label_width + 14.0,
-        right: options.width as f32 - 24.0,
-        top: top + header,
-        bottom: top + options.panel_height as f32 - 52.0,
-        // The axis starts one before the first iteration, so a run from iteration 1 starts at 0.
-        first: options.first_iteration.saturating_sub(1),
-        last: options.last_iteration,
-        y_max,
-    };
-    let grey = Color::from_rgba8(120, 120, 120, 255);
-    let light = Color::from_rgba8(228, 228, 228, 255);
-
-    // A panel label gets its own row above the legend's, so neither has to shrink.
-    if !series.label.is_empty() {
-        font::draw_text(pixmap, &series.label, 12.0, top + 6.0, 2, Color::BLACK);
-    }
-
-    // Grid and tick labels. Y: counts.
-    for (value, label) in y_ticks.iter().zip(&y_labels) {
-        let y = frame.y(*value);
-        line(pixmap, frame.left, y, frame.right, y, light, 1.0, None);
-        line(
-            pixmap,
-            frame.left - 5.0,
-            y,
-            frame.left,
-            y,
-            Color::BLACK,
-            1.0,
-            None,
-        );
-        font::draw_text_aligned(
-            pixmap,
-            label,
-            frame.left - 9.0,
-            y - 7.0,
-            2,
-            Color::BLACK,
-            Align::Right,
-        );
-    }
-    // X: iterations.
-    let x_ticks = nice_ticks(frame.first as f64, frame.last as f64, 6);
-    for value in x_ticks
-        .iter()
-        .filter(|v| **v >= frame.first as f64 && **v <= frame.last as f64)
-    {
-        let x = frame.x(*value as u64);
-        line(pixmap, x, frame.top, x, frame.bottom, light, 1.0, None);
-        line(
-            pixmap,
-            x,
-            frame.bottom,
-            x,
-            frame.bottom + 5.0,
-            Color::BLACK,
-            1.0,
-            None,
-        );
-        font::draw_text_aligned(
-            pixmap,
-            &format_count(*value),
-            x,
-            frame.bottom + 10.0,
-            2,
-            Color::BLACK,
-            Align::Center,
-        );
-    }
-    font::draw_text_aligned(
-        pixmap,
-        "iterations",
-        (frame.left + frame.right) / 2.0,
-        frame.bottom + 32.0,
-        2,
-        grey,
-        Align::Center,
+    // A round top, so the highest grid line is labelled and the curves never touch the frame.
+    let y_max = nice_ticks(0.0, highest, 5)
+        .last()
+        .copied()
+        .unwrap_or(1.0)
+        .max(highest) as u64;
+    // The axis starts one before the first iteration, so a run from iteration 1 starts at 0.
+    let (first, last) = (
+        options.first_iteration.saturating_sub(1),
+        options.last_iteration,
     );
 
-    // Phase starts, then monotonies, under the curves.
+    // A header row above the plotting area holds the panel's label and the legend, so the
+    // legend never hides a curve (the collision curve rises steeply in the top-left corner,
+    // where legends usually go).
+    let (header, plot) = area.split_vertically(34);
+    let legend = legend_entries(series);
+    let legend_font = |size: u32| (FONT, size).into_font().color(&BLACK);
+    let (width, _) = header.dim_in_pixel();
+    let label_width = if series.label.is_empty() {
+        0
+    } else {
+        text_width(&header, &series.label, &legend_font(LABEL + 1)) + 24
+    };
+    // Shrink the legend's text rather than overflow a narrow picture.
+    let size = [LEGEND, 12, 10]
+        .into_iter()
+        .find(|&size| legend_width(&header, &legend, size) + label_width + 24 <= width)
+        .unwrap_or(10);
+    if !series.label.is_empty() {
+        header
+            .draw_text(
+                &series.label,
+                &legend_font(LABEL + 1).pos(Pos::new(HPos::Left, VPos::Center)),
+                (14, 20),
+            )
+            .map_err(drawing_error)?;
+    }
+    draw_legend(
+        &header,
+        &legend,
+        size,
+        width as i32 - 24 - legend_width(&header, &legend, size) as i32,
+        20,
+    )?;
+
+    let y_label_width = text_width(&plot, &format_count(y_max as f64), &legend_font(TICK));
+    let mut chart = ChartBuilder::on(&plot)
+        .margin_top(8)
+        .margin_right(24)
+        .margin_left(10)
+        .margin_bottom(6)
+        .x_label_area_size(46)
+        .y_label_area_size(y_label_width + 40)
+        .build_cartesian_2d(first..last, 0..y_max)
+        .map_err(drawing_error)?;
+    chart
+        .configure_mesh()
+        .x_labels(7)
+        .y_labels(6)
+        .x_label_formatter(&|v| format_count(*v as f64))
+        .y_label_formatter(&|v| format_count(*v as f64))
+        .x_desc("iteration")
+        .y_desc("accumulated events")
+        .label_style(legend_font(TICK))
+        .axis_desc_style(legend_font(LABEL))
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .map_err(drawing_error)?;
+
+    // Monotonies, then phase starts with their names, under the curves.
+    chart
+        .draw_series(
+            series
+                .monotonies
+                .iter()
+                .map(|&m| PathElement::new([(m, 0), (m, y_max)], MONOTONY.stroke_width(1))),
+        )
+        .map_err(drawing_error)?;
     for (iteration, name) in &options.phase_starts {
-        if *iteration > frame.first && *iteration <= frame.last {
-            let x = frame.x(*iteration);
-            line(
-                pixmap,
-                x,
-                frame.top,
-                x,
-                frame.bottom,
-                grey,
-                1.5,
-                Some([6.0, 4.0]),
-            );
-            font::draw_text(pixmap, name, x + 5.0, frame.top + 4.0, 2, grey);
+        if *iteration > first && *iteration <= last {
+            chart
+                .draw_series([DashedPathElement::new(
+                    [(*iteration, 0), (*iteration, y_max)],
+                    6,
+                    4,
+                    MUTED.stroke_width(2),
+                )])
+                .map_err(drawing_error)?;
+            let label = legend_font(TICK)
+                .color(&MUTED)
+                .pos(Pos::new(HPos::Left, VPos::Top));
+            // On white, so a monotony line next to the phase start cannot cross its name out.
+            let width = text_width(&plot, name, &label) as i32;
+            chart
+                .draw_series([EmptyElement::at((*iteration, y_max))
+                    + Rectangle::new([(3, 2), (width + 9, TICK as i32 + 6)], WHITE.filled())
+                    + Text::new(name.clone(), (6, 4), label)])
+                .map_err(drawing_error)?;
         }
     }
-    let red = rgb(MONOTONY_RED);
-    for &iteration in &series.monotonies {
-        let x = frame.x(iteration);
-        line(pixmap, x, frame.top, x, frame.bottom, red, 1.5, None);
+    for (iterations, colour) in [
+        (&series.attractive, ATTRACTIVE),
+        (&series.collisions, COLLISIONS),
+    ] {
+        chart
+            .draw_series(LineSeries::new(
+                staircase(iterations, first, last),
+                colour.stroke_width(2),
+            ))
+            .map_err(drawing_error)?;
     }
-
-    step_curve(pixmap, &frame, &series.attractive, rgb(ATTRACTIVE_YELLOW));
-    step_curve(pixmap, &frame, &series.collisions, rgb(COLLISION_BLUE));
-
-    // Axes on top of everything.
-    line(
-        pixmap,
-        frame.left,
-        frame.top,
-        frame.left,
-        frame.bottom,
-        Color::BLACK,
-        1.5,
-        None,
-    );
-    line(
-        pixmap,
-        frame.left,
-        frame.bottom,
-        frame.right,
-        frame.bottom,
-        Color::BLACK,
-        1.5,
-        None,
-    );
-
-    draw_legend(pixmap, &frame, series, frame.left, frame.top - 22.0);
-}
-
-/// Legend in one row above the plotting area, right-aligned, so it never hides a curve (the
-/// collision curve rises steeply in the top-left corner, where legends usually go).
-fn draw_legend(pixmap: &mut Pixmap, frame: &Frame, series: &LearningSeries, left: f32, y: f32) {
-    let entries = [
-        (
-            format!("collisions ({})", series.collisions.len()),
-            rgb(COLLISION_BLUE),
-        ),
-        (
-            format!("attractive contacts ({})", series.attractive.len()),
-            rgb(ATTRACTIVE_YELLOW),
-        ),
-        (
-            format!("monotonies ({})", series.monotonies.len()),
-            rgb(MONOTONY_RED),
-        ),
-    ];
-    let (swatch, gap, between) = (22.0, 6.0, 22.0);
-    let width_at = |scale: u32| -> f32 {
-        entries
-            .iter()
-            .map(|(t, _)| swatch + gap + font::text_width(t, scale) as f32)
-            .sum::<f32>()
-            + between * (entries.len() - 1) as f32
-    };
-    // Shrink the text rather than overflow a narrow image.
-    let scale = if width_at(2) <= frame.right - left {
-        2
-    } else {
-        1
-    };
-    let mut x = frame.right - width_at(scale);
-    let text_top = y + (14.0 - font::text_height(scale) as f32) / 2.0;
-    for (text, colour) in &entries {
-        line(pixmap, x, y + 7.0, x + swatch, y + 7.0, *colour, 3.0, None);
-        x += swatch + gap;
-        font::draw_text(pixmap, text, x, text_top, scale, Color::BLACK);
-        x += font::text_width(text, scale) as f32 + between;
-    }
+    Ok(())
 }
 
 /// The accumulated count as a staircase: it steps up by one at each event's iteration.
-fn step_curve(pixmap: &mut Pixmap, frame: &Frame, iterations: &[u64], colour: Color) {
-    let mut path = PathBuilder::new();
-    path.move_to(frame.x(frame.first), frame.y(0.0));
-    let mut count = 0.0;
-    for &iteration in iterations {
-        let x = frame.x(iteration);
-        path.line_to(x, frame.y(count));
-        count += 1.0;
-        path.line_to(x, frame.y(count));
+fn staircase(iterations: &[u64], first: u64, last: u64) -> Vec<(u64, u64)> {
+    let mut points = Vec::with_capacity(2 * iterations.len() + 2);
+    points.push((first, 0));
+    for (count, &iteration) in iterations.iter().enumerate() {
+        points.push((iteration, count as u64));
+        points.push((iteration, count as u64 + 1));
     }
-    path.line_to(frame.x(frame.last), frame.y(count));
-    if let Some(path) = path.finish() {
-        let mut paint = Paint::default();
-        paint.set_color(colour);
-        paint.anti_alias = true;
-        let stroke = Stroke {
-            width: 2.5,
-            line_join: tiny_skia::LineJoin::Round,
-            ..Stroke::default()
+    points.push((last, iterations.len() as u64));
+    points
+}
+
+/// What the legend shows: a text and a colour, and whether the mark is a vertical line (the
+/// monotonies) rather than a curve.
+fn legend_entries(series: &LearningSeries) -> [(String, RGBColor, bool); 3] {
+    [
+        (
+            format!("collisions ({})", series.collisions.len()),
+            COLLISIONS,
+            false,
+        ),
+        (
+            format!("attractive contacts ({})", series.attractive.len()),
+            ATTRACTIVE,
+            false,
+        ),
+        (
+            format!("monotonies ({})", series.monotonies.len()),
+            MONOTONY,
+            true,
+        ),
+    ]
+}
+
+const SWATCH: u32 = 24;
+const SWATCH_GAP: u32 = 7;
+const ENTRY_GAP: u32 = 22;
+
+fn text_width<DB: DrawingBackend>(area: &Area<DB>, text: &str, style: &TextStyle) -> u32 {
+    area.estimate_text_size(text, style).map_or(0, |(w, _)| w)
+}
+
+fn legend_width<DB: DrawingBackend>(
+    area: &Area<DB>,
+    entries: &[(String, RGBColor, bool)],
+    size: u32,
+) -> u32 {
+    let style = (FONT, size).into_font().into();
+    entries
+        .iter()
+        .map(|(text, _, _)| SWATCH + SWATCH_GAP + text_width(area, text, &style))
+        .sum::<u32>()
+        + ENTRY_GAP * (entries.len() as u32).saturating_sub(1)
+}
+
+/// The legend in one row from `left`, centred on `y`.
+fn draw_legend<DB: DrawingBackend>(
+    area: &Area<DB>,
+    entries: &[(String, RGBColor, bool)],
+    size: u32,
+    left: i32,
+    y: i32,
+) -> Result<(), String> {
+    let style = (FONT, size)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let mut x = left;
+    for (text, colour, vertical) in entries {
+        let mark = if *vertical {
+            let middle = x + SWATCH as i32 / 2;
+            PathElement::new([(middle, y - 8), (middle, y + 8)], colour.stroke_width(2))
+        } else {
+            PathElement::new([(x, y), (x + SWATCH as i32, y)], colour.stroke_width(3))
         };
-        pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+        area.draw(&mark).map_err(drawing_error)?;
+        x += (SWATCH + SWATCH_GAP) as i32;
+        area.draw_text(text, &style, (x, y))
+            .map_err(drawing_error)?;
+        x += (text_width(area, text, &style) + ENTRY_GAP) as i32;
     }
-}
-
-#[allow(clippy::too_many_arguments)] // a line is two points, a colour, a width and a dash
-fn line(
-    pixmap: &mut Pixmap,
-    x0: f32,
-    y0: f32,
-    x1: f32,
-    y1: f32,
-    colour: Color,
-    width: f32,
-    dash: Option<[f32; 2]>,
-) {
-    let mut path = PathBuilder::new();
-    path.move_to(x0, y0);
-    path.line_to(x1, y1);
-    let Some(path) = path.finish() else { return };
-    let mut paint = Paint::default();
-    paint.set_color(colour);
-    let stroke = Stroke {
-        width,
-        line_cap: LineCap::Butt,
-        dash: dash.and_then(|d| StrokeDash::new(d.to_vec(), 0.0)),
-        ..Stroke::default()
-    };
-    pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
-}
-
-fn rgb((r, g, b): (u8, u8, u8)) -> Color {
-    Color::from_rgba8(r, g, b, 255)
+    Ok(())
 }
 
 /// Round tick values covering `low..=high` with about `target` steps of 1, 2 or 5 × 10^k.
@@ -580,8 +561,7 @@ mod tests {
         assert_eq!(panels[0].collisions, vec![5, 5, 6]);
     }
 
-    #[test]
-    fn renders_a_png_with_the_thesis_colours() {
+    fn sample_events() -> Vec<RunEvent> {
         use EventKind::*;
         let mut events = Vec::new();
         for i in 0..40u64 {
@@ -589,8 +569,15 @@ mod tests {
             events.push(ev(100 + i * 240, 0, Attractive));
         }
         events.push(ev(4000, 0, Monotony));
+        events
+    }
+
+    #[test]
+    fn renders_a_png_of_the_expected_size_with_the_thesis_colours() {
+        let events = sample_events();
         let options = LearningPlotOptions::new("learning", 1, 10_000, 1);
-        let pixmap = render_learning(&events, &options).unwrap();
+        let png = learning_png(&events, &options).unwrap();
+        let pixmap = tiny_skia::Pixmap::decode_png(&png).expect("a valid PNG");
         assert_eq!((pixmap.width(), pixmap.height()), (900, 464));
         let has = |(r, g, b): (u8, u8, u8)| {
             pixmap
@@ -601,13 +588,60 @@ mod tests {
         assert!(has(COLLISION_BLUE));
         assert!(has(ATTRACTIVE_YELLOW));
         assert!(has(MONOTONY_RED));
-        let png = learning_png(&events, &options).unwrap();
-        assert_eq!(&png[1..4], b"PNG");
+
+        let mut two = LearningPlotOptions::new("two robots", 1, 10_000, 2);
+        two.width = 640;
+        let pixmap = tiny_skia::Pixmap::decode_png(&learning_png(&events, &two).unwrap()).unwrap();
+        assert_eq!((pixmap.width(), pixmap.height()), (640, 44 + 2 * 420));
+
         let dir = crate::atomic::tests::scratch_dir("plot-file");
         write_learning_png(&dir.join("learning.png"), &events, &options).unwrap();
         assert_eq!(std::fs::read(dir.join("learning.png")).unwrap(), png);
+        write_learning_svg(&dir.join("learning.svg"), &events, &options).unwrap();
+        let svg = std::fs::read_to_string(dir.join("learning.svg")).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("accumulated events"));
         std::fs::remove_dir_all(dir).unwrap();
-        assert!(render_learning(&events, &LearningPlotOptions::new("x", 5, 5, 1)).is_err());
+        assert!(learning_png(&events, &LearningPlotOptions::new("x", 5, 5, 1)).is_err());
+        let mut tiny = options.clone();
+        tiny.panel_height = 100;
+        assert!(learning_png(&events, &tiny).is_err());
+    }
+
+    #[test]
+    fn the_same_run_gives_the_same_bytes_and_another_run_others() {
+        let events = sample_events();
+        let mut options = LearningPlotOptions::new("learning", 1, 10_000, 2);
+        options.phase_starts = vec![(5_001, "test".into())];
+        let png = learning_png(&events, &options).unwrap();
+        assert_eq!(png, learning_png(&events, &options).unwrap());
+        let svg = learning_svg(&events, &options).unwrap();
+        assert_eq!(svg, learning_svg(&events, &options).unwrap());
+
+        let mut other = events.clone();
+        other[0].iteration += 1_000;
+        assert_ne!(png, learning_png(&other, &options).unwrap());
+        assert_ne!(svg, learning_svg(&other, &options).unwrap());
+        let mut retitled = options.clone();
+        retitled.title = "learning, again".into();
+        assert_ne!(png, learning_png(&events, &retitled).unwrap());
+    }
+
+    #[test]
+    fn staircases_step_up_at_each_event() {
+        assert_eq!(
+            staircase(&[3, 3, 7], 0, 10),
+            vec![
+                (0, 0),
+                (3, 0),
+                (3, 1),
+                (3, 1),
+                (3, 2),
+                (7, 2),
+                (7, 3),
+                (10, 3)
+            ]
+        );
+        assert_eq!(staircase(&[], 0, 10), vec![(0, 0), (10, 0)]);
     }
 
     /// A run shaped like the thesis's fig. 4.2: collisions early, then steady captures. Written
@@ -648,6 +682,12 @@ mod tests {
         std::fs::write(
             std::env::temp_dir().join("sinar-lab-learning-single.png"),
             png,
+        )
+        .unwrap();
+        let svg = learning_svg(&events, &options).unwrap();
+        std::fs::write(
+            std::env::temp_dir().join("sinar-lab-learning-single.svg"),
+            svg,
         )
         .unwrap();
 

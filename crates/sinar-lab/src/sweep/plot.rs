@@ -5,7 +5,7 @@
 //! median, whiskers reach the most extreme run within 1.5 IQR of the box (Tukey), and runs
 //! beyond them are drawn as circles.
 
-use crate::chart::{Area, FONT, render_png};
+use crate::chart::{Area, FONT, GRID, drawing_error, render_png, render_svg};
 use crate::stats::quantile;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -27,26 +27,43 @@ pub struct Panel {
 }
 
 /// Blue for collisions and yellow for attractive contacts, as in `learning.png`.
-pub const COLLISIONS: RGBColor = RGBColor(40, 90, 200);
-pub const ATTRACTIVE: RGBColor = RGBColor(200, 150, 0);
+pub use crate::chart::{ATTRACTIVE, COLLISIONS};
 
 const WIDTH: u32 = 1400;
 const ROW: u32 = 30;
 
 /// The PNG of `panels` side by side under `title`.
 pub fn box_plots_png(title: &str, panels: &[Panel]) -> Result<Vec<u8>, String> {
-    let rows = panels.iter().map(|p| p.boxes.len()).max().unwrap_or(0) as u32;
-    let height = (110 + ROW * rows).max(220);
-    render_png(WIDTH, height, |root| {
-        let body = root
-            .titled(title, (FONT, 22).into_font().color(&BLACK))
-            .map_err(|e| e.to_string())?;
-        let columns = body.split_evenly((1, panels.len().max(1)));
-        for (panel, area) in panels.iter().zip(&columns) {
-            draw_panel(root, area, panel)?;
-        }
-        Ok(())
+    render_png(WIDTH, height(panels), |root| {
+        draw_box_plots(root, title, panels)
     })
+}
+
+/// The same picture as [`box_plots_png`], as SVG.
+pub fn box_plots_svg(title: &str, panels: &[Panel]) -> Result<String, String> {
+    render_svg(WIDTH, height(panels), |root| {
+        draw_box_plots(root, title, panels)
+    })
+}
+
+fn height(panels: &[Panel]) -> u32 {
+    let rows = panels.iter().map(|p| p.boxes.len()).max().unwrap_or(0) as u32;
+    (110 + ROW * rows).max(220)
+}
+
+fn draw_box_plots<DB: DrawingBackend>(
+    root: &Area<DB>,
+    title: &str,
+    panels: &[Panel],
+) -> Result<(), String> {
+    let body = root
+        .titled(title, (FONT, 22).into_font().color(&BLACK))
+        .map_err(drawing_error)?;
+    let columns = body.split_evenly((1, panels.len().max(1)));
+    for (panel, area) in panels.iter().zip(&columns) {
+        draw_panel(root, area, panel)?;
+    }
+    Ok(())
 }
 
 /// The five numbers a box shows, and the runs beyond its whiskers.
@@ -77,8 +94,12 @@ impl BoxStats {
     }
 }
 
-fn draw_panel(root: &Area, area: &Area, panel: &Panel) -> Result<(), String> {
-    let error = |e: DrawingAreaErrorKind<_>| e.to_string();
+fn draw_panel<DB: DrawingBackend>(
+    root: &Area<DB>,
+    area: &Area<DB>,
+    panel: &Panel,
+) -> Result<(), String> {
+    let error = drawing_error;
     let label_font = (FONT, 13).into_font().color(&BLACK);
     let label_width = panel
         .boxes
@@ -128,7 +149,7 @@ fn draw_panel(root: &Area, area: &Area, panel: &Panel) -> Result<(), String> {
             }
         })
         .x_label_style((FONT, 13).into_font().color(&BLACK))
-        .bold_line_style(RGBColor(225, 225, 225))
+        .bold_line_style(GRID)
         .light_line_style(TRANSPARENT)
         .draw()
         .map_err(error)?;
@@ -222,5 +243,11 @@ mod tests {
         let mut other = panels.clone();
         other[0].boxes[0].1[0] = 10.0;
         assert_ne!(a, box_plots_png("table-4.1 (Table 4.1)", &other).unwrap());
+        let svg = box_plots_svg("table-4.1 (Table 4.1)", &panels).unwrap();
+        assert_eq!(
+            svg,
+            box_plots_svg("table-4.1 (Table 4.1)", &panels).unwrap()
+        );
+        assert!(svg.contains("beta=1.1,inputs=contact_column"));
     }
 }
