@@ -366,7 +366,7 @@ fn draw_panel<DB: DrawingBackend>(
             let width = text_width(&plot, name, &label) as i32;
             chart
                 .draw_series([EmptyElement::at((*iteration, y_max))
-                    + Rectangle::new([(3, 2), (width + 9, TICK as i32 + 6)], WHITE.filled())
+                    + Rectangle::new([(3, 1), (width + 9, TICK as i32 + 6)], WHITE.filled())
                     + Text::new(name.clone(), (6, 4), label)])
                 .map_err(drawing_error)?;
         }
@@ -375,11 +375,11 @@ fn draw_panel<DB: DrawingBackend>(
         (&series.attractive, ATTRACTIVE),
         (&series.collisions, COLLISIONS),
     ] {
+        let points = on_pixels(staircase(iterations, first, last), |p| {
+            chart.backend_coord(p)
+        });
         chart
-            .draw_series(LineSeries::new(
-                staircase(iterations, first, last),
-                colour.stroke_width(2),
-            ))
+            .draw_series(LineSeries::new(points, colour.stroke_width(2)))
             .map_err(drawing_error)?;
     }
     Ok(())
@@ -395,6 +395,38 @@ fn staircase(iterations: &[u64], first: u64, last: u64) -> Vec<(u64, u64)> {
     }
     points.push((last, iterations.len() as u64));
     points
+}
+
+/// The points of `path` that make a difference on screen: each lands on another pixel than the
+/// one before, runs along one row or column keep only their ends, and a riser interrupted by a
+/// tread narrower than the line is drawn as one slightly slanted riser. plotters outlines a
+/// thick line from its pixel corners, and steps closer than the line is wide would leave a
+/// ragged outline.
+fn on_pixels(
+    path: impl IntoIterator<Item = (u64, u64)>,
+    pixel: impl Fn(&(u64, u64)) -> (i32, i32),
+) -> Vec<(u64, u64)> {
+    /// Treads narrower than this, in pixels, are folded into the risers around them.
+    const NARROW: i32 = 3;
+    let mut kept: Vec<((u64, u64), (i32, i32))> = Vec::new();
+    for point in path {
+        let at = pixel(&point);
+        match kept.as_slice() {
+            [.., (_, last)] if *last == at => continue,
+            [.., (_, a), (_, b)] if (a.0 == b.0 && b.0 == at.0) || (a.1 == b.1 && b.1 == at.1) => {
+                *kept.last_mut().expect("two points") = (point, at);
+                continue;
+            }
+            [.., (_, a), (_, b), (_, c)]
+                if a.0 == b.0 && b.1 == c.1 && c.0 == at.0 && (c.0 - b.0).abs() < NARROW =>
+            {
+                kept.truncate(kept.len() - 2);
+            }
+            _ => {}
+        }
+        kept.push((point, at));
+    }
+    kept.into_iter().map(|(point, _)| point).collect()
 }
 
 /// What the legend shows: a text and a colour, and whether the mark is a vertical line (the
@@ -642,6 +674,33 @@ mod tests {
             ]
         );
         assert_eq!(staircase(&[], 0, 10), vec![(0, 0), (10, 0)]);
+    }
+
+    #[test]
+    fn a_staircase_keeps_one_point_per_pixel_and_corner() {
+        // Ten iterations and one event to a pixel.
+        let pixel = |&(x, y): &(u64, u64)| ((x / 10) as i32, -(y as i32));
+        let path = staircase(&[13, 13, 17, 55, 56], 0, 100);
+        assert_eq!(
+            on_pixels(path, pixel),
+            vec![(0, 0), (13, 0), (17, 3), (55, 3), (56, 5), (100, 5)]
+        );
+        // Risers at pixels 40 and 41 become one, from the foot of the first to the top of the
+        // second; the tread between risers at 60 and 65 is wide enough to stay.
+        let path = staircase(&[400, 410, 600, 650], 0, 1000);
+        assert_eq!(
+            on_pixels(path, pixel),
+            vec![
+                (0, 0),
+                (400, 0),
+                (410, 2),
+                (600, 2),
+                (600, 3),
+                (650, 3),
+                (650, 4),
+                (1000, 4)
+            ]
+        );
     }
 
     /// A run shaped like the thesis's fig. 4.2: collisions early, then steady captures. Written
