@@ -280,23 +280,26 @@ fn draw_panel<DB: DrawingBackend>(
         options.last_iteration,
     );
 
-    // A header row above the plotting area holds the panel's label and the legend, so the
-    // legend never hides a curve (the collision curve rises steeply in the top-left corner,
-    // where legends usually go).
-    let (header, plot) = area.split_vertically(34);
+    // A header above the plotting area holds the panel's label and the legend, so the legend
+    // never hides a curve (the collision curve rises steeply in the top-left corner, where
+    // legends usually go).
     let legend = legend_entries(series);
     let legend_font = |size: u32| (FONT, size).into_font().color(&BLACK);
-    let (width, _) = header.dim_in_pixel();
+    let (width, _) = area.dim_in_pixel();
     let label_width = if series.label.is_empty() {
         0
     } else {
-        text_width(&header, &series.label, &legend_font(LABEL + 1)) + 24
+        text_width(area, &series.label, &legend_font(LABEL + 1)) + 24
     };
-    // Shrink the legend's text rather than overflow a narrow picture.
+    // Shrink the legend's text rather than overflow a narrow picture, and wrap it onto more
+    // rows when even the smallest text does not fit beside the label.
+    let fits = |size| legend_width(area, &legend, size) + label_width + 2 * MARGIN as u32 <= width;
     let size = [LEGEND, 12, 10]
         .into_iter()
-        .find(|&size| legend_width(&header, &legend, size) + label_width + 24 <= width)
-        .unwrap_or(10);
+        .find(|&s| fits(s))
+        .unwrap_or(12);
+    let rows = legend_rows(area, &legend, size, width, label_width);
+    let (header, plot) = area.split_vertically(ROW_HEIGHT * rows.len() as u32 + 12);
     if !series.label.is_empty() {
         header
             .draw_text(
@@ -306,18 +309,31 @@ fn draw_panel<DB: DrawingBackend>(
             )
             .map_err(drawing_error)?;
     }
-    draw_legend(
-        &header,
-        &legend,
-        size,
-        width as i32 - 24 - legend_width(&header, &legend, size) as i32,
-        20,
-    )?;
+    let mut start = 0;
+    for (row, count) in rows.iter().enumerate() {
+        let entries = &legend[start..start + count];
+        start += count;
+        draw_legend(
+            &header,
+            entries,
+            size,
+            width as i32 - MARGIN - legend_width(&header, entries, size) as i32,
+            20 + (ROW_HEIGHT * row as u32) as i32,
+        )?;
+    }
 
     let y_label_width = text_width(&plot, &format_count(y_max as f64), &legend_font(TICK));
+    // The long description where the axis is tall enough for it.
+    let (_, plot_height) = plot.dim_in_pixel();
+    let y_desc = if text_width(&plot, "accumulated events", &legend_font(LABEL)) + 80 <= plot_height
+    {
+        "accumulated events"
+    } else {
+        "events"
+    };
     let mut chart = ChartBuilder::on(&plot)
         .margin_top(8)
-        .margin_right(24)
+        .margin_right(MARGIN)
         .margin_left(10)
         .margin_bottom(6)
         .x_label_area_size(46)
@@ -331,7 +347,7 @@ fn draw_panel<DB: DrawingBackend>(
         .x_label_formatter(&|v| format_count(*v as f64))
         .y_label_formatter(&|v| format_count(*v as f64))
         .x_desc("iteration")
-        .y_desc("accumulated events")
+        .y_desc(y_desc)
         .label_style(legend_font(TICK))
         .axis_desc_style(legend_font(LABEL))
         .bold_line_style(GRID)
@@ -449,6 +465,39 @@ fn legend_entries(series: &LearningSeries) -> [(String, RGBColor, bool); 3] {
             true,
         ),
     ]
+}
+
+/// Space right of the plotting area and the legend, and the height of a legend row, in pixels.
+const MARGIN: i32 = 24;
+const ROW_HEIGHT: u32 = 22;
+
+/// How many of the legend's entries go on each row, right-aligned: the first row shares the
+/// header with the panel's label (`label_width` wide), and an entry that does not fit starts a
+/// new row.
+fn legend_rows<DB: DrawingBackend>(
+    area: &Area<DB>,
+    entries: &[(String, RGBColor, bool)],
+    size: u32,
+    width: u32,
+    label_width: u32,
+) -> Vec<usize> {
+    let mut rows = vec![0];
+    let mut start = 0;
+    let mut room = width.saturating_sub(label_width + 2 * MARGIN as u32);
+    for k in 0..entries.len() {
+        let wanted = legend_width(area, &entries[start..=k], size);
+        let count = rows.last_mut().expect("a row");
+        // An empty first row still holds the label, so it may stay empty.
+        let movable = *count > 0 || (start == 0 && label_width > 0);
+        if wanted > room && movable {
+            rows.push(1);
+            start = k;
+            room = width.saturating_sub(2 * MARGIN as u32);
+        } else {
+            *count += 1;
+        }
+    }
+    rows
 }
 
 const SWATCH: u32 = 24;
@@ -625,6 +674,17 @@ mod tests {
         two.width = 640;
         let pixmap = tiny_skia::Pixmap::decode_png(&learning_png(&events, &two).unwrap()).unwrap();
         assert_eq!((pixmap.width(), pixmap.height()), (640, 44 + 2 * 420));
+        // The narrowest picture allowed still draws, with a smaller legend.
+        two.width = 300;
+        two.panel_height = 150;
+        let narrow = learning_png(&events, &two).unwrap();
+        let pixmap = tiny_skia::Pixmap::decode_png(&narrow).unwrap();
+        assert_eq!((pixmap.width(), pixmap.height()), (300, 44 + 2 * 150));
+        std::fs::write(
+            std::env::temp_dir().join("sinar-lab-learning-narrow.png"),
+            narrow,
+        )
+        .unwrap();
 
         let dir = crate::atomic::tests::scratch_dir("plot-file");
         write_learning_png(&dir.join("learning.png"), &events, &options).unwrap();
