@@ -12,9 +12,9 @@
 
 use conar::Conar;
 use sinar_lab::plan::ScriptPlan;
+use sinar_lab::probe::nearest_in_view;
 use sinar_lab::script::Script;
 use sinar_proto::ContactKind;
-use sinar_world::ObjectClass;
 use std::io::Write;
 use std::path::Path;
 
@@ -54,9 +54,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let iterations = script.phases[0].iterations as usize;
     let mut data: Vec<f32> = Vec::with_capacity(iterations * names.len());
     let yellow = sinar_world::palette::TARGET_HUE / 360.0;
+    // The frame the controller answers and its true ranges, kept across the step that answers it.
+    let mut frame = session.world().frames()[0].clone();
+    let mut ranges: Vec<f64> = Vec::new();
     for _ in 0..iterations {
-        let frame = session.world().frames()[0].clone();
-        let ranges = session.world().true_ranges(0).to_vec();
+        frame.clone_from(&session.world().frames()[0]);
+        ranges.clear();
+        ranges.extend_from_slice(session.world().true_ranges(0));
         session.step().map_err(|e| e.to_string())?;
         let world = session.world();
         let brain: &Conar = &session.controllers()[0];
@@ -72,14 +76,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
             None => (0.0, -1.0),
         };
-        let nearest_target = world
-            .objects()
-            .iter()
-            .filter(|o| o.class() == ObjectClass::Attractive && o.is_present())
-            .map(|o| o.shape().disc_gap(pose.position(), radius))
-            .fold(f64::INFINITY, f64::min);
         let control = brain.reasoning_control();
-        let mut row = vec![
+        let row = [
             frame.iteration as f64,
             pose.x,
             pose.y,
@@ -93,25 +91,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             brain.dispersion(),
             brain.acceptance(),
             brain.repulsion_beta(),
-            nearest_target,
+            world.nearest_target_gap(0),
         ];
         let pi = brain.proximity();
-        row.extend(pi.outputs().iter().copied());
-        row.extend(
-            (0..q).map(|k| f64::from(u8::from(pi.winners()[k].is_some_and(|j| pi.proud(k)[j])))),
+        let mut push =
+            |values: &mut dyn Iterator<Item = f64>| data.extend(values.map(|v| v as f32));
+        push(&mut row.into_iter());
+        push(&mut pi.outputs().iter().copied());
+        push(
+            &mut (0..q)
+                .map(|k| f64::from(u8::from(pi.winners()[k].is_some_and(|j| pi.proud(k)[j])))),
         );
-        row.extend(brain.repulsion().outputs().iter().copied());
-        row.extend(brain.attraction().outputs().iter().copied());
-        row.extend((0..q).map(|k| {
-            let neuron = pi.winners()[k].unwrap_or(0);
-            brain
-                .pi_wiring()
-                .neuron_group(k, neuron)
-                .iter()
-                .map(|&s| ranges[s] - radius)
-                .fold(f64::INFINITY, f64::min)
-        }));
-        row.extend((0..q).map(|k| {
+        push(&mut brain.repulsion().outputs().iter().copied());
+        push(&mut brain.attraction().outputs().iter().copied());
+        push(&mut (0..q).map(|k| nearest_in_view(brain, &ranges, radius, k)));
+        push(&mut (0..q).map(|k| {
             brain
                 .ci_wiring()
                 .group(k)
@@ -119,7 +113,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .filter(|&&s| frame.colours[s] == yellow)
                 .count() as f64
         }));
-        data.extend(row.iter().map(|&v| v as f32));
     }
     write_npy(out, iterations, names.len(), &data)?;
     std::fs::write(format!("{out}.txt"), names.join("\n"))?;

@@ -8,7 +8,7 @@
 //! distance to the nearest target.
 
 use conar::{Conar, Diagnostics};
-use sinar_world::{ObjectClass, World};
+use sinar_world::World;
 use std::collections::BTreeMap;
 
 /// Distances in bins of [`DistanceHistogram::BIN`] units up to [`DistanceHistogram::FAR`], then
@@ -96,39 +96,36 @@ impl FiringProbe {
     pub fn after_step(&mut self, world: &World, slot: usize, brain: &Conar) {
         let kappa = brain.params().repulsion_activity.kappa;
         let radius = world.robot_params().radius;
-        let pi = brain.proximity();
-        let wiring = brain.pi_wiring();
-        let nearest_in_view = |k: usize| {
-            let neuron = pi.winners()[k].unwrap_or(0);
-            wiring
-                .neuron_group(k, neuron)
-                .iter()
-                .map(|&s| self.ranges.get(s).copied().unwrap_or(f64::INFINITY) - radius)
-                .fold(f64::INFINITY, f64::min)
-        };
         let mut ar_fired = false;
         for (k, &y) in brain.repulsion().outputs().iter().enumerate() {
             if y > kappa {
-                self.repulsion.add(nearest_in_view(k));
+                self.repulsion
+                    .add(nearest_in_view(brain, &self.ranges, radius, k));
             }
         }
         for (k, &y) in brain.attraction().outputs().iter().enumerate() {
             if y > kappa {
                 ar_fired = true;
-                self.attraction.add(nearest_in_view(k));
+                self.attraction
+                    .add(nearest_in_view(brain, &self.ranges, radius, k));
             }
         }
         if ar_fired {
-            let position = world.robots()[slot].pose.position();
-            let nearest = world
-                .objects()
-                .iter()
-                .filter(|o| o.class() == ObjectClass::Attractive && o.is_present())
-                .map(|o| o.shape().disc_gap(position, radius))
-                .fold(f64::INFINITY, f64::min);
-            self.attraction_target.add(nearest);
+            self.attraction_target.add(world.nearest_target_gap(slot));
         }
     }
+}
+
+/// The gap between the robot's rim and the nearest object that PI column `k`'s winner (its
+/// sensor group) sees, from the true ranges of the frame the controller answered.
+pub fn nearest_in_view(brain: &Conar, ranges: &[f64], radius: f64, k: usize) -> f64 {
+    let neuron = brain.proximity().winners()[k].unwrap_or(0);
+    brain
+        .pi_wiring()
+        .neuron_group(k, neuron)
+        .iter()
+        .map(|&s| ranges.get(s).copied().unwrap_or(f64::INFINITY) - radius)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// One controller's diagnostics over a phase: its counts at the phase's start and end, and the

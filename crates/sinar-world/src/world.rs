@@ -294,6 +294,18 @@ impl World {
         &self.true_ranges[robot * rays..(robot + 1) * rays]
     }
 
+    /// The gap between robot `robot`'s rim and the nearest present target (infinite when none
+    /// is present). A diagnostic's measure; never shown to a controller.
+    pub fn nearest_target_gap(&self, robot: usize) -> f64 {
+        let position = self.robots[robot].pose.position();
+        let radius = self.params.radius;
+        self.objects()
+            .iter()
+            .filter(|o| o.class() == ObjectClass::Attractive && o.is_present())
+            .map(|o| o.shape().disc_gap(position, radius))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The events of the last step.
     pub fn events(&self) -> &[Event] {
         &self.events
