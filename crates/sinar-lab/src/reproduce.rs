@@ -55,14 +55,20 @@ pub struct Reproduced {
 pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
     let started = std::time::Instant::now();
     let main_scripts = EXPERIMENTS.map(|name| options.experiments_dir.join(format!("{name}.toml")));
-    let done = run_scripts(&main_scripts, options, "", None)?;
-    let mut readings = run_scripts(&main_scripts, options, PRINTED, Some(Readings::Printed))?;
-    readings.extend(run_scripts(
-        &reading_scripts(&options.experiments_dir),
-        options,
-        " (reading)",
-        None,
-    )?);
+    let done = run_scripts(load_scripts(&main_scripts, options)?, options, "")?;
+    let printed: Vec<Script> = done
+        .iter()
+        .filter(|r| r.script.readings != Readings::Printed)
+        .map(|r| {
+            let mut script = r.script.clone();
+            script.readings = Readings::Printed;
+            script.name = format!("{}{PRINTED}", script.name);
+            script
+        })
+        .collect();
+    let mut readings = run_scripts(printed, options, " (printed readings)")?;
+    let alternatives = load_scripts(&reading_scripts(&options.experiments_dir), options)?;
+    readings.extend(run_scripts(alternatives, options, " (reading)")?);
     let wall = started.elapsed().as_secs_f64();
     let report = write_report(&done, &readings, options, wall)?;
     write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
@@ -72,34 +78,32 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
     Ok(done)
 }
 
-/// Loads, scales and runs each script that `options.only` admits (all when it is empty).
-/// With `readings`, each script runs under that reading set instead of its own, named with
-/// `label` as a suffix.
-fn run_scripts(
-    paths: &[PathBuf],
-    options: &ReproduceOptions,
-    label: &str,
-    readings: Option<Readings>,
-) -> Result<Vec<Reproduced>, RunError> {
+/// Loads and scales each script that `options.only` admits (all when it is empty).
+fn load_scripts(paths: &[PathBuf], options: &ReproduceOptions) -> Result<Vec<Script>, RunError> {
     let mut out = Vec::new();
     for path in paths {
-        let mut script = Script::load(path)?;
+        let script = Script::load(path)?;
         if !options.only.is_empty() && !options.only.contains(&script.name) {
             continue;
         }
-        if let Some(readings) = readings {
-            if script.readings == readings {
-                continue;
-            }
-            script.readings = readings;
-            script.name = format!("{}{label}", script.name);
-        }
-        let name = script.name.clone();
-        let script = if options.scale == 1.0 {
+        out.push(if options.scale == 1.0 {
             script
         } else {
             script.scaled(options.scale)
-        };
+        });
+    }
+    Ok(out)
+}
+
+/// Runs each script; `label` tells the progress lines which pass it is.
+fn run_scripts(
+    scripts: Vec<Script>,
+    options: &ReproduceOptions,
+    label: &str,
+) -> Result<Vec<Reproduced>, RunError> {
+    let mut out = Vec::new();
+    for script in scripts {
+        let name = script.name.clone();
         if !options.run.quiet {
             eprintln!(
                 "{name}{label}: {} runs x {} iterations",
