@@ -8,7 +8,8 @@ pub use crate::diagnostics::Diagnostics;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
 use crate::monotony::{MonotonyDetector, recover_beta};
 use crate::params::{
-    ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, InitialBeta, SensorGroups,
+    ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, ContactLearning, InitialBeta,
+    SensorGroups,
 };
 use crate::proximity::ProximityIdentifier;
 use crate::reasoning_control::{ReasoningControl, strongly_active, weakly_active};
@@ -103,6 +104,10 @@ pub struct Conar {
     /// The direction actually sent (the reflex on a contact iteration).
     direction: f64,
     last_event: Option<LearningEvent>,
+    /// The kind of the last iteration's contact, if it had one (a run of consecutive contacts
+    /// learns only at its first iteration under `contact.learning = "first_iteration"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    previous_contact: Option<ContactKind>,
     diagnostics: Diagnostics,
     /// Scratch: every column's input vector.
     pi_inputs: Vec<f64>,
@@ -161,6 +166,7 @@ impl Conar {
             learned_direction: 0.0,
             direction: 0.0,
             last_event: None,
+            previous_contact: None,
             diagnostics: Diagnostics::new(q),
             pi_inputs: vec![0.0; q * groups * g],
             ci_inputs: vec![0.0; q * groups * g],
@@ -197,6 +203,7 @@ impl Conar {
         self.reason(true);
         self.learned_direction = self.actuator.direction();
         let mut command = Command::turn(self.learned_direction);
+        let previous_contact = self.previous_contact.take();
         match frame.contact {
             Some(Contact {
                 kind,
@@ -204,7 +211,18 @@ impl Conar {
             }) => {
                 self.count_contact(kind);
                 self.monotony.contact();
-                command.direction_deg = self.learn_from_contact(kind, sensor, frame.iteration);
+                let once = self.params.contact.learning == ContactLearning::FirstIteration;
+                if once {
+                    self.previous_contact = Some(kind);
+                }
+                let continued = once && previous_contact == Some(kind);
+                command.direction_deg = if continued {
+                    self.diagnostics.contacts_without_learning += 1;
+                    let innate_turn = self.drive_innate(kind, sensor);
+                    self.reflex(kind, sensor, innate_turn)
+                } else {
+                    self.learn_from_contact(kind, sensor, frame.iteration)
+                };
             }
             Some(Contact { sensor: None, .. }) => {
                 self.diagnostics.rear_contacts += 1;
@@ -414,10 +432,8 @@ impl Conar {
             ContactKind::Repulsive => self.rr.learn(column, ci_winner, p.repulsion.learning_rate),
         }
         self.reason(false);
+        let innate_turn = self.drive_innate(kind, sensor);
         let p = &self.params;
-        let v = innate_neuron(kind, sensor, p.sensors, p.actuator.neurons);
-        let sigma = p.actuator.innate_sigma_fraction * p.actuator.neurons as f64;
-        let innate_turn = self.actuator.drive_innate(v, sigma);
         let contact_input = match kind {
             ContactKind::Attractive => column,
             ContactKind::Repulsive => p.columns + column,
@@ -443,17 +459,7 @@ impl Conar {
             (_, ActuatorLearningOutputs::AfterLearning) => (self.ar.outputs(), self.rr.outputs()),
         };
         self.actuator.learn(ar, rr, p.actuator.learning_rate, only);
-        let reflex_deg = if p.reflex.random_extra {
-            let unit: f64 = self.rng.random();
-            reflex_with_extra(
-                innate_turn,
-                reflex_side(kind, sensor, p.sensors),
-                unit,
-                p.reflex.random_extra_max_deg,
-            )
-        } else {
-            innate_turn
-        };
+        let reflex_deg = self.reflex(kind, sensor, innate_turn);
         self.last_event = Some(LearningEvent::Contact {
             iteration,
             kind,
@@ -464,6 +470,32 @@ impl Conar {
             reflex_deg,
         });
         reflex_deg
+    }
+
+    /// The innate repertoire's activation h(j, v) of the actuator for a contact at `sensor`
+    /// (ch. 3.5); returns the turn it drives.
+    fn drive_innate(&mut self, kind: ContactKind, sensor: usize) -> f64 {
+        let p = &self.params;
+        let v = innate_neuron(kind, sensor, p.sensors, p.actuator.neurons);
+        let sigma = p.actuator.innate_sigma_fraction * p.actuator.neurons as f64;
+        self.actuator.drive_innate(v, sigma)
+    }
+
+    /// The reflex turn of a contact: the innate turn, with ch. 4.5's random extra of up to 50°
+    /// away from the contact's side.
+    fn reflex(&mut self, kind: ContactKind, sensor: usize, innate_turn: f64) -> f64 {
+        let p = &self.params;
+        if p.reflex.random_extra {
+            let unit: f64 = self.rng.random();
+            reflex_with_extra(
+                innate_turn,
+                reflex_side(kind, sensor, p.sensors),
+                unit,
+                p.reflex.random_extra_max_deg,
+            )
+        } else {
+            innate_turn
+        }
     }
 
     /// Keeps the iteration's AR and RR outputs, before the contact's learning changes them, as

@@ -19,6 +19,10 @@ pub struct Diagnostics {
     pub repulsive_contacts: u64,
     pub attractive_contacts: u64,
     pub rear_contacts: u64,
+    /// Contact iterations that fired the reflex alone: the continuation of a run of contacts
+    /// under `contact.learning = "first_iteration"`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub contacts_without_learning: u64,
     pub monotonies: u64,
     /// Iterations in which at least one RR neuron output more than κ.
     pub rr_active_iterations: u64,
@@ -306,4 +310,8 @@ mod tests {
         assert_eq!(s.samples.last().unwrap().iteration, last);
         assert!(s.samples[0].mean_weight < 0.07);
     }
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }

@@ -78,6 +78,8 @@ pub struct ConarParams {
     pub repulsion_activity: RepulsionActivityParams,
     pub actuator: ActuatorParams,
     pub reflex: ReflexParams,
+    #[serde(skip_serializing_if = "ContactParams::is_default")]
+    pub contact: ContactParams,
     pub monotony: MonotonyParams,
     pub punishment: PunishmentParams,
     pub reasoning_control: ReasoningControlParams,
@@ -166,6 +168,9 @@ pub struct ProximityParams {
     pub acceptance_learning: f64,
     /// Ch. 4, eq. (16): dispersion ϕ of the modulator (0.5; varied by the reasoning control).
     pub dispersion: f64,
+    /// Ch. 4, eq. (16): how ϕ scales the squared mismatch (docs/model.md section 4.4).
+    #[serde(skip_serializing_if = "ModulatorForm::is_default")]
+    pub modulator: ModulatorForm,
     /// Ch. 4, eq. (19): η_j(0), each neuron's initial learning rate (0.7).
     pub initial_learning_rate: f64,
     /// Ch. 4, eq. (19): η_i(n) = 0.6 η_i(n−1).
@@ -204,6 +209,7 @@ impl ProximityParams {
             acceptance_reasoning: 0.63,
             acceptance_learning: 0.26,
             dispersion: 0.5,
+            modulator: ModulatorForm::Exponential,
             initial_learning_rate: 0.7,
             learning_rate_decay: 0.6,
             potential_rate: 0.7,
@@ -216,6 +222,35 @@ impl ProximityParams {
 impl Default for ProximityParams {
     fn default() -> Self {
         Self::chapter4()
+    }
+}
+
+/// Eq. (16)'s form. Printed, the modulator divides the squared mismatch by ϕ; the text calls
+/// f a "modulator (Gaussian) function" and ϕ its "dispersion parameter" (ch. 4.3), which reads
+/// as a Gaussian of standard deviation ϕ. At the chapter 4 value ϕ = 0.5 the two coincide
+/// (2ϕ² = ϕ); they part under the reasoning control, whose ϕ runs from 0.007 to 0.4.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModulatorForm {
+    /// f = exp(−‖x − w‖² / ϕ), as printed (with the sign read as negative).
+    #[default]
+    Exponential,
+    /// f = exp(−‖x − w‖² / (2ϕ²)): ϕ as the Gaussian's standard deviation.
+    Gaussian,
+}
+
+impl ModulatorForm {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// What the squared mismatch is divided by under dispersion `phi`.
+    #[inline]
+    pub fn divisor(self, phi: f64) -> f64 {
+        match self {
+            ModulatorForm::Exponential => phi,
+            ModulatorForm::Gaussian => 2.0 * phi * phi,
+        }
     }
 }
 
@@ -441,6 +476,34 @@ impl Default for ReflexParams {
     }
 }
 
+/// Which iterations of a contact fire its learning events.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactParams {
+    pub learning: ContactLearning,
+}
+
+impl ContactParams {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// A robot held against an object senses a contact at every iteration it stays there. §3.5 has
+/// the learning events fire "each time a contact occurs" and §4.5 speaks of "consecutive
+/// contacts", without saying whether a contact that lasts several iterations is one contact or
+/// several (docs/model.md section 9.1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactLearning {
+    /// Every contact iteration fires the learning events and the reflex.
+    #[default]
+    EveryIteration,
+    /// Only the first iteration of a run of consecutive contacts of one kind learns; the
+    /// following ones fire the reflex alone.
+    FirstIteration,
+}
+
 /// Monotony detection (ch. 4.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -643,6 +706,7 @@ impl ConarParams {
                 random_extra: false,
                 ..ReflexParams::default()
             },
+            contact: ContactParams::default(),
             monotony: MonotonyParams {
                 enabled: false,
                 ..MonotonyParams::default()

@@ -16,7 +16,8 @@ use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-/// Eq. (16): the modulator f(ϕ, n, j) = exp(−||x − w_j||² / ϕ).
+/// Eq. (16): the modulator f(ϕ, n, j) = exp(−||x − w_j||² / ϕ), where `dispersion` is the
+/// divisor of the squared mismatch ([`crate::params::ModulatorForm::divisor`] of ϕ).
 ///
 /// Printed as exp((0 − ||x − w||)² / ϕ), which exceeds 1 and grows with the mismatch, against the
 /// text ("outputs high values (close to 1) if the input pattern is very close"): the sign is read
@@ -173,8 +174,9 @@ impl ProximityIdentifier {
                         self.output[k] = winner.map_or(0.0, |(_, d)| d);
                     }
                 }
+                let divisor = params.modulator.divisor(dispersion);
                 for y in &mut self.output {
-                    *y = modulator_exponent(*y, dispersion);
+                    *y = modulator_exponent(*y, divisor);
                 }
                 exp_in_place(&mut self.output);
                 for (k, (y, winner)) in self.output.iter_mut().zip(&self.winner).enumerate() {
@@ -453,6 +455,36 @@ mod tests {
         assert!((modulator(0.5, 0.5) - (-0.5f64).exp()).abs() < 1e-15);
         assert!((modulator(0.1, 0.007) - (-0.01f64 / 0.007).exp()).abs() < 1e-15);
         assert!(modulator(1.0, 0.007) < 1e-60);
+    }
+
+    #[test]
+    fn the_gaussian_modulator_divides_by_two_phi_squared() {
+        // One untaught neuron (u = 0.06) at distance 0.2 from the input, ϕ = 0.2:
+        // printed form 0.06·exp(−0.04/0.2) = 0.06·exp(−0.2) = 0.0491238;
+        // Gaussian form 0.06·exp(−0.04/(2·0.04)) = 0.06·exp(−0.5) = 0.0363918.
+        for (form, expected) in [
+            (crate::params::ModulatorForm::Exponential, 0.0491238),
+            (crate::params::ModulatorForm::Gaussian, 0.0363918),
+        ] {
+            let params = ProximityParams {
+                modulator: form,
+                ..ProximityParams::default()
+            };
+            let mut pi = column(&params, &[[0.0, 0.0]]);
+            pi.reason(&[0.2, 0.0], &params, 0.63, 0.2, true);
+            assert!(
+                (pi.outputs()[0] - expected).abs() < 1e-7,
+                "{form:?}: {}",
+                pi.outputs()[0]
+            );
+        }
+        // At ϕ = 0.5 the two forms are the same function (2ϕ² = ϕ).
+        let [a, b] = [
+            crate::params::ModulatorForm::Exponential,
+            crate::params::ModulatorForm::Gaussian,
+        ]
+        .map(|f| f.divisor(0.5));
+        assert_eq!(a, b);
     }
 
     #[test]

@@ -363,3 +363,58 @@ fn reasoning_control_makes_pi_sparse_when_many_columns_are_active() {
         "{strong_before} -> {strong_after}"
     );
 }
+
+/// Every actuator weight, neuron by neuron.
+fn actuator_weights(brain: &Conar) -> Vec<f64> {
+    let a = brain.actuator();
+    (0..a.directions().len())
+        .flat_map(|j| a.weights_of(j).to_vec())
+        .collect()
+}
+
+#[test]
+fn a_contact_held_for_several_iterations_learns_once_under_first_iteration() {
+    use conar::params::ContactLearning;
+    let touch = || with_contact(object_frame(30..37, 0.0, BLUE), ContactKind::Repulsive, 33);
+    let with = |learning| {
+        let mut params = ConarParams::punishment();
+        params.contact.learning = learning;
+        Conar::new(params, 3).unwrap()
+    };
+    let mut once = with(ContactLearning::FirstIteration);
+    let mut every = with(ContactLearning::EveryIteration);
+    // One contact: both learn the same (eq. 14 draws nothing at random).
+    once.step(&touch());
+    every.step(&touch());
+    let after_one = actuator_weights(&every);
+    assert_eq!(actuator_weights(&once), after_one);
+    // Four more iterations of the same contact: only `every` keeps learning, and both keep
+    // firing the reflex away from the contact (a left turn for sensor 33, right of centre).
+    for _ in 0..4 {
+        let a = once.step(&touch());
+        let b = every.step(&touch());
+        assert!(
+            a.direction_deg > 0.0 && b.direction_deg > 0.0,
+            "{a:?} {b:?}"
+        );
+    }
+    assert_eq!(actuator_weights(&once), after_one);
+    assert_ne!(actuator_weights(&every), after_one);
+    assert_eq!(once.diagnostics().repulsive_contacts, 5);
+    assert_eq!(once.diagnostics().contacts_without_learning, 4);
+    assert_eq!(every.diagnostics().contacts_without_learning, 0);
+    // A contact-free iteration ends the run: the next contact learns again.
+    once.step(&object_frame(30..37, 0.5, BLUE));
+    once.step(&touch());
+    assert_ne!(actuator_weights(&once), after_one);
+    assert_eq!(once.diagnostics().contacts_without_learning, 4);
+    // So does a contact of the other kind.
+    let before = actuator_weights(&once);
+    once.step(&with_contact(
+        object_frame(30..37, 0.0, YELLOW),
+        ContactKind::Attractive,
+        33,
+    ));
+    assert_ne!(actuator_weights(&once), before);
+    assert_eq!(once.diagnostics().contacts_without_learning, 4);
+}
