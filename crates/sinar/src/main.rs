@@ -35,6 +35,8 @@ enum Commands {
     Connect(cmd::connect::Args),
     /// The desktop app: edit environments, watch the robot learn, look inside its controller.
     Gui(cmd::gui::Args),
+    /// Draw rooms from the thesis's text (one family per lost figure), checked playable.
+    Rooms(cmd::rooms::Args),
     /// Run every experiment of the thesis and write docs/reproduction.md.
     Reproduce(cmd::reproduce::Args),
     /// Measure how fast the world and the controller run on this machine (table and JSON).
@@ -55,6 +57,7 @@ fn main() -> std::process::ExitCode {
         Commands::Connect(args) => cmd::connect::run(args),
         Commands::Gui(args) => cmd::gui::run(args),
         Commands::Reproduce(args) => cmd::reproduce::run(args),
+        Commands::Rooms(args) => cmd::rooms::run(args),
         Commands::Bench(args) => cmd::bench::run(args),
     };
     match result {

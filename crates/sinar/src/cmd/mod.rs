@@ -7,6 +7,7 @@ pub mod gui;
 pub mod merge;
 pub mod render;
 pub mod reproduce;
+pub mod rooms;
 pub mod run;
 pub mod sense;
 pub mod serve;
