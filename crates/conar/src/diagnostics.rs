@@ -261,6 +261,10 @@ impl Diagnostics {
     }
 }
 
+fn is_zero(n: &u64) -> bool {
+    *n == 0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,8 +314,4 @@ mod tests {
         assert_eq!(s.samples.last().unwrap().iteration, last);
         assert!(s.samples[0].mean_weight < 0.07);
     }
-}
-
-fn is_zero(n: &u64) -> bool {
-    *n == 0
 }

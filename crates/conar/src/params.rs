@@ -78,7 +78,6 @@ pub struct ConarParams {
     pub repulsion_activity: RepulsionActivityParams,
     pub actuator: ActuatorParams,
     pub reflex: ReflexParams,
-    #[serde(skip_serializing_if = "ContactParams::is_default")]
     pub contact: ContactParams,
     pub monotony: MonotonyParams,
     pub punishment: PunishmentParams,
@@ -169,7 +168,6 @@ pub struct ProximityParams {
     /// Ch. 4, eq. (16): dispersion ϕ of the modulator (0.5; varied by the reasoning control).
     pub dispersion: f64,
     /// Ch. 4, eq. (16): how ϕ scales the squared mismatch (docs/model.md section 4.4).
-    #[serde(skip_serializing_if = "ModulatorForm::is_default")]
     pub modulator: ModulatorForm,
     /// Ch. 4, eq. (19): η_j(0), each neuron's initial learning rate (0.7).
     pub initial_learning_rate: f64,
@@ -240,10 +238,6 @@ pub enum ModulatorForm {
 }
 
 impl ModulatorForm {
-    fn is_default(&self) -> bool {
-        *self == Self::default()
-    }
-
     /// What the squared mismatch is divided by under dispersion `phi`.
     #[inline]
     pub fn divisor(self, phi: f64) -> f64 {
@@ -481,12 +475,6 @@ impl Default for ReflexParams {
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
     pub learning: ContactLearning,
-}
-
-impl ContactParams {
-    fn is_default(&self) -> bool {
-        *self == Self::default()
-    }
 }
 
 /// A robot held against an object senses a contact at every iteration it stays there. §3.5 has

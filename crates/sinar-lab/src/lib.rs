@@ -9,6 +9,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod across_rooms;
 pub mod atomic;
 pub mod chart;
 pub mod error_text;

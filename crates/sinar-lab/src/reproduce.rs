@@ -5,6 +5,9 @@
 //! the thesis's central claims, stated as a threshold our runs must pass. The verdicts are
 //! computed, never typed.
 
+use crate::across_rooms::{
+    AcrossRooms, RoomOptions, report_section, run_across_rooms, write_box_plots,
+};
 use crate::atomic::write_atomic;
 use crate::runner::{ExperimentOutcome, RunError, RunOptions, run_experiment};
 use crate::script::{Readings, Script};
@@ -42,6 +45,8 @@ pub struct ReproduceOptions {
     pub command: String,
     /// Only these experiments (all when empty).
     pub only: Vec<String>,
+    /// Also run every experiment in rooms drawn from the text (`sinar-rooms`).
+    pub rooms: Option<RoomOptions>,
 }
 
 /// One experiment's outcome in the report.
@@ -55,7 +60,8 @@ pub struct Reproduced {
 pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
     let started = std::time::Instant::now();
     let main_scripts = EXPERIMENTS.map(|name| options.experiments_dir.join(format!("{name}.toml")));
-    let done = run_scripts(load_scripts(&main_scripts, options)?, options, "")?;
+    let scripts = load_scripts(&main_scripts, options)?;
+    let done = run_scripts(scripts.clone(), options, "")?;
     let printed: Vec<Script> = done
         .iter()
         .filter(|r| r.script.readings != Readings::Printed)
@@ -69,8 +75,12 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
     let mut readings = run_scripts(printed, options, " (printed readings)")?;
     let alternatives = load_scripts(&reading_scripts(&options.experiments_dir), options)?;
     readings.extend(run_scripts(alternatives, options, " (reading)")?);
+    let across = match &options.rooms {
+        Some(rooms) => Some(run_across_rooms(&scripts, options, rooms)?),
+        None => None,
+    };
     let wall = started.elapsed().as_secs_f64();
-    let report = write_report(&done, &readings, options, wall)?;
+    let report = write_report(&done, &readings, across.as_ref(), options, wall)?;
     write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
         path: options.report.display().to_string(),
         source,
@@ -375,15 +385,7 @@ fn pictures(r: &Reproduced, report: &Path) -> Result<String, RunError> {
         idx.sort_by(|&a, &b| m.values[a].total_cmp(&m.values[b]).then(a.cmp(&b)));
         idx
     };
-    let folder_name = report
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_else(|| "reproduction".into());
-    let folder = report.parent().unwrap_or(Path::new(".")).join(&folder_name);
-    std::fs::create_dir_all(&folder).map_err(|source| RunError::Io {
-        path: folder.display().to_string(),
-        source,
-    })?;
+    let (folder, folder_name) = pictures_folder(report)?;
     let runs = &r.outcome.summary.runs;
     let mut s = String::new();
     for (label, index) in [
@@ -411,9 +413,24 @@ fn pictures(r: &Reproduced, report: &Path) -> Result<String, RunError> {
     Ok(s)
 }
 
+/// The folder beside the report that holds its pictures (created), and its name.
+fn pictures_folder(report: &Path) -> Result<(PathBuf, String), RunError> {
+    let folder_name = report
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "reproduction".into());
+    let folder = report.parent().unwrap_or(Path::new(".")).join(&folder_name);
+    std::fs::create_dir_all(&folder).map_err(|source| RunError::Io {
+        path: folder.display().to_string(),
+        source,
+    })?;
+    Ok((folder, folder_name))
+}
+
 fn write_report(
     done: &[Reproduced],
     readings: &[Reproduced],
+    across: Option<&AcrossRooms>,
     options: &ReproduceOptions,
     wall: f64,
 ) -> Result<String, RunError> {
@@ -459,6 +476,14 @@ fn write_report(
     let analysis = options.experiments_dir.join("analysis.md");
     if let Ok(text) = std::fs::read_to_string(&analysis) {
         let _ = writeln!(s, "\n{}", text.trim_end());
+    }
+    if let Some(across) = across {
+        let (folder, folder_name) = pictures_folder(&options.report)?;
+        let pictures: Vec<(String, String)> = write_box_plots(across, &defaults, &folder)?
+            .into_iter()
+            .map(|(experiment, name)| (experiment, format!("{folder_name}/{name}")))
+            .collect();
+        s.push_str(&report_section(across, &defaults, &pictures));
     }
     for r in done {
         experiment_section(&mut s, r, options, "##")?;

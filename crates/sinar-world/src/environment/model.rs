@@ -295,6 +295,12 @@ impl Environment {
         self.target_removal
     }
 
+    /// Sets when captured targets leave, e.g. to give a drawn room the removal of the room it
+    /// stands in for.
+    pub fn set_target_removal(&mut self, removal: TargetRemoval) {
+        self.target_removal = removal;
+    }
+
     pub fn objects(&self) -> &[ObjectDef] {
         &self.objects
     }

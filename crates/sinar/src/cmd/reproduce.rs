@@ -1,6 +1,7 @@
 //! `sinar reproduce`: every experiment of the thesis, and the report beside its tables.
 
 use anyhow::{Context, Result};
+use sinar_lab::across_rooms::RoomOptions;
 use sinar_lab::reproduce::{ReproduceOptions, reproduce};
 use sinar_lab::runner::RunOptions;
 use std::io::Write;
@@ -32,6 +33,16 @@ pub struct Args {
     /// Only these experiments (names as in experiments/, e.g. table-4.1); all by default.
     #[arg(long)]
     pub only: Vec<String>,
+    /// Also run every experiment in N rooms of each family drawn from the text (`sinar rooms`),
+    /// and report each claim's share of rooms and each table's spread across them.
+    #[arg(long, value_name = "N")]
+    pub rooms: Option<usize>,
+    /// The room families' seed for `--rooms` (the calibration study trains on seed 1).
+    #[arg(long, default_value_t = 2, value_name = "S")]
+    pub rooms_seed: u64,
+    /// Runs per room and experiment for `--rooms`: the script's first R replicates.
+    #[arg(long, default_value_t = 10, value_name = "R")]
+    pub room_replicates: usize,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
@@ -41,6 +52,10 @@ pub fn run(args: Args) -> Result<()> {
     anyhow::ensure!(
         args.scale > 0.0 && args.scale.is_finite(),
         "--scale must be a positive number"
+    );
+    anyhow::ensure!(
+        args.rooms != Some(0) && args.room_replicates > 0,
+        "--rooms and --room-replicates must be at least 1"
     );
     let command = std::env::args()
         .map(|a| if a.contains(' ') { format!("{a:?}") } else { a })
@@ -62,6 +77,11 @@ pub fn run(args: Args) -> Result<()> {
         report: args.report.clone(),
         command,
         only: args.only,
+        rooms: args.rooms.map(|count| RoomOptions {
+            count,
+            seed: args.rooms_seed,
+            replicates: args.room_replicates,
+        }),
     };
     let done = reproduce(&options).context("reproducing the thesis")?;
     let defaults: Vec<_> = done.iter().collect();

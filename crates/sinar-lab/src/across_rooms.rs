@@ -1,0 +1,541 @@
+//! The reproduction across rooms drawn from the text (`sinar reproduce --rooms N`).
+//!
+//! The thesis's figures are lost, so each bundled room is one drawing of what its figure's text
+//! describes. Here every experiment runs again in N rooms of each family (`sinar-rooms`): room k
+//! of every family a script names stands in for that family's bundled room, so a chapter 6
+//! experiment trains in rich room k and is tested in, say, corridor room k. Each room gets the
+//! same replicates with the same seeds (a paired design across rooms), and each claim is judged
+//! room by room with the thresholds of [`crate::reproduce::verdicts`].
+
+use crate::reproduce::{ReproduceOptions, Reproduced, Verdict, verdicts};
+use crate::runner::{RunError, run_experiment};
+use crate::script::Script;
+use crate::stats::{mean, quantile};
+use sinar_world::Environment;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// How many rooms, drawn how, and how many runs in each.
+#[derive(Clone, Debug)]
+pub struct RoomOptions {
+    /// Rooms per family (room k of every family is used together).
+    pub count: usize,
+    /// The families' seed. The calibration study draws its training rooms from other seeds, so
+    /// the rooms of the report are held out from it.
+    pub seed: u64,
+    /// Runs per room and experiment (the script's first replicates, with its seeds).
+    pub replicates: usize,
+}
+
+/// The experiments of one generated room.
+pub struct RoomOutcome {
+    pub index: usize,
+    pub experiments: Vec<Reproduced>,
+}
+
+/// Every room's outcome and the files the rooms were written to.
+pub struct AcrossRooms {
+    pub options: RoomOptions,
+    pub rooms: Vec<RoomOutcome>,
+    /// Family name → its rooms' names, by index.
+    pub families: BTreeMap<String, Vec<String>>,
+}
+
+/// The family standing in for each phase's room, or None when a phase's room has none.
+fn families_of(script: &Script) -> Option<Vec<&'static str>> {
+    script
+        .phases
+        .iter()
+        .map(|p| {
+            let file = Path::new(&p.environment)
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            sinar_rooms::family_for_environment(&file)
+        })
+        .collect()
+}
+
+/// A family's rooms, drawn once per invocation.
+type Drawn = BTreeMap<String, Vec<sinar_rooms::GeneratedRoom>>;
+
+/// Draws `count` rooms of `family`, and writes them as drawn under `dir` for the record (the
+/// same files for the same seed).
+fn draw_family(
+    family: &str,
+    options: &RoomOptions,
+    dir: &Path,
+) -> Result<Vec<sinar_rooms::GeneratedRoom>, RunError> {
+    let spec = sinar_rooms::Family::bundled(family).ok_or_else(|| RunError::Run {
+        run: family.to_string(),
+        message: "no such room family".into(),
+    })?;
+    let folder = dir.join(format!("{family}-s{}", options.seed));
+    std::fs::create_dir_all(&folder).map_err(|source| RunError::Io {
+        path: folder.display().to_string(),
+        source,
+    })?;
+    sinar_rooms::write_rooms(&spec, options.seed, options.count, &folder).map_err(|e| {
+        RunError::Run {
+            run: format!("rooms {family}"),
+            message: e.to_string(),
+        }
+    })?;
+    (0..options.count)
+        .map(|index| {
+            spec.generate(options.seed, index)
+                .map_err(|e| RunError::Run {
+                    run: format!("rooms {family}"),
+                    message: e.to_string(),
+                })
+        })
+        .collect()
+}
+
+/// Script `script` moved into room `index`: each phase's room replaced by its family's room
+/// `index`, written into `dir` with the robot and the target removal of the room it stands in
+/// for (so a reading of the robot, the script's or a sweep condition's, carries over);
+/// `replicates` runs, and a name of its own for its outputs.
+fn in_room(
+    script: &Script,
+    families: &[&str],
+    drawn: &Drawn,
+    index: usize,
+    replicates: usize,
+    environments_dir: &Path,
+    dir: &Path,
+) -> Result<Script, RunError> {
+    let mut moved = script.clone();
+    moved.name = format!("{}.room-{index:02}", script.name);
+    moved.replicates = replicates.min(script.replicates).max(1);
+    let folder = dir.join(&moved.name);
+    std::fs::create_dir_all(&folder).map_err(|source| RunError::Io {
+        path: folder.display().to_string(),
+        source,
+    })?;
+    for (phase, family) in families.iter().enumerate() {
+        let bundled_path = script.resolve_environment(phase, environments_dir)?;
+        let bundled =
+            Environment::load_with_readings(&bundled_path, script.readings).map_err(|e| {
+                RunError::Run {
+                    run: moved.name.clone(),
+                    message: e.to_string(),
+                }
+            })?;
+        let room = &drawn[*family][index];
+        let mut environment = room.environment.clone();
+        *environment.robot_params_mut() = bundled.robot_params().clone();
+        environment.set_target_removal(bundled.target_removal());
+        let path = folder.join(format!("{}.toml", moved.phases[phase].name));
+        let text = format!(
+            "# {} in place of {} for {}: the drawn room, the replaced room's robot.\n{}",
+            room.name,
+            bundled_path.display(),
+            script.name,
+            environment.to_toml_string()
+        );
+        crate::atomic::write_atomic(&path, text.as_bytes()).map_err(|source| RunError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let absolute = std::path::absolute(&path).map_err(|source| RunError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        moved.phases[phase].environment = absolute.display().to_string();
+    }
+    Ok(moved)
+}
+
+/// Runs `scripts` (already loaded and scaled) in every generated room.
+pub fn run_across_rooms(
+    scripts: &[Script],
+    options: &ReproduceOptions,
+    rooms: &RoomOptions,
+) -> Result<AcrossRooms, RunError> {
+    let dir = options.run.out_dir.join("rooms");
+    let mut drawn = Drawn::new();
+    let placed: Vec<(&Script, Vec<&'static str>)> = scripts
+        .iter()
+        .filter_map(|s| families_of(s).map(|f| (s, f)))
+        .collect();
+    for (_, names) in &placed {
+        for name in names {
+            if !drawn.contains_key(*name) {
+                drawn.insert(name.to_string(), draw_family(name, rooms, &dir)?);
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(rooms.count);
+    for index in 0..rooms.count {
+        let mut experiments = Vec::with_capacity(placed.len());
+        for (script, names) in &placed {
+            let moved = in_room(
+                script,
+                names,
+                &drawn,
+                index,
+                rooms.replicates,
+                &options.run.environments_dir,
+                &dir,
+            )?;
+            if !options.run.quiet {
+                eprintln!(
+                    "{} (room {index}): {} runs x {} iterations",
+                    script.name,
+                    moved.replicates,
+                    moved.total_iterations()
+                );
+            }
+            let outcome = run_experiment(&moved, &options.run)?;
+            experiments.push(Reproduced {
+                name: script.name.clone(),
+                script: moved,
+                outcome,
+            });
+        }
+        out.push(RoomOutcome { index, experiments });
+    }
+    let families = drawn
+        .into_iter()
+        .map(|(name, rooms)| (name, rooms.into_iter().map(|r| r.name).collect()))
+        .collect();
+    Ok(AcrossRooms {
+        options: rooms.clone(),
+        rooms: out,
+        families,
+    })
+}
+
+/// A claim's standing across rooms.
+pub struct ClaimAcrossRooms {
+    pub claim: String,
+    /// Rooms in which it holds, and rooms in which it was checked.
+    pub holds: usize,
+    pub checked: usize,
+    /// The rooms in which it does not hold.
+    pub failing: Vec<usize>,
+}
+
+impl ClaimAcrossRooms {
+    pub fn share(&self) -> f64 {
+        self.holds as f64 / self.checked.max(1) as f64
+    }
+}
+
+/// Each claim of [`verdicts`], judged room by room.
+pub fn claims_across_rooms(across: &AcrossRooms) -> Vec<ClaimAcrossRooms> {
+    let per_room: Vec<Vec<Verdict>> = across
+        .rooms
+        .iter()
+        .map(|room| verdicts(&room.experiments.iter().collect::<Vec<_>>()))
+        .collect();
+    let Some(first) = per_room.first() else {
+        return Vec::new();
+    };
+    (0..first.len())
+        .map(|i| {
+            let mut claim = ClaimAcrossRooms {
+                claim: first[i].claim.clone(),
+                holds: 0,
+                checked: 0,
+                failing: Vec::new(),
+            };
+            for (room, verdicts) in across.rooms.iter().zip(&per_room) {
+                match verdicts[i].holds {
+                    Some(true) => {
+                        claim.holds += 1;
+                        claim.checked += 1;
+                    }
+                    Some(false) => {
+                        claim.checked += 1;
+                        claim.failing.push(room.index);
+                    }
+                    None => {}
+                }
+            }
+            claim
+        })
+        .collect()
+}
+
+/// One metric of one table across rooms: each room's mean over its runs.
+pub struct MetricAcrossRooms {
+    pub metric: String,
+    pub per_room: Vec<f64>,
+    pub thesis: Option<f64>,
+}
+
+impl MetricAcrossRooms {
+    pub fn median(&self) -> Option<f64> {
+        quantile(&self.per_room, 0.5)
+    }
+    pub fn quartiles(&self) -> Option<(f64, f64)> {
+        Some((
+            quantile(&self.per_room, 0.25)?,
+            quantile(&self.per_room, 0.75)?,
+        ))
+    }
+    pub fn mean(&self) -> Option<f64> {
+        mean(&self.per_room)
+    }
+}
+
+/// A table of the thesis across rooms.
+pub struct TableAcrossRooms {
+    pub experiment: String,
+    pub table: String,
+    pub metrics: Vec<MetricAcrossRooms>,
+}
+
+impl TableAcrossRooms {
+    pub fn metric(&self, name: &str) -> Option<&MetricAcrossRooms> {
+        self.metrics.iter().find(|m| m.metric == name)
+    }
+}
+
+/// The metrics the thesis's tables give: collisions, captures (or attractive contacts, the
+/// "captures*" of Tables 5.1 and 5.2) and monotonies.
+const TABLE_METRICS: [&str; 4] = [
+    "collisions",
+    "captures",
+    "attractive_contacts",
+    "monotonies",
+];
+
+/// Per experiment with a thesis table, each room's means of the table's metrics.
+pub fn tables_across_rooms(across: &AcrossRooms) -> Vec<TableAcrossRooms> {
+    let Some(first) = across.rooms.first() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for (e, template) in first.experiments.iter().enumerate() {
+        let Some(reference) = template.script.reference.as_ref() else {
+            continue;
+        };
+        let mut metrics = Vec::new();
+        for name in TABLE_METRICS {
+            let thesis_figure = match name {
+                "collisions" => reference.collisions.as_ref(),
+                "captures" => reference.captures.as_ref(),
+                "attractive_contacts" => reference.attractive_contacts.as_ref(),
+                _ => reference.monotonies.as_ref(),
+            };
+            let Some(thesis_figure) = thesis_figure else {
+                continue;
+            };
+            let per_room: Vec<f64> = across
+                .rooms
+                .iter()
+                .filter_map(|room| {
+                    let phase = room.experiments.get(e)?.outcome.summary.main_phase()?;
+                    phase.metric(name)?.describe.mean
+                })
+                .collect();
+            metrics.push(MetricAcrossRooms {
+                metric: name.to_string(),
+                per_room,
+                thesis: crate::summary::resolved_figure(thesis_figure).mean,
+            });
+        }
+        out.push(TableAcrossRooms {
+            experiment: template.name.clone(),
+            table: reference.table.clone(),
+            metrics,
+        });
+    }
+    out
+}
+
+/// Per table, box plots of collisions and of captures (or attractive contacts): the bundled
+/// room's runs beside the generated rooms' means, with the thesis's mean. Returns each
+/// picture's file name under `folder` (named by the experiment).
+pub fn write_box_plots(
+    across: &AcrossRooms,
+    bundled: &[&Reproduced],
+    folder: &Path,
+) -> Result<Vec<(String, String)>, RunError> {
+    use crate::sweep::plot::{ATTRACTIVE, COLLISIONS, Panel, box_plots_png};
+    let mut written = Vec::new();
+    for t in tables_across_rooms(across) {
+        let runs_of = |metric: &str| {
+            bundled
+                .iter()
+                .find(|r| r.name == t.experiment)
+                .and_then(|r| r.outcome.summary.main_phase())
+                .and_then(|p| p.metric(metric))
+                .map(|m| m.values.clone())
+                .unwrap_or_default()
+        };
+        let panels: Vec<Panel> = t
+            .metrics
+            .iter()
+            .filter(|m| m.metric != "monotonies")
+            .map(|m| Panel {
+                metric: m.metric.replace('_', " "),
+                thesis: m.thesis,
+                colour: if m.metric == "collisions" {
+                    COLLISIONS
+                } else {
+                    ATTRACTIVE
+                },
+                boxes: vec![
+                    ("bundled room: runs".to_string(), runs_of(&m.metric)),
+                    (
+                        format!("{} generated rooms: means", m.per_room.len()),
+                        m.per_room.clone(),
+                    ),
+                ],
+            })
+            .collect();
+        let title = format!("Table {} ({}) across rooms", t.table, t.experiment);
+        let png = box_plots_png(&title, &panels).map_err(|message| RunError::Run {
+            run: t.experiment.clone(),
+            message,
+        })?;
+        let name = format!("rooms-{}.png", t.experiment);
+        let path = folder.join(&name);
+        crate::atomic::write_atomic(&path, &png).map_err(|source| RunError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        written.push((t.experiment.clone(), name));
+    }
+    Ok(written)
+}
+
+/// The report's section on the generated rooms. `bundled` holds the same experiments in the
+/// bundled rooms, for the column beside; `pictures` the box plots' paths, by experiment.
+pub fn report_section(
+    across: &AcrossRooms,
+    bundled: &[&Reproduced],
+    pictures: &[(String, String)],
+) -> String {
+    let o = &across.options;
+    let mut s = String::new();
+    let _ = writeln!(s, "\n## Across generated rooms\n");
+    let _ = writeln!(
+        s,
+        "Every experiment again in {} rooms of each family of `rooms/` (seed {}), drawn by \
+         `sinar rooms` from each figure's description in the text (docs/environments.md, \"Rooms \
+         drawn from the text\"), with the script's first {} runs in each room (the same seeds in \
+         every room). Room k of every family is used together: the chapter 6 experiments train \
+         in rich room k and are tested in room k of the test's family. These rooms were never \
+         used to choose a reading.\n",
+        o.count, o.seed, o.replicates
+    );
+    let _ = writeln!(s, "Rooms: {}.\n", families_line(across));
+    let _ = writeln!(
+        s,
+        "| claim | rooms where it holds | share | rooms where it fails |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---|");
+    for (i, c) in claims_across_rooms(across).iter().enumerate() {
+        if c.checked == 0 {
+            let _ = writeln!(s, "| {}. {} | not run | — | — |", i + 1, c.claim);
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "| {}. {} | {} of {} | {:.0}% | {} |",
+            i + 1,
+            c.claim,
+            c.holds,
+            c.checked,
+            100.0 * c.share(),
+            if c.failing.is_empty() {
+                "—".to_string()
+            } else {
+                c.failing
+                    .iter()
+                    .map(|k| k.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nPer table, each room's mean over its runs; the median and quartiles across rooms, \
+         their mean, the bundled room's mean (the runs of the sections above) and the thesis's. \
+         \"Within 2×\" compares the mean across rooms with the thesis's mean.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| table | metric | median [Q1, Q3] across rooms | mean across rooms | bundled room | thesis | within 2× |"
+    );
+    let _ = writeln!(s, "|---|---|---|---:|---:|---:|---|");
+    for t in tables_across_rooms(across) {
+        for m in &t.metrics {
+            let (Some(median), Some((q1, q3)), Some(mean)) = (m.median(), m.quartiles(), m.mean())
+            else {
+                continue;
+            };
+            let bundled_mean = bundled
+                .iter()
+                .find(|r| r.name == t.experiment)
+                .and_then(|r| r.outcome.summary.main_phase())
+                .and_then(|p| p.metric(&m.metric))
+                .and_then(|m| m.describe.mean);
+            let within = m.thesis.map(|th| within_factor(mean, th, 2.0));
+            let _ = writeln!(
+                s,
+                "| {} | {} | {median:.1} [{q1:.1}, {q3:.1}] | {mean:.1} | {} | {} | {} |",
+                t.table,
+                m.metric.replace('_', " "),
+                bundled_mean.map_or("—".into(), |v| format!("{v:.1}")),
+                m.thesis.map_or("—".into(), |v| format!("{v:.2}")),
+                match within {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "—",
+                }
+            );
+        }
+    }
+    if !pictures.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nEach table's bundled-room runs beside the generated rooms' means (red: the thesis's mean):\n"
+        );
+        for (experiment, path) in pictures {
+            let _ = writeln!(s, "![{experiment} across rooms]({path})\n");
+        }
+    }
+    s
+}
+
+fn families_line(across: &AcrossRooms) -> String {
+    across
+        .families
+        .iter()
+        .map(|(name, files)| format!("{name} ({} rooms)", files.len()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Whether `ours` is within a factor `factor` of `thesis` either way (the readings study's
+/// measure: 82.6 against 72.2 is, 56.5 against 8.3 is not).
+pub fn within_factor(ours: f64, thesis: f64, factor: f64) -> bool {
+    if thesis <= 0.0 {
+        return ours <= 0.0;
+    }
+    let ratio = ours / thesis;
+    ratio <= factor && ratio >= 1.0 / factor
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn within_a_factor_two_either_way() {
+        assert!(within_factor(144.0, 72.0, 2.0));
+        assert!(!within_factor(145.0, 72.0, 2.0));
+        assert!(within_factor(36.0, 72.0, 2.0));
+        assert!(!within_factor(35.9, 72.0, 2.0));
+        assert!(within_factor(0.0, 0.0, 2.0));
+        assert!(!within_factor(1.0, 0.0, 2.0));
+    }
+}
