@@ -47,6 +47,8 @@ pub struct ReproduceOptions {
     pub only: Vec<String>,
     /// Also run every experiment in rooms drawn from the text (`sinar-rooms`).
     pub rooms: Option<RoomOptions>,
+    /// Run the experiments again under the printed readings, for the report's second verdicts.
+    pub printed: bool,
 }
 
 /// One experiment's outcome in the report.
@@ -64,7 +66,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
     let done = run_scripts(scripts.clone(), options, "")?;
     let printed: Vec<Script> = done
         .iter()
-        .filter(|r| r.script.readings != Readings::Printed)
+        .filter(|r| options.printed && r.script.readings != Readings::Printed)
         .map(|r| {
             let mut script = r.script.clone();
             script.readings = Readings::Printed;

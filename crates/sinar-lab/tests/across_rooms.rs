@@ -41,6 +41,7 @@ fn options(out: &Path) -> ReproduceOptions {
             seed: 2,
             replicates: 2,
         }),
+        printed: false,
     }
 }
 

@@ -43,6 +43,9 @@ pub struct Args {
     /// Runs per room and experiment for `--rooms`: the script's first R replicates.
     #[arg(long, default_value_t = 10, value_name = "R")]
     pub room_replicates: usize,
+    /// Skip the second pass under the printed readings.
+    #[arg(long)]
+    pub no_printed: bool,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
@@ -82,6 +85,7 @@ pub fn run(args: Args) -> Result<()> {
             seed: args.rooms_seed,
             replicates: args.room_replicates,
         }),
+        printed: !args.no_printed,
     };
     let done = reproduce(&options).context("reproducing the thesis")?;
     let defaults: Vec<_> = done.iter().collect();
