@@ -9,7 +9,7 @@ use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
 use crate::monotony::{MonotonyDetector, recover_beta};
 use crate::params::{
     ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, ContactLearning, InitialBeta,
-    SensorGroups,
+    ProximityInputs, SensorGroups,
 };
 use crate::proximity::ProximityIdentifier;
 use crate::reasoning_control::{ReasoningControl, strongly_active, weakly_active};
@@ -199,6 +199,11 @@ impl Conar {
             );
         }
         self.pi_wiring.gather(&frame.distances, &mut self.pi_inputs);
+        if self.params.proximity.inputs == ProximityInputs::Nearness {
+            for x in &mut self.pi_inputs {
+                *x = 1.0 - *x;
+            }
+        }
         self.gather_colours(&frame.colours);
         self.reason(true);
         self.learned_direction = self.actuator.direction();

@@ -169,6 +169,9 @@ pub struct ProximityParams {
     pub dispersion: f64,
     /// Ch. 4, eq. (16): how ϕ scales the squared mismatch (docs/model.md section 4.4).
     pub modulator: ModulatorForm,
+    /// What a PI input is: the distance reading as the sensor emits it, or its complement
+    /// (docs/model.md section 2.3).
+    pub inputs: ProximityInputs,
     /// Ch. 4, eq. (19): η_j(0), each neuron's initial learning rate (0.7).
     pub initial_learning_rate: f64,
     /// Ch. 4, eq. (19): η_i(n) = 0.6 η_i(n−1).
@@ -208,6 +211,7 @@ impl ProximityParams {
             acceptance_learning: 0.26,
             dispersion: 0.5,
             modulator: ModulatorForm::Exponential,
+            inputs: ProximityInputs::Distance,
             initial_learning_rate: 0.7,
             learning_rate_decay: 0.6,
             potential_rate: 0.7,
@@ -221,6 +225,20 @@ impl Default for ProximityParams {
     fn default() -> Self {
         Self::chapter4()
     }
+}
+
+/// "A distance sensor detects the distance between the robot and the closest object and emits
+/// values in the interval [0,1]" (ch. 3.1): the text does not say which end is near. The world
+/// emits the distance (0 touching, 1 at the range or beyond); the repertoire that reads it is a
+/// *Proximity* Identifier.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProximityInputs {
+    /// x = the reading: 0 when touching, 1 when nothing is within range.
+    #[default]
+    Distance,
+    /// x = 1 − the reading: 1 when touching, 0 when nothing is within range.
+    Nearness,
 }
 
 /// Eq. (16)'s form. Printed, the modulator divides the squared mismatch by ϕ; the text calls

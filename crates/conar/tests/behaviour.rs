@@ -418,3 +418,41 @@ fn a_contact_held_for_several_iterations_learns_once_under_first_iteration() {
     assert_ne!(actuator_weights(&once), before);
     assert_eq!(once.diagnostics().contacts_without_learning, 4);
 }
+
+#[test]
+fn nearness_inputs_are_the_complement_of_the_distance_readings() {
+    use conar::params::ProximityInputs;
+    // Readings that are exact in binary, so that 1 − (1 − d) = d bit for bit.
+    let frame = |flip: bool| {
+        let mut f = object_frame(10..40, 0.25, BLUE);
+        for (i, d) in f.distances.iter_mut().enumerate() {
+            let base = [0.0, 0.25, 0.5, 0.75, 1.0][i % 5];
+            *d = if flip { 1.0 - base } else { base };
+        }
+        f
+    };
+    let mut nearness = ConarParams::full();
+    nearness.proximity.inputs = ProximityInputs::Nearness;
+    let mut near = Conar::new(nearness, 5).unwrap();
+    let mut far = Conar::new(ConarParams::full(), 5).unwrap();
+    for _ in 0..3 {
+        near.step(&frame(true));
+        far.step(&frame(false));
+    }
+    let touch = |flip| with_contact(frame(flip), ContactKind::Repulsive, 20);
+    near.step(&touch(true));
+    far.step(&touch(false));
+    near.step(&frame(true));
+    far.step(&frame(false));
+    // The same weights met the same inputs: the same PI state and the same command.
+    assert_eq!(near.introspect().pi_outputs, far.introspect().pi_outputs);
+    assert_eq!(near.step(&frame(true)), far.step(&frame(false)));
+    // And the default reads the distances as they are: the flipped frame is another input.
+    let [mut flipped, mut unflipped] = [0, 1].map(|_| Conar::new(ConarParams::full(), 5).unwrap());
+    flipped.step(&frame(true));
+    unflipped.step(&frame(false));
+    assert_ne!(
+        flipped.introspect().pi_outputs,
+        unflipped.introspect().pi_outputs
+    );
+}
