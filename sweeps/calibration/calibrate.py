@@ -346,6 +346,10 @@ def run(out: Path, trials: int, workers: int, deadline: float | None) -> None:
     s = study(out)
     if not s.trials:
         s.enqueue_trial(DEFAULTS)
+    # A trial left running by a sitting that was stopped is recorded as failed (its runs are
+    # kept; a new trial is drawn in its place).
+    for t in s.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
+        s._storage.set_trial_state_values(t._trial_id, optuna.trial.TrialState.FAIL)
     objective = objective_for(out, workers)
     while len(s.trials) < trials:
         if deadline is not None and time.time() > deadline:
