@@ -6,7 +6,8 @@ constraints and successive halving over rooms.
     calibrate.py prepare OUT            # draw the training rooms (once; they are committed)
     calibrate.py time OUT               # one unpruned trial of today's defaults, timed
     calibrate.py run OUT --trials N     # add trials until the study in OUT/study.db has N
-    calibrate.py report OUT             # trials.csv, progress.png, importances.png, best.toml
+    calibrate.py report OUT             # trials.csv, progress.png, importances.png, best.json
+    calibrate.py heldout OUT TRIAL      # the held-out check's sweep (sweeps/calibration/heldout.toml)
 
 Every run is a `sinar run` of a table's script moved into a training room, with the trial's
 controller parameters in its `[controller]` table and the trial's robot in the room's file.
@@ -447,12 +448,60 @@ def report(out: Path, dest: Path) -> None:
         print(r["trial"], round(r["fit"], 3), {n: r[n] for n in names})
 
 
+def heldout(out: Path, number: int, dest: Path) -> None:
+    """The sweep of the held-out check: every script of the thesis under today's defaults and
+    under trial `number`'s values (PROTOCOL.md, "Held-out check and the defaults")."""
+    s = study(out)
+    params = s.trials[number].params
+    scripts = ", ".join(json.dumps(f"../../experiments/{p.name}")
+                        for p in sorted(EXPERIMENTS.glob("*.toml"), key=experiment_order))
+    controller = {}
+    for key, value in params.items():
+        if key.startswith("robot.") or key == "target_removal":
+            continue
+        if key == "proximity.weight_init_max":
+            key, value = "proximity.weight_init", [0.0, value]
+        table, name = key.split(".", 1)
+        controller.setdefault(table, {})[name] = value
+    inline = lambda d: "{ " + ", ".join(f"{k} = {inline(v) if isinstance(v, dict) else toml_value(v)}"
+                                        for k, v in d.items()) + " }"
+    environment = {"target_removal": params["target_removal"],
+                   "robot": {"range": params["robot.range"], "noise_sigma": params["robot.noise_sigma"]}}
+    text = f"""# The calibration study's held-out check: written by sweeps/calibration/calibrate.py heldout
+# (do not edit by hand). Today's defaults and trial {number}'s values over every script of the
+# thesis at full scale; then `sinar reproduce --experiments OUT/calibration-heldout/<condition>
+# --rooms 20 --no-printed --resume` for each condition (docs/readings-study.md, section 9).
+name = "calibration-heldout"
+description = "The calibration study's chosen values (trial {number}) against today's defaults, every script of the thesis."
+scripts = [{scripts}]
+baseline = "defaults"
+
+[[condition]]
+name = "defaults"
+
+[[condition]]
+name = "trial-{number}"
+controller = {inline(controller)}
+environment = {inline(environment)}
+"""
+    dest.write_text(text)
+    print(f"wrote {dest}")
+
+
+def experiment_order(path: Path):
+    name = path.stem
+    return (0 if name.startswith("ch") else 1, name)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
-    for name in ("prepare", "time", "run", "report"):
+    for name in ("prepare", "time", "run", "report", "heldout"):
         p = sub.add_parser(name)
         p.add_argument("out", type=Path)
+        if name == "heldout":
+            p.add_argument("trial", type=int)
+            p.add_argument("--dest", type=Path, default=HERE / "heldout.toml")
         if name == "run":
             p.add_argument("--trials", type=int, default=300)
             p.add_argument("--minutes", type=float, default=None,
@@ -471,6 +520,8 @@ def main() -> None:
     elif a.command == "run":
         deadline = time.time() + a.minutes * 60 if a.minutes else None
         run(out, a.trials, a.workers, deadline)
+    elif a.command == "heldout":
+        heldout(out, a.trial, a.dest)
     else:
         report(out, a.dest)
 
