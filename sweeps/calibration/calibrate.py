@@ -468,17 +468,14 @@ def heldout(out: Path, number: int, dest: Path) -> None:
     environment = {"target_removal": params["target_removal"],
                    "robot": {"range": params["robot.range"], "noise_sigma": params["robot.noise_sigma"]}}
     text = f"""# The calibration study's held-out check: written by sweeps/calibration/calibrate.py heldout
-# (do not edit by hand). Today's defaults and trial {number}'s values over every script of the
-# thesis at full scale; then `sinar reproduce --experiments OUT/calibration-heldout/<condition>
-# --rooms 20 --no-printed --resume` for each condition (docs/readings-study.md, section 9).
+# (do not edit by hand). Trial {number}'s values over every script of the thesis at full scale;
+# then `sinar reproduce --experiments OUT/calibration-heldout/trial-{number} --rooms 20
+# --no-printed --resume` (docs/readings-study.md, section 9).
 name = "calibration-heldout"
-description = "The calibration study's chosen values (trial {number}) against today's defaults, every script of the thesis."
+description = "The calibration study's chosen values (trial {number}), every script of the thesis."
 scripts = [{scripts}]
-baseline = "defaults"
 
-[[condition]]
-name = "defaults"
-
+# Today's defaults need no condition here: they are `sinar reproduce --rooms 20` itself.
 [[condition]]
 name = "trial-{number}"
 controller = {inline(controller)}
