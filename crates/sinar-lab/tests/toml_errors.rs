@@ -132,8 +132,108 @@ fn mutate(text: &str, edits: &[(usize, usize, String)]) -> String {
     chars.into_iter().collect()
 }
 
+/// Numbers a mutation puts in place of one in a file: huge, tiny, negative, zero, not a number,
+/// infinite, and integers at the edge of 64 bits.
+const EXTREMES: [&str; 18] = [
+    "1e308",
+    "-1e308",
+    "1e15",
+    "-1e15",
+    "1e-300",
+    "-1e-300",
+    "5e-324",
+    "0",
+    "-0.0",
+    "-1",
+    "nan",
+    "-nan",
+    "inf",
+    "-inf",
+    "+inf",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "1.7976931348623157e308",
+];
+
+/// The byte ranges of the numbers in `text` (digits, with a sign, a fraction and an exponent).
+fn numbers(text: &str) -> Vec<std::ops::Range<usize>> {
+    let bytes = text.as_bytes();
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts = bytes[i].is_ascii_digit()
+            && (i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let from = if i > 0 && bytes[i - 1] == b'-' {
+            i - 1
+        } else {
+            i
+        };
+        let mut j = i;
+        while j < bytes.len()
+            && (bytes[j].is_ascii_digit()
+                || bytes[j] == b'.'
+                || bytes[j] == b'e'
+                || bytes[j] == b'_'
+                || (matches!(bytes[j], b'-' | b'+') && bytes[j - 1] == b'e'))
+        {
+            j += 1;
+        }
+        found.push(from..j);
+        i = j;
+    }
+    found
+}
+
+/// An environment that validates can be built into a world, stepped and drawn: validation's
+/// bounds are what the world and the pictures handle.
+fn usable(text: &str) -> Result<(), TestCaseError> {
+    let Ok(env) = Environment::from_toml_str(text, "env.toml") else {
+        return Ok(());
+    };
+    let pose = env.start_poses()[0].pose();
+    let mut world = sinar_world::World::new(&env, &[pose], 1)
+        .map_err(|e| TestCaseError::fail(format!("a valid environment makes no world: {e}")))?;
+    for _ in 0..5 {
+        world.step(&[sinar_proto::MotorCommand::turn(5.0)]);
+    }
+    sinar_render::Scene::for_world(&world, sinar_render::RenderOptions::default())
+        .map_err(|e| TestCaseError::fail(format!("a valid environment cannot be drawn: {e}")))?;
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    /// One number of a repository file replaced by an extreme one: an error that names its
+    /// place, or a file that is still valid and then usable; never a panic.
+    #[test]
+    fn extreme_numbers_are_refused_or_usable(
+        which in any::<prop::sample::Index>(),
+        at in any::<prop::sample::Index>(),
+        value in prop::sample::select(EXTREMES.to_vec()),
+    ) {
+        let (environments, scripts, parameter_files) = originals();
+        let sets = [(environments, READERS[0]), (scripts, READERS[1]), (parameter_files, READERS[2])];
+        for (texts, (name, read)) in sets {
+            let original: &String = which.get(&texts);
+            let spots = numbers(original);
+            if spots.is_empty() {
+                continue;
+            }
+            let spot = spots[at.index(spots.len())].clone();
+            let text = format!("{}{value}{}", &original[..spot.start], &original[spot.end..]);
+            match read(&text) {
+                Err((message, place)) => check_place(&text, &message, &place)
+                    .map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?,
+                Ok(()) if name == "environment" => usable(&text)?,
+                Ok(()) => {}
+            }
+        }
+    }
 
     /// Any bytes, read as the loaders read files (not UTF-8: an error naming the file) and as
     /// text: an error value or a valid file, never a panic.

@@ -170,7 +170,7 @@ fn negative_radius_and_other_bad_values_are_rejected() {
         "{START}[[object]]\nshape = \"disc\"\ncentre = [50, 50]\nradius = -2\n"
     ));
     assert_eq!((line, field.as_str()), (9, "object[0].radius"));
-    assert!(message.contains("positive"), "{message}");
+    assert!(message.contains("[0.001, 10000]"), "{message}");
     let (line, field, _) = error_of(&format!("{START}[robot]\nradius = -3\n"));
     assert_eq!((line, field.as_str()), (7, "robot.radius"));
     let (_, field, _) = error_of(&format!("{START}[robot]\nmax_speed = 5\n"));
@@ -208,6 +208,89 @@ fn negative_radius_and_other_bad_values_are_rejected() {
     assert_eq!(field, "object[0].touches_to_capture");
     let (_, _, message) = error_of("size = [100, 100\n");
     assert!(!message.is_empty());
+}
+
+#[test]
+fn every_size_is_bounded_and_the_message_gives_the_bound() {
+    use sinar_world::environment::bounds;
+    let start = |size: &str| format!("size = {size}\n[[start]]\nname = \"a\"\nx = 10\ny = 10\n");
+    for size in [
+        "[1e308, 100]",
+        "[1e15, 100]",
+        "[100, 5001]",
+        "[0.5, 100]",
+        "[100, -1]",
+        "[nan, 100]",
+        "[100, inf]",
+    ] {
+        let (line, field, message) = error_of(&start(size));
+        assert_eq!((line, field.as_str()), (1, "size"), "{size}: {message}");
+        assert!(message.contains("[1, 5000]"), "{size}: {message}");
+    }
+    // The largest room allowed is drawn (the pictures' limit is what the bound rests on).
+    assert!(
+        Environment::from_toml_str(
+            &start(&format!("[{0}, {0}]", bounds::MAX_ROOM_SIDE)),
+            "big.toml"
+        )
+        .is_ok()
+    );
+    let cases = [
+        (
+            "[[object]]\nshape = \"disc\"\ncentre = [50, 50]\nradius = 1e300\n",
+            "object[0].radius",
+            "10000",
+        ),
+        (
+            "[[object]]\nshape = \"disc\"\ncentre = [50, 50]\nradius = 1e-9\n",
+            "object[0].radius",
+            "0.001",
+        ),
+        (
+            "[[object]]\nshape = \"disc\"\ncentre = [1e200, 50]\nradius = 1\n",
+            "object[0].centre",
+            "10000",
+        ),
+        (
+            "[[object]]\nshape = \"rectangle\"\ncentre = [50, 50]\nsize = [1e12, 1]\n",
+            "object[0].size",
+            "10000",
+        ),
+        (
+            "[[object]]\nshape = \"rectangle\"\ncentre = [50, 50]\nsize = [4, 4]\nrotation_deg = -inf\n",
+            "object[0].rotation_deg",
+            "3600",
+        ),
+        (
+            "[[object]]\nshape = \"polygon\"\nvertices = [[0, 0], [1e300, 0], [0, 1]]\n",
+            "object[0].vertices",
+            "10000",
+        ),
+        ("[robot]\nrange = 1e308\n", "robot.range", "10000"),
+        ("[robot]\nradius = 1e9\n", "robot.radius", "100"),
+        ("[robot]\nnoise_sigma = 1e9\n", "robot.noise_sigma", "10"),
+        ("[robot]\nmax_turn_deg = 1e9\n", "robot.max_turn_deg", "360"),
+        (
+            "[robot]\nmax_speed = nan\n",
+            "robot.max_speed",
+            "NaN is not allowed",
+        ),
+        (
+            "[[object]]\nshape = \"disc\"\ncentre = [50, 50]\nradius = 3\nmotion = { velocity = [1e300, 0] }\n",
+            "object[0].motion.velocity",
+            "3 units",
+        ),
+    ];
+    for (tail, wanted, bound) in cases {
+        let (_, field, message) = error_of(&format!("{START}{tail}"));
+        assert_eq!(field, wanted, "{tail}: {message}");
+        assert!(message.contains(bound), "{tail}: {message}");
+    }
+    let (_, field, message) = error_of(
+        "size = [100, 100]\n[[start]]\nname = \"a\"\nx = 10\ny = 10\nheading_deg = 1e300\n",
+    );
+    assert_eq!(field, "start[0]");
+    assert!(message.contains("3600"), "{message}");
 }
 
 /// Text that is not ASCII, in a key or before one, is located like any other (the field and

@@ -5,6 +5,7 @@
 //! then validation (`validate.rs`) checks the meaning (shapes, ranges, overlaps) and reports the
 //! span of the field at fault, located by `toml-locate`. Nothing here panics on bad input.
 
+pub mod bounds;
 mod error;
 mod model;
 mod raw;

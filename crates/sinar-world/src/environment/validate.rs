@@ -1,6 +1,10 @@
 //! From the raw file to the model: every check of meaning (shapes, ranges, overlaps), each
 //! failure reported at the span of the field at fault.
 
+use super::bounds::{
+    MAX_ANGLE_DEG, MAX_COORDINATE, MAX_NOISE_SIGMA, MAX_OBJECT_SIZE, MAX_RANGE, MAX_ROOM_SIDE,
+    MAX_TURN_DEG, MAX_VERTICES, MIN_OBJECT_SIZE, MIN_ROOM_SIDE, ROBOT_RADIUS, shown, within,
+};
 use super::error::{EnvironmentError, Source};
 use super::model::{
     Environment, ObjectClass, ObjectDef, RobotParams, ShapeDef, StartPose, TargetRemoval,
@@ -42,14 +46,15 @@ pub(super) fn validate(
     readings: Readings,
     placement: &mut Placement,
 ) -> Result<Environment, EnvironmentError> {
-    let size = pair(source, &raw.size, "size")?;
-    if !(size[0] > 0.0 && size[1] > 0.0 && size.iter().all(|v| v.is_finite())) {
-        return Err(source.err(
-            raw.size.span(),
-            "size",
-            "width and height must be positive numbers",
-        ));
-    }
+    let size = pair(
+        source,
+        &raw.size,
+        "size",
+        (MIN_ROOM_SIDE, MAX_ROOM_SIDE),
+        &format!(
+            "width and height must lie in [{MIN_ROOM_SIDE}, {MAX_ROOM_SIDE}] world units (the pictures draw 3 pixels per unit, at most 16384 pixels a side)"
+        ),
+    )?;
 
     let robot = robot_params(source, raw.robot, readings)?;
 
@@ -119,11 +124,16 @@ pub(super) fn validate(
             ))?;
         }
         let (x, y) = (*r.x.get_ref(), *r.y.get_ref());
-        if !(x.is_finite() && y.is_finite() && r.heading_deg.is_finite()) {
+        if !(within(x, -MAX_COORDINATE, MAX_COORDINATE)
+            && within(y, -MAX_COORDINATE, MAX_COORDINATE)
+            && within(r.heading_deg, -MAX_ANGLE_DEG, MAX_ANGLE_DEG))
+        {
             return Err(source.err(
                 r.x.span(),
                 format!("start[{i}]"),
-                "x, y and heading_deg must be finite numbers",
+                format!(
+                    "x, y and heading_deg must be finite numbers, x and y within ±{MAX_COORDINATE} and heading_deg within ±{MAX_ANGLE_DEG}"
+                ),
             ));
         }
         let c = Vec2::new(x, y);
@@ -169,10 +179,24 @@ pub(super) fn validate(
     })
 }
 
-fn pair(source: &Source, v: &Spanned<Vec<f64>>, field: &str) -> Result<[f64; 2], EnvironmentError> {
+/// Two numbers `[x, y]`, each in [`lo`, `hi`]; `what` says what they must be otherwise.
+fn pair(
+    source: &Source,
+    v: &Spanned<Vec<f64>>,
+    field: &str,
+    (lo, hi): (f64, f64),
+    what: &str,
+) -> Result<[f64; 2], EnvironmentError> {
     match v.get_ref().as_slice() {
-        &[a, b] if a.is_finite() && b.is_finite() => Ok([a, b]),
-        &[_, _] => Err(source.err(v.span(), field, "numbers must be finite")),
+        &[a, b] if within(a, lo, hi) && within(b, lo, hi) => Ok([a, b]),
+        &[a, b] => {
+            let bad = if within(a, lo, hi) { b } else { a };
+            Err(source.err(
+                v.span(),
+                field,
+                format!("{} is not allowed: {what}", shown(bad)),
+            ))
+        }
         other => Err(source.err(
             v.span(),
             field,
@@ -199,15 +223,16 @@ fn robot_params(
             Some(s) => Err(source.err(
                 s.span(),
                 format!("robot.{field}"),
-                format!("{} is not allowed: {why}", s.get_ref()),
+                format!("{} is not allowed: {why}", shown(*s.get_ref())),
             )),
         }
     };
+    let (lo, hi) = ROBOT_RADIUS;
     p.radius = get(
         &raw.radius,
         "radius",
-        &|x| x > 0.0,
-        "the radius must be positive",
+        &|x| (lo..=hi).contains(&x),
+        &format!("the radius must lie in [{lo}, {hi}]"),
         p.radius,
     )?;
     p.max_speed = get(
@@ -239,15 +264,15 @@ fn robot_params(
     p.range = get(
         &raw.range,
         "range",
-        &|x| x > 0.0,
-        "the range must be positive",
+        &|x| x > 0.0 && x <= MAX_RANGE,
+        &format!("the range must be positive and at most {MAX_RANGE}"),
         p.range,
     )?;
     p.noise_sigma = get(
         &raw.noise_sigma,
         "noise_sigma",
-        &|x| x >= 0.0,
-        "sigma cannot be negative",
+        &|x| (0.0..=MAX_NOISE_SIGMA).contains(&x),
+        &format!("sigma must lie in [0, {MAX_NOISE_SIGMA}]"),
         p.noise_sigma,
     )?;
     p.fov_deg = get(
@@ -261,8 +286,8 @@ fn robot_params(
         p.max_turn_deg = Some(get(
             &raw.max_turn_deg,
             "max_turn_deg",
-            &|x| x > 0.0,
-            "must be positive",
+            &|x| x > 0.0 && x <= MAX_TURN_DEG,
+            &format!("must be positive and at most {MAX_TURN_DEG}"),
             0.0,
         )?);
     }
@@ -332,27 +357,41 @@ fn object_def(
     };
     let centre = || -> Result<[f64; 2], EnvironmentError> {
         need("centre", o.centre.is_some())?;
-        pair(source, o.centre.as_ref().expect("checked"), &f("centre"))
+        pair(
+            source,
+            o.centre.as_ref().expect("checked"),
+            &f("centre"),
+            (-MAX_COORDINATE, MAX_COORDINATE),
+            &format!("coordinates must be finite and within ±{MAX_COORDINATE}"),
+        )
     };
     let radius = || -> Result<f64, EnvironmentError> {
         need("radius", o.radius.is_some())?;
         let r = o.radius.as_ref().expect("checked");
         let v = *r.get_ref();
-        if v.is_finite() && v > 0.0 {
+        if within(v, MIN_OBJECT_SIZE, MAX_OBJECT_SIZE) {
             Ok(v)
         } else {
             Err(source.err(
                 r.span(),
                 f("radius"),
-                format!("radius {v} is not allowed: it must be positive"),
+                format!(
+                    "radius {} is not allowed: it must lie in [{MIN_OBJECT_SIZE}, {MAX_OBJECT_SIZE}]",
+                    shown(v)
+                ),
             ))
         }
     };
     let rotation = || -> Result<f64, EnvironmentError> {
         match &o.rotation_deg {
-            Some(r) if !r.get_ref().is_finite() => {
-                Err(source.err(r.span(), f("rotation_deg"), "must be a finite number"))
-            }
+            Some(r) if !within(*r.get_ref(), -MAX_ANGLE_DEG, MAX_ANGLE_DEG) => Err(source.err(
+                r.span(),
+                f("rotation_deg"),
+                format!(
+                    "{} is not allowed: it must be a finite number within ±{MAX_ANGLE_DEG}",
+                    shown(*r.get_ref())
+                ),
+            )),
             Some(r) => Ok(*r.get_ref()),
             None => Ok(0.0),
         }
@@ -361,15 +400,28 @@ fn object_def(
         "polygon" => {
             need("vertices", o.vertices.is_some())?;
             let sv = o.vertices.as_ref().expect("checked");
+            if sv.get_ref().len() > MAX_VERTICES {
+                return Err(source.err(
+                    sv.span(),
+                    f("vertices"),
+                    format!(
+                        "{} vertices is not allowed: a polygon has at most {MAX_VERTICES}",
+                        sv.get_ref().len()
+                    ),
+                ));
+            }
             let mut vertices = Vec::with_capacity(sv.get_ref().len());
+            let ok = |v: f64| within(v, -MAX_COORDINATE, MAX_COORDINATE);
             for (k, p) in sv.get_ref().iter().enumerate() {
                 match p.as_slice() {
-                    &[x, y] if x.is_finite() && y.is_finite() => vertices.push([x, y]),
+                    &[x, y] if ok(x) && ok(y) => vertices.push([x, y]),
                     _ => {
                         return Err(source.err(
                             sv.span(),
                             f("vertices"),
-                            format!("vertex {k} must be two finite numbers [x, y]"),
+                            format!(
+                                "vertex {k} must be two finite numbers [x, y] within ±{MAX_COORDINATE}"
+                            ),
                         ));
                     }
                 }
@@ -401,10 +453,13 @@ fn object_def(
             let c = centre()?;
             need("size", o.size.is_some())?;
             let s = o.size.as_ref().expect("checked");
-            let size = pair(source, s, &f("size"))?;
-            if !(size[0] > 0.0 && size[1] > 0.0) {
-                return Err(source.err(s.span(), f("size"), "width and height must be positive"));
-            }
+            let size = pair(
+                source,
+                s,
+                &f("size"),
+                (MIN_OBJECT_SIZE, MAX_OBJECT_SIZE),
+                &format!("width and height must lie in [{MIN_OBJECT_SIZE}, {MAX_OBJECT_SIZE}]"),
+            )?;
             ShapeDef::Rectangle {
                 centre: c,
                 size,
