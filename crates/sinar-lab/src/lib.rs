@@ -20,6 +20,7 @@ pub mod reproduce;
 pub mod runner;
 pub mod script;
 pub mod session;
+pub mod settings;
 pub mod stats;
 pub mod summary;
 pub mod sweep;

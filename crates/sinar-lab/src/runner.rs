@@ -6,7 +6,9 @@
 //! `controller.json` (and one per phase), and `summary.json`; then the experiment's summaries.
 //!
 //! `summary.json` is written last: a run directory without it is unfinished, and `--resume`
-//! recomputes exactly those.
+//! recomputes exactly those. Just before it, `settings.json` records what made the run
+//! ([`RunSettings`]); `--resume` keeps a finished run only if this invocation would make it
+//! with the same settings, and otherwise refuses before running anything.
 
 use crate::atomic::write_atomic;
 use crate::metrics::{EventKind, RunEvent, TrajectoryWriter, run_metrics, write_events_file};
@@ -15,6 +17,7 @@ use crate::plot::{LearningPlotOptions, write_learning_png};
 use crate::probe::{FiringProbe, PhaseRecord, phase_diagnostics};
 use crate::script::Script;
 use crate::session::{RunEnded, Session};
+use crate::settings::{RunSettings, SETTINGS_FILE};
 use crate::summary::{ExperimentSummary, RunSummary};
 use conar::{Conar, Diagnostics};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -66,6 +69,9 @@ pub enum RunError {
     },
     #[error("interrupted")]
     Interrupted,
+    /// `--resume` found a finished run made with other settings.
+    #[error("{0}")]
+    Mismatch(String),
 }
 
 impl From<crate::script::ScriptError> for RunError {
@@ -79,6 +85,8 @@ struct Plan {
     plan: ScriptPlan,
     dir: PathBuf,
     pictures: bool,
+    /// The bytes of each phase's environment file, for [`RunSettings`].
+    environments: Vec<Vec<u8>>,
 }
 
 /// Set by a signal handler (or a test) to stop between iterations; finished runs stay intact.
@@ -121,6 +129,17 @@ pub fn check_experiment(script: &Script, options: &RunOptions) -> Result<(), Run
     Plan::new(script, options).map(|_| ())
 }
 
+/// The summary of replicate `replicate` of `script` if an earlier invocation finished it in
+/// `options.out_dir` (`None` if not), as `--resume` keeps it: a run made with other settings
+/// than `script` and `options` would make it with is refused ([`RunError::Mismatch`]).
+pub fn kept_run(
+    script: &Script,
+    options: &RunOptions,
+    replicate: usize,
+) -> Result<Option<RunSummary>, RunError> {
+    Plan::new(script, options)?.kept_run(replicate)
+}
+
 /// Runs the listed replicates of `script` in parallel (each on one thread) into
 /// `out_dir/<experiment>/run-NNN/`, and returns their summaries in the order listed, each with
 /// whether it was taken from an earlier invocation (`resume`). Writes no experiment summary: a
@@ -131,6 +150,13 @@ pub fn run_replicates(
     replicates: &[usize],
 ) -> Result<Vec<(RunSummary, bool)>, RunError> {
     let plan = Plan::new(script, options)?;
+    let kept: Vec<Option<RunSummary>> = replicates
+        .iter()
+        .map(|&replicate| match options.resume {
+            true => plan.kept_run(replicate),
+            false => Ok(None),
+        })
+        .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&plan.dir).map_err(io_error(&plan.dir))?;
     let per_run = script.total_iterations() * plan.plan.controllers() as u64;
     let bar = progress_bar(
@@ -148,14 +174,9 @@ pub fn run_replicates(
     let results: Vec<Result<(RunSummary, bool), RunError>> = pool.install(|| {
         replicates
             .par_iter()
-            .map(|&replicate| {
-                let summary_path = plan
-                    .dir
-                    .join(Script::run_name(replicate))
-                    .join("summary.json");
-                if options.resume
-                    && let Ok(done) = RunSummary::read(&summary_path)
-                {
+            .zip(kept)
+            .map(|(&replicate, kept)| {
+                if let Some(done) = kept {
                     bar.inc(per_run);
                     return Ok((done, true));
                 }
@@ -185,11 +206,45 @@ fn progress_bar(name: &str, total: u64, quiet: bool) -> ProgressBar {
 
 impl Plan {
     fn new(script: &Script, options: &RunOptions) -> Result<Self, RunError> {
+        let plan = ScriptPlan::new(script, &options.environments_dir)?;
+        let environments = (0..script.phases.len())
+            .map(|phase| {
+                let path = script.resolve_environment(phase, &options.environments_dir)?;
+                std::fs::read(&path).map_err(io_error(&path))
+            })
+            .collect::<Result<_, RunError>>()?;
         Ok(Self {
-            plan: ScriptPlan::new(script, &options.environments_dir)?,
+            plan,
             dir: options.out_dir.join(&script.name),
             pictures: options.pictures,
+            environments,
         })
+    }
+
+    fn settings(&self, replicate: usize) -> RunSettings {
+        RunSettings::new(self.plan.script(), &self.environments, replicate)
+    }
+
+    /// The summary of replicate `replicate` if an earlier invocation finished it (`None` if
+    /// not), refusing a run made with other settings than this invocation's.
+    fn kept_run(&self, replicate: usize) -> Result<Option<RunSummary>, RunError> {
+        let dir = self.dir.join(Script::run_name(replicate));
+        let Ok(summary) = RunSummary::read(&dir.join("summary.json")) else {
+            return Ok(None);
+        };
+        let refuse = |why: String| {
+            RunError::Mismatch(format!(
+                "{}: cannot resume: {why}; resuming would mix runs of different settings in one \
+                 experiment. Run into a new folder (another -o), or remove {} to start again",
+                dir.display(),
+                self.dir.display()
+            ))
+        };
+        let kept = RunSettings::read(&dir.join(SETTINGS_FILE)).map_err(refuse)?;
+        match kept.first_difference(&self.settings(replicate)) {
+            None => Ok(Some(summary)),
+            Some(difference) => Err(refuse(format!("it differs in {difference}"))),
+        }
     }
 
     /// One replicate: all phases with the same controllers, then its files.
@@ -302,6 +357,12 @@ impl Plan {
         for (phase, figures) in summary.phases.iter_mut().zip(diagnostics) {
             phase.diagnostics = figures;
         }
+        let settings_path = dir.join(SETTINGS_FILE);
+        write_atomic(
+            &settings_path,
+            self.settings(replicate).to_json().as_bytes(),
+        )
+        .map_err(io_error(&settings_path))?;
         let summary_path = dir.join("summary.json");
         summary
             .write(&summary_path)

@@ -121,6 +121,9 @@ pub struct Script {
     pub metrics: MetricConfig,
     pub phases: Vec<Phase>,
     pub reference: Option<Reference>,
+    /// The factor [`Script::scaled`] applied to the iterations (1 for the script as written):
+    /// recorded with each run, so that a resume can tell runs of another scale.
+    pub scale: f64,
 }
 
 /// Why a script could not be loaded or used.
@@ -391,6 +394,7 @@ impl Script {
             metrics,
             phases,
             reference,
+            scale: 1.0,
         })
     }
 
@@ -401,6 +405,7 @@ impl Script {
         for phase in &mut script.phases {
             phase.iterations = ((phase.iterations as f64 * factor).round() as u64).max(1);
         }
+        script.scale *= factor;
         script
     }
 

@@ -163,6 +163,88 @@ fn resume_recomputes_only_unfinished_runs() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
+/// The error of a refused resume, after checking that nothing was run or rewritten.
+fn refused_resume(s: &Script, out: &Path) -> String {
+    let dir = out.join(&s.name);
+    let before = tree(&dir);
+    let error = run_experiment(s, &options(out, 2, true, false))
+        .expect_err("resume refuses to mix runs of different settings")
+        .to_string();
+    assert_eq!(tree(&dir), before, "a refused resume changes no file");
+    assert!(
+        error.contains("cannot resume") && error.contains("new folder"),
+        "{error}"
+    );
+    error
+}
+
+#[test]
+fn resume_adds_replicates_but_refuses_another_scale_seed_or_script() {
+    let out = scratch("resume-mix");
+    let base = script("table-4.1").with_iterations(3_000);
+    run_experiment(
+        &base.with_replicates(2).scaled(0.5),
+        &options(&out, 2, false, false),
+    )
+    .unwrap();
+    // The full length with more replicates: the kept runs are half as long.
+    let error = refused_resume(&base.with_replicates(4), &out);
+    assert!(
+        error.contains("run-000")
+            && error.contains("iterations of phase `")
+            && error.contains("1500 in the kept run, 3000 now"),
+        "{error}"
+    );
+    // The same iterations reached by another scale are refused too (scale is recorded).
+    let error = refused_resume(&base.with_iterations(1_500).with_replicates(4), &out);
+    assert!(
+        error.contains("scale: 0.5 in the kept run, 1 now"),
+        "{error}"
+    );
+    // Another seed.
+    let mut reseeded = base.with_replicates(4).scaled(0.5);
+    reseeded.seed += 1;
+    let error = refused_resume(&reseeded, &out);
+    assert!(error.contains("seed: "), "{error}");
+    // Another setting of the script.
+    let mut retuned = base.with_replicates(4).scaled(0.5);
+    retuned.trajectory_stride += 1;
+    let error = refused_resume(&retuned, &out);
+    assert!(error.contains("the script's other settings"), "{error}");
+    // A run made before runs recorded their settings is not taken either.
+    let dir = out.join(&base.name);
+    std::fs::remove_file(dir.join("run-001/settings.json")).unwrap();
+    let error = run_experiment(
+        &base.with_replicates(2).scaled(0.5),
+        &options(&out, 2, true, false),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(error.contains("run-001/settings.json: missing"), "{error}");
+    // The same settings with more replicates: the two kept, two more made, and the whole
+    // equals a clean run of four.
+    run_experiment(
+        &base.with_replicates(2).scaled(0.5),
+        &options(&out, 2, false, false),
+    )
+    .unwrap();
+    let more = run_experiment(
+        &base.with_replicates(4).scaled(0.5),
+        &options(&out, 2, true, false),
+    )
+    .unwrap();
+    assert_eq!(more.resumed, 2);
+    let clean = scratch("resume-mix-clean");
+    run_experiment(
+        &base.with_replicates(4).scaled(0.5),
+        &options(&clean, 2, false, false),
+    )
+    .unwrap();
+    assert_eq!(tree(&dir), tree(&clean.join(&base.name)));
+    std::fs::remove_dir_all(&out).unwrap();
+    std::fs::remove_dir_all(&clean).unwrap();
+}
+
 #[test]
 fn bad_scripts_fail_before_any_run_with_the_file_named() {
     let out = scratch("bad");

@@ -121,3 +121,97 @@ fn reproduce_writes_a_report_with_verdicts() {
     );
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// Runs `sinar` with `args`; (success, stderr).
+fn sinar_in(args: &[&str], out: &Path) -> (bool, String) {
+    let result = sinar().args(args).arg("-o").arg(out).output().unwrap();
+    (
+        result.status.success(),
+        String::from_utf8_lossy(&result.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn run_resume_refuses_runs_of_another_scale_or_seed() {
+    let out = scratch("resume-mix");
+    let quick = ["run", "-q", "--no-pictures", "--iterations", "2000"];
+    let (ok, stderr) = sinar_in(
+        &[&quick[..], &["--replicates", "2", "--scale", "0.1"]].concat(),
+        &out,
+    );
+    assert!(ok, "{stderr}");
+    // More replicates at the full length: refused, naming the run, the difference and the way out.
+    let (ok, stderr) = sinar_in(
+        &[&quick[..], &["--replicates", "4", "--resume"]].concat(),
+        &out,
+    );
+    assert!(!ok, "a resume mixing scales succeeded");
+    assert!(
+        stderr.contains("run-000: cannot resume")
+            && stderr.contains("200 in the kept run, 2000 now")
+            && stderr.contains("new folder"),
+        "{stderr}"
+    );
+    // The same script edited to another seed, resumed into the same folder.
+    let script = out.join("reseeded.toml");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/table-4.1.toml"),
+    )
+    .unwrap();
+    std::fs::write(&script, text.replace("seed = 41", "seed = 42")).unwrap();
+    let script = script.to_str().unwrap();
+    let (ok, stderr) = sinar_in(
+        &[
+            &quick[..],
+            &[script, "--replicates", "2", "--scale", "0.1", "--resume"],
+        ]
+        .concat(),
+        &out,
+    );
+    assert!(!ok, "a resume mixing seeds succeeded");
+    assert!(
+        stderr.contains("seed: 41 in the kept run, 42 now"),
+        "{stderr}"
+    );
+    // The same settings with more replicates: resumed.
+    let (ok, stderr) = sinar_in(
+        &[
+            &quick[..],
+            &["--replicates", "3", "--scale", "0.1", "--resume"],
+        ]
+        .concat(),
+        &out,
+    );
+    assert!(ok, "{stderr}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn reproduce_resume_refuses_runs_of_another_scale() {
+    let out = scratch("reproduce-resume");
+    let report = out.join("reproduction.md");
+    let report = report.to_str().unwrap();
+    let args = |scale: &'static str| {
+        vec![
+            "reproduce",
+            "-q",
+            "--only",
+            "table-6.6",
+            "--scale",
+            scale,
+            "--report",
+            report,
+        ]
+    };
+    let (ok, stderr) = sinar_in(&args("0.01"), &out);
+    assert!(ok, "{stderr}");
+    let (ok, stderr) = sinar_in(&[&args("0.02")[..], &["--resume"]].concat(), &out);
+    assert!(!ok, "a resume mixing scales succeeded");
+    assert!(
+        stderr.contains("cannot resume") && stderr.contains("in the kept run"),
+        "{stderr}"
+    );
+    let (ok, stderr) = sinar_in(&[&args("0.01")[..], &["--resume"]].concat(), &out);
+    assert!(ok, "{stderr}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
