@@ -94,6 +94,10 @@ pub struct ClientConfig {
     pub idle_timeout: Option<Duration>,
     /// Where `save` requests write.
     pub saves: SaveTarget,
+    /// How long to keep trying again while the server says it is `busy` (or closes the
+    /// connection before any answer, which is how a busy server's refusal may arrive): after
+    /// 50 ms, then twice as long each time, at most a second apart. Zero: no retry.
+    pub busy_retry: Duration,
     pub log: Logger,
 }
 
@@ -106,6 +110,7 @@ impl Default for ClientConfig {
             handshake_timeout: Duration::from_secs(10),
             idle_timeout: Some(Duration::from_secs(600)),
             saves: SaveTarget::Refuse,
+            busy_retry: Duration::from_secs(15),
             log: stderr_logger(""),
         }
     }
@@ -174,9 +179,48 @@ pub struct Client {
     log: LogLimiter,
 }
 
+/// Whether a failed handshake is worth another try: the server was busy (it said so, or closed
+/// the connection before answering the hello, as a refusal at once may look).
+fn is_busy(error: &NetError) -> bool {
+    match error {
+        NetError::Refused(reason) => reason.starts_with("busy"),
+        NetError::Closed(_) => true,
+        NetError::Io { context, .. } => context == "cannot send the hello",
+        _ => false,
+    }
+}
+
 impl Client {
-    /// Connects and handshakes. A refusal is [`NetError::Refused`] with the server's reason.
+    /// Connects and handshakes, trying again with a growing pause while the server is busy
+    /// (for [`ClientConfig::busy_retry`] at most). A refusal is [`NetError::Refused`] with the
+    /// server's reason.
     pub fn connect(addr: impl ToSocketAddrs, config: &ClientConfig) -> Result<Client, NetError> {
+        let addrs: Vec<_> = addr
+            .to_socket_addrs()
+            .map_err(NetError::io("cannot resolve the address"))?
+            .collect();
+        let give_up = Instant::now() + config.busy_retry;
+        let mut pause = Duration::from_millis(50);
+        let mut log = LogLimiter::new(config.log.clone(), String::new());
+        loop {
+            match Self::connect_once(&addrs[..], config) {
+                Err(error) if is_busy(&error) && Instant::now() + pause < give_up => {
+                    log.line(&format!(
+                        "{error}; trying again in {} ms",
+                        pause.as_millis()
+                    ));
+                    std::thread::sleep(pause);
+                    pause = (pause * 2).min(Duration::from_secs(1));
+                }
+                done => return done,
+            }
+        }
+    }
+
+    fn connect_once(
+        addr: &[std::net::SocketAddr],
+        config: &ClientConfig,
+    ) -> Result<Client, NetError> {
         let addrs: Vec<_> = addr
             .to_socket_addrs()
             .map_err(NetError::io("cannot resolve the address"))?

@@ -52,8 +52,14 @@ pub struct ServerConfig {
     /// it is refused at once.
     pub max_connections: usize,
     /// Handshakes in progress at once (each waits up to `handshake_timeout` for a hello on a
-    /// thread of its own). A connection beyond it is refused at once.
+    /// thread of its own). When they are all taken, a new connection drops the oldest of them
+    /// that has sent no hello for `hello_grace`; if none has waited that long, the new
+    /// connection is refused at once (`busy`).
     pub max_pending: usize,
+    /// How long a handshake in progress keeps its place against newcomers while it has sent no
+    /// hello, once `max_pending` are taken (a client sends its hello as soon as it connects,
+    /// so idle connections cannot lock real ones out).
+    pub hello_grace: Duration,
     /// Bound on one received message, bytes.
     pub max_message: usize,
     pub on_disconnect: DisconnectPolicy,
@@ -74,6 +80,7 @@ impl Default for ServerConfig {
             max_rejected: 16,
             max_connections: 256,
             max_pending: 32,
+            hello_grace: Duration::from_millis(250),
             max_message: DEFAULT_MAX_FRAME,
             on_disconnect: DisconnectPolicy::StopRobot,
             allow_binary: true,

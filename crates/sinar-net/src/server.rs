@@ -9,7 +9,9 @@
 //! read from a controller by a deadline and every write by [`ServerConfig::write_timeout`], so
 //! the server never hangs; connections and handshakes in progress are capped
 //! ([`ServerConfig::max_connections`], [`ServerConfig::max_pending`]), so a flood of idle
-//! connections costs neither threads nor descriptors beyond the caps.
+//! connections costs neither threads nor descriptors beyond the caps. Nor can idle connections
+//! lock real controllers out: when the handshakes in progress are all taken, a newcomer drops
+//! the oldest one that has sent no hello for [`ServerConfig::hello_grace`].
 
 use crate::NetError;
 use crate::codec::{CodecError, Encoding};
@@ -43,6 +45,24 @@ struct Lobby {
     closed: Option<Closed>,
 }
 
+/// A connection whose hello is awaited, as the accept thread sees it (to drop it for a
+/// newcomer).
+struct Waiter {
+    id: u64,
+    since: Instant,
+    /// A handle on the connection's socket, to shut it down.
+    stream: TcpStream,
+    /// Set when it was dropped for a newcomer (its thread then logs nothing more).
+    dropped: Arc<AtomicBool>,
+}
+
+/// The connections whose hello is awaited, oldest first.
+#[derive(Default)]
+struct Waiting {
+    next_id: u64,
+    hellos: Vec<Waiter>,
+}
+
 struct Shared {
     config: ServerConfig,
     /// The same, logging through one rate limit: for the handshakes and refusals, which come
@@ -51,8 +71,10 @@ struct Shared {
     info: RunInfo,
     /// Connections held: controllers, and handshakes in progress.
     open: Arc<AtomicUsize>,
-    /// Handshakes in progress.
+    /// Handshake threads (handshakes in progress, and dropped ones whose thread is ending).
     pending: Arc<AtomicUsize>,
+    /// Handshakes in progress, for [`Shared::admit`].
+    waiting: Mutex<Waiting>,
     lobby: Mutex<Lobby>,
     stopping: AtomicBool,
     /// Set when the run must end (a controller failed under [`DisconnectPolicy::EndRun`], or
@@ -67,22 +89,70 @@ impl Shared {
         (self.config.log)(line)
     }
 
-    /// Why a new connection cannot be taken now, if it cannot.
-    fn over_capacity(&self) -> Option<String> {
+    /// Takes a new connection's handshake in, if there is room: when [`ServerConfig::max_pending`]
+    /// handshakes are in progress, the oldest one that has sent no hello for
+    /// [`ServerConfig::hello_grace`] is dropped for it. Otherwise says why the connection cannot
+    /// be taken now. Never blocks.
+    fn admit(&self, stream: &TcpStream) -> Result<(u64, Arc<AtomicBool>), String> {
         let config = &self.config;
-        if self.pending.load(Ordering::SeqCst) >= config.max_pending {
-            Some(format!(
-                "busy: {} handshakes are already in progress (the limit)",
-                config.max_pending
-            ))
-        } else if self.open.load(Ordering::SeqCst) >= config.max_connections {
-            Some(format!(
+        if self.open.load(Ordering::SeqCst) >= config.max_connections {
+            return Err(format!(
                 "busy: {} connections are already open (the limit)",
                 config.max_connections
-            ))
-        } else {
-            None
+            ));
         }
+        let busy = || {
+            format!(
+                "busy: {} handshakes are already in progress (the limit)",
+                config.max_pending
+            )
+        };
+        // Dropped handshakes' threads end at once, but not synchronously: they count too, up to
+        // as many again.
+        if self.pending.load(Ordering::SeqCst) >= 2 * config.max_pending {
+            return Err(busy());
+        }
+        let mut waiting = self.waiting.lock().unwrap_or_else(|e| e.into_inner());
+        if waiting.hellos.len() >= config.max_pending {
+            let oldest = waiting.hellos.first().expect("max_pending is at least 1");
+            if oldest.since.elapsed() < config.hello_grace {
+                return Err(busy());
+            }
+            let idle = waiting.hellos.remove(0);
+            self.drop_idle(idle);
+        }
+        let handle = stream
+            .try_clone()
+            .map_err(|e| format!("busy: cannot take the connection ({e})"))?;
+        let id = waiting.next_id;
+        waiting.next_id += 1;
+        let dropped = Arc::new(AtomicBool::new(false));
+        waiting.hellos.push(Waiter {
+            id,
+            since: Instant::now(),
+            stream: handle,
+            dropped: Arc::clone(&dropped),
+        });
+        Ok((id, dropped))
+    }
+
+    /// Its hello is no longer awaited (it came, or the handshake ended).
+    fn hello_done(&self, id: u64) {
+        let mut waiting = self.waiting.lock().unwrap_or_else(|e| e.into_inner());
+        waiting.hellos.retain(|w| w.id != id);
+    }
+
+    /// Drops a handshake that has sent no hello for a newcomer: a refusal (one write that does
+    /// not wait), then the socket is shut down, which ends its thread's wait.
+    fn drop_idle(&self, idle: Waiter) {
+        idle.dropped.store(true, Ordering::SeqCst);
+        let grace = self.config.hello_grace.as_millis();
+        let reason = format!(
+            "busy: no hello within {grace} ms while {} handshakes were in progress (the limit); \
+             the place went to a newer connection",
+            self.config.max_pending
+        );
+        refuse_at_once(idle.stream, &self.lobby_config, reason);
     }
 }
 
@@ -127,6 +197,7 @@ impl Server {
             info,
             open: Arc::new(AtomicUsize::new(0)),
             pending: Arc::new(AtomicUsize::new(0)),
+            waiting: Mutex::new(Waiting::default()),
             lobby: Mutex::new(Lobby {
                 next_robot: 0,
                 closed: None,
@@ -234,17 +305,21 @@ fn accept_loop(listener: TcpListener, shared: Arc<Shared>, joined: Sender<Remote
         }
         match stream {
             Ok(stream) => {
-                if let Some(reason) = shared.over_capacity() {
-                    refuse_at_once(stream, &shared.lobby_config, reason);
-                    continue;
-                }
+                let (id, dropped) = match shared.admit(&stream) {
+                    Ok(admitted) => admitted,
+                    Err(reason) => {
+                        refuse_at_once(stream, &shared.lobby_config, reason);
+                        continue;
+                    }
+                };
                 let slots = (Slot::take(&shared.open), Slot::take(&shared.pending));
                 let worker = Arc::clone(&shared);
                 let joined = joined.clone();
                 let spawned = std::thread::Builder::new()
                     .name("sinar-net handshake".into())
-                    .spawn(move || handshake(stream, slots, &worker, &joined));
+                    .spawn(move || handshake(stream, slots, (id, dropped), &worker, &joined));
                 if let Err(e) = spawned {
+                    shared.hello_done(id);
                     (shared.lobby_config.log)(&format!("cannot start a handshake thread: {e}"));
                 }
             }
@@ -258,7 +333,7 @@ fn accept_loop(listener: TcpListener, shared: Arc<Shared>, joined: Sender<Remote
 }
 
 /// Refuses a connection from the accept thread, which must not block: one write that does not
-/// wait, then close. Unlike other refusals the hello is not read first, so if the peer already
+/// wait, then the socket is shut down. Unlike other refusals the hello is not read first, so if the peer already
 /// sent it the refusal may be lost to a TCP reset; the peer sees the connection close either
 /// way.
 fn refuse_at_once(stream: TcpStream, config: &ServerConfig, reason: String) {
@@ -275,7 +350,7 @@ fn refuse_at_once(stream: TcpStream, config: &ServerConfig, reason: String) {
     if stream.set_nonblocking(true).is_ok() {
         let _ = (&stream).write(&line);
     }
-    let _ = stream.shutdown(std::net::Shutdown::Write);
+    let _ = stream.shutdown(std::net::Shutdown::Both);
 }
 
 /// Sends one message on a connection that is about to be closed; errors are irrelevant then.
@@ -294,15 +369,28 @@ fn refuse(conn: &mut Connection, config: &ServerConfig, reason: String) {
 
 /// One connection's handshake, on a thread of its own; `slots` count it as open and as
 /// pending, the first for as long as the connection lives, the second until this returns.
+/// `id` is its place among the hellos awaited, `dropped` set if a newcomer took it.
 fn handshake(
     stream: TcpStream,
     (open, _pending): (Slot, Slot),
+    (id, dropped): (u64, Arc<AtomicBool>),
     shared: &Shared,
     joined: &Sender<RemoteController>,
 ) {
-    let config = &shared.lobby_config;
+    let lobby_log = Arc::clone(&shared.lobby_config.log);
+    let config = &ServerConfig {
+        // A dropped handshake was logged by the accept thread; its end says nothing more.
+        log: Arc::new(move |line: &str| {
+            if !dropped.load(Ordering::SeqCst) {
+                lobby_log(line)
+            }
+        }),
+        ..shared.lobby_config.clone()
+    };
     // Errors are answered and logged by `Handshake::read`.
-    let Ok(mut pending) = Handshake::read(stream, config) else {
+    let read = Handshake::read(stream, config);
+    shared.hello_done(id);
+    let Ok(mut pending) = read else {
         return;
     };
     pending.conn.hold(open);

@@ -1,6 +1,6 @@
 //! 1,000 idle connections against a server in the middle of a run: the run goes on, the
-//! server's threads stay within its cap on handshakes in progress, and connections beyond the
-//! caps are refused at once. (A test binary of its own, so that no other test's threads or
+//! server's threads stay within twice its cap on handshakes in progress, and connections
+//! beyond the caps are refused at once (or dropped for newer ones). (A test binary of its own, so that no other test's threads or
 //! sockets are counted.)
 
 use sinar_net::client::{Client, ClientConfig, Plain};
@@ -86,8 +86,10 @@ fn a_thousand_idle_connections_neither_stall_the_run_nor_multiply_threads() {
     }
     assert!(started.elapsed() < Duration::from_secs(10));
     assert!(longest < Duration::from_secs(2), "{longest:?}");
+    // Handshakes in progress, and as many again dropped for newcomers whose threads are
+    // ending.
     assert!(
-        most_threads <= MAX_PENDING,
+        most_threads <= 2 * MAX_PENDING,
         "{most_threads} handshake threads"
     );
     if threads_named("").is_some() {
