@@ -62,7 +62,7 @@ pub const DEFAULT_MAX_FRAME: usize = 1 << 20;
 #[derive(Debug, thiserror::Error)]
 pub enum CodecError {
     /// The peer closed the connection between two messages.
-    #[error("connection closed")]
+    #[error("the peer closed it")]
     Closed,
     /// The peer closed the connection in the middle of a message.
     #[error("connection closed in the middle of a message ({0} bytes received)")]

@@ -210,7 +210,7 @@ impl RemoteController {
                 Err(e @ CodecError::TooLarge { .. }) => Err(e.to_string()),
                 Err(CodecError::Timeout) => {
                     return Err(NetError::Timeout(format!(
-                        "no {what} within {} ms",
+                        "no `{what}` message within {} ms",
                         timeout.as_millis()
                     )));
                 }
@@ -227,28 +227,80 @@ impl RemoteController {
                 Stray::Message(ClientMessage::Error { message }) => {
                     self.log.line(&format!("the controller reports: {message}"))
                 }
-                Stray::Message(other) => {
-                    self.reject(format!("expected a {what}, got a {} message", other.kind()))?
-                }
+                Stray::Message(other) => self.reject(format!(
+                    "expected a `{what}` message, got a `{}` message",
+                    other.kind()
+                ))?,
                 Stray::Invalid(message) => self.reject(message)?,
             }
             strays += 1;
             if strays > self.max_rejected {
                 return Err(NetError::Protocol(format!(
-                    "{strays} messages that were not a {what} (at most {} are taken while \
-                     waiting for one)",
+                    "{strays} messages that were not a `{what}` message (at most {} are taken \
+                     while waiting for one)",
                     self.max_rejected
                 )));
             }
         }
     }
 
-    /// Sends `frame`; its command is then read by [`RemoteController::await_command`].
+    /// Sends `frame`; its command is then read by [`RemoteController::await_command`]. What
+    /// the peer sent before it is refused first ([`RemoteController::refuse_early`]).
     pub(crate) fn send_frame(&mut self, frame: &SensorFrame) -> Result<(), NetError> {
         self.stopped()?;
+        self.refuse_early(frame.iteration)?;
         self.last_frame = Some(frame.iteration);
         encode_frame(frame, self.conn.encoding, &mut self.conn.out);
         self.flush()
+    }
+
+    /// Reads, without waiting, everything the peer sent that has arrived before frame
+    /// `iteration` leaves: no message is awaited then, so a command among it was sent before
+    /// the peer could read this frame (a controller answering ahead, blind) and is rejected,
+    /// whatever iteration it echoes. The peer's `error` messages are logged. More than
+    /// `max_rejected` such messages fault the controller (`protocol`), as while a command is
+    /// awaited.
+    fn refuse_early(&mut self, iteration: u64) -> Result<(), NetError> {
+        let mut strays = 0;
+        loop {
+            // A deadline already passed: one read of what has arrived, no wait.
+            self.conn.set_deadline_at(Some(Instant::now()));
+            let encoding = self.conn.encoding;
+            let decoded = match self.conn.read() {
+                Ok(payload) => decode_client(payload, encoding)
+                    .map_err(|e| format!("{e} in `{}`", excerpt(payload))),
+                Err(CodecError::Timeout) => return Ok(()),
+                Err(e @ CodecError::TooLarge { .. }) => Err(e.to_string()),
+                Err(e) => return Err(NetError::Closed(e.to_string())),
+            };
+            match decoded {
+                Ok(ClientMessage::Error { message }) => {
+                    self.log.line(&format!("the controller reports: {message}"))
+                }
+                Ok(ClientMessage::Command {
+                    iteration: echo, ..
+                }) => {
+                    let echo = echo.map_or(String::new(), |i| format!(" for iteration {i}"));
+                    self.reject(format!(
+                        "a command{echo} sent before frame {iteration} was sent (a command \
+                         answers a frame the controller has read)"
+                    ))?
+                }
+                Ok(other) => self.reject(format!(
+                    "a `{}` message while no answer was awaited",
+                    other.kind()
+                ))?,
+                Err(message) => self.reject(message)?,
+            }
+            strays += 1;
+            if strays > self.max_rejected {
+                return Err(NetError::Protocol(format!(
+                    "{strays} messages sent before frame {iteration} was sent (at most {} are \
+                     taken between two frames)",
+                    self.max_rejected
+                )));
+            }
+        }
     }
 
     /// The command answering the last frame sent, by `deadline`. A command that echoes another

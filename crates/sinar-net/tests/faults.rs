@@ -145,34 +145,97 @@ fn finish(mut group: RemoteGroup, good: usize, client: JoinHandle<Result<u64, Ne
 }
 
 #[test]
-fn a_pipelining_peer_that_never_reads_costs_the_others_the_write_timeout_once() {
-    let server = server(config(2, silent_logger()));
+fn a_pipelining_peer_that_never_reads_is_faulted_for_commands_sent_ahead() {
+    let (log, lines) = collecting_logger();
+    let server = server(config(2, log));
     let addr = server.local_addr();
     let good = spawn_good(addr);
-    // Commands without end, never reading: each is taken as the next frame's answer (it echoes
-    // no iteration), until the frames the peer does not read fill its socket's buffers.
+    // Commands without end, never reading, numbered as the frames to come would be: all of
+    // them sent before their frame.
     let (_reader, mut writer) = raw_peer(addr, "pipeliner");
     let pipeliner = std::thread::spawn(move || {
-        let command =
-            b"{\"type\":\"command\",\"command\":{\"direction_deg\":1,\"velocity_delta\":0}}\n";
-        let batch: Vec<u8> = command.repeat(1000);
+        let batch: Vec<u8> = (0..1000)
+            .flat_map(|i| {
+                format!(
+                    "{{\"type\":\"command\",\"command\":{{\"direction_deg\":1,\"velocity_delta\":0}},\"iteration\":{i}}}\n"
+                )
+                .into_bytes()
+            })
+            .collect();
         let started = Instant::now();
         while started.elapsed() < Duration::from_secs(20) && writer.write_all(&batch).is_ok() {}
     });
     let (mut group, good_slot, bad) = group_of(&server);
     let started = Instant::now();
-    let longest = run_until_faulted(&mut group, good_slot, bad, 200_000);
+    run_until_faulted(&mut group, good_slot, bad, 200_000);
     let fault = group.controllers()[bad].fault().unwrap().clone();
-    assert_eq!(fault.kind, FaultKind::Timeout, "{fault:?}");
-    assert!(fault.message.contains("does not read"), "{fault:?}");
-    // The stall cost one write timeout, once: the exchange that found the peer not reading
-    // took the write timeout and no more than one ordinary exchange on top (a good answer
-    // later than the step timeout would have faulted the good controller).
-    assert!(longest >= WRITE_TIMEOUT, "{longest:?}");
-    assert!(longest < WRITE_TIMEOUT + STEP_TIMEOUT, "{longest:?}");
+    assert_eq!(fault.kind, FaultKind::Protocol, "{fault:?}");
+    assert!(fault.message.contains("sent before frame"), "{fault:?}");
     assert!(started.elapsed() < Duration::from_secs(30));
+    let said = lines.lock().unwrap().join("\n");
+    assert!(
+        said.contains("a command for iteration") && said.contains("sent before frame"),
+        "{said}"
+    );
     finish(group, good_slot, good);
     pipeliner.join().unwrap();
+}
+
+/// A peer that answers frame 0 and, in the same write, frame 1 before it has it: the early
+/// command is rejected although it echoes the next frame's number, and the peer, which never
+/// answers again, times out.
+#[test]
+fn a_command_for_a_frame_not_yet_sent_is_rejected_even_if_its_number_comes_next() {
+    let (log, lines) = collecting_logger();
+    let server = server(config(2, log));
+    let addr = server.local_addr();
+    let good = spawn_good(addr);
+    let (mut reader, mut writer) = raw_peer(addr, "ahead");
+    let (sent, sent_rx) = std::sync::mpsc::channel();
+    let ahead = std::thread::spawn(move || {
+        let command = |i: u64| {
+            format!(
+                "{{\"type\":\"command\",\"command\":{{\"direction_deg\":2,\"velocity_delta\":0}},\"iteration\":{i}}}\n"
+            )
+        };
+        let mut line = String::new();
+        loop {
+            line.clear();
+            if reader.read_line(&mut line).unwrap_or(0) == 0 {
+                return;
+            }
+            if line.contains("\"frame\"") && line.contains("\"iteration\":0") {
+                let both = command(0) + &command(1);
+                writer.write_all(both.as_bytes()).unwrap();
+                let _ = sent.send(());
+            }
+        }
+    });
+    let (mut group, good_slot, bad) = group_of(&server);
+    let mut commands = [Command::default(); 2];
+    group.exchange(&frames_of(0), &mut commands);
+    assert_eq!(commands[bad], Command::turn(2.0));
+    // Both commands went in one write, so in one segment: the server read the second with the
+    // first, before frame 1 leaves.
+    sent_rx.recv_timeout(Duration::from_secs(20)).unwrap();
+    group.exchange(&frames_of(1), &mut commands);
+    assert_eq!(
+        commands[bad], STOP_COMMAND,
+        "the early command was not taken"
+    );
+    let fault = group.controllers()[bad].fault().unwrap();
+    assert_eq!(
+        (fault.kind, fault.iteration),
+        (FaultKind::Timeout, 2),
+        "{fault:?}"
+    );
+    let said = lines.lock().unwrap().join("\n");
+    assert!(
+        said.contains("a command for iteration 1 sent before frame 1 was sent"),
+        "{said}"
+    );
+    finish(group, good_slot, good);
+    ahead.join().unwrap();
 }
 
 #[test]
