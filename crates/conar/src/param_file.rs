@@ -52,7 +52,7 @@ pub enum ParamError {
 impl ConarParams {
     /// Reads a parameter file from disk; see [`ConarParams::from_toml_str`].
     pub fn load(path: &std::path::Path) -> Result<Self, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|error| ParamError::Io {
+        let text = toml_locate::read_text(path).map_err(|error| ParamError::Io {
             path: path.display().to_string(),
             error,
         })?;

@@ -240,7 +240,7 @@ fn is_safe_name(name: &str) -> bool {
 impl Script {
     /// Reads and validates the script at `path`.
     pub fn load(path: &Path) -> Result<Script, ScriptError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScriptError::Io {
+        let text = toml_locate::read_text(path).map_err(|source| ScriptError::Io {
             file: path.to_path_buf(),
             source,
         })?;

@@ -319,6 +319,18 @@ fn io_errors_name_the_file() {
 }
 
 #[test]
+fn a_file_that_is_not_utf8_is_an_error_naming_its_line() {
+    let path = std::env::temp_dir().join(format!("sinar-not-utf8-{}.toml", std::process::id()));
+    std::fs::write(&path, b"size = [100, 100]\nname = \"caf\xe9\"\n").unwrap();
+    let shown = Environment::load(&path).unwrap_err().to_string();
+    std::fs::remove_file(&path).unwrap();
+    assert!(
+        shown.contains(&path.display().to_string()) && shown.contains("line 2, column 12"),
+        "{shown}"
+    );
+}
+
+#[test]
 fn the_documented_example_is_valid() {
     let doc = std::fs::read_to_string(environments_dir().join("../docs/environments.md")).unwrap();
     let start = doc.find("```toml\n").expect("an example") + "```toml\n".len();

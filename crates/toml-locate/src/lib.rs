@@ -290,8 +290,44 @@ fn floor_char_boundary(text: &str, offset: usize) -> usize {
     i
 }
 
+/// Reads a text file. A file that is not UTF-8 is an error ([`std::io::ErrorKind::InvalidData`])
+/// that names the line and column of its first invalid byte, as a TOML error names its place.
+pub fn read_text(path: &std::path::Path) -> std::io::Result<String> {
+    String::from_utf8(std::fs::read(path)?).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        let before = &bytes[..at];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+        // `before` is valid UTF-8 up to `at`: the column counts its characters.
+        let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "line {line}, column {column}: not UTF-8 text (byte 0x{:02x})",
+                bytes[at]
+            ),
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_file_that_is_not_utf8_is_an_error_at_its_line_and_column() {
+        let path = std::env::temp_dir().join(format!("toml-locate-utf8-{}", std::process::id()));
+        std::fs::write(&path, b"a = 1\nb = \"\xc3\xa9\xff\"\n").unwrap();
+        let error = super::read_text(&path).unwrap_err();
+        assert_eq!(error.kind(), std::io::ErrorKind::InvalidData);
+        assert_eq!(
+            error.to_string(),
+            "line 2, column 7: not UTF-8 text (byte 0xff)"
+        );
+        std::fs::write(&path, "a = \"\u{e9}\"\n").unwrap();
+        assert_eq!(super::read_text(&path).unwrap(), "a = \"\u{e9}\"\n");
+        std::fs::remove_file(&path).unwrap();
+    }
+
     use super::*;
     use proptest::prelude::*;
 

@@ -269,7 +269,7 @@ const ENVIRONMENT_PARAM: &str = "environment.";
 impl Sweep {
     /// Reads, checks and expands the sweep file at `path`.
     pub fn load(path: &Path) -> Result<Sweep, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(super::error::io_error(path))?;
+        let text = toml_locate::read_text(path).map_err(super::error::io_error(path))?;
         Sweep::from_str(&text, path)
     }
 
@@ -695,7 +695,7 @@ fn load_scripts(
     for (i, entry) in written.get_ref().iter().enumerate() {
         let field = format!("scripts[{}]", i + 1);
         let path = dir.join(entry.get_ref());
-        let text = std::fs::read_to_string(&path)
+        let text = toml_locate::read_text(&path)
             .map_err(|e| at.error_at(entry.span(), &field, format!("{}: {e}", path.display())))?;
         let script = Script::from_str(&text, &path)?;
         if scripts.iter().any(|s| s.script.name == script.name) {

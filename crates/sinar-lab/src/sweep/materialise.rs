@@ -57,7 +57,7 @@ pub fn materialise(
                     phase.environment.clone(),
                 ),
             };
-            let text = std::fs::read_to_string(&source).map_err(super::error::io_error(&source))?;
+            let text = toml_locate::read_text(&source).map_err(super::error::io_error(&source))?;
             let text = environment_text(sweep, condition, &origin, &text)?;
             let name = source.file_name().map_or("environment.toml".into(), |n| {
                 n.to_string_lossy().into_owned()

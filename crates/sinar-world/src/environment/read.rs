@@ -22,7 +22,7 @@ impl Environment {
     ) -> Result<Environment, EnvironmentError> {
         let path = path.as_ref();
         let source_name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| EnvironmentError::Io {
+        let text = toml_locate::read_text(path).map_err(|e| EnvironmentError::Io {
             source_name: source_name.clone(),
             message: e.to_string(),
         })?;
