@@ -242,8 +242,10 @@ fn one_remote_conar_reproduces_sinar_run_byte_for_byte() {
     // The server asked the controller to save its state next to the outputs, and the
     // controller had been told to save there.
     assert!(out.join("controller-0.json").is_file());
-    let saved = record["robots"][0]["saved"].as_str().unwrap();
+    let saved = record["robots"][0]["saved_by_client"].as_str().unwrap();
     assert!(saved.ends_with("controller-0.json"), "{saved}");
+    let requested = record["robots"][0]["save_requested"].as_str().unwrap();
+    assert!(requested.ends_with("controller-0.json"), "{requested}");
     assert!(out.join("summary.json").is_file());
 }
 
@@ -921,4 +923,69 @@ fn assert_only_out_written_except(dir: &Path, existing: &str) {
         .filter(|f| !f.starts_with("out/") && f != existing)
         .collect();
     assert!(outside.is_empty(), "written outside out/: {outside:?}");
+}
+
+/// A client that answers `frames` frames, then claims to have saved its state at `claim`.
+fn claiming_client(addr: &str, claim: &'static str) -> std::thread::JoinHandle<()> {
+    let addr = addr.to_string();
+    std::thread::spawn(move || {
+        let stream = TcpStream::connect(&addr).unwrap();
+        stream
+            .set_read_timeout(Some(Duration::from_secs(20)))
+            .unwrap();
+        let mut writer = stream.try_clone().unwrap();
+        let mut reader = BufReader::new(stream);
+        writer
+            .write_all(b"{\"type\":\"hello\",\"protocol\":1,\"client\":\"claimer\"}\n")
+            .unwrap();
+        let mut line = String::new();
+        loop {
+            line.clear();
+            if reader.read_line(&mut line).unwrap_or(0) == 0 {
+                return;
+            }
+            let message: serde_json::Value = match serde_json::from_str(&line) {
+                Ok(m) => m,
+                Err(_) => continue,
+            };
+            let answer = match message["type"].as_str() {
+                Some("frame") => {
+                    serde_json::json!({"type": "command", "command": {"direction_deg": 1, "velocity_delta": 0}, "iteration": message["frame"]["iteration"]})
+                }
+                Some("save") => serde_json::json!({"type": "saved", "path": claim}),
+                Some("report") => serde_json::json!({"type": "counters", "counters": {}}),
+                Some("shutdown") => return,
+                _ => continue,
+            };
+            writer.write_all(format!("{answer}\n").as_bytes()).unwrap();
+        }
+    })
+}
+
+#[test]
+fn serve_json_keeps_a_clients_save_as_its_claim_beside_the_request() {
+    let dir = scratch("claim");
+    let out = dir.join("out");
+    let serve = Serve::start(&[
+        &environment("simple.toml"),
+        "--iterations",
+        "5",
+        "--no-pictures",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let client = claiming_client(&serve.addr, "/etc/shadow\u{7}\n\u{1b}[2J");
+    client.join().unwrap();
+    let (status, log) = serve.finish();
+    assert!(status.success(), "{log}");
+    let record = read_json(&out.join("serve.json"));
+    let robot = &record["robots"][0];
+    assert_eq!(robot["saved_by_client"], "/etc/shadow[2J", "{robot:#}");
+    assert!(
+        robot["save_requested"]
+            .as_str()
+            .is_some_and(|p| p.ends_with("controller-0.json")),
+        "{robot:#}"
+    );
+    assert!(robot.get("saved").is_none(), "{robot:#}");
 }

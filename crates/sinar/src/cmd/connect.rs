@@ -6,7 +6,7 @@
 use anyhow::{Context, Result, ensure};
 use conar::{Conar, ConarParams, Variant};
 use sinar_net::client::{Client, ClientConfig, NetController, SaveTarget};
-use sinar_net::{Counters, Encoding, NetError, stderr_logger};
+use sinar_net::{Counters, Encoding, stderr_logger};
 use sinar_proto::{Command, Controller, SensorFrame};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -147,7 +147,9 @@ pub fn run(args: Args) -> Result<()> {
             }
             Ok(())
         }
-        Err(NetError::Closed(message)) => anyhow::bail!("{message}"),
-        Err(e) => Err(e.into()),
+        Err(e) => Err(anyhow::Error::new(e).context(format!(
+            "driving robot {} of the run at {}",
+            welcome.robot, args.addr
+        ))),
     }
 }

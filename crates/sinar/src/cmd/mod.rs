@@ -21,3 +21,22 @@ use std::path::Path;
 pub fn load_environment(path: &Path) -> anyhow::Result<Environment> {
     Environment::load(path).context("invalid environment file")
 }
+
+/// `n` and the noun, plural unless `n` is 1 (`1 start pose`, `3 start poses`).
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn counts_are_singular_only_for_one() {
+        assert_eq!(super::count(1, "start pose"), "1 start pose");
+        assert_eq!(super::count(0, "target"), "0 targets");
+        assert_eq!(super::count(3, "object"), "3 objects");
+    }
+}

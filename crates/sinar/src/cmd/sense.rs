@@ -62,9 +62,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => match env.start_poses().get(args.robot) {
             Some(s) => s.pose(),
             None => bail!(
-                "{} has {} start poses; there is no start pose {}",
+                "{} has {}; there is no start pose {}",
                 args.env.display(),
-                env.start_poses().len(),
+                super::count(env.start_poses().len(), "start pose"),
                 args.robot
             ),
         },

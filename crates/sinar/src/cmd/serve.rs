@@ -73,9 +73,14 @@ pub struct Args {
     /// are refused at once.
     #[arg(long, default_value_t = 256)]
     pub max_connections: usize,
-    /// Handshakes in progress at once; beyond it new connections are refused at once.
+    /// Handshakes in progress at once; beyond it a new connection takes the place of the oldest
+    /// one that has sent no hello for --hello-grace-ms, or is refused at once (`busy`).
     #[arg(long, default_value_t = 32)]
     pub max_pending: usize,
+    /// How long a handshake without a hello keeps its place against newcomers once
+    /// --max-pending are in progress, milliseconds.
+    #[arg(long, default_value_t = 250)]
+    pub hello_grace_ms: u64,
     #[arg(long, value_enum, default_value_t = OnDisconnect::StopRobot)]
     pub on_disconnect: OnDisconnect,
     /// Largest message accepted from a controller, bytes.
@@ -123,8 +128,25 @@ struct RobotRecord {
     /// after the last iteration, while the control messages were exchanged).
     fault_iteration: Option<u64>,
     fault: Option<String>,
-    saved: Option<String>,
+    /// Where the server asked the controller to save its state (a path on the controller's
+    /// machine).
+    save_requested: Option<String>,
+    /// Where the controller says it saved it: its claim, unchecked (the file is on its
+    /// machine), without control characters and at most [`MAX_CLAIM`] characters.
+    saved_by_client: Option<String>,
     counters: Option<Counters>,
+}
+
+/// The longest client claim `serve.json` keeps, in characters.
+const MAX_CLAIM: usize = 4096;
+
+/// A client's text as `serve.json` keeps it: control characters dropped, at most
+/// [`MAX_CLAIM`] characters.
+fn claim(text: &str) -> String {
+    text.chars()
+        .filter(|c| !c.is_control())
+        .take(MAX_CLAIM)
+        .collect()
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -180,6 +202,7 @@ pub fn run(args: Args) -> Result<()> {
         max_rejected: args.max_rejected,
         max_connections: args.max_connections,
         max_pending: args.max_pending,
+        hello_grace: Duration::from_millis(args.hello_grace_ms),
         max_message: args.max_message,
         on_disconnect: match args.on_disconnect {
             OnDisconnect::StopRobot => DisconnectPolicy::StopRobot,
@@ -283,7 +306,9 @@ fn end_sessions(
     iterations_run: u64,
 ) -> Result<Vec<RobotRecord>> {
     group.phase_all(phase, PhaseEvent::End);
+    let requested: Vec<Option<String>>;
     let saves: Vec<Option<String>> = if args.no_save {
+        requested = vec![None; args.robots];
         vec![None; args.robots]
     } else {
         let dir = std::path::absolute(&args.out)?;
@@ -292,10 +317,11 @@ fn end_sessions(
                 .display()
                 .to_string()
         };
+        requested = (0..args.robots).map(|robot| Some(path(robot))).collect();
         let saved = group.save_all(path).into_iter().enumerate();
         saved
             .map(|(robot, saved)| match saved {
-                Ok(p) => Some(p),
+                Ok(p) => Some(claim(&p)),
                 Err(NetError::Stopped(_)) => None,
                 Err(e) => {
                     eprintln!("sinar serve: robot {robot}: state not saved: {e}");
@@ -323,9 +349,9 @@ fn end_sessions(
     group.shutdown_all(|_| reason.clone());
     let controllers = group.controllers().iter();
     let records = controllers
-        .zip(saves)
+        .zip(saves.into_iter().zip(requested))
         .zip(counters)
-        .map(|((c, saved), counters)| {
+        .map(|((c, (saved, save_requested)), counters)| {
             let fault = c.fault();
             RobotRecord {
                 robot: c.robot(),
@@ -335,7 +361,8 @@ fn end_sessions(
                 status: fault.map_or("ok".to_string(), |f| f.kind.to_string()),
                 fault_iteration: fault.map(|f| f.iteration),
                 fault: fault.map(|f| f.message.clone()),
-                saved,
+                save_requested,
+                saved_by_client: saved,
                 counters: counters.ok(),
             }
         });

@@ -44,11 +44,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let [w, h] = env.size();
         writeln!(
             std::io::stdout(),
-            "{}: ok: {:?}, {w} x {h}, {} objects ({targets} targets), {} start poses ({})",
+            "{}: ok: {:?}, {w} x {h}, {} ({}), {} ({})",
             args.env.display(),
             env.name(),
-            env.objects().len(),
-            env.start_poses().len(),
+            super::count(env.objects().len(), "object"),
+            super::count(targets, "target"),
+            super::count(env.start_poses().len(), "start pose"),
             env.start_poses()
                 .iter()
                 .map(|s| s.name.as_str())
