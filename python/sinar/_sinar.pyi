@@ -204,6 +204,15 @@ def run_one(
     scale: float | None = None,
     pictures: bool = True,
 ) -> str: ...
+def kept_run(
+    script: str,
+    out: str | os.PathLike[str],
+    environments: str | os.PathLike[str],
+    replicate: int,
+    replicates: int | None = None,
+    iterations: int | None = None,
+    scale: float | None = None,
+) -> str | None: ...
 def write_summaries(
     script: str,
     out: str | os.PathLike[str],

@@ -134,10 +134,12 @@ def _run_on_ray(
     task = ray.remote(num_cpus=1)(_replicate_files)
     summaries: dict[int, str] = {}
     pending = {}
+    # A kept run must have been made with these settings (the same check as `sinar run
+    # --resume`), and every one is checked before any task starts.
+    kept = {r: _sinar.kept_run(script, out, env_dir, r, **spec) for r in range(replicates)} if resume else {}
     for r in range(replicates):
-        done = experiment_dir / f"run-{r:03}" / "summary.json"
-        if resume and done.is_file():
-            summaries[r] = done.read_text()
+        if kept.get(r) is not None:
+            summaries[r] = kept[r]
         else:
             pending[r] = task.remote(script, spec, env_dir, r, pictures)
     for r, ref in pending.items():

@@ -153,3 +153,34 @@ def test_an_unknown_executor_or_frame_is_refused_before_any_run(tmp_path, root, 
         with pytest.raises(ValueError, match="must be"):
             call(target, out=tmp_path / "out", scale=0.01, **bad)
         assert not (tmp_path / "out").exists(), "work was done before the refusal"
+
+
+def _resume(executor, script, out, **lengths):
+    if executor == "local":
+        return sinar.lab.run(script, out=out, pictures=False, resume=True, **lengths)
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        return sinar.lab.run(script, out=out, pictures=False, resume=True, executor="ray",
+                             **lengths)
+    finally:
+        ray.shutdown()
+
+
+@pytest.mark.parametrize("executor", ["local", "ray"])
+def test_resume_refuses_runs_of_another_scale_or_seed(tmp_path, root, executor):
+    script = root / SCRIPT
+    sinar.lab.run(script, out=tmp_path, pictures=False, replicates=2, iterations=3000, scale=0.1)
+    before = sorted(p.stat().st_mtime_ns for p in (tmp_path / "table-4.1").rglob("*.csv"))
+    # More replicates at the full length: the kept runs are a tenth as long.
+    with pytest.raises(sinar.SinarError, match="300 in the kept run, 3000 now"):
+        _resume(executor, script, tmp_path, replicates=4, iterations=3000)
+    # The same script edited to another seed.
+    reseeded = script.read_text().replace("seed = 41", "seed = 42")
+    with pytest.raises(sinar.SinarError, match="seed: 41 in the kept run, 42 now"):
+        _resume(executor, reseeded, tmp_path, replicates=2, iterations=3000, scale=0.1)
+    after = sorted(p.stat().st_mtime_ns for p in (tmp_path / "table-4.1").rglob("*.csv"))
+    assert before == after, "a refused resume rewrote files"
+    # The same settings with more replicates: the two kept, two made.
+    df = _resume(executor, script, tmp_path, replicates=3, iterations=3000, scale=0.1)
+    assert list(df["run"]) == ["run-000", "run-001", "run-002"]

@@ -13,6 +13,7 @@ use std::path::PathBuf;
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_one, m)?)?;
+    m.add_function(wrap_pyfunction!(kept_run, m)?)?;
     m.add_function(wrap_pyfunction!(write_summaries, m)?)?;
     m.add_function(wrap_pyfunction!(script_info, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_shard, m)?)?;
@@ -117,6 +118,30 @@ fn run_one(
         .detach(|| run_replicate(&script, &options, replicate))
         .map_err(sinar_error)?;
     Ok(summary.to_json())
+}
+
+/// The `summary.json` text of replicate `replicate` if an earlier invocation finished it in
+/// `out/<experiment>/` (`None` if not), as `resume` keeps it: a run made with other settings is
+/// refused with `sinar run --resume`'s message.
+#[pyfunction]
+#[pyo3(signature = (script, out, environments, replicate, replicates=None, iterations=None, scale=None))]
+#[allow(clippy::too_many_arguments)]
+fn kept_run(
+    script: String,
+    out: PathBuf,
+    environments: PathBuf,
+    replicate: usize,
+    replicates: Option<usize>,
+    iterations: Option<u64>,
+    scale: Option<f64>,
+) -> PyResult<Option<String>> {
+    let script = spec(script, replicates, iterations, scale)
+        .load()
+        .map_err(sinar_error)?;
+    let options = run_options(out, environments, 1, true, false);
+    sinar_lab::runner::kept_run(&script, &options, replicate)
+        .map(|kept| kept.map(|summary| summary.to_json()))
+        .map_err(|e| sinar_error(sinar_lab::error_text::chain(&e)))
 }
 
 /// Writes the experiment's summaries from its runs' `summary.json` texts (in replicate order);
