@@ -67,6 +67,15 @@ fn position(app: &SinarApp, robot: usize) -> sinar_world::Vec2 {
         .position()
 }
 
+/// Where robot `robot` of the diverse room stands before the first iteration: its start pose.
+/// (Displacements are measured from it, not from a sample taken after some step: a step may
+/// make any number of iterations, as many as the machine's speed allows, so a sample after one
+/// could be taken after everything the test waits for had already happened.)
+fn start_position(robot: usize) -> sinar_world::Vec2 {
+    let env = sinar_world::Environment::load(repo().join("environments/diverse.toml")).unwrap();
+    env.start_poses()[robot].pose().position()
+}
+
 /// Not a test by itself: the remote controller process of
 /// `a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot`, which runs this
 /// binary again with the address in `SINAR_GUI_TEST_REMOTE_ADDR`.
@@ -108,8 +117,7 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
 
     h.get_by_label("Start").click();
     h.step();
-    let start = position(h.state(), 0);
-    let other_start = position(h.state(), 1);
+    let (start, other_start) = (start_position(0), start_position(1));
     step_until(&mut h, 60, "200 remote frames", |app| {
         app.run.remote_of(0).is_some_and(|l| l.frames >= 200)
     });
@@ -155,25 +163,22 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
         position(h.state(), 0),
         position(h.state(), 1),
     );
-    for _ in 0..5 {
-        h.step();
-    }
+    step_until(
+        &mut h,
+        30,
+        "the world goes on, the other robot moving",
+        |app| app.run.iteration() > it + 10 && (position(app, 1) - other).length() > 0.5,
+    );
     let app = h.state();
     assert_eq!(app.run.sim.as_ref().unwrap().state, RunState::Running);
-    assert!(app.run.iteration() > it + 10, "the world goes on");
     assert_eq!(position(app, 0), stopped, "the orphaned robot stands still");
-    assert!(
-        (position(app, 1) - other).length() > 0.5,
-        "the other robot moves"
-    );
 
     // Back to a local controller: the robot gets going again.
     h.get_by_label("Drive locally").click();
     h.step();
-    h.step();
-    for _ in 0..5 {
-        h.step();
-    }
+    step_until(&mut h, 30, "driven locally, the robot moves again", |app| {
+        (position(app, 0) - stopped).length() > 0.5
+    });
     let app = h.state();
     assert!(
         app.run
@@ -184,10 +189,6 @@ fn a_remote_controller_drives_a_robot_and_its_death_only_stops_the_robot() {
             .unwrap()
             .conar()
             .is_some()
-    );
-    assert!(
-        (position(app, 0) - stopped).length() > 0.5,
-        "driven locally, the robot moves again"
     );
 }
 
