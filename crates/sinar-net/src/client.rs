@@ -379,9 +379,12 @@ impl Client {
                     )));
                 }
                 Err(e) => {
+                    let frames = match tally.frames {
+                        1 => "1 frame".to_string(),
+                        n => format!("{n} frames"),
+                    };
                     return Err(NetError::Closed(format!(
-                        "the server closed the connection without a shutdown after {} frames ({e})",
-                        tally.frames
+                        "the server closed the connection without a shutdown after {frames} ({e})"
                     )));
                 }
             };

@@ -470,9 +470,9 @@ fn serve_gives_up_when_no_controller_comes() {
     assert!(started.elapsed() < Duration::from_secs(10));
 }
 
-#[test]
-fn the_python_example_completes_a_short_run() {
-    let python = ["python3", "python"].into_iter().find(|p| {
+/// A Python 3 interpreter on PATH, if there is one.
+fn python3() -> Option<&'static str> {
+    ["python3", "python"].into_iter().find(|p| {
         Command::new(p)
             .arg("-c")
             .arg("import sys; sys.exit(0 if sys.version_info[0] == 3 else 1)")
@@ -480,8 +480,12 @@ fn the_python_example_completes_a_short_run() {
             .stderr(Stdio::null())
             .status()
             .is_ok_and(|s| s.success())
-    });
-    let Some(python) = python else {
+    })
+}
+
+#[test]
+fn the_python_example_completes_a_short_run() {
+    let Some(python) = python3() else {
         eprintln!("skipped: no Python 3 interpreter (python3) on PATH");
         return;
     };
@@ -988,4 +992,88 @@ fn serve_json_keeps_a_clients_save_as_its_claim_beside_the_request() {
         "{robot:#}"
     );
     assert!(robot.get("saved").is_none(), "{robot:#}");
+}
+
+/// The only handshake place taken by an idle connection that will not time out during the
+/// test: the clients get in, by waiting for the idle one to lose its place, not for it to time
+/// out. (The idle connection is accepted before the client's, so it holds the place first.)
+#[test]
+fn connect_and_the_python_example_get_past_an_idle_connection_holding_the_only_place() {
+    let python = python3();
+    for client in ["sinar connect", "python"] {
+        if client == "python" && python.is_none() {
+            eprintln!("skipped the Python client: no Python 3 interpreter (python3) on PATH");
+            continue;
+        }
+        let dir = scratch(&format!("busy-{}", client.replace(' ', "-")));
+        let out = dir.join("out");
+        let serve = Serve::start(&[
+            &environment("simple.toml"),
+            "--iterations",
+            "50",
+            "--max-pending",
+            "1",
+            "--handshake-timeout-ms",
+            "600000",
+            "--no-pictures",
+            "--no-save",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let idle = TcpStream::connect(&serve.addr).unwrap();
+        let mut child = match client {
+            "python" => Command::new(python.unwrap())
+                .arg(repo().join("examples/python_controller.py"))
+                .arg(&serve.addr)
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap(),
+            _ => connect(&serve.addr, &[]),
+        };
+        assert!(wait(&mut child, client).success(), "{client} was kept out");
+        let (status, log) = serve.finish();
+        assert!(status.success(), "{log}");
+        assert_eq!(read_json(&out.join("serve.json"))["iterations_run"], 50);
+        drop(idle);
+    }
+}
+
+#[test]
+fn a_session_that_breaks_says_which_robot_and_run_it_was() {
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap().to_string();
+    let mut client = connect(&addr, &[]);
+    let (stream, _) = listener.accept().unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(20)))
+        .unwrap();
+    let mut writer = stream.try_clone().unwrap();
+    let mut reader = BufReader::new(stream);
+    let mut line = String::new();
+    reader.read_line(&mut line).unwrap();
+    let angles: Vec<f64> = (0..67).map(|i| -90.0 + 180.0 * i as f64 / 66.0).collect();
+    let welcome = serde_json::json!({"type": "welcome", "protocol": 1, "robot": 0, "robots": 1,
+        "sensors": 67, "angles_deg": angles, "range": 50.0, "radius": 3.0, "encoding": "json",
+        "seed": 1, "iterations": 2});
+    let frame = serde_json::json!({"type": "frame", "frame": {"iteration": 0,
+        "distances": vec![1.0; 67], "colours": vec![0.0; 67], "contact": null}});
+    writer
+        .write_all(format!("{welcome}\n{frame}\n").as_bytes())
+        .unwrap();
+    line.clear();
+    reader.read_line(&mut line).unwrap();
+    assert!(line.contains("\"command\""), "{line}");
+    // The server goes away without a shutdown.
+    drop((reader, writer));
+    let status = wait(&mut client, "sinar connect");
+    assert!(!status.success());
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(client.stderr.as_mut().unwrap(), &mut stderr).unwrap();
+    assert!(
+        stderr.contains(&format!("error: driving robot 0 of the run at {addr}: "))
+            && stderr.contains("without a shutdown after 1 frame (")
+            && !stderr.contains("connection closed: connection closed"),
+        "{stderr}"
+    );
 }
