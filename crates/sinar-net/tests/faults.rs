@@ -519,3 +519,30 @@ fn a_group_ends_its_session_under_end_run_and_under_stop_robot_once_no_controlle
         }
     }
 }
+
+#[test]
+fn stray_answers_to_a_save_request_name_the_message_awaited() {
+    let server = server(config(1, silent_logger()));
+    let addr = server.local_addr();
+    // Answers a save request with commands only.
+    let (mut reader, mut writer) = raw_peer(addr, "stray");
+    let peer = std::thread::spawn(move || {
+        let mut line = String::new();
+        while reader.read_line(&mut line).unwrap_or(0) > 0 {
+            if line.contains("\"save\"") {
+                let command =
+                    b"{\"type\":\"command\",\"command\":{\"direction_deg\":1,\"velocity_delta\":0}}\n";
+                let _ = writer.write_all(&command.repeat(40));
+            }
+            line.clear();
+        }
+    });
+    let mut controller = server.wait_for_controllers().unwrap().remove(0);
+    let error = controller.save("state.json").unwrap_err().to_string();
+    assert!(
+        error.contains("messages that were not a `saved` message"),
+        "{error}"
+    );
+    controller.shutdown("done");
+    peer.join().unwrap();
+}

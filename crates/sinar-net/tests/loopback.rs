@@ -414,6 +414,14 @@ fn a_controller_that_disconnects_mid_run_stops_its_robot_only() {
         (fault.robot, fault.kind, fault.iteration),
         (quitter_robot, FaultKind::Disconnected, 6)
     );
+    assert!(
+        fault.message.starts_with("connection closed: ")
+            && !fault
+                .message
+                .contains("connection closed: connection closed"),
+        "{}",
+        fault.message
+    );
     assert_eq!(quitter.join().unwrap(), quitter_robot);
     assert!(controllers[stayer_robot].fault().is_none());
     assert!(
