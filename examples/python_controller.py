@@ -109,8 +109,9 @@ def main():
         if kind == "frame":
             turn = braitenberg(message["frame"], angles)
             # Echoing the frame's iteration lets the server catch an answer out of step.
-            send(stream, {"type": "command", "command": {"direction_deg": turn, "velocity_delta": 0},
-                  "iteration": message["frame"]["iteration"]})
+            send(stream, {"type": "command",
+                          "command": {"direction_deg": turn, "velocity_delta": 0},
+                          "iteration": message["frame"]["iteration"]})
             frames += 1
         elif kind == "report":
             send(stream, {"type": "counters", "counters": {"frames": frames}})

@@ -75,7 +75,8 @@ def run(
     at once (0: one per core); outputs go to ``out/<experiment>/``; environment files are looked
     for next to the script, then in ``environments`` (default: the bundled ones);
     ``pictures=False`` skips the PNGs; ``resume`` keeps the runs an interrupted invocation
-    finished. With ``executor="ray"`` each replicate is a Ray task (``ray.init()`` is called
+    finished, and raises ``SinarError`` if one was made with other settings (docs/experiments.md,
+    "Resuming"). With ``executor="ray"`` each replicate is a Ray task (``ray.init()`` is called
     if Ray is not running yet); the files are the same bytes as a local run's.
 
     The DataFrame has one row per run and phase: ``experiment``, ``run``, ``replicate``,
@@ -136,7 +137,9 @@ def _run_on_ray(
     pending = {}
     # A kept run must have been made with these settings (the same check as `sinar run
     # --resume`), and every one is checked before any task starts.
-    kept = {r: _sinar.kept_run(script, out, env_dir, r, **spec) for r in range(replicates)} if resume else {}
+    kept = {}
+    if resume:
+        kept = {r: _sinar.kept_run(script, out, env_dir, r, **spec) for r in range(replicates)}
     for r in range(replicates):
         if kept.get(r) is not None:
             summaries[r] = kept[r]

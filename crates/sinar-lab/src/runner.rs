@@ -37,7 +37,8 @@ pub struct RunOptions {
     pub environments_dir: PathBuf,
     /// Replicates run at once (0: one per core).
     pub jobs: usize,
-    /// Skip runs whose `summary.json` already exists.
+    /// Keep the runs an earlier invocation finished (those with a `summary.json`), after
+    /// checking that they were made with this invocation's settings ([`RunSettings`]).
     pub resume: bool,
     /// No progress bar.
     pub quiet: bool,

@@ -26,7 +26,7 @@ pub struct Args {
     /// Replicates run at once (default: one per core).
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
-    /// Keep runs an interrupted invocation finished.
+    /// Keep runs an interrupted invocation finished (refused if made with other settings).
     #[arg(long)]
     pub resume: bool,
     /// Only these experiments (names as in experiments/, e.g. table-4.1); all by default.

@@ -32,7 +32,8 @@ pub struct Args {
     /// Replicates run at once (default: one per core).
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
-    /// Keep the runs an interrupted invocation finished; compute only the rest.
+    /// Keep the runs an interrupted invocation finished; compute only the rest. A run made with
+    /// other settings (scale, iterations, seed, script...) is refused, not mixed in.
     #[arg(long)]
     pub resume: bool,
     /// Where environment files are looked for after the script's folder.
