@@ -241,11 +241,70 @@ impl Plan {
                 self.dir.display()
             ))
         };
-        let kept = RunSettings::read(&dir.join(SETTINGS_FILE)).map_err(refuse)?;
-        match kept.first_difference(&self.settings(replicate)) {
+        let settings = dir.join(SETTINGS_FILE);
+        let difference = if settings.is_file() {
+            RunSettings::read(&settings)
+                .map_err(refuse)?
+                .first_difference(&self.settings(replicate))
+        } else {
+            self.legacy_difference(&summary, replicate)
+        };
+        match difference {
             None => Ok(Some(summary)),
             Some(difference) => Err(refuse(format!("it differs in {difference}"))),
         }
+    }
+
+    /// For a run made before runs recorded their settings (no `settings.json`): the first
+    /// difference in what its `summary.json` does record (experiment, replicate, seed, each
+    /// phase's name and iterations), the rest being beyond checking.
+    fn legacy_difference(&self, kept: &RunSummary, replicate: usize) -> Option<String> {
+        let script = self.plan.script();
+        let seed = self.plan.seeds(replicate).controller(0);
+        let differs = |what: &str, kept: String, now: String| {
+            (kept != now).then(|| format!("{what}: {kept} in the kept run, {now} now"))
+        };
+        let spans = script.phase_spans();
+        differs("experiment", kept.experiment.clone(), script.name.clone())
+            .or_else(|| {
+                differs(
+                    "replicate",
+                    kept.replicate.to_string(),
+                    replicate.to_string(),
+                )
+            })
+            .or_else(|| {
+                differs(
+                    "seed of controller 0",
+                    kept.seed.to_string(),
+                    seed.to_string(),
+                )
+            })
+            .or_else(|| {
+                differs(
+                    "phases",
+                    kept.phases.len().to_string(),
+                    spans.len().to_string(),
+                )
+            })
+            .or_else(|| {
+                kept.phases.iter().zip(&spans).find_map(|(kept, span)| {
+                    differs(
+                        "phase name",
+                        format!("`{}`", kept.phase),
+                        format!("`{}`", span.name),
+                    )
+                    .or_else(|| {
+                        differs(
+                            &format!("iterations of phase `{}`", span.name),
+                            (kept.last_iteration + 1)
+                                .saturating_sub(kept.first_iteration)
+                                .to_string(),
+                            (span.last + 1 - span.first).to_string(),
+                        )
+                    })
+                })
+            })
     }
 
     /// One replicate: all phases with the same controllers, then its files.

@@ -96,16 +96,8 @@ impl RunSettings {
 
     /// Reads a run's `settings.json`; the error names the file (and the line of a bad one).
     pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            if e.kind() == std::io::ErrorKind::NotFound {
-                format!(
-                    "{}: missing; the run was made by a version of sinar that did not record its settings",
-                    path.display()
-                )
-            } else {
-                format!("{}: cannot read: {e}", path.display())
-            }
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
         serde_json::from_str(&text).map_err(|e| {
             format!(
                 "{}:{}:{}: not a run's settings: {e}",

@@ -211,16 +211,29 @@ fn resume_adds_replicates_but_refuses_another_scale_seed_or_script() {
     retuned.trajectory_stride += 1;
     let error = refused_resume(&retuned, &out);
     assert!(error.contains("the script's other settings"), "{error}");
-    // A run made before runs recorded their settings is not taken either.
+    // A run made before runs recorded their settings is checked on what its summary.json
+    // records: the iterations and the seed.
     let dir = out.join(&base.name);
     std::fs::remove_file(dir.join("run-001/settings.json")).unwrap();
-    let error = run_experiment(
+    std::fs::remove_file(dir.join("run-000/settings.json")).unwrap();
+    let error = refused_resume(&base.with_replicates(2), &out);
+    assert!(
+        error.contains("run-000") && error.contains("1500 in the kept run, 3000 now"),
+        "{error}"
+    );
+    let mut reseeded = base.with_replicates(2).scaled(0.5);
+    reseeded.seed += 1;
+    let error = refused_resume(&reseeded, &out);
+    assert!(error.contains("seed of controller 0: "), "{error}");
+    let kept = run_experiment(
         &base.with_replicates(2).scaled(0.5),
         &options(&out, 2, true, false),
     )
-    .unwrap_err()
-    .to_string();
-    assert!(error.contains("run-001/settings.json: missing"), "{error}");
+    .unwrap();
+    assert_eq!(
+        kept.resumed, 2,
+        "the legacy runs agree with what they record"
+    );
     // The same settings with more replicates: the two kept, two more made, and the whole
     // equals a clean run of four.
     run_experiment(
