@@ -159,10 +159,12 @@ pub fn run_replicates(
         })
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&plan.dir).map_err(io_error(&plan.dir))?;
-    let per_run = script.total_iterations() * plan.plan.controllers() as u64;
+    let per_run = script
+        .total_iterations()
+        .saturating_mul(plan.plan.controllers() as u64);
     let bar = progress_bar(
         &script.name,
-        replicates.len() as u64 * per_run,
+        (replicates.len() as u64).saturating_mul(per_run),
         options.quiet,
     );
     let pool = rayon::ThreadPoolBuilder::new()

@@ -187,6 +187,14 @@ fn default_assign() -> Assign {
 /// Default for `trajectory_stride`.
 pub const DEFAULT_TRAJECTORY_STRIDE: u64 = 10;
 
+/// The most replicates a script may have (run folders are named `run-000` to `run-99999`).
+pub const MAX_REPLICATES: usize = 100_000;
+
+/// The most iterations a phase may last: a trillion, months at the world's fastest, and far
+/// enough from `u64::MAX` that the iterations of every phase, replicate and robot add up
+/// without overflow.
+pub const MAX_ITERATIONS: u64 = 1_000_000_000_000;
+
 /// Turns byte spans into "file:line:column: field" errors.
 struct Locator<'a> {
     file: &'a Path,
@@ -261,9 +269,14 @@ impl Script {
                 format!("`{name}` must be letters, digits, `-`, `_` or `.` (it names the output directory)"),
             ));
         }
-        let replicates = positive(&locator, &raw.replicates, "replicates")? as usize;
+        let replicates = bounded(
+            &locator,
+            &raw.replicates,
+            "replicates",
+            MAX_REPLICATES as u64,
+        )? as usize;
         let trajectory_stride = match &raw.trajectory_stride {
-            Some(stride) => positive(&locator, stride, "trajectory_stride")?,
+            Some(stride) => bounded(&locator, stride, "trajectory_stride", MAX_ITERATIONS)?,
             None => DEFAULT_TRAJECTORY_STRIDE,
         };
         let metrics = raw.metrics;
@@ -310,7 +323,12 @@ impl Script {
                     "must not be empty",
                 ));
             }
-            let iterations = positive(&locator, &phase.iterations, &field("iterations"))?;
+            let iterations = bounded(
+                &locator,
+                &phase.iterations,
+                &field("iterations"),
+                MAX_ITERATIONS,
+            )?;
             let robots = match &phase.robots {
                 Some(r) => positive(&locator, r, &field("robots"))? as usize,
                 None => 1,
@@ -399,28 +417,30 @@ impl Script {
     }
 
     /// A copy with every phase shortened (or lengthened) by `factor`, at least 1 iteration each
-    /// (`sinar reproduce --scale F`).
+    /// and at most [`MAX_ITERATIONS`] (`sinar reproduce --scale F`).
     pub fn scaled(&self, factor: f64) -> Script {
         let mut script = self.clone();
         for phase in &mut script.phases {
-            phase.iterations = ((phase.iterations as f64 * factor).round() as u64).max(1);
+            phase.iterations =
+                ((phase.iterations as f64 * factor).round() as u64).clamp(1, MAX_ITERATIONS);
         }
         script.scale *= factor;
         script
     }
 
-    /// A copy with `replicates` runs (`--replicates N`; at least 1).
+    /// A copy with `replicates` runs (`--replicates N`; at least 1, at most [`MAX_REPLICATES`]).
     pub fn with_replicates(&self, replicates: usize) -> Script {
         let mut script = self.clone();
-        script.replicates = replicates.max(1);
+        script.replicates = replicates.clamp(1, MAX_REPLICATES);
         script
     }
 
-    /// A copy where every phase lasts `iterations` (`--iterations N`; at least 1).
+    /// A copy where every phase lasts `iterations` (`--iterations N`; at least 1, at most
+    /// [`MAX_ITERATIONS`]).
     pub fn with_iterations(&self, iterations: u64) -> Script {
         let mut script = self.clone();
         for phase in &mut script.phases {
-            phase.iterations = iterations.max(1);
+            phase.iterations = iterations.clamp(1, MAX_ITERATIONS);
         }
         script
     }
@@ -437,7 +457,9 @@ impl Script {
 
     /// Total iterations of a run.
     pub fn total_iterations(&self) -> u64 {
-        self.phases.iter().map(|p| p.iterations).sum()
+        self.phases
+            .iter()
+            .fold(0u64, |sum, p| sum.saturating_add(p.iterations))
     }
 
     /// The run-wide iteration ranges of the phases (iterations count on across phases).
@@ -521,6 +543,24 @@ impl Script {
                 ),
             })
     }
+}
+
+/// A count in [1, `max`].
+fn bounded(
+    locator: &Locator,
+    value: &Spanned<i64>,
+    field: &str,
+    max: u64,
+) -> Result<u64, ScriptError> {
+    let v = positive(locator, value, field)?;
+    if v > max {
+        return Err(locator.error(
+            value.span(),
+            field,
+            format!("must be at most {max}, found {v}"),
+        ));
+    }
+    Ok(v)
 }
 
 fn positive(locator: &Locator, value: &Spanned<i64>, field: &str) -> Result<u64, ScriptError> {
@@ -727,6 +767,17 @@ start_poses = ["p"]
 
         let text = TABLE_4_1.replace("replicates = 30", "replicates = -1");
         assert_eq!(error_of(&text).1, "replicates");
+        let text = TABLE_4_1.replace("replicates = 30", "replicates = 9223372036854775807");
+        let (_, field, message) = error_of(&text);
+        assert_eq!(field, "replicates");
+        assert!(message.contains("at most 100000"), "{message}");
+        let text = TABLE_4_1.replace(
+            "iterations = 150000\nstart",
+            "iterations = 9223372036854775807\nstart",
+        );
+        let (_, field, message) = error_of(&text);
+        assert_eq!(field, "phase[1].iterations");
+        assert!(message.contains("at most 1000000000000"), "{message}");
 
         let text = TABLE_4_1.replace("[\"left\", \"middle\", \"right\"]", "[]");
         assert_eq!(error_of(&text).1, "phase[1].start_poses");
@@ -810,6 +861,12 @@ start_poses = ["p"]
         let s = parse(TABLE_4_1).unwrap();
         assert_eq!(s.scaled(0.1).phases[0].iterations, 15_000);
         assert_eq!(s.scaled(1e-9).phases[0].iterations, 1);
+        assert_eq!(s.scaled(1e300).phases[0].iterations, MAX_ITERATIONS);
+        assert_eq!(
+            s.with_iterations(u64::MAX).phases[0].iterations,
+            MAX_ITERATIONS
+        );
+        assert_eq!(s.with_replicates(usize::MAX).replicates, MAX_REPLICATES);
         assert_eq!(s.with_iterations(2000).phases[0].iterations, 2000);
         assert_eq!(s.with_replicates(3).replicates, 3);
         assert_eq!(s.with_replicates(0).replicates, 1);

@@ -5,7 +5,7 @@
 
 use sinar_lab::error_text::chain;
 use sinar_lab::runner::{RunOptions, run_replicates};
-use sinar_lab::script::Script;
+use sinar_lab::script::{MAX_ITERATIONS, MAX_REPLICATES, Script};
 use sinar_lab::summary::{ExperimentSummary, RunSummary, run_metric_values};
 use std::path::{Path, PathBuf};
 
@@ -33,14 +33,14 @@ impl ScriptSpec {
         }
         .map_err(|e| chain(&e))?;
         if let Some(n) = self.replicates {
-            if n < 1 {
-                return Err("replicates must be at least 1".into());
+            if !(1..=MAX_REPLICATES).contains(&n) {
+                return Err(format!("replicates must lie in [1, {MAX_REPLICATES}]"));
             }
             script = script.with_replicates(n);
         }
         if let Some(n) = self.iterations {
-            if n < 1 {
-                return Err("iterations must be at least 1".into());
+            if !(1..=MAX_ITERATIONS).contains(&n) {
+                return Err(format!("iterations must lie in [1, {MAX_ITERATIONS}]"));
             }
             script = script.with_iterations(n);
         }

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use sinar_lab::runner::{RunOptions, run_experiment};
-use sinar_lab::script::Script;
+use sinar_lab::script::{MAX_ITERATIONS, MAX_REPLICATES, Script};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -64,11 +64,17 @@ pub fn load_script(args: &Args) -> Result<Script> {
             .with_replicates(DEFAULT_REPLICATES),
     };
     if let Some(n) = args.replicates {
-        anyhow::ensure!(n >= 1, "--replicates must be at least 1");
+        anyhow::ensure!(
+            (1..=MAX_REPLICATES).contains(&n),
+            "--replicates must lie in [1, {MAX_REPLICATES}]"
+        );
         script = script.with_replicates(n);
     }
     if let Some(n) = args.iterations {
-        anyhow::ensure!(n >= 1, "--iterations must be at least 1");
+        anyhow::ensure!(
+            (1..=MAX_ITERATIONS).contains(&n),
+            "--iterations must lie in [1, {MAX_ITERATIONS}]"
+        );
         script = script.with_iterations(n);
     }
     if let Some(f) = args.scale {
