@@ -225,7 +225,19 @@ start_poses = ["centre"]
             replicates: Some(0),
             ..ScriptSpec::default()
         };
-        assert_eq!(spec.load().unwrap_err(), "replicates must be at least 1");
+        assert_eq!(
+            spec.load().unwrap_err(),
+            "replicates must lie in [1, 100000]"
+        );
+        let spec = ScriptSpec {
+            script: SCRIPT.into(),
+            iterations: Some(u64::MAX),
+            ..ScriptSpec::default()
+        };
+        assert_eq!(
+            spec.load().unwrap_err(),
+            "iterations must lie in [1, 1000000000000]"
+        );
     }
 }
 
