@@ -153,9 +153,12 @@ pub fn run_replicates(
     let plan = Plan::new(script, options)?;
     let kept: Vec<Option<RunSummary>> = replicates
         .iter()
-        .map(|&replicate| match options.resume {
-            true => plan.kept_run(replicate),
-            false => Ok(None),
+        .map(|&replicate| {
+            if options.resume {
+                plan.kept_run(replicate)
+            } else {
+                Ok(None)
+            }
         })
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&plan.dir).map_err(io_error(&plan.dir))?;
