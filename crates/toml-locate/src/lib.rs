@@ -298,9 +298,15 @@ pub fn read_text(path: &std::path::Path) -> std::io::Result<String> {
         let at = e.utf8_error().valid_up_to();
         let before = &bytes[..at];
         let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+        let line_start = before
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |p| p + 1);
         // `before` is valid UTF-8 up to `at`: the column counts its characters.
-        let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+        let column = String::from_utf8_lossy(&before[line_start..])
+            .chars()
+            .count()
+            + 1;
         std::io::Error::new(
             std::io::ErrorKind::InvalidData,
             format!(
