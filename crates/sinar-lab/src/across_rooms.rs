@@ -128,10 +128,14 @@ fn in_room(
         *environment.robot_params_mut() = bundled.robot_params().clone();
         environment.set_target_removal(bundled.target_removal());
         let path = folder.join(format!("{}.toml", moved.phases[phase].name));
+        // The header names files, never folders, so that the same rooms give the same bytes
+        // wherever the command runs (`--resume` compares them).
+        let replaced = bundled_path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
         let text = format!(
-            "# {} in place of {} for {}: the drawn room, the replaced room's robot.\n{}",
+            "# {} in place of {replaced} for {}: the drawn room, the replaced room's robot.\n{}",
             room.name,
-            bundled_path.display(),
             script.name,
             environment.to_toml_string()
         );
