@@ -16,13 +16,13 @@ import tempfile
 from pathlib import Path
 from typing import Any, Literal
 
-from sinar import _sinar, environments_dir
+from sinar import _sinar, environments_dir, experiment_path
 
 __all__ = ["run", "sweep"]
 
 
 def _script_arg(script: str | os.PathLike[str]) -> str:
-    text = os.fspath(script)
+    text = experiment_path(script)
     if "\n" in text or "=" in text:
         return text
     return str(Path(text).resolve())
@@ -68,7 +68,8 @@ def run(
     executor: Literal["local", "ray"] = "local",
     frame: Literal["pandas", "polars"] = "pandas",
 ):
-    """Runs an experiment script (a file, or its TOML text) and returns its metrics.
+    """Runs an experiment script (a file, its TOML text, or a bundled script's name such as
+    ``"table-4.1"``) and returns its metrics.
 
     The arguments are ``sinar run``'s: ``replicates``, ``iterations`` (every phase) and
     ``scale`` (every phase's iterations times it) override the script; ``jobs`` replicates run
