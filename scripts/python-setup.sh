@@ -18,6 +18,9 @@ fi
 "$venv/bin/python" -m pip install -q --upgrade pip
 # shellcheck disable=SC2086  # the extras are separate package names
 "$venv/bin/python" -m pip install -q "maturin>=1.9,<2" numpy pandas gymnasium pytest $extras
+# An extension built before the wheel was abi3 (_sinar.cpython-3XX-*.so) would shadow the new
+# _sinar.abi3.so in the source tree; remove it.
+rm -f python/sinar/_sinar.cpython-*.so
 VIRTUAL_ENV="$(cd "$venv" && pwd)" PATH="$(cd "$venv" && pwd)/bin:$PATH" \
   "$venv/bin/maturin" develop --release --quiet
 "$venv/bin/python" -c "import sinar, sinar.gym; print('sinar', sinar.World(sinar.environment_path('simple')))"

@@ -4,6 +4,7 @@
 //! [`DrivenWorld::controller_seeds`] runs what `sinar serve` runs.
 
 use crate::given::{CommandError, Given};
+use serde::{Deserialize, Serialize};
 use sinar_lab::metrics::RunEvent;
 use sinar_lab::session::{EnvironmentRun, Session};
 use sinar_proto::Command;
@@ -13,18 +14,43 @@ use std::path::Path;
 /// The name errors and the phase give an environment passed as TOML text.
 pub const TEXT_SOURCE: &str = "<string>";
 
+/// Where an environment came from: the name errors give it (its path, or [`TEXT_SOURCE`]) and
+/// its text, from which [`EnvironmentSource::environment`] rebuilds it exactly (a pickled world
+/// carries its room with it, and does not need the file where it is unpickled).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnvironmentSource {
+    pub name: String,
+    pub text: String,
+}
+
+impl EnvironmentSource {
+    /// The environment, read as [`Environment::load`] reads its file.
+    pub fn environment(&self) -> Result<Environment, String> {
+        Environment::from_toml_str(&self.text, &self.name)
+            .map_err(|e| format!("invalid environment file: {e}"))
+    }
+}
+
 /// Reads an environment from a file, or from TOML text when `spec` holds a line break or an
 /// `=` (a file name has neither). The message is the CLI's (`sinar validate`): the file, line,
 /// column and field of the fault.
-pub fn load_environment(spec: &str) -> Result<(Environment, String), String> {
+pub fn load_environment(spec: &str) -> Result<(Environment, EnvironmentSource), String> {
     if spec.contains('\n') || spec.contains('=') {
-        let env = Environment::from_toml_str(spec, TEXT_SOURCE)
-            .map_err(|e| format!("invalid environment file: {e}"))?;
-        return Ok((env, TEXT_SOURCE.to_string()));
+        let source = EnvironmentSource {
+            name: TEXT_SOURCE.to_string(),
+            text: spec.to_string(),
+        };
+        return Ok((source.environment()?, source));
     }
     let env =
         Environment::load(Path::new(spec)).map_err(|e| format!("invalid environment file: {e}"))?;
-    Ok((env, spec.to_string()))
+    let text = std::fs::read_to_string(spec)
+        .map_err(|e| format!("invalid environment file: {spec}: cannot read the file: {e}"))?;
+    let source = EnvironmentSource {
+        name: spec.to_string(),
+        text,
+    };
+    Ok((env, source))
 }
 
 /// The phase name `sinar serve` gives a run of environment file `source`: its stem.
@@ -35,12 +61,36 @@ pub fn default_phase(source: &str) -> String {
         .unwrap_or_default()
 }
 
-/// One world, its robots driven by commands given before each step.
+/// One world, its robots driven by commands given before each step. It keeps what it was made
+/// from and the commands since its last reset, which is its whole state: [`DrivenWorld::state`]
+/// and [`DrivenWorld::restore`] (the pickling of `sinar.World`) replay them, and the world is
+/// deterministic, so the restored world goes on bit for bit as this one would.
 pub struct DrivenWorld {
     env: Environment,
-    source: String,
+    source: EnvironmentSource,
     run: EnvironmentRun,
     session: Session<Given>,
+    made: Made,
+    /// The commands of every iteration since the last reset, robot after robot.
+    commands: Vec<Command>,
+}
+
+/// How a [`DrivenWorld`] was made, and the seed of its last reset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Made {
+    phase: String,
+    seed: u64,
+    start_poses: Vec<String>,
+    robots: usize,
+    reset_seed: Option<u64>,
+}
+
+/// A [`DrivenWorld`]'s state: what it was made from and the commands since its last reset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DrivenState {
+    source: EnvironmentSource,
+    made: Made,
+    commands: Vec<Command>,
 }
 
 impl DrivenWorld {
@@ -48,7 +98,7 @@ impl DrivenWorld {
     /// when empty), the world seeded from `seed` as `sinar serve --seed` seeds it.
     pub fn new(
         env: Environment,
-        source: &str,
+        source: &EnvironmentSource,
         phase: &str,
         seed: u64,
         start_poses: &[String],
@@ -57,13 +107,21 @@ impl DrivenWorld {
         if robots == 0 {
             return Err("a world needs at least one robot".into());
         }
-        let run = EnvironmentRun::new(&env, source, phase, seed, start_poses, robots)?;
-        let session = build_session(&env, source, &run)?;
+        let run = EnvironmentRun::new(&env, &source.name, phase, seed, start_poses, robots)?;
+        let session = build_session(&env, &source.name, &run)?;
         Ok(Self {
             env,
-            source: source.to_string(),
+            source: source.clone(),
             run,
             session,
+            made: Made {
+                phase: phase.to_string(),
+                seed,
+                start_poses: start_poses.to_vec(),
+                robots,
+                reset_seed: None,
+            },
+            commands: Vec::new(),
         })
     }
 
@@ -72,18 +130,53 @@ impl DrivenWorld {
     pub fn reset(&mut self, seed: Option<u64>) -> Result<(), String> {
         if let Some(seed) = seed {
             self.run.seeds = sinar_lab::session::Seeds::new(seed, 0);
+            self.made.reset_seed = Some(seed);
         }
-        self.session = build_session(&self.env, &self.source, &self.run)?;
+        self.session = build_session(&self.env, &self.source.name, &self.run)?;
+        self.commands.clear();
         Ok(())
     }
 
     /// One iteration with `commands`, one per robot; refused commands change nothing.
     pub fn step(&mut self, commands: &[Command]) -> Result<&[RunEvent], CommandError> {
         self.session.controllers_mut().set(commands)?;
+        self.commands.extend_from_slice(commands);
         Ok(self
             .session
             .step()
             .expect("given commands never end the run"))
+    }
+
+    /// The whole state, for [`DrivenWorld::restore`].
+    pub fn state(&self) -> DrivenState {
+        DrivenState {
+            source: self.source.clone(),
+            made: self.made.clone(),
+            commands: self.commands.clone(),
+        }
+    }
+
+    /// The world `state` was taken from, as it was then: made again, reset as it was, and the
+    /// iterations since replayed.
+    pub fn restore(state: &DrivenState) -> Result<Self, String> {
+        let m = &state.made;
+        let mut world = DrivenWorld::new(
+            state.source.environment()?,
+            &state.source,
+            &m.phase,
+            m.seed,
+            &m.start_poses,
+            m.robots,
+        )?;
+        if m.reset_seed.is_some() {
+            world.reset(m.reset_seed)?;
+        }
+        for commands in state.commands.chunks(m.robots) {
+            world
+                .step(commands)
+                .map_err(|e| format!("the saved state replays a refused step: {e}"))?;
+        }
+        Ok(world)
     }
 
     pub fn session(&self) -> &Session<Given> {
@@ -126,6 +219,29 @@ mod tests {
         assert!(err.contains("field `size`"), "{err}");
         let err = load_environment("no/such/room.toml").unwrap_err();
         assert!(err.contains("no/such/room.toml"), "{err}");
+    }
+
+    #[test]
+    fn a_restored_state_goes_on_as_the_world() {
+        let (env, source) = load_environment(ROOM).unwrap();
+        let mut world = DrivenWorld::new(env, &source, "room", 3, &[], 1).unwrap();
+        world.reset(Some(9)).unwrap();
+        let turn = |i: usize| [Command::turn((i % 7) as f64 * 4.0 - 12.0)];
+        for i in 0..30 {
+            world.step(&turn(i)).unwrap();
+        }
+        let text = serde_json::to_string(&world.state()).unwrap();
+        let mut copy = DrivenWorld::restore(&serde_json::from_str(&text).unwrap()).unwrap();
+        assert_eq!(copy.session().iteration(), 30);
+        for i in 30..90 {
+            let a = world.step(&turn(i)).unwrap().to_vec();
+            let b = copy.step(&turn(i)).unwrap().to_vec();
+            assert_eq!(a, b);
+            assert_eq!(
+                world.session().world().frames(),
+                copy.session().world().frames()
+            );
+        }
     }
 
     #[test]

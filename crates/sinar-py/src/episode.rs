@@ -10,6 +10,7 @@ use crate::observation::{CHANNELS, write_observation};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use sinar_lab::Session;
 use sinar_lab::metrics::EventKind;
 use sinar_proto::Command;
@@ -17,7 +18,7 @@ use sinar_world::{Environment, Pose, World};
 use std::sync::Arc;
 
 /// What each event of a step is worth to the robot it happened to.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rewards {
     /// A target removed after enough touches.
     pub capture: f64,
@@ -52,7 +53,7 @@ impl Rewards {
 }
 
 /// How episodes are made and ended.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeConfig {
     pub robots: usize,
     /// Steps after which an episode is truncated.
@@ -70,15 +71,32 @@ pub struct EpisodeConfig {
 /// One agent action: direction adjustment (degrees), velocity adjustment.
 pub type Action = [f64; 2];
 
-/// A world stepped by actions, with its episode's step count and random stream.
+/// A world stepped by actions, with its episode's step count and random stream. It keeps the
+/// episode stream as it was when the episode began and the actions since, which is its whole
+/// state ([`Episode::state`], [`Episode::restore`]: the pickling of the Python environments).
 pub struct Episode {
     env: Arc<Environment>,
     config: Arc<EpisodeConfig>,
     candidates: Vec<Pose>,
     rng: ChaCha8Rng,
+    /// `rng` before this episode's start was drawn from it.
+    start: ChaCha8Rng,
+    /// Every step's actions since the episode began, robot after robot.
+    actions: Vec<Action>,
     session: Session<Given>,
     steps: u64,
     commands: Vec<Command>,
+}
+
+/// An [`Episode`]'s state: its episode stream where the episode began and the actions since.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeState {
+    /// The ChaCha8 stream: seed, stream number and word position (as text: JSON has no
+    /// 128-bit numbers).
+    seed: [u8; 32],
+    stream: u64,
+    word_pos: String,
+    actions: Vec<Action>,
 }
 
 impl Episode {
@@ -110,6 +128,7 @@ impl Episode {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let start = rng.clone();
         let session = new_session(&env, &config, &candidates, &mut rng)?;
         Ok(Self {
             commands: vec![Command::default(); config.robots],
@@ -117,6 +136,8 @@ impl Episode {
             config,
             candidates,
             rng,
+            start,
+            actions: Vec::new(),
             session,
             steps: 0,
         })
@@ -127,9 +148,49 @@ impl Episode {
         if let Some(seed) = seed {
             self.rng = ChaCha8Rng::seed_from_u64(seed);
         }
+        self.start = self.rng.clone();
         self.session = new_session(&self.env, &self.config, &self.candidates, &mut self.rng)?;
         self.steps = 0;
+        self.actions.clear();
         Ok(())
+    }
+
+    /// The whole state, for [`Episode::restore`].
+    pub fn state(&self) -> EpisodeState {
+        EpisodeState {
+            seed: self.start.get_seed(),
+            stream: self.start.get_stream(),
+            word_pos: self.start.get_word_pos().to_string(),
+            actions: self.actions.clone(),
+        }
+    }
+
+    /// The episode `state` was taken from, as it was then: its start drawn again from the same
+    /// stream and its steps replayed.
+    pub fn restore(
+        env: Arc<Environment>,
+        config: Arc<EpisodeConfig>,
+        state: &EpisodeState,
+    ) -> Result<Self, String> {
+        let robots = config.robots;
+        let mut episode = Episode::new(env, config, 0)?;
+        let mut rng = ChaCha8Rng::from_seed(state.seed);
+        rng.set_stream(state.stream);
+        rng.set_word_pos(
+            state
+                .word_pos
+                .parse()
+                .map_err(|e| format!("the saved state's word_pos: {e}"))?,
+        );
+        episode.rng = rng;
+        episode.reset(None)?;
+        let mut rewards = vec![0.0; robots];
+        for actions in state.actions.chunks(robots) {
+            episode
+                .step(actions, &mut rewards)
+                .map_err(|e| format!("the saved state replays a refused step: {e}"))?;
+        }
+        Ok(episode)
     }
 
     /// One step with one action per robot, clipped to the action bounds; each robot's reward
@@ -158,6 +219,7 @@ impl Episode {
                 .clamp(-c.max_velocity_delta, c.max_velocity_delta);
         }
         self.session.controllers_mut().set(&self.commands)?;
+        self.actions.extend_from_slice(actions);
         rewards.fill(c.rewards.step);
         for event in self
             .session
@@ -177,6 +239,14 @@ impl Episode {
 
     pub fn session(&self) -> &Session<Given> {
         &self.session
+    }
+
+    pub fn config(&self) -> &Arc<EpisodeConfig> {
+        &self.config
+    }
+
+    pub fn environment(&self) -> &Arc<Environment> {
+        &self.env
     }
 
     pub fn steps(&self) -> u64 {
@@ -361,6 +431,36 @@ heading_deg = 0
             trace
         };
         assert_eq!(run(1), run(2));
+    }
+
+    #[test]
+    fn a_restored_state_goes_on_as_the_episode() {
+        let mut episode = Episode::new(room(), config(2, 40), 5).unwrap();
+        let mut rewards = [0.0; 2];
+        let act = |i: usize| [[(i % 5) as f64 * 6.0 - 12.0, 0.0], [20.0, 0.0]];
+        for i in 0..50 {
+            if episode.step(&act(i), &mut rewards).unwrap() {
+                episode.reset(None).unwrap();
+            }
+        }
+        let text = serde_json::to_string(&episode.state()).unwrap();
+        let state = serde_json::from_str(&text).unwrap();
+        let mut copy = Episode::restore(room(), config(2, 40), &state).unwrap();
+        assert_eq!(copy.steps(), episode.steps());
+        let mut copied = [0.0; 2];
+        for i in 50..120 {
+            let a = episode.step(&act(i), &mut rewards).unwrap();
+            let b = copy.step(&act(i), &mut copied).unwrap();
+            assert_eq!((a, rewards), (b, copied));
+            assert_eq!(
+                episode.session().world().frames(),
+                copy.session().world().frames()
+            );
+            if a {
+                episode.reset(None).unwrap();
+                copy.reset(None).unwrap();
+            }
+        }
     }
 
     #[test]

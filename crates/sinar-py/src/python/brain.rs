@@ -131,6 +131,12 @@ impl Conar {
         Ok(Self { brain })
     }
 
+    /// Pickling and copying, through `to_json`'s state (what `save` writes).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let state = slf.borrow().brain.to_json();
+        Ok((slf.get_type().getattr("from_json")?, (state,)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Conar(variant={:?}, steps={})",

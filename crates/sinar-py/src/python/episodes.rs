@@ -4,14 +4,58 @@
 
 use super::errors::{sinar_error, value_error};
 use super::world::{environment_spec, rgb_array};
-use crate::driven::load_environment;
-use crate::episode::{self, Action, EpisodeConfig, Rewards, StepOutputs};
+use crate::driven::{EnvironmentSource, load_environment};
+use crate::episode::{self, Action, EpisodeConfig, EpisodeState, Rewards, StepOutputs};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use serde::{Deserialize, Serialize};
 use sinar_world::Environment;
 use std::sync::Arc;
+
+/// The pickled state of an `Episode` (or, with several, of a `VecEpisodes`): the environment's
+/// text, the configuration, and each episode's stream and actions since it began.
+#[derive(Serialize, Deserialize)]
+struct EpisodesState {
+    source: EnvironmentSource,
+    config: EpisodeConfig,
+    episodes: Vec<EpisodeState>,
+    ended: Vec<bool>,
+}
+
+impl EpisodesState {
+    fn of(source: &EnvironmentSource, episodes: &[episode::Episode], ended: &[bool]) -> Self {
+        Self {
+            source: source.clone(),
+            config: episodes[0].config().as_ref().clone(),
+            episodes: episodes.iter().map(episode::Episode::state).collect(),
+            ended: ended.to_vec(),
+        }
+    }
+
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string(self).map_err(|e| value_error(e.to_string()))
+    }
+
+    /// The episodes the state was taken from, as they were then.
+    fn restore(text: &str) -> PyResult<(EnvironmentSource, Vec<episode::Episode>, Vec<bool>)> {
+        let state: EpisodesState = serde_json::from_str(text)
+            .map_err(|e| value_error(format!("not a sinar episode's state: {e}")))?;
+        let env = Arc::new(state.source.environment().map_err(sinar_error)?);
+        let config = Arc::new(state.config);
+        let episodes = state
+            .episodes
+            .iter()
+            .map(|s| episode::Episode::restore(env.clone(), config.clone(), s))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(sinar_error)?;
+        if episodes.is_empty() || state.ended.len() != episodes.len() {
+            return Err(value_error("not a sinar episode's state: no episodes"));
+        }
+        Ok((state.source, episodes, state.ended))
+    }
+}
 
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Episode>()?;
@@ -56,7 +100,7 @@ fn setup(
     start_poses: Option<Vec<String>>,
     max_turn_deg: f64,
     max_velocity_delta: f64,
-) -> PyResult<(Arc<Environment>, Arc<EpisodeConfig>)> {
+) -> PyResult<(Arc<Environment>, Arc<EpisodeConfig>, EnvironmentSource)> {
     if max_steps == 0 {
         return Err(value_error("max_steps must be at least 1"));
     }
@@ -70,7 +114,7 @@ fn setup(
             )));
         }
     }
-    let (environment, _) = load_environment(&environment_spec(env)?).map_err(sinar_error)?;
+    let (environment, source) = load_environment(&environment_spec(env)?).map_err(sinar_error)?;
     let config = EpisodeConfig {
         robots,
         max_steps,
@@ -79,7 +123,7 @@ fn setup(
         max_turn_deg,
         max_velocity_delta,
     };
-    Ok((Arc::new(environment), Arc::new(config)))
+    Ok((Arc::new(environment), Arc::new(config), source))
 }
 
 /// Actions as rows of (direction, velocity); a one-column array is directions alone.
@@ -117,6 +161,7 @@ type EpisodeStep<'py> = (Bound<'py, PyArray2<f32>>, Bound<'py, PyArray1<f64>>, b
 #[pyclass(module = "sinar._sinar")]
 pub struct Episode {
     episode: episode::Episode,
+    source: EnvironmentSource,
 }
 
 #[pymethods]
@@ -134,7 +179,7 @@ impl Episode {
         max_turn_deg: f64,
         max_velocity_delta: f64,
     ) -> PyResult<Self> {
-        let (env, config) = setup(
+        let (env, config, source) = setup(
             env,
             robots,
             max_steps,
@@ -144,7 +189,27 @@ impl Episode {
             max_velocity_delta,
         )?;
         let episode = episode::Episode::new(env, config, seed).map_err(sinar_error)?;
-        Ok(Self { episode })
+        Ok(Self { episode, source })
+    }
+
+    /// Pickling and copying: the episode's state, which `_from_state` replays.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let this = slf.borrow();
+        let state = EpisodesState::of(&this.source, std::slice::from_ref(&this.episode), &[false]);
+        Ok((slf.get_type().getattr("_from_state")?, (state.to_json()?,)))
+    }
+
+    /// The episode `__reduce__`'s state was taken from, as it was then.
+    #[staticmethod]
+    fn _from_state(state: &str) -> PyResult<Self> {
+        let (source, mut episodes, _) = EpisodesState::restore(state)?;
+        if episodes.len() != 1 {
+            return Err(value_error("not a sinar.Episode's state: several episodes"));
+        }
+        Ok(Self {
+            episode: episodes.remove(0),
+            source,
+        })
     }
 
     /// Readings in one robot's observation.
@@ -231,6 +296,7 @@ pub struct VecEpisodes {
     episodes: Vec<episode::Episode>,
     ended: Vec<bool>,
     len: usize,
+    source: EnvironmentSource,
 }
 
 #[pymethods]
@@ -252,7 +318,7 @@ impl VecEpisodes {
         if count == 0 {
             return Err(value_error("count must be at least 1"));
         }
-        let (env, config) = setup(
+        let (env, config, source) = setup(
             env,
             1,
             max_steps,
@@ -270,6 +336,28 @@ impl VecEpisodes {
             episodes,
             ended: vec![false; count],
             len,
+            source,
+        })
+    }
+
+    /// Pickling and copying: every episode's state and which ended, which `_from_state`
+    /// replays.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let this = slf.borrow();
+        let state = EpisodesState::of(&this.source, &this.episodes, &this.ended);
+        Ok((slf.get_type().getattr("_from_state")?, (state.to_json()?,)))
+    }
+
+    /// The episodes `__reduce__`'s state was taken from, as they were then.
+    #[staticmethod]
+    fn _from_state(state: &str) -> PyResult<Self> {
+        let (source, episodes, ended) = EpisodesState::restore(state)?;
+        let len = episodes[0].observation_len();
+        Ok(Self {
+            episodes,
+            ended,
+            len,
+            source,
         })
     }
 

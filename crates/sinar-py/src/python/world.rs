@@ -3,7 +3,7 @@
 use super::brain::Conar;
 use super::errors::{sinar_error, value_error};
 use super::seam::{Command, Frame, contact_row};
-use crate::driven::{DrivenWorld, default_phase, load_environment};
+use crate::driven::{DrivenState, DrivenWorld, default_phase, load_environment};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
@@ -115,7 +115,7 @@ impl World {
     ) -> PyResult<Self> {
         let spec = environment_spec(env)?;
         let (environment, source) = load_environment(&spec).map_err(sinar_error)?;
-        let phase = phase.unwrap_or_else(|| default_phase(&source));
+        let phase = phase.unwrap_or_else(|| default_phase(&source.name));
         let driven = DrivenWorld::new(
             environment,
             &source,
@@ -278,6 +278,23 @@ impl World {
     #[getter]
     fn name(&self) -> String {
         self.driven.environment().name().to_string()
+    }
+
+    /// Pickling and copying: the world's state (its environment's text, how it was made, the
+    /// commands since its last reset), which `_from_state` replays into the same world.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let state = serde_json::to_string(&slf.borrow().driven.state())
+            .map_err(|e| value_error(e.to_string()))?;
+        Ok((slf.get_type().getattr("_from_state")?, (state,)))
+    }
+
+    /// The world `__reduce__`'s state was taken from, as it was then.
+    #[staticmethod]
+    fn _from_state(state: &str) -> PyResult<Self> {
+        let state: DrivenState = serde_json::from_str(state)
+            .map_err(|e| value_error(format!("not a sinar.World's state: {e}")))?;
+        let driven = DrivenWorld::restore(&state).map_err(sinar_error)?;
+        Ok(Self { driven })
     }
 
     fn __repr__(&self) -> String {
