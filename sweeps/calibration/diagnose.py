@@ -72,6 +72,53 @@ def main() -> None:
             for key, _ in DIAGNOSTICS:
                 cells.append(describe([mean_of(p, key, "diagnostics") for p in phases]))
             print(f"| {name} | {where} | " + " | ".join(cells) + " |")
+    correlations(a.out)
+
+
+def ranks(values: list[float]) -> list[float]:
+    order = sorted(range(len(values)), key=lambda i: values[i])
+    out = [0.0] * len(values)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and values[order[j + 1]] == values[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            out[order[k]] = (i + j) / 2 + 1
+        i = j + 1
+    return out
+
+
+def spearman(a: list[float], b: list[float]) -> float | None:
+    pairs = [(x, y) for x, y in zip(a, b) if x is not None and y is not None]
+    if len(pairs) < 3:
+        return None
+    ra, rb = ranks([p[0] for p in pairs]), ranks([p[1] for p in pairs])
+    ma, mb = statistics.mean(ra), statistics.mean(rb)
+    num = sum((x - ma) * (y - mb) for x, y in zip(ra, rb))
+    den = (sum((x - ma) ** 2 for x in ra) * sum((y - mb) ** 2 for y in rb)) ** 0.5
+    return num / den if den else None
+
+
+def correlations(out: Path) -> None:
+    """Across the drawn rooms of each experiment: Spearman's ρ between a room's mean collisions
+    and its mean of each diagnostic."""
+    experiments = sorted(p.parent.name for p in out.glob("*/summary.json") if ".room-" not in p.parent.name)
+    header = ["experiment", "rooms", *[label for _, label in DIAGNOSTICS]]
+    print("\nSpearman's ρ across drawn rooms between mean collisions and each diagnostic:\n")
+    print("| " + " | ".join(header) + " |")
+    print("|" + "---|" * len(header))
+    for name in experiments:
+        files = sorted(out.glob(f"{name}.room-*/summary.json"))
+        if len(files) < 3:
+            continue
+        phases = [phase_of(json.loads(f.read_text())) for f in files]
+        collisions = [mean_of(p, "collisions") for p in phases]
+        cells = []
+        for key, _ in DIAGNOSTICS:
+            rho = spearman(collisions, [mean_of(p, key, "diagnostics") for p in phases])
+            cells.append("—" if rho is None else f"{rho:+.2f}")
+        print(f"| {name} | {len(files)} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

@@ -452,12 +452,13 @@ fn write_report(
         },
         wall
     );
-    let resumed: usize = done.iter().chain(readings).map(|r| r.outcome.resumed).sum();
-    let runs: usize = done
+    let in_rooms: Vec<&Reproduced> = across
         .iter()
-        .chain(readings)
-        .map(|r| r.outcome.summary.runs.len())
-        .sum();
+        .flat_map(|a| a.rooms.iter().flat_map(|room| &room.experiments))
+        .collect();
+    let every = || done.iter().chain(readings).chain(in_rooms.iter().copied());
+    let resumed: usize = every().map(|r| r.outcome.resumed).sum();
+    let runs: usize = every().map(|r| r.outcome.summary.runs.len()).sum();
     if resumed > 0 {
         let _ = writeln!(
             s,
