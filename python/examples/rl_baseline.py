@@ -177,7 +177,7 @@ def make_env(room: Room, seed_index: int, iterations: int):
     warnings.filterwarnings("ignore", message=".*precision lowered by casting to float32.*")
     env = gym.make(
         room.env_id,
-        max_steps=2 * iterations,
+        max_episode_steps=2 * iterations,
         max_turn_deg=CONAR_LARGEST_TURN_DEG,
         start_poses=[room.start_poses[seed_index % len(room.start_poses)]],
     )

@@ -5,8 +5,9 @@
 67 colour and 67 contact readings (a Box of 201 float32: distances and colours in [0, 1],
 contacts +1 for a target's touch, −1 for a collision, 0 none), the action its direction
 adjustment in degrees (and, with ``speed=True``, its velocity adjustment), the reward +1 per
-capture and −1 per collision unless ``rewards`` says otherwise. Episodes are truncated after
-``max_steps`` (the thesis's runs never end, so they are never terminated).
+capture and −1 per collision unless ``rewards`` says otherwise. Episodes are truncated by
+Gymnasium's ``TimeLimit`` after ``max_episode_steps`` (1000 unless ``gymnasium.make`` is given
+another; the thesis's runs never end, so they are never terminated).
 
 ``gymnasium.make_vec("Sinar/Simple-v0", num_envs=64, vectorization_mode="vector_entry_point")``
 (or :class:`SinarVectorEnv` directly) steps all the worlds inside Rust in one call, in
@@ -20,12 +21,21 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.error import ClosedEnvironmentError, ResetNeeded
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from sinar import SENSORS, _sinar, environment_path
+from sinar._window import Window, check_render_mode
 
 __all__ = ["SinarEnv", "SinarVectorEnv", "ENVIRONMENT_IDS", "observation_space", "action_space"]
+
+#: Steps after which ``gymnasium.make``'s ``TimeLimit`` truncates an episode, unless it is given
+#: ``max_episode_steps``.
+MAX_EPISODE_STEPS = 1000
+
+#: An episode limit no episode reaches: the environment's own when ``max_steps`` is None.
+_NO_LIMIT = 2**64 - 1
 
 #: Gymnasium id -> bundled environment.
 ENVIRONMENT_IDS = {
@@ -54,33 +64,39 @@ def action_space(max_turn_deg: float, speed: bool, max_velocity_delta: float) ->
     return spaces.Box(low=-high, high=high, dtype=np.float32)
 
 
-def _as_rows(actions: Any, rows: int, width: int) -> np.ndarray:
-    a = np.asarray(actions, dtype=np.float64)
-    if a.size != rows * width:
-        raise ValueError(
-            f"actions must hold {rows} x {width} numbers, got an array of shape {a.shape}"
-        )
-    return np.ascontiguousarray(a.reshape(rows, width))
+def _as_actions(actions: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
+    """``actions`` as float64 numbers of exactly ``shape`` (a ValueError naming ``what`` and
+    both shapes otherwise), as rows of (direction, velocity) or direction alone."""
+    try:
+        a = np.asarray(actions, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{what} must be numbers of shape {shape}, not {actions!r}") from e
+    if a.shape != shape:
+        raise ValueError(f"{what} must have shape {shape}, not {a.shape}")
+    return np.ascontiguousarray(a.reshape(-1, shape[-1]))
 
 
 def _episode_options(
     render_mode: str | None,
     *,
-    max_steps: int,
+    max_steps: int | None,
     rewards: dict[str, float] | None,
     speed: bool,
     max_turn_deg: float,
     max_velocity_delta: float,
     start_poses: list[str] | None,
 ) -> dict[str, Any]:
-    """Refuses a render mode other than ``"rgb_array"``, and gives the keyword arguments of the
-    Rust episodes (one world, a vector of worlds, or several robots in one) for the options
-    the three environments share."""
-    if render_mode is not None and render_mode != "rgb_array":
-        raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+    """Refuses a render mode other than ``"human"`` and ``"rgb_array"``, and gives the keyword
+    arguments of the Rust episodes (one world, a vector of worlds, or several robots in one) for
+    the options the three environments share (``max_steps=None``: no limit of their own)."""
+    check_render_mode(render_mode)
+    if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(max_steps, int)):
+        raise ValueError(f"max_steps must be a whole number or None, not {max_steps!r}")
+    if max_steps is not None and max_steps < 1:
+        raise ValueError(f"max_steps must be at least 1, not {max_steps}")
     return {
         "seed": 0,
-        "max_steps": max_steps,
+        "max_steps": _NO_LIMIT if max_steps is None else max_steps,
         "rewards": rewards,
         "start_poses": start_poses,
         "max_turn_deg": max_turn_deg,
@@ -88,24 +104,41 @@ def _episode_options(
     }
 
 
-class SinarEnv(gym.Env):
+class _Lifecycle:
+    """``step`` before ``reset`` raises ResetNeeded, anything after ``close`` raises
+    ClosedEnvironmentError (``close`` itself may be called again)."""
+
+    _closed = False
+    _reset_done = False
+
+    def _check(self, call: str, needs_reset: bool = False) -> None:
+        if self._closed:
+            raise ClosedEnvironmentError(f"{call}() on a closed {type(self).__name__}")
+        if needs_reset and not self._reset_done:
+            raise ResetNeeded(f"{call}() before reset(): call reset() first")
+
+
+class SinarEnv(_Lifecycle, gym.Env):
     """One robot in a SINAR world, driven by an agent.
 
     ``environment`` is a bundled environment's name, a file or TOML text; ``rewards`` a dict
     over ``capture`` (default 1), ``collision`` (default −1), ``attractive`` (a target's touch,
     default 0) and ``step`` (every step, default 0); ``start_poses`` names the poses an episode
     may start from (default: all of the file's, one drawn per episode); actions are clipped to
-    ±``max_turn_deg`` (and ±``max_velocity_delta``).
+    ±``max_turn_deg`` (and ±``max_velocity_delta``). ``max_steps`` truncates episodes by the
+    environment itself (default None: never; ``gymnasium.make`` truncates them with its
+    ``TimeLimit`` after ``max_episode_steps`` instead). ``render_mode="human"`` shows every
+    step in a window (pygame).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
 
     def __init__(
         self,
         environment: str = "simple",
         *,
         render_mode: str | None = None,
-        max_steps: int = 1000,
+        max_steps: int | None = None,
         rewards: dict[str, float] | None = None,
         speed: bool = False,
         max_turn_deg: float = 15.0,
@@ -129,32 +162,52 @@ class SinarEnv(gym.Env):
         self.observation_space = observation_space(self._core.observation_len // 3)
         self.action_space = action_space(max_turn_deg, speed, max_velocity_delta)
         self._seeded = False
+        self._window = Window(self.metadata["render_fps"]) if render_mode == "human" else None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        self._check("reset")
         super().reset(seed=seed)
         if seed is None and not self._seeded:
             seed = int(self.np_random.integers(2**63))
         self._seeded = True
         obs = self._core.reset(seed)
+        self._reset_done = True
+        self._show()
         return obs[0], {"iteration": 0}
 
     def step(self, action):
-        rows = _as_rows(action, 1, self._width)
+        self._check("step", needs_reset=True)
+        rows = _as_actions(action, self.action_space.shape, "the action")
         obs, rewards, truncated = self._core.step(rows)
         info = {"iteration": self._core.steps, "events": self._core.events}
+        self._show()
         return obs[0], float(rewards[0]), False, bool(truncated), info
 
     def render(self):
+        self._check("render")
         if self.render_mode == "rgb_array":
             return self._core.render(self.render_scale)
         return None
 
+    def _show(self) -> None:
+        if self._window is not None:
+            self._window.show(self._core.render(self.render_scale))
 
-class SinarVectorEnv(VectorEnv):
+    def close(self):
+        if self._window is not None:
+            self._window.close()
+        self._closed = True
+
+
+class SinarVectorEnv(_Lifecycle, VectorEnv):
     """``num_envs`` one-robot worlds stepped in parallel inside Rust in one call (no Python
-    loop per world). Sub-environment i of ``reset(seed=s)`` is seeded with ``s + i``. An
-    episode that ends is reset on the next call to ``step`` (Gymnasium's "next step"
-    autoreset), which returns its first observation with reward 0."""
+    loop per world). Sub-environment i of ``reset(seed=s)`` is seeded with ``s + i``. Episodes
+    are truncated after ``max_episode_steps`` (``max_steps`` is the same limit under its older
+    name); one that ends is reset on the next call to ``step`` (Gymnasium's "next step"
+    autoreset), which returns its first observation with reward 0. ``info`` holds what the
+    sync and async vector environments give: ``iteration`` (every sub-environment's step
+    count) and ``events`` (the step's events, where a sub-environment stepped rather than
+    reset), each with its ``_iteration`` / ``_events`` mask."""
 
     metadata = {
         "render_modes": ["rgb_array"],
@@ -168,18 +221,30 @@ class SinarVectorEnv(VectorEnv):
         environment: str = "simple",
         *,
         render_mode: str | None = None,
-        max_steps: int = 1000,
+        max_episode_steps: int | None = None,
+        max_steps: int | None = None,
         rewards: dict[str, float] | None = None,
         speed: bool = False,
         max_turn_deg: float = 15.0,
         max_velocity_delta: float = 0.1,
         start_poses: list[str] | None = None,
         render_scale: float = 3.0,
-        **_: Any,
     ):
+        if render_mode == "human":
+            raise ValueError(
+                "render_mode='human' is for one environment; a vector environment renders "
+                "'rgb_array' (one picture per sub-environment)"
+            )
+        if max_steps is not None and max_episode_steps is not None and max_steps != max_episode_steps:
+            raise ValueError(
+                f"max_steps={max_steps} disagrees with max_episode_steps={max_episode_steps} "
+                "(gymnasium.make_vec passes the registered one): give "
+                f"max_episode_steps={max_steps} instead"
+            )
+        limit = max_episode_steps if max_episode_steps is not None else max_steps
         options = _episode_options(
             render_mode,
-            max_steps=max_steps,
+            max_steps=MAX_EPISODE_STEPS if limit is None else limit,
             rewards=rewards,
             speed=speed,
             max_turn_deg=max_turn_deg,
@@ -198,6 +263,7 @@ class SinarVectorEnv(VectorEnv):
         self._seeded = False
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
+        self._check("reset")
         super().reset(seed=seed if isinstance(seed, int) else None)
         if isinstance(seed, int):
             seeds = [seed + i for i in range(self.num_envs)]
@@ -210,14 +276,31 @@ class SinarVectorEnv(VectorEnv):
         else:
             seeds = list(seed)
         self._seeded = True
-        return self._core.reset(seeds), {}
+        obs = self._core.reset(seeds)
+        self._reset_done = True
+        return obs, self._infos()
 
     def step(self, actions):
-        rows = _as_rows(actions, self.num_envs, self._width)
+        self._check("step", needs_reset=True)
+        rows = _as_actions(actions, self.action_space.shape, "the actions")
         obs, rewards, terminated, truncated = self._core.step(rows)
-        return obs, rewards, terminated, truncated, {}
+        return obs, rewards, terminated, truncated, self._infos()
+
+    def _infos(self) -> dict[str, np.ndarray]:
+        """The info of the sync and async vector environments: every sub-environment's
+        ``iteration``, and the ``events`` of those that stepped (not those reset), masked."""
+        iterations, events, stepped = self._core.infos()
+        info = {"iteration": iterations, "_iteration": np.ones(self.num_envs, dtype=bool)}
+        if stepped.any():
+            info["events"] = events
+            info["_events"] = stepped
+        return info
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self._closed = True
 
     def render(self):
+        self._check("render")
         if self.render_mode == "rgb_array":
             return tuple(self._core.render(i, self.render_scale) for i in range(self.num_envs))
         return None
@@ -229,10 +312,23 @@ def _register() -> None:
             continue
         gym.register(
             id=env_id,
-            entry_point="sinar.gym:SinarEnv",
+            entry_point="sinar.gym:_make",
             vector_entry_point="sinar.gym:SinarVectorEnv",
+            max_episode_steps=MAX_EPISODE_STEPS,
             kwargs={"environment": name},
         )
+
+
+def _make(**kwargs: Any) -> SinarEnv:
+    """``gymnasium.make``'s entry point: a :class:`SinarEnv`, whose episodes the ``TimeLimit``
+    of ``max_episode_steps`` truncates. A ``max_steps`` of its own would cut them sooner than
+    ``max_episode_steps`` says, so it is refused here."""
+    if "max_steps" in kwargs:
+        raise ValueError(
+            f"gymnasium.make: give max_episode_steps={kwargs['max_steps']} (Gymnasium's "
+            "TimeLimit truncates the episodes) instead of max_steps"
+        )
+    return SinarEnv(**kwargs)
 
 
 _register()

@@ -3,7 +3,9 @@
 Every agent observes its robot's 67 distance, colour and contact readings and acts with a
 direction adjustment (and a velocity adjustment with ``speed=True``), as in :mod:`sinar.gym`;
 a robot's reward counts its own captures and collisions (robots colliding with each other
-both pay). All agents are truncated together after ``max_steps``.
+both pay). All agents are truncated together after ``max_steps``. Each robot stands at its own
+start pose of the file (or of ``start_poses``), so there are at most as many robots as poses
+(:func:`max_robots`; the bundled ``multi`` room has four).
 """
 
 from __future__ import annotations
@@ -12,19 +14,37 @@ import functools
 from typing import Any
 
 import numpy as np
+from gymnasium.error import ClosedEnvironmentError
 from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
 
 from sinar import _sinar, environment_path
-from sinar.gym import _as_rows, _episode_options, action_space, observation_space
+from sinar._window import Window
+from sinar.gym import _as_actions, _episode_options, action_space, observation_space
 
-__all__ = ["SinarParallelEnv", "parallel_env"]
+__all__ = ["SinarParallelEnv", "env", "max_robots", "parallel_env"]
+
+
+def max_robots(environment: str = "multi", start_poses: list[str] | None = None) -> int:
+    """How many robots an episode of ``environment`` holds: one per start pose (of the file,
+    or of ``start_poses``)."""
+    if start_poses is not None:
+        return len(start_poses)
+    return len(_sinar.start_pose_names(environment_path(environment)))
 
 
 class SinarParallelEnv(ParallelEnv):
-    """``robots`` robots in ``environment`` (default the bundled ``multi`` room, whose six start
-    poses hold up to six robots); see :class:`sinar.gym.SinarEnv` for the other arguments."""
+    """``robots`` robots in ``environment`` (default the bundled ``multi`` room, whose four start
+    poses hold up to four robots; :func:`max_robots` tells for any file); see
+    :class:`sinar.gym.SinarEnv` for the other arguments. ``render_mode="human"`` shows every
+    step in a window (pygame)."""
 
-    metadata = {"render_modes": ["rgb_array"], "name": "sinar_v0", "is_parallelizable": True}
+    metadata = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 30,
+        "name": "sinar_v0",
+        "is_parallelizable": True,
+    }
 
     def __init__(
         self,
@@ -32,7 +52,7 @@ class SinarParallelEnv(ParallelEnv):
         robots: int = 2,
         *,
         render_mode: str | None = None,
-        max_steps: int = 1000,
+        max_steps: int | None = 1000,
         rewards: dict[str, float] | None = None,
         speed: bool = False,
         max_turn_deg: float = 15.0,
@@ -58,6 +78,8 @@ class SinarParallelEnv(ParallelEnv):
         self._observation_space = observation_space(self._core.observation_len // 3)
         self._action_space = action_space(max_turn_deg, speed, max_velocity_delta)
         self._rng = np.random.default_rng()
+        self._window = Window(self.metadata["render_fps"]) if render_mode == "human" else None
+        self._closed = False
 
     @functools.lru_cache(maxsize=None)  # noqa: B019  (one space per agent, for ever)
     def observation_space(self, agent: str):
@@ -67,24 +89,40 @@ class SinarParallelEnv(ParallelEnv):
     def action_space(self, agent: str):
         return self._action_space
 
+    def _check(self, call: str) -> None:
+        if self._closed:
+            raise ClosedEnvironmentError(f"{call}() on a closed SinarParallelEnv")
+
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
+        self._check("reset")
         if seed is not None:
             self._rng = np.random.default_rng(seed)
         obs = self._core.reset(int(self._rng.integers(2**63)))
         self.agents = list(self.possible_agents)
+        self._show()
         return (
             {a: obs[i] for i, a in enumerate(self.agents)},
             {a: {} for a in self.agents},
         )
 
     def step(self, actions: dict[str, Any]):
+        self._check("step")
         if not self.agents:
-            raise ValueError("the episode is over; call reset()")
+            raise ValueError("the episode is over (or not begun); call reset()")
+        unknown = [a for a in actions if a not in self.agents]
+        if unknown:
+            raise ValueError(
+                f"no agent {', '.join(map(repr, unknown))} in this episode "
+                f"(its agents: {', '.join(self.agents)})"
+            )
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"no action for {', '.join(missing)}")
         rows = np.concatenate(
-            [_as_rows(actions[a], 1, self._width) for a in self.possible_agents]
+            [
+                _as_actions(actions[a], self._action_space.shape, f"{a}'s action")
+                for a in self.possible_agents
+            ]
         )
         obs, rewards, truncated = self._core.step(rows)
         agents = self.agents
@@ -95,17 +133,31 @@ class SinarParallelEnv(ParallelEnv):
         infos = {a: {} for a in agents}
         if truncated:
             self.agents = []
+        self._show()
         return observations, rewards_by, terminations, truncations, infos
 
     def render(self):
+        self._check("render")
         if self.render_mode == "rgb_array":
             return self._core.render(self.render_scale)
         return None
 
+    def _show(self) -> None:
+        if self._window is not None:
+            self._window.show(self._core.render(self.render_scale))
+
     def close(self):
-        pass
+        if self._window is not None:
+            self._window.close()
+        self._closed = True
 
 
 def parallel_env(**kwargs: Any) -> SinarParallelEnv:
     """PettingZoo's conventional constructor name."""
     return SinarParallelEnv(**kwargs)
+
+
+def env(**kwargs: Any):
+    """The same environment under PettingZoo's AEC API (``parallel_to_aec``), which
+    ``pettingzoo.test.api_test`` and ``render_test`` take."""
+    return parallel_to_aec(SinarParallelEnv(**kwargs))

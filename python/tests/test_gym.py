@@ -17,7 +17,7 @@ import sinar.gym
     "env_id", ["Sinar/Simple-v0", "Sinar/Corridor-v0", "Sinar/Diverse-v0", "Sinar/Maze-v0"]
 )
 def test_registered_environments_pass_check_env(env_id):
-    env = gym.make(env_id, render_mode="rgb_array", max_steps=200)
+    env = gym.make(env_id, render_mode="rgb_array", max_episode_steps=200)
     with warnings.catch_warnings():
         # Degrees, not [-1, 1]: the checker only recommends normalised actions.
         warnings.filterwarnings("ignore", message=".*symmetric and normalized space.*")

@@ -42,3 +42,42 @@ def test_missing_or_bad_actions_raise():
         env.step({"robot_0": np.zeros(1), "robot_1": np.array([np.nan])})
     with pytest.raises(sinar.SinarError):
         SinarParallelEnv("simple", robots=2)  # one start pose for two robots
+
+
+def test_unknown_agents_are_refused():
+    env = SinarParallelEnv(robots=2)
+    env.reset(seed=0)
+    actions = {"robot_0": np.zeros(1), "robot_1": np.zeros(1), "robot_9": np.zeros(1)}
+    with pytest.raises(ValueError, match=r"no agent 'robot_9' in this episode"):
+        env.step(actions)
+    with pytest.raises(ValueError, match=r"robot_1's action must have shape \(1,\)"):
+        env.step({"robot_0": np.zeros(1), "robot_1": np.zeros(2)})
+
+
+def test_the_robot_limit_is_the_files_start_poses():
+    from sinar.pettingzoo import max_robots
+
+    assert max_robots("multi") == 4 and max_robots("corridor") == 3
+    assert max_robots("multi", start_poses=["a", "b"]) == 2
+    SinarParallelEnv("multi", robots=4).reset(seed=0)
+    with pytest.raises(sinar.SinarError, match=r"multi.toml has 4 start poses \(.*\), one per "
+                       r"robot, so an episode holds at most 4 robots, not 5"):
+        SinarParallelEnv("multi", robots=5)
+    with pytest.raises(sinar.SinarError, match="at most 1 robot, not 2"):
+        SinarParallelEnv("simple", robots=2)
+
+
+def test_render_test_passes(monkeypatch):
+    from pettingzoo.test import render_test
+
+    import sinar.pettingzoo
+
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    pytest.importorskip("pygame") if not _ci() else __import__("pygame")
+    render_test(lambda render_mode: sinar.pettingzoo.env(robots=3, render_mode=render_mode))
+
+
+def _ci() -> bool:
+    from conftest import _in_ci
+
+    return _in_ci()

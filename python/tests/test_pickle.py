@@ -75,7 +75,7 @@ def step_all(env, actions):
 
 @pytest.mark.parametrize("how", COPIES)
 def test_the_gym_env_goes_on_as_the_original(how):
-    env = gym.make("Sinar/Corridor-v0", max_steps=120)
+    env = gym.make("Sinar/Corridor-v0", max_episode_steps=120)
     env.reset(seed=3)
     rng = np.random.default_rng(1)
     for _ in range(100):
@@ -96,7 +96,7 @@ def test_the_vector_env_goes_on_as_the_original(how, make):
         env = sinar.gym.SinarVectorEnv(5, "maze", max_steps=30)
     else:
         env = gym.make_vec(
-            "Sinar/Maze-v0", num_envs=5, vectorization_mode="vector_entry_point", max_steps=30
+            "Sinar/Maze-v0", num_envs=5, vectorization_mode="vector_entry_point", max_episode_steps=30
         )
     env.reset(seed=11)
     rng = np.random.default_rng(2)

@@ -127,6 +127,19 @@ impl Episode {
                     .ok_or_else(|| format!("start pose `{name}` is not in {}", env.source_name()))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        if config.robots > candidates.len() {
+            return Err(format!(
+                "{} has {} start pose{} ({}), one per robot, so an episode holds at most {} \
+                 robot{}, not {}",
+                env.source_name(),
+                names.len(),
+                if names.len() == 1 { "" } else { "s" },
+                names.join(", "),
+                names.len(),
+                if names.len() == 1 { "" } else { "s" },
+                config.robots
+            ));
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let start = rng.clone();
         let session = new_session(&env, &config, &candidates, &mut rng)?;

@@ -60,7 +60,19 @@ impl EpisodesState {
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Episode>()?;
     m.add_class::<VecEpisodes>()?;
+    m.add_function(pyo3::wrap_pyfunction!(start_pose_names, m)?)?;
     Ok(())
+}
+
+/// The names of an environment's start poses, in the file's order.
+#[pyfunction]
+fn start_pose_names(env: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
+    let (environment, _) = load_environment(&environment_spec(env)?).map_err(sinar_error)?;
+    Ok(environment
+        .start_poses()
+        .iter()
+        .map(|s| s.name.clone())
+        .collect())
 }
 
 fn rewards_from(rewards: Option<&Bound<'_, PyDict>>) -> PyResult<Rewards> {
@@ -437,6 +449,42 @@ impl VecEpisodes {
             rewards.into_pyarray(py),
             terminated.into_pyarray(py),
             truncated.into_pyarray(py),
+        ))
+    }
+
+    /// What the environments' `info` holds after the last `step` or `reset`, as Gymnasium's
+    /// vector environments give it: every episode's step count (`iteration`), the last step's
+    /// events of each episode that stepped (None where it was reset instead), and which
+    /// stepped (the mask of `events`).
+    #[allow(clippy::type_complexity)]
+    fn infos<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<i64>>,
+        Bound<'py, PyArray1<Py<PyAny>>>,
+        Bound<'py, PyArray1<bool>>,
+    )> {
+        let iterations: Vec<i64> = self.episodes.iter().map(|e| e.steps() as i64).collect();
+        let stepped: Vec<bool> = self.episodes.iter().map(|e| e.steps() > 0).collect();
+        let events = self
+            .episodes
+            .iter()
+            .zip(&stepped)
+            .map(|(e, &stepped)| {
+                Ok(if stepped {
+                    super::world::events_list(py, e.session().events())?
+                        .into_any()
+                        .unbind()
+                } else {
+                    py.None()
+                })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok((
+            iterations.into_pyarray(py),
+            PyArray1::from_vec(py, events),
+            stepped.into_pyarray(py),
         ))
     }
 
