@@ -184,3 +184,32 @@ def test_params_override_the_variant_and_bad_ones_name_the_field(tmp_path):
     file.write_text("variant = 3\n")
     with pytest.raises(sinar.SinarError, match=r"p.toml:1"):
         sinar.Conar(params=file)
+
+
+@pytest.mark.parametrize(
+    "params, message",
+    [
+        (
+            {"actuator": {"learning_rate": -1.0}},
+            r"^params: actuator.learning_rate = -1 lies outside \[0, 1\] \(learning rates",
+        ),
+        ({"punishment": {"learning_rate": 1.5}}, r"^params: punishment.learning_rate = 1.5 lies"),
+        ({"actuator": {"max_turn_deg": -5}}, r"^params: actuator.max_turn_deg = -5 is a turn"),
+        ({"reflex": {"random_extra_max_deg": -1.0}}, r"^params: reflex.random_extra_max_deg = -1"),
+        ({"actuator": {"max_turn_deg": float("nan")}}, r"^params: actuator.max_turn_deg must be a fin"),
+        ({"actuator": {"slope": float("inf")}}, r"^params: actuator.slope must be a finite number"),
+        ({"actuator": {"max_turn_deg": None}}, r"^params: actuator.max_turn_deg: expected a number"),
+        ({"actuator": {"max_turn_deg": "x"}}, r"^params: actuator.max_turn_deg: expected float"),
+        ({"actuator": {"no_such": 1}}, r"^params: actuator.no_such: unknown parameter"),
+        ({"monotony": {"lambda_bounds": [1.0, float("nan")]}}, r"^params: monotony.lambda_bounds must"),
+    ],
+)
+def test_bad_parameters_are_refused_by_their_path(params, message):
+    with pytest.raises(ValueError, match=message) as refused:
+        sinar.Conar("full", params=params)
+    assert ":0:0" not in str(refused.value)
+
+
+def test_lambda_may_start_below_its_bounds_as_experiments_set_it():
+    low = sinar.Conar("full", params={"monotony": {"lambda_initial": 1.0}})
+    assert low.params["monotony"]["lambda_initial"] == 1.0

@@ -16,6 +16,121 @@ fn json_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     py.import("json")?.call_method1("loads", (text,))
 }
 
+/// A Python value of a parameter dict as TOML, or what is wrong with it, at `path`.
+fn toml_value(value: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, String> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(
+            value.extract().map_err(|e: PyErr| e.to_string())?,
+        ));
+    }
+    if value.is_instance_of::<PyInt>() {
+        return value
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| format!("{path}: {value} is too large a number"));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(
+            value.extract().map_err(|e: PyErr| e.to_string())?,
+        ));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(
+            value.extract().map_err(|e: PyErr| e.to_string())?,
+        ));
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        return toml_table(dict, path).map(toml::Value::Table);
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items = value
+            .try_iter()
+            .map_err(|e| e.to_string())?
+            .enumerate()
+            .map(|(i, item)| {
+                let item = item.map_err(|e| e.to_string())?;
+                toml_value(&item, &format!("{path}[{i}]"))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    let kind = value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into());
+    Err(format!(
+        "{path}: expected a number, a bool, a string, a list or a dict, got {kind}"
+    ))
+}
+
+/// A dict of parameter overrides as a TOML table; errors name the key's path (`actuator.
+/// learning_rate`).
+fn toml_table(dict: &Bound<'_, PyDict>, prefix: &str) -> Result<toml::Table, String> {
+    let mut table = toml::Table::new();
+    for (key, value) in dict.iter() {
+        let key: String = key
+            .extract()
+            .map_err(|_| format!("{prefix}: the keys must be strings, not {key}"))?;
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        table.insert(key, toml_value(&value, &path)?);
+    }
+    Ok(table)
+}
+
+/// Every leaf's path in `table` (`actuator.learning_rate`, ...).
+fn leaf_paths(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+    for (key, value) in table {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match value {
+            toml::Value::Table(inner) => leaf_paths(inner, &path, out),
+            _ => out.push(path),
+        }
+    }
+}
+
+/// Why overridden parameters are refused beyond what `ConarParams::validate` checks: a value
+/// outside the range the editors hold it to ([`conar::Bounded`]: learning rates and their
+/// decays in [0, 1], the initial degrees of activity within their bounds), or a turn below 0.
+/// λ(0) may lie below λ's bounds, as experiments set it on purpose (λ is clamped at its first
+/// growth).
+fn out_of_bounds(params: &ConarParams, overridden: &[String]) -> Vec<String> {
+    let given = |path: &str| {
+        overridden
+            .iter()
+            .any(|o| o == path || path.starts_with(&format!("{o}.")))
+    };
+    let mut problems: Vec<String> = params
+        .out_of_bounds()
+        .into_iter()
+        .filter(|b| b.path != "monotony.lambda_initial" && given(b.path))
+        .map(|b| b.to_string())
+        .collect();
+    for (path, value) in [
+        ("actuator.max_turn_deg", params.actuator.max_turn_deg),
+        (
+            "reflex.random_extra_max_deg",
+            params.reflex.random_extra_max_deg,
+        ),
+    ] {
+        if given(path) && value < 0.0 {
+            problems.push(format!(
+                "{path} = {value} is a turn, and may not be negative"
+            ));
+        }
+    }
+    problems
+}
+
 /// The parameters of `variant` with `params` laid over them: None, a dict of overrides (nested
 /// as in a parameter file), or the path of a parameter file (which names its own variant).
 fn params_from(variant: &str, params: Option<&Bound<'_, PyAny>>) -> PyResult<ConarParams> {
@@ -27,20 +142,27 @@ fn params_from(variant: &str, params: Option<&Bound<'_, PyAny>>) -> PyResult<Con
     if let Ok(path) = params.extract::<PathBuf>() {
         return ConarParams::load(&path).map_err(|e| sinar_error(e.to_string()));
     }
-    if params.cast::<PyDict>().is_err() {
+    let Ok(dict) = params.cast::<PyDict>() else {
         return Err(value_error(
             "params must be None, a dict of overrides or a parameter file's path",
         ));
+    };
+    let overrides = toml_table(dict, "").map_err(|e| value_error(format!("params: {e}")))?;
+    let params = base
+        .with_overrides(&overrides, "", "params")
+        .map_err(|e| match e {
+            conar::ParamError::Field { field, message, .. } => {
+                value_error(format!("params: {field}: {message}"))
+            }
+            other => value_error(other.to_string()),
+        })?;
+    let mut overridden = Vec::new();
+    leaf_paths(&overrides, "", &mut overridden);
+    let problems = out_of_bounds(&params, &overridden);
+    if !problems.is_empty() {
+        return Err(value_error(format!("params: {}", problems.join("; "))));
     }
-    let json: String = params
-        .py()
-        .import("json")?
-        .call_method1("dumps", (params,))?
-        .extract()?;
-    let overrides: toml::Table =
-        serde_json::from_str(&json).map_err(|e| value_error(format!("params: {e}")))?;
-    base.with_overrides(&overrides, "", "params")
-        .map_err(|e| value_error(e.to_string()))
+    Ok(params)
 }
 
 /// CONAR, the hierarchical neural controller (all three generations of the thesis): it
