@@ -81,3 +81,32 @@ def _ci() -> bool:
     from conftest import _in_ci
 
     return _in_ci()
+
+
+def test_supersuit_concat_vec_envs_in_process_and_in_workers():
+    """SuperSuit's PettingZoo-to-SB3 route copies the env (pickles it, for the workers); with
+    num_cpus=0 (in process) and 2 (worker processes) the same steps give the same arrays."""
+    if _ci():
+        import supersuit as ss
+    else:
+        ss = pytest.importorskip("supersuit")
+
+    def run(cpus: int):
+        vec = ss.pettingzoo_env_to_vec_env_v1(SinarParallelEnv("multi", robots=3, max_steps=50))
+        vec = ss.concat_vec_envs_v1(vec, 2, num_cpus=cpus, base_class="gymnasium")
+        obs, _ = vec.reset(seed=0)
+        trace, rewards, truncations = [obs], [], []
+        rng = np.random.default_rng(0)
+        for _ in range(60):  # across the truncation at step 50
+            obs, reward, _, truncated, _ = vec.step(rng.uniform(-15, 15, (6, 1)).astype(np.float32))
+            trace.append(obs)
+            rewards.append(reward)
+            truncations.append(truncated)
+        vec.close()
+        return np.array(trace), np.array(rewards), np.array(truncations)
+
+    local, workers = run(0), run(2)
+    assert local[0].shape == (61, 6, 3 * sinar.SENSORS)
+    assert local[2][49].all() and not local[2][:49].any()
+    for a, b in zip(local, workers):
+        np.testing.assert_array_equal(a, b)
