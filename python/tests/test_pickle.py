@@ -133,3 +133,11 @@ def test_the_pettingzoo_env_goes_on_as_the_original(how):
 def test_a_bad_state_is_refused_by_name():
     with pytest.raises(ValueError, match="not a sinar.World's state"):
         sinar.World._from_state("{}")
+
+
+def test_errors_pickle_as_sinar_errors():
+    with pytest.raises(sinar.SinarError) as raised:
+        sinar.World("size = [1, -1]\n")
+    assert type(raised.value).__module__ == "sinar"
+    again = pickle.loads(pickle.dumps(raised.value))
+    assert type(again) is sinar.SinarError and str(again) == str(raised.value)

@@ -4,8 +4,10 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 
+// Module `sinar`, where the package re-exports it: a SinarError pickles (and so crosses to and
+// from Ray's workers and SuperSuit's) as `sinar.SinarError`.
 create_exception!(
-    _sinar,
+    sinar,
     SinarError,
     PyException,
     "A file, script or run that SINAR cannot use; the message is the `sinar` command's."
