@@ -32,6 +32,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
+sys.path.insert(0, str(HERE.parent))
+import analyse  # noqa: E402  (sweeps/analyse.py: the study's statistics)
 EXPERIMENTS = REPO / "experiments"
 
 # The training rooms (PROTOCOL.md, "Rooms").
@@ -253,32 +255,10 @@ def phase_counts(out: Path, number: int, table: str, rooms: range) -> list[dict]
 
 
 def mann_whitney_p(a: list[float], b: list[float]) -> float:
-    """Two-sided Mann-Whitney p by the normal approximation with tie correction and continuity
-    correction (the lab's `asymptotic` method)."""
-    n1, n2 = len(a), len(b)
-    if n1 == 0 or n2 == 0:
-        return 1.0
-    values = sorted((v, i) for i, v in enumerate(a + b))
-    ranks = [0.0] * (n1 + n2)
-    i, ties = 0, 0.0
-    while i < len(values):
-        j = i
-        while j + 1 < len(values) and values[j + 1][0] == values[i][0]:
-            j += 1
-        rank = (i + j) / 2 + 1
-        for k in range(i, j + 1):
-            ranks[values[k][1]] = rank
-        t = j - i + 1
-        ties += t**3 - t
-        i = j + 1
-    u1 = sum(ranks[:n1]) - n1 * (n1 + 1) / 2
-    mu = n1 * n2 / 2
-    n = n1 + n2
-    var = n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1)))
-    if var <= 0:
-        return 1.0
-    z = (abs(u1 - mu) - 0.5) / math.sqrt(var)
-    return min(1.0, math.erfc(max(z, 0.0) / math.sqrt(2)))
+    """Two-sided Mann-Whitney p by the normal approximation with tie and continuity corrections
+    (sweeps/analyse.py's, the lab's `asymptotic` method); 1 when a side has no runs."""
+    p = analyse.mann_whitney_p(a, b)
+    return 1.0 if math.isnan(p) else min(p, 1.0)
 
 
 def figures(out: Path, number: int, rooms: range) -> dict:
