@@ -8,6 +8,7 @@ constraints and successive halving over rooms.
     calibrate.py run OUT --trials N     # add trials until the study in OUT/study.db has N
     calibrate.py report OUT             # trials.csv, progress.png, importances.png, best.json
     calibrate.py heldout OUT TRIAL      # the held-out check's sweep (sweeps/calibration/heldout.toml)
+    calibrate.py point OUT NAME K=V...  # one exploratory point over today's defaults (OUT/points.tsv)
 
 Every run is a `sinar run` of a table's script moved into a training room, with the trial's
 controller parameters in its `[controller]` table and the trial's robot in the room's file.
@@ -428,6 +429,25 @@ def report(out: Path, dest: Path) -> None:
         print(r["trial"], round(r["fit"], 3), {n: r[n] for n in names})
 
 
+def point(out: Path, name: str, settings: list[str], workers: int) -> None:
+    """One point outside the study: today's defaults with KEY=VALUE changes (values as TOML),
+    on all six training rooms; appended to OUT/points.tsv. Exploration, not a trial."""
+    params = dict(DEFAULTS)
+    for setting in settings:
+        key, _, value = setting.partition("=")
+        params[key] = tomllib.loads(f"v = {value}")["v"]
+    number = 10000 + sum(1 for _ in (out / "trials").glob("trial-1????")) if (out / "trials").is_dir() else 10000
+    run_rooms(out, number, params, range(ROOMS), workers)
+    result = figures(out, number, range(ROOMS))
+    line = "\t".join([name, " ".join(settings) or "-", f"{result['fit']:.3f}",
+                      str(all(c <= 0 for c in result["constraints"])),
+                      f"{result['claim1_share']:.2f}", f"{result['cut']:.2f}", f"{result['p']:.4f}",
+                      *(f"{v:.1f}" for v in result["cells"].values())])
+    with open(out / "points.tsv", "a") as f:
+        f.write(line + "\n")
+    print(line)
+
+
 def heldout(out: Path, number: int, dest: Path) -> None:
     """The sweep of the held-out check: every script of the thesis under today's defaults and
     under trial `number`'s values (PROTOCOL.md, "Held-out check and the defaults")."""
@@ -473,9 +493,12 @@ def experiment_order(path: Path):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
-    for name in ("prepare", "time", "run", "report", "heldout"):
+    for name in ("prepare", "time", "run", "report", "heldout", "point"):
         p = sub.add_parser(name)
         p.add_argument("out", type=Path)
+        if name == "point":
+            p.add_argument("name")
+            p.add_argument("settings", nargs="*", help="KEY=VALUE over today's defaults")
         if name == "heldout":
             p.add_argument("trial", type=int)
             p.add_argument("--dest", type=Path, default=HERE / "heldout.toml")
@@ -483,7 +506,7 @@ def main() -> None:
             p.add_argument("--trials", type=int, default=300)
             p.add_argument("--minutes", type=float, default=None,
                            help="stop starting trials after this many minutes")
-        if name in ("run", "time"):
+        if name in ("run", "time", "point"):
             p.add_argument("--workers", type=int, default=2)
         if name == "report":
             p.add_argument("--dest", type=Path, default=HERE)
@@ -497,6 +520,8 @@ def main() -> None:
     elif a.command == "run":
         deadline = time.time() + a.minutes * 60 if a.minutes else None
         run(out, a.trials, a.workers, deadline)
+    elif a.command == "point":
+        point(out, a.name, a.settings, a.workers)
     elif a.command == "heldout":
         heldout(out, a.trial, a.dest)
     else:
