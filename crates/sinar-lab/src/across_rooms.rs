@@ -7,7 +7,7 @@
 //! same replicates with the same seeds (a paired design across rooms), and each claim is judged
 //! room by room with the thresholds of [`crate::reproduce::verdicts`].
 
-use crate::reproduce::{ReproduceOptions, Reproduced, Verdict, verdicts};
+use crate::reproduce::{ReproduceOptions, Reproduced, Verdict, mean as run_mean, values, verdicts};
 use crate::runner::{RunError, run_experiment};
 use crate::script::Script;
 use crate::stats::{mean, quantile};
@@ -67,6 +67,10 @@ fn draw_family(
     options: &RoomOptions,
     dir: &Path,
 ) -> Result<Vec<sinar_rooms::GeneratedRoom>, RunError> {
+    let rooms_error = |e: sinar_rooms::RoomsError| RunError::Run {
+        run: format!("rooms {family}"),
+        message: e.to_string(),
+    };
     let spec = sinar_rooms::Family::bundled(family).ok_or_else(|| RunError::Run {
         run: family.to_string(),
         message: "no such room family".into(),
@@ -76,63 +80,67 @@ fn draw_family(
         path: folder.display().to_string(),
         source,
     })?;
-    sinar_rooms::write_rooms(&spec, options.seed, options.count, &folder).map_err(|e| {
-        RunError::Run {
-            run: format!("rooms {family}"),
-            message: e.to_string(),
-        }
-    })?;
     (0..options.count)
         .map(|index| {
-            spec.generate(options.seed, index)
-                .map_err(|e| RunError::Run {
-                    run: format!("rooms {family}"),
-                    message: e.to_string(),
-                })
+            let room = spec.generate(options.seed, index).map_err(rooms_error)?;
+            sinar_rooms::write_room(&room, &folder).map_err(rooms_error)?;
+            Ok(room)
+        })
+        .collect()
+}
+
+/// Each phase's bundled room as the script reads it: its robot and target removal are what a
+/// drawn room standing in for it takes over.
+fn bundled_rooms(
+    script: &Script,
+    environments_dir: &Path,
+) -> Result<Vec<(String, Environment)>, RunError> {
+    (0..script.phases.len())
+        .map(|phase| {
+            let path = script.resolve_environment(phase, environments_dir)?;
+            let environment =
+                Environment::load_with_readings(&path, script.readings).map_err(|e| {
+                    RunError::Run {
+                        run: script.name.clone(),
+                        message: e.to_string(),
+                    }
+                })?;
+            // Named by file, never by folder, so that the drawn rooms' bytes do not depend on
+            // where the command runs (`--resume` compares them).
+            let file = path
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+            Ok((file, environment))
         })
         .collect()
 }
 
 /// Script `script` moved into room `index`: each phase's room replaced by its family's room
-/// `index`, written into `dir` with the robot and the target removal of the room it stands in
-/// for (so a reading of the robot, the script's or a sweep condition's, carries over);
-/// `replicates` runs, and a name of its own for its outputs.
+/// `index`, written into `dir` with the robot and the target removal of the `bundled` room it
+/// stands in for (so a reading of the robot, the script's or a sweep condition's, carries
+/// over); `replicates` runs, and a name of its own for its outputs.
 fn in_room(
     script: &Script,
     families: &[&str],
+    bundled: &[(String, Environment)],
     drawn: &Drawn,
     index: usize,
     replicates: usize,
-    environments_dir: &Path,
     dir: &Path,
 ) -> Result<Script, RunError> {
-    let mut moved = script.clone();
+    let mut moved = script.with_replicates(replicates.min(script.replicates));
     moved.name = format!("{}.room-{index:02}", script.name);
-    moved.replicates = replicates.min(script.replicates).max(1);
     let folder = dir.join(&moved.name);
     std::fs::create_dir_all(&folder).map_err(|source| RunError::Io {
         path: folder.display().to_string(),
         source,
     })?;
-    for (phase, family) in families.iter().enumerate() {
-        let bundled_path = script.resolve_environment(phase, environments_dir)?;
-        let bundled =
-            Environment::load_with_readings(&bundled_path, script.readings).map_err(|e| {
-                RunError::Run {
-                    run: moved.name.clone(),
-                    message: e.to_string(),
-                }
-            })?;
+    for (phase, (family, (replaced, bundled))) in families.iter().zip(bundled).enumerate() {
         let room = &drawn[*family][index];
         let mut environment = room.environment.clone();
         *environment.robot_params_mut() = bundled.robot_params().clone();
         environment.set_target_removal(bundled.target_removal());
         let path = folder.join(format!("{}.toml", moved.phases[phase].name));
-        // The header names files, never folders, so that the same rooms give the same bytes
-        // wherever the command runs (`--resume` compares them).
-        let replaced = bundled_path
-            .file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
         let text = format!(
             "# {} in place of {replaced} for {}: the drawn room, the replaced room's robot.\n{}",
             room.name,
@@ -154,17 +162,20 @@ fn in_room(
 
 /// Runs `scripts` (already loaded and scaled) in every generated room.
 pub fn run_across_rooms(
-    scripts: &[Script],
+    scripts: &[&Script],
     options: &ReproduceOptions,
     rooms: &RoomOptions,
 ) -> Result<AcrossRooms, RunError> {
     let dir = options.run.out_dir.join("rooms");
     let mut drawn = Drawn::new();
-    let placed: Vec<(&Script, Vec<&'static str>)> = scripts
-        .iter()
-        .filter_map(|s| families_of(s).map(|f| (s, f)))
-        .collect();
-    for (_, names) in &placed {
+    let mut placed = Vec::new();
+    for &script in scripts {
+        if let Some(families) = families_of(script) {
+            let bundled = bundled_rooms(script, &options.run.environments_dir)?;
+            placed.push((script, families, bundled));
+        }
+    }
+    for (_, names, _) in &placed {
         for name in names {
             if !drawn.contains_key(*name) {
                 drawn.insert(name.to_string(), draw_family(name, rooms, &dir)?);
@@ -174,14 +185,14 @@ pub fn run_across_rooms(
     let mut out = Vec::with_capacity(rooms.count);
     for index in 0..rooms.count {
         let mut experiments = Vec::with_capacity(placed.len());
-        for (script, names) in &placed {
+        for (script, names, bundled) in &placed {
             let moved = in_room(
                 script,
                 names,
+                bundled,
                 &drawn,
                 index,
                 rooms.replicates,
-                &options.run.environments_dir,
                 &dir,
             )?;
             if !options.run.quiet {
@@ -293,12 +304,6 @@ pub struct TableAcrossRooms {
     pub metrics: Vec<MetricAcrossRooms>,
 }
 
-impl TableAcrossRooms {
-    pub fn metric(&self, name: &str) -> Option<&MetricAcrossRooms> {
-        self.metrics.iter().find(|m| m.metric == name)
-    }
-}
-
 /// The metrics the thesis's tables give: collisions, captures (or attractive contacts, the
 /// "captures*" of Tables 5.1 and 5.2) and monotonies.
 const TABLE_METRICS: [&str; 4] = [
@@ -320,22 +325,13 @@ pub fn tables_across_rooms(across: &AcrossRooms) -> Vec<TableAcrossRooms> {
         };
         let mut metrics = Vec::new();
         for name in TABLE_METRICS {
-            let thesis_figure = match name {
-                "collisions" => reference.collisions.as_ref(),
-                "captures" => reference.captures.as_ref(),
-                "attractive_contacts" => reference.attractive_contacts.as_ref(),
-                _ => reference.monotonies.as_ref(),
-            };
-            let Some(thesis_figure) = thesis_figure else {
+            let Some(thesis_figure) = reference.figure(name) else {
                 continue;
             };
             let per_room: Vec<f64> = across
                 .rooms
                 .iter()
-                .filter_map(|room| {
-                    let phase = room.experiments.get(e)?.outcome.summary.main_phase()?;
-                    phase.metric(name)?.describe.mean
-                })
+                .filter_map(|room| run_mean(room.experiments.get(e)?, name))
                 .collect();
             metrics.push(MetricAcrossRooms {
                 metric: name.to_string(),
@@ -364,12 +360,8 @@ pub fn write_box_plots(
     let mut written = Vec::new();
     for t in tables_across_rooms(across) {
         let runs_of = |metric: &str| {
-            bundled
-                .iter()
-                .find(|r| r.name == t.experiment)
-                .and_then(|r| r.outcome.summary.main_phase())
-                .and_then(|p| p.metric(metric))
-                .map(|m| m.values.clone())
+            named(bundled, &t.experiment)
+                .map(|r| values(r, metric))
                 .unwrap_or_default()
         };
         let panels: Vec<Panel> = t
@@ -476,19 +468,14 @@ pub fn report_section(
             else {
                 continue;
             };
-            let bundled_mean = bundled
-                .iter()
-                .find(|r| r.name == t.experiment)
-                .and_then(|r| r.outcome.summary.main_phase())
-                .and_then(|p| p.metric(&m.metric))
-                .and_then(|m| m.describe.mean);
+            let in_bundled = named(bundled, &t.experiment).and_then(|r| run_mean(r, &m.metric));
             let within = m.thesis.map(|th| within_factor(mean, th, 2.0));
             let _ = writeln!(
                 s,
                 "| {} | {} | {median:.1} [{q1:.1}, {q3:.1}] | {mean:.1} | {} | {} | {} |",
                 t.table,
                 m.metric.replace('_', " "),
-                bundled_mean.map_or("—".into(), |v| format!("{v:.1}")),
+                in_bundled.map_or("—".into(), |v| format!("{v:.1}")),
                 m.thesis.map_or("—".into(), |v| format!("{v:.2}")),
                 match within {
                     Some(true) => "yes",
@@ -508,6 +495,11 @@ pub fn report_section(
         }
     }
     s
+}
+
+/// The experiment called `name` among `bundled`.
+fn named<'a>(bundled: &[&'a Reproduced], name: &str) -> Option<&'a Reproduced> {
+    bundled.iter().find(|r| r.name == name).copied()
 }
 
 fn families_line(across: &AcrossRooms) -> String {

@@ -62,23 +62,28 @@ pub struct Reproduced {
 pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
     let started = std::time::Instant::now();
     let main_scripts = EXPERIMENTS.map(|name| options.experiments_dir.join(format!("{name}.toml")));
-    let scripts = load_scripts(&main_scripts, options)?;
-    let done = run_scripts(scripts.clone(), options, "")?;
-    let printed: Vec<Script> = done
-        .iter()
-        .filter(|r| options.printed && r.script.readings != Readings::Printed)
-        .map(|r| {
-            let mut script = r.script.clone();
-            script.readings = Readings::Printed;
-            script.name = format!("{}{PRINTED}", script.name);
-            script
-        })
-        .collect();
+    let done = run_scripts(load_scripts(&main_scripts, options)?, options, "")?;
+    let printed: Vec<Script> = if options.printed {
+        done.iter()
+            .filter(|r| r.script.readings != Readings::Printed)
+            .map(|r| {
+                let mut script = r.script.clone();
+                script.readings = Readings::Printed;
+                script.name = format!("{}{PRINTED}", script.name);
+                script
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let mut readings = run_scripts(printed, options, " (printed readings)")?;
     let alternatives = load_scripts(&reading_scripts(&options.experiments_dir), options)?;
     readings.extend(run_scripts(alternatives, options, " (reading)")?);
     let across = match &options.rooms {
-        Some(rooms) => Some(run_across_rooms(&scripts, options, rooms)?),
+        Some(rooms) => {
+            let scripts: Vec<&Script> = done.iter().map(|r| &r.script).collect();
+            Some(run_across_rooms(&scripts, options, rooms)?)
+        }
         None => None,
     };
     let wall = started.elapsed().as_secs_f64();
@@ -178,15 +183,16 @@ fn main_phase(r: &Reproduced) -> Option<&PhaseSummary> {
     r.outcome.summary.main_phase()
 }
 
-fn metric<'a>(r: &'a Reproduced, name: &str) -> Option<&'a MetricSummary> {
+/// `name`'s figures over the runs of `r`'s reference phase.
+pub(crate) fn metric<'a>(r: &'a Reproduced, name: &str) -> Option<&'a MetricSummary> {
     main_phase(r)?.metric(name)
 }
 
-fn mean(r: &Reproduced, name: &str) -> Option<f64> {
+pub(crate) fn mean(r: &Reproduced, name: &str) -> Option<f64> {
     metric(r, name)?.describe.mean
 }
 
-fn values(r: &Reproduced, name: &str) -> Vec<f64> {
+pub(crate) fn values(r: &Reproduced, name: &str) -> Vec<f64> {
     metric(r, name)
         .map(|m| m.values.clone())
         .unwrap_or_default()

@@ -1,23 +1,16 @@
 //! `sinar reproduce --rooms`: the experiments again in rooms drawn from the text, judged room by
 //! room, with figures that follow from each room's own summary.
 
+mod common;
+
+use common::{repo, scratch};
+
 use sinar_lab::across_rooms::RoomOptions;
 use sinar_lab::reproduce::{ReproduceOptions, reproduce};
 use sinar_lab::runner::RunOptions;
 use sinar_lab::summary::ExperimentSummary;
 use sinar_world::Environment;
-use std::path::{Path, PathBuf};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sinar-lab-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use std::path::Path;
 
 fn options(out: &Path) -> ReproduceOptions {
     ReproduceOptions {

@@ -1,20 +1,13 @@
 //! The batch runner end to end: every bundled script runs; results do not depend on the
 //! number of threads; `--resume` recomputes only unfinished runs.
 
+mod common;
+
+use common::{repo, scratch};
+
 use sinar_lab::runner::{RunOptions, run_experiment};
 use sinar_lab::script::Script;
 use std::path::{Path, PathBuf};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sinar-lab-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn options(out: &Path, jobs: usize, resume: bool, pictures: bool) -> RunOptions {
     RunOptions {

@@ -2,22 +2,15 @@
 //! resuming, materialised scripts that `sinar run` reproduces, and shards that merge to the
 //! bytes of an unsharded run.
 
+mod common;
+
+use common::{repo, scratch};
+
 use sinar_lab::runner::{RunOptions, run_experiment};
 use sinar_lab::script::Script;
 use sinar_lab::sweep::materialise::Lengths;
 use sinar_lab::sweep::{Shard, Sweep, SweepError, SweepOptions, merge, run_sweep};
 use std::path::{Path, PathBuf};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sinar-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 const TINY_CORRIDOR: &str = r#"# A few hundred iterations in the corridor.
 name = "tiny-corridor"

@@ -26,6 +26,17 @@ pub struct Draft {
 /// Tries per object before a draw gives up.
 const TRIES: usize = 300;
 
+/// Places an object at least `margin` from everything, walls included, at the first spot that
+/// fits.
+fn place_apart(
+    lay: &mut Layout,
+    rng: &mut ChaCha8Rng,
+    margin: f64,
+    make: impl FnMut(&mut ChaCha8Rng, [f64; 2]) -> ObjectDef,
+) -> Result<(), String> {
+    lay.place(rng, TRIES, margin, WallRule::Apart, make, |_, _| true)
+}
+
 /// The robot's radius in every generated room (the default, ch. 3).
 fn radius() -> f64 {
     sinar_world::RobotParams::default().radius
@@ -61,14 +72,9 @@ pub fn rich(s: &RichSpec, rng: &mut ChaCha8Rng) -> Result<Draft, String> {
         uniform(rng, s.u_depth),
     );
     let u = u_shape(inner, depth, t);
-    lay.place(
-        rng,
-        TRIES,
-        m,
-        WallRule::Apart,
-        |rng, c| obstacle("U", polygon(&u, c, axis_rotation(rng))),
-        |_, _| true,
-    )?;
+    place_apart(&mut lay, rng, m, |rng, c| {
+        obstacle("U", polygon(&u, c, axis_rotation(rng)))
+    })?;
 
     let (t, a, b) = (
         uniform(rng, s.thickness),
@@ -76,14 +82,9 @@ pub fn rich(s: &RichSpec, rng: &mut ChaCha8Rng) -> Result<Draft, String> {
         uniform(rng, s.corner_leg),
     );
     let l = l_shape(a, b, t);
-    lay.place(
-        rng,
-        TRIES,
-        m,
-        WallRule::Apart,
-        |rng, c| obstacle("corner", polygon(&l, c, axis_rotation(rng))),
-        |_, _| true,
-    )?;
+    place_apart(&mut lay, rng, m, |rng, c| {
+        obstacle("corner", polygon(&l, c, axis_rotation(rng)))
+    })?;
 
     let n = count(rng, s.obstacles);
     let (mut bars, mut pillars, mut polys, mut barriers) = (0, 0, 0, 0);
@@ -123,50 +124,29 @@ pub fn rich(s: &RichSpec, rng: &mut ChaCha8Rng) -> Result<Draft, String> {
                     uniform(rng, s.rectangle_length),
                     uniform(rng, s.rectangle_width),
                 );
-                lay.place(
-                    rng,
-                    TRIES,
-                    m,
-                    WallRule::Apart,
-                    |rng, c| {
-                        obstacle(
-                            name.clone(),
-                            rectangle(c, [len, wid], uniform(rng, [0.0, 180.0])),
-                        )
-                    },
-                    |_, _| true,
-                )?;
+                place_apart(&mut lay, rng, m, |rng, c| {
+                    obstacle(
+                        name.clone(),
+                        rectangle(c, [len, wid], uniform(rng, [0.0, 180.0])),
+                    )
+                })?;
             }
             1 => {
                 pillars += 1;
                 let name = format!("pillar {pillars}");
                 let r = uniform(rng, s.disc_radius);
-                lay.place(
-                    rng,
-                    TRIES,
-                    m,
-                    WallRule::Apart,
-                    |_, c| obstacle(name.clone(), disc(c, r)),
-                    |_, _| true,
-                )?;
+                place_apart(&mut lay, rng, m, |_, c| obstacle(name.clone(), disc(c, r)))?;
             }
             _ => {
                 polys += 1;
                 let name = format!("polygon {polys}");
                 let (r, sides) = (uniform(rng, s.regular_radius), count(rng, s.regular_sides));
-                lay.place(
-                    rng,
-                    TRIES,
-                    m,
-                    WallRule::Apart,
-                    |rng, c| {
-                        obstacle(
-                            name.clone(),
-                            regular(c, r, sides, uniform(rng, [0.0, 360.0])),
-                        )
-                    },
-                    |_, _| true,
-                )?;
+                place_apart(&mut lay, rng, m, |rng, c| {
+                    obstacle(
+                        name.clone(),
+                        regular(c, r, sides, uniform(rng, [0.0, 360.0])),
+                    )
+                })?;
             }
         }
     }
@@ -505,21 +485,14 @@ pub fn maze(s: &MazeSpec, rng: &mut ChaCha8Rng) -> Result<Draft, String> {
         let r = uniform(rng, s.pillar_radius);
         let name = format!("pillar {p}");
         let sides = rng.random_range(0..5usize);
-        lay.place(
-            rng,
-            TRIES,
-            s.min_passage,
-            WallRule::Apart,
-            |rng, c| match sides {
-                0 | 1 => obstacle(name.clone(), disc(c, r)),
-                2 => obstacle(name.clone(), rectangle(c, [2.0 * r, 1.4 * r], 0.0)),
-                n => obstacle(
-                    name.clone(),
-                    regular(c, r, n + 2, uniform(rng, [0.0, 360.0])),
-                ),
-            },
-            |_, _| true,
-        )?;
+        place_apart(&mut lay, rng, s.min_passage, |rng, c| match sides {
+            0 | 1 => obstacle(name.clone(), disc(c, r)),
+            2 => obstacle(name.clone(), rectangle(c, [2.0 * r, 1.4 * r], 0.0)),
+            n => obstacle(
+                name.clone(),
+                regular(c, r, n + 2, uniform(rng, [0.0, 360.0])),
+            ),
+        })?;
     }
 
     // The start in a random cell; targets by farthest-point choice over maze distances, ties
@@ -730,24 +703,17 @@ pub fn multi(s: &MultiSpec, rng: &mut ChaCha8Rng) -> Result<Draft, String> {
         let r = uniform(rng, s.extra_radius);
         let name = format!("block {e}");
         let kind = rng.random_range(0..3);
-        lay.place(
-            rng,
-            TRIES,
-            m,
-            WallRule::Apart,
-            |rng, c| match kind {
-                0 => obstacle(name.clone(), disc(c, r)),
-                1 => obstacle(
-                    name.clone(),
-                    rectangle(c, [2.0 * r, r], uniform(rng, [0.0, 180.0])),
-                ),
-                _ => obstacle(
-                    name.clone(),
-                    regular(c, r, rng.random_range(3..=6), uniform(rng, [0.0, 360.0])),
-                ),
-            },
-            |_, _| true,
-        )?;
+        place_apart(&mut lay, rng, m, |rng, c| match kind {
+            0 => obstacle(name.clone(), disc(c, r)),
+            1 => obstacle(
+                name.clone(),
+                rectangle(c, [2.0 * r, r], uniform(rng, [0.0, 180.0])),
+            ),
+            _ => obstacle(
+                name.clone(),
+                regular(c, r, rng.random_range(3..=6), uniform(rng, [0.0, 360.0])),
+            ),
+        })?;
     }
 
     // Special places: the room's corners, the middle stretch of each wall, both sides of each arm.

@@ -287,16 +287,18 @@ pub fn write_rooms(
     dir: &Path,
 ) -> Result<Vec<PathBuf>, RoomsError> {
     (0..count)
-        .map(|i| {
-            let room = family.generate(seed, i)?;
-            let path = dir.join(format!("{}.toml", room.name));
-            atomic_file::write_atomic(&path, room.toml.as_bytes()).map_err(|e| RoomsError::Io {
-                path: path.display().to_string(),
-                message: format!("cannot write the room: {e}"),
-            })?;
-            Ok(path)
-        })
+        .map(|i| write_room(&family.generate(seed, i)?, dir))
         .collect()
+}
+
+/// Writes a drawn room to `dir/NAME.toml` (atomically); returns its path.
+pub fn write_room(room: &GeneratedRoom, dir: &Path) -> Result<PathBuf, RoomsError> {
+    let path = dir.join(format!("{}.toml", room.name));
+    atomic_file::write_atomic(&path, room.toml.as_bytes()).map_err(|e| RoomsError::Io {
+        path: path.display().to_string(),
+        message: format!("cannot write the room: {e}"),
+    })?;
+    Ok(path)
 }
 
 #[cfg(test)]

@@ -334,6 +334,11 @@ impl Checker<'_> {
         }
     }
 
+    /// [`Checker::span`] of each named range.
+    pub fn spans(&self, spans: &[(&str, Span)]) -> Result<(), RoomsError> {
+        spans.iter().try_for_each(|&(key, s)| self.span(key, s))
+    }
+
     /// A range of fractions in [0, 1].
     pub fn fraction_span(&self, key: &str, s: Span) -> Result<(), RoomsError> {
         if s.iter().all(|v| (0.0..=1.0).contains(v)) && s[0] <= s[1] {
@@ -393,7 +398,7 @@ impl Checker<'_> {
 
 impl RichSpec {
     fn check_fields(&self, c: &Checker) -> Result<(), RoomsError> {
-        for (k, s) in [
+        c.spans(&[
             ("width", self.width),
             ("height", self.height),
             ("thickness", self.thickness),
@@ -406,9 +411,7 @@ impl RichSpec {
             ("regular_radius", self.regular_radius),
             ("target_size", self.target_size),
             ("target_gap", self.target_gap),
-        ] {
-            c.span(k, s)?;
-        }
+        ])?;
         c.count("obstacles", self.obstacles, 100)?;
         c.count("targets", self.targets, 100)?;
         c.count("regular_sides", self.regular_sides, 1000)?;
@@ -451,14 +454,12 @@ impl RichSpec {
 
 impl CorridorSpec {
     fn check_fields(&self, c: &Checker) -> Result<(), RoomsError> {
-        for (k, s) in [
+        c.spans(&[
             ("width", self.width),
             ("height", self.height),
             ("target_depth", self.target_depth),
             ("target_length", self.target_length),
-        ] {
-            c.span(k, s)?;
-        }
+        ])?;
         c.fraction_span("target_centre", self.target_centre)?;
         c.fraction_span("start_y", self.start_y)?;
         for s in self.start_x {
@@ -470,14 +471,12 @@ impl CorridorSpec {
 
 impl SimpleSpec {
     fn check_fields(&self, c: &Checker) -> Result<(), RoomsError> {
-        for (k, s) in [
+        c.spans(&[
             ("width", self.width),
             ("height", self.height),
             ("target_depth", self.target_depth),
             ("target_length", self.target_length),
-        ] {
-            c.span(k, s)?;
-        }
+        ])?;
         c.probability(
             "opposite_walls_probability",
             self.opposite_walls_probability,
@@ -488,16 +487,14 @@ impl SimpleSpec {
 
 impl MazeSpec {
     fn check_fields(&self, c: &Checker) -> Result<(), RoomsError> {
-        for (k, s) in [
+        c.spans(&[
             ("cell_width", self.cell_width),
             ("cell_height", self.cell_height),
             ("wall_thickness", self.wall_thickness),
             ("door_width", self.door_width),
             ("pillar_radius", self.pillar_radius),
             ("target_size", self.target_size),
-        ] {
-            c.span(k, s)?;
-        }
+        ])?;
         c.count("columns", self.columns, 40)?;
         c.count("rows", self.rows, 40)?;
         if self.columns[0] * self.rows[0] < self.targets[1] + 1 {
@@ -541,7 +538,7 @@ impl MazeSpec {
 
 impl DynamicSpec {
     fn check_fields(&self, c: &Checker) -> Result<(), RoomsError> {
-        for (k, s) in [
+        c.spans(&[
             ("compartment_width", self.compartment_width),
             ("height", self.height),
             ("divider_thickness", self.divider_thickness),
@@ -549,9 +546,7 @@ impl DynamicSpec {
             ("obstacle_length", self.obstacle_length),
             ("target_depth", self.target_depth),
             ("target_length", self.target_length),
-        ] {
-            c.span(k, s)?;
-        }
+        ])?;
         c.fraction_span("passage_centre", self.passage_centre)?;
         c.fraction_span("target_centre", self.target_centre)?;
         if !(self.target_wall_gap[0] >= 0.0 && self.target_wall_gap[0] <= self.target_wall_gap[1]) {
@@ -575,7 +570,7 @@ impl DynamicSpec {
 
 impl MultiSpec {
     fn check_fields(&self, c: &Checker) -> Result<(), RoomsError> {
-        for (k, s) in [
+        c.spans(&[
             ("width", self.width),
             ("height", self.height),
             ("centre_radius", self.centre_radius),
@@ -585,9 +580,7 @@ impl MultiSpec {
             ("extra_radius", self.extra_radius),
             ("target_length", self.target_length),
             ("target_depth", self.target_depth),
-        ] {
-            c.span(k, s)?;
-        }
+        ])?;
         c.count("arms", self.arms, 4)?;
         c.count("extra_obstacles", self.extra_obstacles, 100)?;
         c.count("corner_targets", self.corner_targets, 4)?;
