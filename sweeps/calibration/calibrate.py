@@ -132,16 +132,21 @@ def toml_value(v) -> str:
     return repr(float(v)) if isinstance(v, float) else str(v)
 
 
-def controller_lines(params: dict) -> list[str]:
-    lines = []
+def controller_overrides(params: dict) -> dict[str, object]:
+    """The trial's controller parameters by dotted path (the robot's and the world's left
+    out), PI's initial weights as the range [0, max]."""
+    overrides = {}
     for key, value in params.items():
         if key.startswith("robot.") or key == "target_removal":
             continue
         if key == "proximity.weight_init_max":
-            lines.append(f"proximity.weight_init = {toml_value([0.0, value])}")
-        else:
-            lines.append(f"{key} = {toml_value(value)}")
-    return lines
+            key, value = "proximity.weight_init", [0.0, value]
+        overrides[key] = value
+    return overrides
+
+
+def controller_lines(params: dict) -> list[str]:
+    return [f"{key} = {toml_value(value)}" for key, value in controller_overrides(params).items()]
 
 
 def room_text(out: Path, family: str, index: int, params: dict) -> str:
@@ -180,10 +185,11 @@ def robot_lines(params: dict) -> list[str]:
 def script_text(table: str, room: Path, params: dict, name: str) -> str:
     """The table's script moved into `room`, with the trial's controller parameters."""
     source = (EXPERIMENTS / f"table-{table}.toml").read_text()
-    out, in_phase = [], False
+    out, in_table = [], False
     for line in source.splitlines():
         stripped = line.strip()
-        if stripped.startswith("name =") and not out_has_table(out):
+        in_table = in_table or stripped.startswith("[")
+        if stripped.startswith("name =") and not in_table:
             line = f'name = "{name}"'
         if stripped.startswith("environment ="):
             line = f"environment = {json.dumps(str(room))}"
@@ -195,10 +201,6 @@ def script_text(table: str, room: Path, params: dict, name: str) -> str:
     text = "\n".join(out) + "\n"
     tomllib.loads(text)
     return text
-
-
-def out_has_table(lines: list[str]) -> bool:
-    return any(l.strip().startswith("[") for l in lines)
 
 
 @dataclass
@@ -456,11 +458,7 @@ def heldout(out: Path, number: int, dest: Path) -> None:
     scripts = ", ".join(json.dumps(f"../../experiments/{p.name}")
                         for p in sorted(EXPERIMENTS.glob("*.toml"), key=experiment_order))
     controller = {}
-    for key, value in params.items():
-        if key.startswith("robot.") or key == "target_removal":
-            continue
-        if key == "proximity.weight_init_max":
-            key, value = "proximity.weight_init", [0.0, value]
+    for key, value in controller_overrides(params).items():
         table, name = key.split(".", 1)
         controller.setdefault(table, {})[name] = value
     inline = lambda d: "{ " + ", ".join(f"{k} = {inline(v) if isinstance(v, dict) else toml_value(v)}"
