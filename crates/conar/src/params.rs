@@ -227,8 +227,9 @@ impl Default for ProximityParams {
     }
 }
 
-/// "A distance sensor detects the distance between the robot and the closest object and emits
-/// values in the interval [0,1]" (ch. 3.1): the text does not say which end is near. The world
+/// The x^k of eqs. (1) and (15). "A distance sensor detects the distance between the robot and
+/// the closest object and emits values in the interval [0,1]" (ch. 3.1): the text does not say
+/// which end is near. The world
 /// emits the distance (0 touching, 1 at the range or beyond); the repertoire that reads it is a
 /// *Proximity* Identifier.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
