@@ -417,8 +417,9 @@ pub fn report_section(
          `sinar rooms` from each figure's description in the text (docs/environments.md, \"Rooms \
          drawn from the text\"), with the script's first {} runs in each room (the same seeds in \
          every room). Room k of every family is used together: the chapter 6 experiments train \
-         in rich room k and are tested in room k of the test's family. These rooms were never \
-         used to choose a reading.\n",
+         in rich room k and are tested in room k of the test's family. The rooms of seed 1 \
+         trained the calibration study (docs/readings-study.md, section 9); no other seed's \
+         were used to choose a reading.\n",
         o.count, o.seed, o.replicates
     );
     let _ = writeln!(s, "Rooms: {}.\n", families_line(across));
