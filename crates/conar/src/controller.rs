@@ -5,12 +5,16 @@ use crate::association::{AssociationRepertoire, update_repulsion_activity};
 use crate::colour::ColourIdentifier;
 use crate::derived::Derived;
 pub use crate::diagnostics::Diagnostics;
+use crate::diagnostics::ExtensionCounts;
+use crate::evolution::EvolvedControl;
 use crate::innate::{innate_neuron, reflex_side, reflex_with_extra};
+use crate::memory::DeclarativeMemory;
 use crate::monotony::{MonotonyDetector, recover_beta};
 use crate::params::{
     ActuatorLearningInputs, ActuatorLearningOutputs, ConarParams, ContactLearning, InitialBeta,
-    ProximityInputs, SensorGroups,
+    MirroredContacts, MirroredPattern, ProximityInputs, SensorGroups,
 };
+use crate::per_column::PerColumn;
 use crate::proximity::ProximityIdentifier;
 use crate::reasoning_control::{ReasoningControl, strongly_active, weakly_active};
 use crate::wiring::ColumnWiring;
@@ -90,6 +94,13 @@ pub struct Conar {
     actuator: ActuatorNetwork,
     monotony: MonotonyDetector,
     control: ReasoningControl,
+    /// The evolved reasoning control's population and per-column Θ_k, ϕ_k (an extension; absent
+    /// unless it is on).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    evolved_control: Option<EvolvedControl>,
+    /// The declarative memory of monotony detection (an extension; absent unless it is on).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    memory: Option<DeclarativeMemory>,
     /// β(n) of RR: β(0) until the first punishment, β1 right after one, then back to β0.
     rr_beta: f64,
     /// Whether RR has been punished: from then on β(n) returns to β0 (with β(0) = β0 it always
@@ -125,7 +136,14 @@ pub struct Conar {
     /// Whether each PI column's winner is proud, for the firing diagnostics.
     #[serde(skip)]
     proud_winner: Derived<Vec<bool>>,
+    /// Scratch: a field of readings reflected left to right, for symmetric learning.
+    #[serde(skip)]
+    mirrored: Derived<Vec<f64>>,
 }
+
+/// The random stream the extensions' generators are seeded from, apart from the controller's
+/// own (so that switching an extension on does not move the reflexes' random extras).
+const EXTENSION_STREAM: u64 = 0x0e7e_0510;
 
 impl Conar {
     /// Builds a controller: draws the wiring and the initial weights from `seed`.
@@ -151,10 +169,12 @@ impl Conar {
         let ar = AssociationRepertoire::new(q, l, &params.attraction, &mut rng);
         let rr = AssociationRepertoire::new(q, l, &params.repulsion, &mut rng);
         let actuator = ActuatorNetwork::new(2 * q, &params.actuator, &mut rng);
-        Ok(Self {
+        let mut conar = Self {
             rr_activity: vec![params.repulsion_activity.initial; q],
             monotony: MonotonyDetector::new(&params.monotony),
             control: ReasoningControl::new(&params.reasoning_control),
+            evolved_control: None,
+            memory: None,
             rr_beta: match params.repulsion.initial_beta {
                 InitialBeta::Beta0 => params.repulsion.beta,
                 InitialBeta::Value { value } => value,
@@ -174,6 +194,7 @@ impl Conar {
             zeros: vec![0.0; q],
             actuator_inputs: Derived(vec![0.0; 2 * q]),
             proud_winner: Derived(vec![false; q]),
+            mirrored: Derived(vec![0.0; m]),
             pi_wiring,
             ci_wiring,
             pi,
@@ -182,7 +203,43 @@ impl Conar {
             rr,
             actuator,
             params,
-        })
+        };
+        conar.start_extensions();
+        Ok(conar)
+    }
+
+    /// Creates the state of each extension that is on and has none, and drops that of each
+    /// extension that is off.
+    fn start_extensions(&mut self) {
+        let p = &self.params;
+        let x = &p.extensions;
+        if !x.evolved_control.enabled {
+            self.evolved_control = None;
+        } else if self.evolved_control.is_none() {
+            let mut stream = self.rng.clone();
+            stream.set_stream(EXTENSION_STREAM);
+            self.evolved_control = Some(EvolvedControl::new(
+                p.columns,
+                &p.reasoning_control,
+                &x.evolved_control,
+                stream.random(),
+            ));
+        }
+        if !x.monotony_memory.enabled {
+            self.memory = None;
+        } else if self.memory.is_none() {
+            let units = x.monotony_memory.units(p.sensors);
+            self.memory = Some(DeclarativeMemory::new(units, &x.monotony_memory));
+        }
+        if x.any() && self.diagnostics.extensions.is_none() {
+            self.diagnostics.extensions = Some(ExtensionCounts::default());
+        }
+    }
+
+    fn extension_counts(&mut self) -> &mut ExtensionCounts {
+        self.diagnostics
+            .extensions
+            .get_or_insert_with(ExtensionCounts::default)
     }
 
     /// One iteration: reasoning, then the contact's learning events and reflex, or the monotony
@@ -198,15 +255,11 @@ impl Conar {
                 &self.params.punishment,
             );
         }
-        self.pi_wiring.gather(&frame.distances, &mut self.pi_inputs);
-        if self.params.proximity.inputs == ProximityInputs::Nearness {
-            for x in &mut self.pi_inputs {
-                *x = 1.0 - *x;
-            }
-        }
+        self.gather_distances(&frame.distances);
         self.gather_colours(&frame.colours);
         self.reason(true);
         self.learned_direction = self.actuator.direction();
+        self.observe_evolved_control();
         let mut command = Command::turn(self.learned_direction);
         let previous_contact = self.previous_contact.take();
         match frame.contact {
@@ -216,6 +269,9 @@ impl Conar {
             }) => {
                 self.count_contact(kind);
                 self.monotony.contact();
+                if let Some(memory) = &mut self.memory {
+                    memory.contact();
+                }
                 let once = self.params.contact.learning == ContactLearning::FirstIteration;
                 if once {
                     self.previous_contact = Some(kind);
@@ -226,18 +282,21 @@ impl Conar {
                     let innate_turn = self.drive_innate(kind, sensor);
                     self.reflex(kind, sensor, innate_turn)
                 } else {
-                    self.learn_from_contact(kind, sensor, frame.iteration)
+                    self.learn_from_contact(kind, sensor, frame)
                 };
             }
             Some(Contact { sensor: None, .. }) => {
                 self.diagnostics.rear_contacts += 1;
                 if self.params.monotony.rear_contacts_reset {
                     self.monotony.contact();
+                    if let Some(memory) = &mut self.memory {
+                        memory.contact();
+                    }
                 } else {
-                    command.monotony = self.check_monotony(frame.iteration);
+                    command.monotony = self.check_monotony(frame);
                 }
             }
-            None => command.monotony = self.check_monotony(frame.iteration),
+            None => command.monotony = self.check_monotony(frame),
         }
         if self
             .steps
@@ -263,7 +322,16 @@ impl Conar {
             &self.zeros
         };
         let (psi, v) = if rc.enabled {
-            let branch = self.control.update(outputs, rc);
+            let branch = self.control.classify(outputs, rc);
+            match &mut self.evolved_control {
+                Some(evolved) => {
+                    if evolved.update(branch, rc) {
+                        let counts = self.diagnostics.extensions.get_or_insert_default();
+                        counts.evaluations += 1;
+                    }
+                }
+                None => self.control.apply(branch, rc),
+            }
             self.diagnostics.control_branches[branch.index()] += 1;
             (self.control.psi, self.control.v)
         } else {
@@ -273,6 +341,38 @@ impl Conar {
             )
         };
         self.diagnostics.pi_activity.record(outputs, psi, v);
+    }
+
+    /// The evolved control's evaluation sees the iteration's direction adjustment (eq. 7).
+    fn observe_evolved_control(&mut self) {
+        let Some(evolved) = &mut self.evolved_control else {
+            return;
+        };
+        let params = &self.params.extensions.evolved_control;
+        if evolved.observe(self.learned_direction, self.steps, params) {
+            self.extension_counts().generations += 1;
+        }
+    }
+
+    /// PI's input vectors from the distance readings.
+    fn gather_distances(&mut self, distances: &[f64]) {
+        let inputs = self.params.proximity.inputs;
+        gather_proximity_inputs(&self.pi_wiring, distances, inputs, &mut self.pi_inputs);
+    }
+
+    /// PI's and CI's input vectors from the frame reflected left to right: ray i reads what
+    /// ray m − 1 − i read.
+    fn gather_mirrored(&mut self, frame: &SensorFrame) {
+        let inputs = self.params.proximity.inputs;
+        let mirrored = &mut self.mirrored.0;
+        mirrored.clear();
+        mirrored.extend(frame.distances.iter().rev());
+        gather_proximity_inputs(&self.pi_wiring, mirrored, inputs, &mut self.pi_inputs);
+        mirrored.clear();
+        mirrored.extend(frame.colours.iter().rev());
+        self.ci_wiring.gather(mirrored, &mut self.ci_inputs);
+        // The colour inputs no longer come from the readings last gathered.
+        self.gathered_colours.0.clear();
     }
 
     /// CI's input vectors from the colour readings, unless they are the readings they were
@@ -315,9 +415,18 @@ impl Conar {
     /// Reasoning of every repertoire on the gathered inputs (eqs. 1-7, 15-17, 21).
     /// `new_iteration` applies the once-per-iteration updates of the degrees of activity.
     fn reason(&mut self, new_iteration: bool) {
+        let (acceptance, dispersion) = match &self.evolved_control {
+            Some(evolved) => (
+                PerColumn::Each(&evolved.acceptance),
+                PerColumn::Each(&evolved.dispersion),
+            ),
+            None => {
+                let (acceptance, dispersion) = self.pi_acceptance_and_dispersion();
+                (PerColumn::All(acceptance), PerColumn::All(dispersion))
+            }
+        };
         let p = &self.params;
-        let (acceptance, dispersion) = self.pi_acceptance_and_dispersion();
-        self.pi.reason(
+        self.pi.reason_per_column(
             &self.pi_inputs,
             &p.proximity,
             acceptance,
@@ -383,8 +492,11 @@ impl Conar {
         let c = &mut self.diagnostics.contacts;
         match kind {
             ContactKind::Repulsive => {
-                c.repulsive_with_rr_firing += u64::from(self.rr.outputs()[column] > kappa);
+                let recognised = self.rr.outputs()[column] > kappa;
+                c.repulsive_with_rr_firing += u64::from(recognised);
                 c.repulsive_with_turn_away += u64::from(turned);
+                c.repulsive_recognised_without_turn +=
+                    u64::from(recognised && self.learned_direction.abs() <= 1.0);
             }
             ContactKind::Attractive => {
                 c.attractive_with_ar_firing += u64::from(self.ar.outputs()[column] > kappa);
@@ -393,9 +505,13 @@ impl Conar {
         }
     }
 
-    /// Θ(n) and ϕ(n): the reasoning control's when it runs, the fixed parameters otherwise.
+    /// Θ(n) and ϕ(n): the reasoning control's when it runs (the mean over the columns under
+    /// the evolved control), the fixed parameters otherwise.
     fn pi_acceptance_and_dispersion(&self) -> (f64, f64) {
-        if self.params.reasoning_control.enabled {
+        if let Some(evolved) = &self.evolved_control {
+            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+            (mean(&evolved.acceptance), mean(&evolved.dispersion))
+        } else if self.params.reasoning_control.enabled {
             (self.control.acceptance, self.control.dispersion)
         } else {
             (
@@ -405,14 +521,39 @@ impl Conar {
         }
     }
 
-    /// The learning events of a contact, in the order of ch. 3.5 (docs/model.md section 9), and
-    /// the reflex it fires:
-    /// CI learning (eqs. 11-12), PI learning (eqs. 8-10 or 18-20; repulsive only from ch. 4),
-    /// AR or RR learning (eq. 13), recomputed outputs, actuator learning (eq. 14) under the
-    /// innate activation h(j, v), and the reflex turn (with ch. 4's random extra).
-    fn learn_from_contact(&mut self, kind: ContactKind, sensor: usize, iteration: u64) -> f64 {
+    /// A contact's learning events and the reflex it fires; with symmetric learning, also the
+    /// learning events of the mirrored contact.
+    fn learn_from_contact(&mut self, kind: ContactKind, sensor: usize, frame: &SensorFrame) -> f64 {
         let column = self.pi_wiring.contact_column(sensor);
         self.record_contact(kind, sensor, column);
+        let (pi_neuron, ci_neuron, innate_turn) = self.fire_learning_events(kind, sensor, column);
+        if self.mirrors(kind) {
+            self.learn_mirrored(kind, sensor, frame);
+        }
+        let reflex_deg = self.reflex(kind, sensor, innate_turn);
+        self.last_event = Some(LearningEvent::Contact {
+            iteration: frame.iteration,
+            kind,
+            sensor,
+            column,
+            pi_neuron,
+            ci_neuron,
+            reflex_deg,
+        });
+        reflex_deg
+    }
+
+    /// The learning events of a contact at `sensor` on `column`, in the order of ch. 3.5
+    /// (docs/model.md section 9): CI learning (eqs. 11-12), PI learning (eqs. 8-10 or 18-20;
+    /// repulsive only from ch. 4), AR or RR learning (eq. 13), recomputed outputs, and actuator
+    /// learning (eq. 14) under the innate activation h(j, v). Returns the PI and CI neurons that
+    /// learned and the innate turn.
+    fn fire_learning_events(
+        &mut self,
+        kind: ContactKind,
+        sensor: usize,
+        column: usize,
+    ) -> (Option<usize>, Option<usize>, f64) {
         if self.params.actuator.learning_outputs == ActuatorLearningOutputs::BeforeLearning {
             self.keep_outputs_for_actuator_learning();
         }
@@ -464,17 +605,41 @@ impl Conar {
             (_, ActuatorLearningOutputs::AfterLearning) => (self.ar.outputs(), self.rr.outputs()),
         };
         self.actuator.learn(ar, rr, p.actuator.learning_rate, only);
-        let reflex_deg = self.reflex(kind, sensor, innate_turn);
-        self.last_event = Some(LearningEvent::Contact {
-            iteration,
-            kind,
-            sensor,
-            column,
-            pi_neuron,
-            ci_neuron,
-            reflex_deg,
-        });
-        reflex_deg
+        (pi_neuron, ci_neuron, innate_turn)
+    }
+
+    /// Whether symmetric learning mirrors a contact of this kind.
+    fn mirrors(&self, kind: ContactKind) -> bool {
+        let symmetric = &self.params.extensions.symmetric_learning;
+        symmetric.enabled
+            && (symmetric.contacts == MirroredContacts::All || kind == ContactKind::Repulsive)
+    }
+
+    /// Symmetric learning (ch. 4.5, 7.2; an extension): the learning events of a contact at the
+    /// mirrored sensor m − 1 − s, on the mirrored frame or the frame as it is, then the real
+    /// frame's reasoning and innate drive again, so that the step ends as the real contact left
+    /// it. The frontal sensor is its own mirror image and is not mirrored.
+    fn learn_mirrored(&mut self, kind: ContactKind, sensor: usize, frame: &SensorFrame) {
+        let mirrored_sensor = self.params.sensors - 1 - sensor;
+        if mirrored_sensor == sensor {
+            self.extension_counts().frontal_contacts_not_mirrored += 1;
+            return;
+        }
+        let reflected =
+            self.params.extensions.symmetric_learning.pattern == MirroredPattern::MirroredFrame;
+        if reflected {
+            self.gather_mirrored(frame);
+        }
+        self.reason(false);
+        let column = self.pi_wiring.contact_column(mirrored_sensor);
+        self.fire_learning_events(kind, mirrored_sensor, column);
+        self.extension_counts().symmetric_events += 1;
+        if reflected {
+            self.gather_distances(&frame.distances);
+            self.gather_colours(&frame.colours);
+        }
+        self.reason(false);
+        self.drive_innate(kind, sensor);
     }
 
     /// The innate repertoire's activation h(j, v) of the actuator for a contact at `sensor`
@@ -522,19 +687,58 @@ impl Conar {
         }
     }
 
-    /// Ch. 4.2: an iteration without contact; on a monotony, punish (ch. 4.6).
-    fn check_monotony(&mut self, iteration: u64) -> bool {
-        if !self.params.monotony.enabled || !self.monotony.tick(&self.params.monotony) {
+    /// Ch. 4.2: an iteration without contact; on a monotony, punish (ch. 4.6). The timer λ
+    /// detects it, or the declarative memory (an extension), or either.
+    fn check_monotony(&mut self, frame: &SensorFrame) -> bool {
+        if !self.params.monotony.enabled {
             return false;
+        }
+        let by_memory = self.look_with_memory(frame);
+        let memory = &self.params.extensions.monotony_memory;
+        let timer_runs = !memory.enabled || memory.keep_timer;
+        let by_timer = timer_runs && self.monotony.tick(&self.params.monotony);
+        if !by_memory && !by_timer {
+            return false;
+        }
+        if let Some(counts) = &mut self.diagnostics.extensions {
+            counts.monotonies_by_memory += u64::from(by_memory);
+            counts.monotonies_by_timer += u64::from(by_timer);
+        }
+        // A monotony restarts both counts, whichever found it.
+        if by_memory {
+            self.monotony.contact();
+        }
+        if let Some(memory) = &mut self.memory {
+            memory.contact();
         }
         let punished_columns = self.punish();
         self.diagnostics.monotonies += 1;
         self.last_event = Some(LearningEvent::Monotony {
-            iteration,
+            iteration: frame.iteration,
             punished_columns,
             lambda_after: self.monotony.lambda(),
         });
         true
+    }
+
+    /// Every `period` iterations, the declarative memory looks at the frame; returns whether it
+    /// found a cycle.
+    fn look_with_memory(&mut self, frame: &SensorFrame) -> bool {
+        let params = &self.params.extensions.monotony_memory;
+        let Some(memory) = &mut self.memory else {
+            return false;
+        };
+        if !self.steps.is_multiple_of(u64::from(params.period)) {
+            return false;
+        }
+        let (look, cycle) = memory.look(&frame.distances, &frame.colours, self.steps, params);
+        let counts = self.diagnostics.extensions.get_or_insert_default();
+        counts.memory_looks += 1;
+        counts.memory_stored += u64::from(look.stored);
+        counts.memory_recognitions += u64::from(look.recognised);
+        counts.memory_revisits += u64::from(look.revisit);
+        counts.memory_recall_moved += u64::from(look.recall_moved);
+        cycle
     }
 
     /// Learning by punishment (ch. 4.6): for each RR neuron k with e_k > τ, eq. (22, ch. 4) on
@@ -585,6 +789,7 @@ impl Conar {
         }
         if !old.reasoning_control.enabled && params.reasoning_control.enabled {
             self.control = ReasoningControl::new(&params.reasoning_control);
+            self.evolved_control = None;
         }
         if old.actuator.output_weights != params.actuator.output_weights
             || old.actuator.max_turn_deg != params.actuator.max_turn_deg
@@ -595,6 +800,7 @@ impl Conar {
             self.rr_beta = params.repulsion.beta;
         }
         self.params = params;
+        self.start_extensions();
         Ok(())
     }
 
@@ -667,6 +873,16 @@ impl Conar {
         &self.monotony
     }
 
+    /// The evolved reasoning control's state, when that extension is on.
+    pub fn evolved_control(&self) -> Option<&EvolvedControl> {
+        self.evolved_control.as_ref()
+    }
+
+    /// The declarative memory's state, when that extension is on.
+    pub fn memory(&self) -> Option<&DeclarativeMemory> {
+        self.memory.as_ref()
+    }
+
     pub fn last_event(&self) -> Option<LearningEvent> {
         self.last_event
     }
@@ -688,6 +904,22 @@ impl Conar {
     /// Iterations stepped so far.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+}
+
+/// PI's input vectors from a field of distance readings: x^k of eqs. (1) and (15), the readings
+/// or their nearness 1 − x (`proximity.inputs`).
+fn gather_proximity_inputs(
+    wiring: &ColumnWiring,
+    distances: &[f64],
+    inputs: ProximityInputs,
+    out: &mut [f64],
+) {
+    wiring.gather(distances, out);
+    if inputs == ProximityInputs::Nearness {
+        for x in out {
+            *x = 1.0 - *x;
+        }
     }
 }
 

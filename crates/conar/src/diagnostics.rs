@@ -51,6 +51,36 @@ pub struct Diagnostics {
     /// The actuator's weights over time.
     #[serde(default)]
     pub actuator_saturation: SaturationSeries,
+    /// The extensions' events, when one is on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extensions: Option<ExtensionCounts>,
+}
+
+/// What the extensions (docs/model.md, "Extensions") did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ExtensionCounts {
+    /// Mirrored learning events fired by symmetric learning.
+    pub symmetric_events: u64,
+    /// Contacts at the frontal sensor, its own mirror image, which fire no mirrored event.
+    pub frontal_contacts_not_mirrored: u64,
+    /// Looks of the declarative memory at a frame.
+    pub memory_looks: u64,
+    /// Looks that stored the frame as a new pattern.
+    pub memory_stored: u64,
+    /// Looks that recognised a stored pattern.
+    pub memory_recognitions: u64,
+    /// Recognitions that were revisits (arriving at a pattern stored at least `min_age` before).
+    pub memory_revisits: u64,
+    /// Recognitions where the recall settled on a pattern other than the one the frame overlaps
+    /// most.
+    pub memory_recall_moved: u64,
+    /// Monotonies the memory detected, and those the timer λ detected.
+    pub monotonies_by_memory: u64,
+    pub monotonies_by_timer: u64,
+    /// Individuals of the evolved control evaluated, and generations completed.
+    pub evaluations: u64,
+    pub generations: u64,
 }
 
 /// Firings of one association repertoire (AR or RR).
@@ -97,6 +127,11 @@ pub struct ContactCounts {
     /// Repulsive contacts whose learned direction (eq. 7) already turned away from the contact
     /// side by more than a degree.
     pub repulsive_with_turn_away: u64,
+    /// Repulsive contacts whose column's RR neuron was firing while the learned direction
+    /// turned by at most a degree either way: recognised, and no adjustment (what ch. 7.2
+    /// expects of a corner once both sides have learned alike).
+    #[serde(default)]
+    pub repulsive_recognised_without_turn: u64,
     /// Attractive contacts whose column's AR neuron was firing.
     pub attractive_with_ar_firing: u64,
     /// Attractive contacts whose learned direction already turned towards the contact side by

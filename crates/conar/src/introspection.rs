@@ -5,6 +5,8 @@
 
 use crate::controller::{Conar, LearningEvent, OutputSwitches};
 use crate::diagnostics::Diagnostics;
+use crate::evolution::EvolvedControl;
+use crate::memory::DeclarativeMemory;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,6 +46,12 @@ pub struct Introspection {
     pub switches: OutputSwitches,
     pub last_event: Option<LearningEvent>,
     pub diagnostics: Diagnostics,
+    /// The evolved reasoning control's population and per-column Θ_k, ϕ_k (an extension).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evolved_control: Option<EvolvedControl>,
+    /// The declarative memory's patterns (an extension).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory: Option<DeclarativeMemory>,
 }
 
 impl Conar {
@@ -78,6 +86,8 @@ impl Conar {
             switches: self.switches(),
             last_event: self.last_event(),
             diagnostics: self.diagnostics().clone(),
+            evolved_control: self.evolved_control().cloned(),
+            memory: self.memory().cloned(),
         }
     }
 }

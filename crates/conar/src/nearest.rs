@@ -13,6 +13,7 @@
 
 mod scalar;
 
+use crate::per_column::PerColumn;
 #[cfg(test)]
 use scalar::*;
 pub(crate) use scalar::{first_nearest_of_all, group_mask, proud_or_free};
@@ -27,7 +28,7 @@ pub(crate) fn proud_or_free_columns(
     proud: &[bool],
     masks: [&[f64]; 2],
     neurons: usize,
-    acceptance: f64,
+    acceptance: PerColumn,
     winners: &mut [Option<usize>],
     distances: &mut [f64],
 ) {
@@ -47,7 +48,7 @@ pub(crate) fn proud_or_free_columns(
             &squares[cells.clone()],
             &proud[cells.clone()],
             [&proud_mask[cells.clone()], &free_mask[cells]],
-            acceptance,
+            acceptance.at(k),
         );
         *winner = found.map(|(j, _)| j);
         *distance = found.map_or(0.0, |(_, d)| d);
@@ -56,6 +57,7 @@ pub(crate) fn proud_or_free_columns(
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
+    use super::PerColumn;
     use super::scalar::{
         first_candidate_at, first_member, proud_or_free_reference, root_below, rounding_band,
     };
@@ -73,7 +75,7 @@ mod avx {
         squares: &[f64],
         proud: &[bool],
         [proud_mask, free_mask]: [&[f64]; 2],
-        acceptance: f64,
+        acceptance: PerColumn,
         winners: &mut [Option<usize>],
         distances: &mut [f64],
     ) {
@@ -81,12 +83,13 @@ mod avx {
             .chunks_exact(12)
             .zip(proud.chunks_exact(12))
             .zip(proud_mask.chunks_exact(12).zip(free_mask.chunks_exact(12)));
-        for (((s, p), (pm, fm)), (winner, distance)) in
-            columns.zip(winners.iter_mut().zip(distances.iter_mut()))
+        for (k, (((s, p), (pm, fm)), (winner, distance))) in columns
+            .zip(winners.iter_mut().zip(distances.iter_mut()))
+            .enumerate()
         {
             // References, not copies: a copy on the stack read back in pieces stalls.
             let as_12 = |v| <&[f64; 12]>::try_from(v).expect("chunks of 12");
-            let found = column(as_12(s), p, as_12(pm), as_12(fm), acceptance);
+            let found = column(as_12(s), p, as_12(pm), as_12(fm), acceptance.at(k));
             *winner = found.map(|(j, _)| j);
             *distance = found.map_or(0.0, |(_, d)| d);
         }
@@ -261,7 +264,7 @@ mod tests {
             group_mask(&proud, false, &mut f);
             let columns = 36 / neurons;
             let (mut winners, mut distances) = (vec![None; columns], vec![0.0; columns]);
-            proud_or_free_columns(&squares, &proud, [&p, &f], neurons, acceptance, &mut winners, &mut distances);
+            proud_or_free_columns(&squares, &proud, [&p, &f], neurons, PerColumn::All(acceptance), &mut winners, &mut distances);
             for k in 0..columns {
                 let cells = k * neurons..(k + 1) * neurons;
                 let each = proud_or_free_reference(&squares[cells.clone()], &proud[cells], acceptance);

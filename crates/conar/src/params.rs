@@ -10,6 +10,12 @@
 use serde::{Deserialize, Serialize};
 pub use sinar_proto::Readings;
 
+mod extensions;
+pub use extensions::{
+    EvolvedControlParams, ExtensionParams, Fitness, MemoryRule, MirroredContacts, MirroredPattern,
+    MonotonyMemoryParams, SymmetricLearningParams,
+};
+
 /// The thesis's three generations of the controller.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -82,6 +88,8 @@ pub struct ConarParams {
     pub monotony: MonotonyParams,
     pub punishment: PunishmentParams,
     pub reasoning_control: ReasoningControlParams,
+    /// The mechanisms the thesis proposes and does not build, each off by default.
+    pub extensions: ExtensionParams,
 }
 
 impl Default for ConarParams {
@@ -723,6 +731,7 @@ impl ConarParams {
                 enabled: false,
                 ..ReasoningControlParams::default()
             },
+            extensions: ExtensionParams::default(),
         }
     }
 
@@ -817,6 +826,10 @@ impl ConarParams {
                 &format!("{name} must be [low, high] with low <= high"),
             );
         }
+        problems.extend(
+            self.extensions
+                .problems(self.reasoning_control.enabled, self.monotony.enabled),
+        );
         if problems.is_empty() {
             Ok(())
         } else {

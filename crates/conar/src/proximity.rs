@@ -12,6 +12,7 @@ use crate::diagnostics::LearningOutcome;
 use crate::elementary::{exp, exp_in_place};
 use crate::nearest::{first_nearest_of_all, group_mask, proud_or_free, proud_or_free_columns};
 use crate::params::{ProximityModel, ProximityParams};
+use crate::per_column::PerColumn;
 use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -123,6 +124,25 @@ impl ProximityIdentifier {
         dispersion: f64,
         update_activity: bool,
     ) {
+        self.reason_per_column(
+            inputs,
+            params,
+            PerColumn::All(acceptance),
+            PerColumn::All(dispersion),
+            update_activity,
+        );
+    }
+
+    /// [`ProximityIdentifier::reason`] with a Θ_k and a ϕ_k per column (the evolved reasoning
+    /// control) or one for all.
+    pub fn reason_per_column(
+        &mut self,
+        inputs: &[f64],
+        params: &ProximityParams,
+        acceptance: PerColumn,
+        dispersion: PerColumn,
+        update_activity: bool,
+    ) {
         let (g, l) = (self.inputs, self.neurons);
         // After loading a state, the caches that are not saved are rebuilt (the memo then
         // recomputes every distance).
@@ -174,9 +194,18 @@ impl ProximityIdentifier {
                         self.output[k] = winner.map_or(0.0, |(_, d)| d);
                     }
                 }
-                let divisor = params.modulator.divisor(dispersion);
-                for y in &mut self.output {
-                    *y = modulator_exponent(*y, divisor);
+                match dispersion {
+                    PerColumn::All(phi) => {
+                        let divisor = params.modulator.divisor(phi);
+                        for y in &mut self.output {
+                            *y = modulator_exponent(*y, divisor);
+                        }
+                    }
+                    PerColumn::Each(_) => {
+                        for (k, y) in self.output.iter_mut().enumerate() {
+                            *y = modulator_exponent(*y, params.modulator.divisor(dispersion.at(k)));
+                        }
+                    }
                 }
                 exp_in_place(&mut self.output);
                 for (k, (y, winner)) in self.output.iter_mut().zip(&self.winner).enumerate() {

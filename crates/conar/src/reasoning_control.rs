@@ -60,6 +60,13 @@ impl ReasoningControl {
 
     /// One iteration of the control on the PI winners' outputs: eqs. (22)-(25) of ch. 5.
     pub fn update(&mut self, outputs: &[f64], params: &ReasoningControlParams) -> ControlBranch {
+        let branch = self.classify(outputs, params);
+        self.apply(branch, params);
+        branch
+    }
+
+    /// Eqs. (23), (24) of ch. 5 and the branch they select (ψ(n) > ψ̄, then v(n) > v̄).
+    pub fn classify(&mut self, outputs: &[f64], params: &ReasoningControlParams) -> ControlBranch {
         let columns = outputs.len() as f64;
         self.psi = strongly_active(outputs, params.y_a);
         self.v = weakly_active(outputs, params.y_b);
@@ -72,6 +79,12 @@ impl ReasoningControl {
         } else {
             ControlBranch::Ordinary
         };
+        self.last_branch = Some(branch);
+        branch
+    }
+
+    /// Eqs. (22) and (25) of ch. 5 on ϕ(n) and Θ(n) for `branch`.
+    pub fn apply(&mut self, branch: ControlBranch, params: &ReasoningControlParams) {
         // Eq. (22, ch. 5).
         self.dispersion += match branch {
             ControlBranch::ManyActive => params.alpha1 * (params.dispersion_low - self.dispersion),
@@ -86,8 +99,6 @@ impl ReasoningControl {
             }
             ControlBranch::Ordinary => params.acceptance_high,
         };
-        self.last_branch = Some(branch);
-        branch
     }
 }
 

@@ -35,6 +35,12 @@ fn parameter_sets() -> Vec<(String, ConarParams)> {
     before.actuator.learning_inputs = ActuatorLearningInputs::ContactColumn;
     before.actuator.learning_outputs = ActuatorLearningOutputs::BeforeLearning;
     sets.push(("outputs before learning".into(), before));
+    let mut extensions = ConarParams::full();
+    extensions.extensions.symmetric_learning.enabled = true;
+    extensions.extensions.monotony_memory.enabled = true;
+    extensions.extensions.monotony_memory.keep_timer = true;
+    extensions.extensions.evolved_control.enabled = true;
+    sets.push(("all three extensions".into(), extensions));
     sets
 }
 

@@ -1,0 +1,593 @@
+//! Monotony detected by a declarative memory (ch. 4.2's proposal), an extension: the frames seen
+//! are stored as ±1 patterns in a Hopfield network (Hopfield 1982), each new frame is recalled
+//! against them, and coming back again and again to places seen long before, without a
+//! contact, is an endless cycle. The parameters, and every choice the text leaves open, are in
+//! [`MonotonyMemoryParams`].
+//!
+//! Two learning rules (`learning_rule`). Hebb's, w_ij = Σ_μ ξ_i^μ ξ_j^μ for i ≠ j, is
+//! Hopfield's; with patterns as alike as a room's views (most rays far, most colours none) a
+//! stored pattern is often not a fixed point of it, and a frame seen before is not recognised
+//! (the memory's tests show one). The projection rule (Personnaz, Guyon and Dreyfus 1986),
+//! W = Ξ C⁻¹ Ξᵀ with C_μν = ξ^μ · ξ^ν, makes every stored pattern a fixed point whatever their
+//! correlations. Neither matrix is formed: with m = Ξᵀ s, the state's overlaps with the P
+//! patterns, the local field is h_i = Σ_μ ξ_i^μ c_μ with c = m (Hebb, less the self-coupling
+//! P s_i) or c = C⁻¹ m (projection), so a recall costs N·P per sweep instead of N², and the
+//! state needs no N × N matrix.
+
+use crate::derived::Derived;
+use crate::params::{MemoryRule, MonotonyMemoryParams};
+use serde::{Deserialize, Serialize};
+
+/// A stored pattern.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StoredPattern {
+    /// Its number, in the order patterns were stored.
+    pub id: u64,
+    /// ξ, one ±1 unit per character (`+` or `-`): per ray, its distance units then its colour
+    /// units.
+    #[serde(with = "signs")]
+    pub units: Vec<i8>,
+    /// The controller's iteration when it was stored.
+    pub stored_at: u64,
+    /// How often a look recognised it.
+    pub recognitions: u64,
+}
+
+/// What one look at a frame found.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Look {
+    /// Nothing stored was near enough: the pattern was stored as `id`.
+    Stored { id: u64 },
+    /// The recall settled nearest to pattern `id`, which the frame overlaps by `overlap`;
+    /// `revisit` when the robot arrived there from elsewhere long after storing it.
+    Recognised {
+        id: u64,
+        overlap: f64,
+        revisit: bool,
+    },
+}
+
+/// The memory's patterns and its count of revisits since the last contact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DeclarativeMemory {
+    pub patterns: Vec<StoredPattern>,
+    /// Revisits since the last contact or monotony.
+    pub revisits: u32,
+    /// The pattern the last look recognised or stored.
+    pub current: Option<u64>,
+    pub last_look: Option<Look>,
+    next_id: u64,
+    /// Scratch: the frame's pattern, the recall's state and the overlaps m_μ.
+    #[serde(skip)]
+    scratch: Derived<Scratch>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    probe: Vec<i8>,
+    state: Vec<i8>,
+    /// m_μ, the state's overlap with each pattern.
+    overlaps: Vec<f64>,
+    /// c = C⁻¹ m (projection) or m (Hebb).
+    coefficients: Vec<f64>,
+    /// C⁻¹ ξ_i of the unit that flipped.
+    column: Vec<f64>,
+    /// (C + εI)⁻¹, P × P, for the patterns stored now; `None` when they changed since.
+    inverse: Option<Vec<f64>>,
+}
+
+/// What a look counts, for the diagnostics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LookCounts {
+    pub stored: bool,
+    pub recognised: bool,
+    pub revisit: bool,
+    /// The recall settled on a pattern other than the one the frame itself overlaps most.
+    pub recall_moved: bool,
+}
+
+impl DeclarativeMemory {
+    /// An empty memory with its scratch sized for `units` units and `params.capacity` patterns.
+    pub fn new(units: usize, params: &MonotonyMemoryParams) -> Self {
+        let mut memory = Self::default();
+        memory.reserve(units, params.capacity);
+        memory
+    }
+
+    fn reserve(&mut self, units: usize, capacity: usize) {
+        let s = &mut self.scratch.0;
+        s.probe.resize(units, -1);
+        s.state.resize(units, -1);
+        for v in [&mut s.overlaps, &mut s.coefficients, &mut s.column] {
+            v.resize(capacity, 0.0);
+        }
+        s.inverse = None;
+        self.patterns
+            .reserve(capacity.saturating_sub(self.patterns.len()));
+    }
+
+    /// A contact: the cycle, if there was one, is broken.
+    pub fn contact(&mut self) {
+        self.revisits = 0;
+    }
+
+    /// Looks at a frame at `iteration`: recalls it, recognises or stores it, and counts a
+    /// revisit. Returns what it found and whether the revisits now make a cycle (which restarts
+    /// their count).
+    pub fn look(
+        &mut self,
+        distances: &[f64],
+        colours: &[f64],
+        iteration: u64,
+        params: &MonotonyMemoryParams,
+    ) -> (LookCounts, bool) {
+        let units = params.units(distances.len());
+        if self.scratch.0.probe.len() != units || self.scratch.0.overlaps.len() < params.capacity {
+            self.reserve(units, params.capacity);
+        }
+        encode(distances, colours, params, &mut self.scratch.0.probe);
+        let mut counts = LookCounts::default();
+        let recognised = self.recall(params);
+        let look = match recognised {
+            Some((index, overlap, moved)) => {
+                counts.recall_moved = moved;
+                let pattern = &mut self.patterns[index];
+                pattern.recognitions += 1;
+                let arrived = self.current != Some(pattern.id);
+                let revisit =
+                    arrived && iteration.saturating_sub(pattern.stored_at) >= params.min_age;
+                self.current = Some(pattern.id);
+                counts.recognised = true;
+                counts.revisit = revisit;
+                self.revisits += u32::from(revisit);
+                Look::Recognised {
+                    id: pattern.id,
+                    overlap,
+                    revisit,
+                }
+            }
+            None => {
+                let id = self.store(iteration, params.capacity);
+                counts.stored = true;
+                Look::Stored { id }
+            }
+        };
+        self.last_look = Some(look);
+        let cycle = self.revisits >= params.revisits_for_cycle;
+        if cycle {
+            self.revisits = 0;
+        }
+        (counts, cycle)
+    }
+
+    /// Hopfield recall of the probe, then the stored pattern the state settled nearest to.
+    /// Returns its index, the probe's own overlap with it, and whether the recall moved away
+    /// from the pattern the probe overlaps most; `None` if the probe is not within
+    /// `match_overlap` of it.
+    fn recall(&mut self, params: &MonotonyMemoryParams) -> Option<(usize, f64, bool)> {
+        let count = self.patterns.len();
+        if count == 0 {
+            return None;
+        }
+        let projection = params.learning_rule == MemoryRule::Projection;
+        if projection && self.scratch.0.inverse.is_none() {
+            self.scratch.0.inverse = Some(gram_inverse(&self.patterns));
+        }
+        let Scratch {
+            probe,
+            state,
+            overlaps,
+            coefficients,
+            column,
+            inverse,
+        } = &mut self.scratch.0;
+        let (m, c, column) = (
+            &mut overlaps[..count],
+            &mut coefficients[..count],
+            &mut column[..count],
+        );
+        state.copy_from_slice(probe);
+        for (m, p) in m.iter_mut().zip(&self.patterns) {
+            *m = dot(&p.units, state) as f64;
+        }
+        let nearest_to_probe = argmax(m);
+        match inverse {
+            Some(inverse) if projection => multiply(inverse, m, c),
+            _ => c.copy_from_slice(m),
+        }
+        let self_coupling = if projection { 0.0 } else { count as f64 };
+        for _ in 0..params.recall_sweeps {
+            let mut changed = false;
+            for (i, unit) in state.iter_mut().enumerate() {
+                let field = self
+                    .patterns
+                    .iter()
+                    .zip(c.iter())
+                    .map(|(p, &c)| f64::from(p.units[i]) * c)
+                    .sum::<f64>()
+                    - self_coupling * f64::from(*unit);
+                let next = if field > 0.0 {
+                    1
+                } else if field < 0.0 {
+                    -1
+                } else {
+                    *unit
+                };
+                if next == *unit {
+                    continue;
+                }
+                *unit = next;
+                changed = true;
+                // The flip changes every overlap by 2 s_i ξ_i^μ, and c with it.
+                let step = 2.0 * f64::from(next);
+                for (x, p) in column.iter_mut().zip(&self.patterns) {
+                    *x = f64::from(p.units[i]);
+                }
+                for (m, x) in m.iter_mut().zip(column.iter()) {
+                    *m += step * x;
+                }
+                match inverse {
+                    Some(inverse) if projection => {
+                        for (c, row) in c.iter_mut().zip(inverse.chunks_exact(count)) {
+                            *c += step
+                                * row
+                                    .iter()
+                                    .zip(column.iter())
+                                    .map(|(a, x)| a * x)
+                                    .sum::<f64>();
+                        }
+                    }
+                    _ => c.copy_from_slice(m),
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let settled = argmax(m);
+        let overlap = dot(&self.patterns[settled].units, probe) as f64 / probe.len() as f64;
+        (overlap >= params.match_overlap).then_some((settled, overlap, settled != nearest_to_probe))
+    }
+
+    /// Stores the probe, forgetting the oldest pattern when the memory is full.
+    fn store(&mut self, iteration: u64, capacity: usize) -> u64 {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.scratch.0.inverse = None;
+        let probe = &self.scratch.0.probe;
+        if self.patterns.len() >= capacity {
+            // The oldest pattern's units are reused: a full memory stores without allocating.
+            let mut oldest = self.patterns.remove(0);
+            oldest.units.copy_from_slice(probe);
+            oldest.id = id;
+            oldest.stored_at = iteration;
+            oldest.recognitions = 0;
+            self.patterns.push(oldest);
+        } else {
+            self.patterns.push(StoredPattern {
+                id,
+                units: probe.clone(),
+                stored_at: iteration,
+                recognitions: 0,
+            });
+        }
+        self.current = Some(id);
+        id
+    }
+}
+
+/// The frame as ±1 units: per ray, thermometer codes of its distance (unit b on below
+/// (b + 1)/(d + 1)) and of its colour (unit b on above (b + 1)/(c + 1)).
+pub fn encode(distances: &[f64], colours: &[f64], params: &MonotonyMemoryParams, out: &mut [i8]) {
+    let (d, c) = (params.distance_units, params.colour_units);
+    let sign = |on: bool| if on { 1 } else { -1 };
+    for (ray, (&distance, &colour)) in distances.iter().zip(colours).enumerate() {
+        let units = &mut out[ray * (d + c)..(ray + 1) * (d + c)];
+        for (b, unit) in units[..d].iter_mut().enumerate() {
+            *unit = sign(distance < (b + 1) as f64 / (d + 1) as f64);
+        }
+        for (b, unit) in units[d..].iter_mut().enumerate() {
+            *unit = sign(colour > (b + 1) as f64 / (c + 1) as f64);
+        }
+    }
+}
+
+fn dot(a: &[i8], b: &[i8]) -> i64 {
+    a.iter()
+        .zip(b)
+        .map(|(&x, &y)| i64::from(x) * i64::from(y))
+        .sum()
+}
+
+/// (C + εI)⁻¹ of the patterns' Gram matrix C_μν = ξ^μ · ξ^ν, row-major. The ridge ε = N/100
+/// keeps it invertible when patterns are linearly dependent; for independent patterns it
+/// leaves each one a fixed point of the recall (its field keeps every unit's sign).
+fn gram_inverse(patterns: &[StoredPattern]) -> Vec<f64> {
+    let p = patterns.len();
+    let ridge = patterns
+        .first()
+        .map_or(1.0, |x| x.units.len() as f64 / 100.0);
+    let mut gram = vec![0.0; p * p];
+    for a in 0..p {
+        for b in 0..p {
+            gram[a * p + b] = dot(&patterns[a].units, &patterns[b].units) as f64;
+        }
+        gram[a * p + a] += ridge;
+    }
+    symmetric_inverse(&gram, p)
+}
+
+/// The inverse of a symmetric positive definite matrix by its Cholesky factor L (A = L Lᵀ):
+/// A⁻¹ = L⁻ᵀ L⁻¹, column by column.
+fn symmetric_inverse(a: &[f64], n: usize) -> Vec<f64> {
+    let mut l = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..=i {
+            let sum: f64 = (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum();
+            l[i * n + j] = if i == j {
+                (a[i * n + i] - sum).max(f64::MIN_POSITIVE).sqrt()
+            } else {
+                (a[i * n + j] - sum) / l[j * n + j]
+            };
+        }
+    }
+    let mut inverse = vec![0.0; n * n];
+    let mut y = vec![0.0; n];
+    for col in 0..n {
+        // L y = e_col, then Lᵀ x = y.
+        for i in 0..n {
+            let e = if i == col { 1.0 } else { 0.0 };
+            let sum: f64 = (0..i).map(|k| l[i * n + k] * y[k]).sum();
+            y[i] = (e - sum) / l[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let sum: f64 = (i + 1..n)
+                .map(|k| l[k * n + i] * inverse[k * n + col])
+                .sum();
+            inverse[i * n + col] = (y[i] - sum) / l[i * n + i];
+        }
+    }
+    inverse
+}
+
+/// out = A x for a square row-major A.
+fn multiply(a: &[f64], x: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = a[i * n..(i + 1) * n]
+            .iter()
+            .zip(x)
+            .map(|(a, x)| a * x)
+            .sum();
+    }
+}
+
+/// The index of the largest value, the first of equals.
+fn argmax(values: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, &v) in values.iter().enumerate() {
+        if v > values[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// ±1 units as a string of `+` and `-`.
+mod signs {
+    use serde::{Deserialize, Deserializer, Serializer, de::Error};
+
+    pub fn serialize<S: Serializer>(units: &[i8], s: S) -> Result<S::Ok, S::Error> {
+        let text: String = units
+            .iter()
+            .map(|&u| if u > 0 { '+' } else { '-' })
+            .collect();
+        s.serialize_str(&text)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<i8>, D::Error> {
+        let text = String::deserialize(d)?;
+        text.chars()
+            .map(|c| match c {
+                '+' => Ok(1),
+                '-' => Ok(-1),
+                other => Err(D::Error::custom(format!(
+                    "a pattern unit is `+` or `-`, not `{other}`"
+                ))),
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    const RAYS: usize = 67;
+
+    fn params() -> MonotonyMemoryParams {
+        MonotonyMemoryParams {
+            enabled: true,
+            ..MonotonyMemoryParams::default()
+        }
+    }
+
+    /// A frame of random walls: runs of rays at one distance and one colour.
+    fn random_frame(rng: &mut impl Rng) -> (Vec<f64>, Vec<f64>) {
+        let mut distances = Vec::with_capacity(RAYS);
+        let mut colours = Vec::with_capacity(RAYS);
+        while distances.len() < RAYS {
+            let run = rng.random_range(3..15);
+            let d: f64 = rng.random();
+            let c: f64 = if d < 0.9 { rng.random() } else { 0.0 };
+            for _ in 0..run {
+                distances.push(d);
+                colours.push(c);
+            }
+        }
+        distances.truncate(RAYS);
+        colours.truncate(RAYS);
+        (distances, colours)
+    }
+
+    #[test]
+    fn frames_are_thermometer_coded() {
+        let p = params();
+        let mut out = vec![0; 2 * p.units(1)];
+        // Distance 0.2 is below 1/3 and 2/3: both on; colour 0.5 is above 1/3, not 2/3.
+        // Distance 0.9: neither; colour 0 (nothing seen): neither.
+        encode(&[0.2, 0.9], &[0.5, 0.0], &p, &mut out);
+        assert_eq!(out, [1, 1, 1, -1, -1, -1, -1, -1]);
+    }
+
+    #[test]
+    fn a_recall_corrects_flipped_units() {
+        let p = params();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        let frames: Vec<_> = (0..10).map(|_| random_frame(&mut rng)).collect();
+        for (i, (d, c)) in frames.iter().enumerate() {
+            memory.look(d, c, i as u64, &p);
+        }
+        assert_eq!(
+            memory.patterns.len(),
+            10,
+            "ten different frames, ten patterns"
+        );
+        // Frame 3 with a few rays misread is recognised as frame 3.
+        let (mut d, c) = frames[3].clone();
+        for ray in [5, 30, 60] {
+            d[ray] = 1.0 - d[ray];
+        }
+        let (counts, _) = memory.look(&d, &c, 10, &p);
+        assert!(counts.recognised && !counts.stored, "{counts:?}");
+        assert!(matches!(
+            memory.last_look,
+            Some(Look::Recognised { id: 3, .. })
+        ));
+    }
+
+    /// A scripted cycle: eight places visited in turn, each seen for 100 iterations, looked at
+    /// every 25 as the controller does. A lap takes 800 iterations.
+    #[test]
+    fn a_cycle_of_places_is_detected() {
+        let p = params();
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let places: Vec<_> = (0..8).map(|_| random_frame(&mut rng)).collect();
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        let mut fired_at = None;
+        for iteration in (25..4000).step_by(25) {
+            let (d, c) = &places[(iteration as usize / 100) % 8];
+            if memory.look(d, c, iteration, &p).1 {
+                fired_at = Some(iteration);
+                break;
+            }
+        }
+        // Lap 1 stores the eight places; from lap 2 every arrival is a revisit (each place was
+        // stored 800 iterations before, more than min_age = 500), one per 100 iterations: the
+        // 12th revisit is at 800 + 11·100 = 1900.
+        assert_eq!(fired_at, Some(1900));
+        assert_eq!(memory.patterns.len(), 8);
+        assert_eq!(memory.revisits, 0, "a cycle restarts the count");
+    }
+
+    /// Hebb's rule on views as alike as these fails to recognise a place seen exactly before
+    /// (its pattern is not a fixed point), and stores it again; the projection rule does not.
+    #[test]
+    fn hebbs_rule_forgets_alike_patterns_the_projection_rule_keeps() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let places: Vec<_> = (0..8).map(|_| random_frame(&mut rng)).collect();
+        let stored = |learning_rule| {
+            let p = MonotonyMemoryParams {
+                learning_rule,
+                revisits_for_cycle: u32::MAX,
+                ..params()
+            };
+            let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+            for iteration in (25..4000).step_by(25) {
+                let (d, c) = &places[(iteration as usize / 100) % 8];
+                memory.look(d, c, iteration, &p);
+            }
+            memory.patterns.len()
+        };
+        assert_eq!(stored(MemoryRule::Projection), 8);
+        assert!(stored(MemoryRule::Hebb) > 8);
+    }
+
+    #[test]
+    fn a_contact_breaks_the_count() {
+        let p = params();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let places: Vec<_> = (0..8).map(|_| random_frame(&mut rng)).collect();
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        for iteration in (25..4000).step_by(25) {
+            if iteration % 1000 == 0 {
+                memory.contact();
+            }
+            let (d, c) = &places[(iteration as usize / 100) % 8];
+            assert!(!memory.look(d, c, iteration, &p).1, "at {iteration}");
+        }
+    }
+
+    #[test]
+    fn an_exploring_path_never_makes_a_cycle() {
+        // New places all the time: each is stored, none is revisited, nothing fires, and the
+        // memory keeps its capacity's newest patterns.
+        let p = params();
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        let mut place = random_frame(&mut rng);
+        for iteration in (25..40_000).step_by(25) {
+            if iteration % 100 == 0 {
+                place = random_frame(&mut rng);
+            }
+            let (counts, cycle) = memory.look(&place.0, &place.1, iteration, &p);
+            assert!(!cycle && !counts.revisit, "at {iteration}");
+        }
+        assert_eq!(memory.patterns.len(), p.capacity);
+        let ids: Vec<u64> = memory.patterns.iter().map(|p| p.id).collect();
+        let newest = *ids.last().unwrap();
+        assert_eq!(
+            ids,
+            ((newest + 1 - p.capacity as u64)..=newest).collect::<Vec<_>>()
+        );
+    }
+
+    #[test]
+    fn staying_in_one_place_is_not_a_revisit() {
+        let p = params();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (d, c) = random_frame(&mut rng);
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        for iteration in (25..10_000).step_by(25) {
+            let (counts, cycle) = memory.look(&d, &c, iteration, &p);
+            assert!(!cycle && !counts.revisit);
+        }
+        assert_eq!(memory.patterns.len(), 1);
+        assert_eq!(memory.patterns[0].recognitions, 10_000 / 25 - 2);
+    }
+
+    #[test]
+    fn patterns_save_as_signs_and_load_back() {
+        let p = params();
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        for i in 0..3 {
+            let (d, c) = random_frame(&mut rng);
+            memory.look(&d, &c, i, &p);
+        }
+        let json = serde_json::to_string(&memory).unwrap();
+        assert!(
+            json.contains("\"units\":\"+") || json.contains("\"units\":\"-"),
+            "{json}"
+        );
+        let back: DeclarativeMemory = serde_json::from_str(&json).unwrap();
+        assert_eq!(back.patterns, memory.patterns);
+        let bad = json.replacen("\"units\":\"", "\"units\":\"x", 1);
+        let err = serde_json::from_str::<DeclarativeMemory>(&bad).unwrap_err();
+        assert!(err.to_string().contains("not `x`"), "{err}");
+    }
+}
