@@ -49,6 +49,9 @@ pub struct ReproduceOptions {
     pub rooms: Option<RoomOptions>,
     /// Run the experiments again under the printed readings, for the report's second verdicts.
     pub printed: bool,
+    /// Controller parameter overrides merged into every script's `[controller]` (a phase's own
+    /// overrides still apply over them): the thesis reproduced with a change of one's own.
+    pub controller: toml::Table,
 }
 
 /// One experiment's outcome in the report.
@@ -99,10 +102,11 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError
 fn load_scripts(paths: &[PathBuf], options: &ReproduceOptions) -> Result<Vec<Script>, RunError> {
     let mut out = Vec::new();
     for path in paths {
-        let script = Script::load(path)?;
+        let mut script = Script::load(path)?;
         if !options.only.is_empty() && !options.only.contains(&script.name) {
             continue;
         }
+        crate::sweep::design::merge_overrides(&mut script.controller, &options.controller);
         out.push(if options.scale == 1.0 {
             script
         } else {

@@ -35,6 +35,7 @@ fn options(out: &Path) -> ReproduceOptions {
             replicates: 2,
         }),
         printed: false,
+        controller: toml::Table::new(),
     }
 }
 
@@ -122,5 +123,35 @@ fn every_experiment_runs_in_each_drawn_room_and_the_report_follows_from_their_su
     );
     for dir in [out, again] {
         std::fs::remove_dir_all(dir).unwrap();
+    }
+}
+
+/// `--controller` overrides reach every run, in the bundled rooms and in the drawn ones.
+#[test]
+fn controller_overrides_reach_every_run() {
+    let out = scratch("across-rooms-overrides");
+    let mut opts = options(&out);
+    opts.only = vec!["table-5.2".into()];
+    opts.rooms = Some(RoomOptions {
+        count: 1,
+        seed: 2,
+        replicates: 1,
+    });
+    opts.controller = "extensions.symmetric_learning.enabled = true"
+        .parse()
+        .unwrap();
+    sinar_lab::reproduce::reproduce(&opts).unwrap();
+    for dir in ["table-5.2/run-000", "table-5.2.room-00/run-000"] {
+        let state = std::fs::read_to_string(out.join(dir).join("controller.json")).unwrap();
+        let state: serde_json::Value = serde_json::from_str(&state).unwrap();
+        let brain = &state["controller"];
+        assert_eq!(
+            brain["params"]["extensions"]["symmetric_learning"]["enabled"], true,
+            "{dir}"
+        );
+        let events = brain["diagnostics"]["extensions"]["symmetric_events"]
+            .as_u64()
+            .unwrap();
+        assert!(events > 0, "{dir}: {events}");
     }
 }

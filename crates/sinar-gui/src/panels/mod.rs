@@ -2,6 +2,7 @@
 //! what it asks of the other parts (the app carries that out).
 
 pub mod controller;
+pub mod extension_views;
 pub mod inspector;
 pub mod neural;
 pub mod object_editor;

@@ -33,6 +33,7 @@ pub fn show(ui: &mut Ui, sim: Option<&Sim>, robot: usize) {
     ui.add_space(6.0);
     ui.strong("PI winner outputs per column over time (fig. B.7)");
     winners_plot(ui, run, c.proximity().columns());
+    super::extension_views::show(ui, c);
 }
 
 /// A neuron's fill: darker for a stronger output.

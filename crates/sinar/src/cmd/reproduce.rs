@@ -46,9 +46,23 @@ pub struct Args {
     /// Skip the second pass under the printed readings.
     #[arg(long)]
     pub no_printed: bool,
+    /// A TOML file of controller parameter overrides (the keys of docs/model.md) merged into
+    /// every script's `[controller]`: the thesis reproduced with a change of one's own.
+    #[arg(long, value_name = "FILE")]
+    pub controller: Option<PathBuf>,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+/// The overrides of `--controller`, checked by the controller's own parameter parser.
+fn controller_overrides(path: &std::path::Path) -> Result<toml::Table> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the file", path.display()))?;
+    conar::ConarParams::from_toml_str(&text, &path.display().to_string())
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    text.parse::<toml::Table>()
+        .with_context(|| format!("{}: not a TOML table", path.display()))
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -86,6 +100,10 @@ pub fn run(args: Args) -> Result<()> {
             replicates: args.room_replicates,
         }),
         printed: !args.no_printed,
+        controller: match &args.controller {
+            Some(path) => controller_overrides(path)?,
+            None => toml::Table::new(),
+        },
     };
     let done = reproduce(&options).context("reproducing the thesis")?;
     let defaults: Vec<_> = done.iter().collect();
