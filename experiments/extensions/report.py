@@ -71,7 +71,7 @@ def run_rooms(sinar: str, out: Path, rooms: int, replicates: int) -> None:
     for condition, tables in [("default", union)] + [(n, TABLES[n]) for n in SWEEPS]:
         target = out / condition
         cmd = [sinar, "reproduce", "--rooms", str(rooms), "--room-replicates", str(replicates),
-               "--no-printed", "--resume", "-q", "-o", str(target),
+               "--rooms-only", "--resume", "-q", "-o", str(target),
                "--report", str(out / f"{condition}.md"),
                "--controller", str(HERE / f"{condition}.controller.toml")]
         for t in tables:

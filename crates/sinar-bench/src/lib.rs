@@ -79,6 +79,9 @@ pub struct Report {
     /// (the median of `repeats` runs).
     pub full_run_iterations: u64,
     pub full_run_seconds: f64,
+    /// Controller steps per second of `full` with each extension on (docs/model.md section
+    /// 17), on the frames of `diverse`: `full`, then each extension, then all three.
+    pub extension_iterations_per_s: Vec<(String, f64)>,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -142,7 +145,38 @@ pub fn record_frames(env: &Environment, iterations: u64) -> Vec<SensorFrame> {
 
 /// Controller steps per second of `variant` on `frames` (replayed cyclically).
 pub fn controller_only(variant: Variant, frames: &[SensorFrame], iterations: u64) -> f64 {
-    let mut brain = Conar::new(ConarParams::for_variant(variant), 3).expect("defaults");
+    controller_only_with(ConarParams::for_variant(variant), frames, iterations)
+}
+
+/// `full` with each extension on, and with all three: the parameter sets the bench times.
+pub fn extension_params() -> Vec<(String, ConarParams)> {
+    let on = |set: fn(&mut conar::params::ExtensionParams)| {
+        let mut p = ConarParams::full();
+        set(&mut p.extensions);
+        p
+    };
+    vec![
+        ("full".into(), ConarParams::full()),
+        (
+            "symmetric".into(),
+            on(|x| x.symmetric_learning.enabled = true),
+        ),
+        ("memory".into(), on(|x| x.monotony_memory.enabled = true)),
+        ("evolved".into(), on(|x| x.evolved_control.enabled = true)),
+        (
+            "all three".into(),
+            on(|x| {
+                x.symmetric_learning.enabled = true;
+                x.monotony_memory.enabled = true;
+                x.evolved_control.enabled = true;
+            }),
+        ),
+    ]
+}
+
+/// Controller steps per second with `params` on `frames` (replayed cyclically).
+pub fn controller_only_with(params: ConarParams, frames: &[SensorFrame], iterations: u64) -> f64 {
+    let mut brain = Conar::new(params, 3).expect("valid parameters");
     let mut sink = 0.0;
     let t = Instant::now();
     for i in 0..iterations as usize {
@@ -284,6 +318,16 @@ pub fn run(dir: &Path, budget: Budget, smoke: bool) -> Result<Report, String> {
     }
     let diverse = load_env(dir, "diverse")?;
     let full_run_seconds = repeat(budget.repeats, || full_run(&diverse, budget.full_run));
+    let frames = record_frames(&diverse, budget.iterations.min(20_000));
+    let extension_iterations_per_s = extension_params()
+        .into_iter()
+        .map(|(name, params)| {
+            let rate = repeat(budget.repeats, || {
+                controller_only_with(params.clone(), &frames, budget.iterations)
+            });
+            (name, rate)
+        })
+        .collect();
     Ok(Report {
         machine,
         commit,
@@ -292,6 +336,7 @@ pub fn run(dir: &Path, budget: Budget, smoke: bool) -> Result<Report, String> {
         environments,
         full_run_iterations: budget.full_run,
         full_run_seconds,
+        extension_iterations_per_s,
     })
 }
 
@@ -346,6 +391,16 @@ pub fn table(r: &Report) -> String {
         s,
         "full run: {} iterations of `full` in diverse, 1 robot: {:.3} s",
         r.full_run_iterations, r.full_run_seconds
+    );
+    let extensions: Vec<String> = r
+        .extension_iterations_per_s
+        .iter()
+        .map(|(name, v)| format!("{name} {v:.0}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "controller-only it/s in diverse, full with each extension: {}",
+        extensions.join(", ")
     );
     s
 }

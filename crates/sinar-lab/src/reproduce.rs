@@ -52,6 +52,9 @@ pub struct ReproduceOptions {
     /// Controller parameter overrides merged into every script's `[controller]` (a phase's own
     /// overrides still apply over them): the thesis reproduced with a change of one's own.
     pub controller: toml::Table,
+    /// Only the runs in the drawn rooms (`rooms` must be set): no bundled-room or printed
+    /// pass, and a report of the rooms' section alone.
+    pub rooms_only: bool,
 }
 
 /// One experiment's outcome in the report.
@@ -65,6 +68,9 @@ pub struct Reproduced {
 pub fn reproduce(options: &ReproduceOptions) -> Result<Vec<Reproduced>, RunError> {
     let started = std::time::Instant::now();
     let main_scripts = EXPERIMENTS.map(|name| options.experiments_dir.join(format!("{name}.toml")));
+    if options.rooms_only {
+        return reproduce_in_rooms_only(load_scripts(&main_scripts, options)?, options);
+    }
     let done = run_scripts(load_scripts(&main_scripts, options)?, options, "")?;
     let printed: Vec<Script> = if options.printed {
         done.iter()
@@ -114,6 +120,30 @@ fn load_scripts(paths: &[PathBuf], options: &ReproduceOptions) -> Result<Vec<Scr
         });
     }
     Ok(out)
+}
+
+/// The experiments in the drawn rooms alone, and a report of that section.
+fn reproduce_in_rooms_only(
+    scripts: Vec<Script>,
+    options: &ReproduceOptions,
+) -> Result<Vec<Reproduced>, RunError> {
+    let rooms = options.rooms.as_ref().ok_or_else(|| RunError::Run {
+        run: "reproduce".into(),
+        message: "rooms only needs rooms to run in".into(),
+    })?;
+    let refs: Vec<&Script> = scripts.iter().collect();
+    let across = run_across_rooms(&refs, options, rooms)?;
+    let report = format!(
+        "# In rooms drawn from the text\n\n`{}`: the experiments in the drawn rooms only (no \
+         bundled-room runs, so no bundled column).\n{}",
+        options.command,
+        crate::across_rooms::report_section(&across, &[], &[])
+    );
+    write_atomic(&options.report, report.as_bytes()).map_err(|source| RunError::Io {
+        path: options.report.display().to_string(),
+        source,
+    })?;
+    Ok(Vec::new())
 }
 
 /// Runs each script; `label` tells the progress lines which pass it is.

@@ -36,6 +36,7 @@ fn options(out: &Path) -> ReproduceOptions {
         }),
         printed: false,
         controller: toml::Table::new(),
+        rooms_only: false,
     }
 }
 
@@ -141,6 +142,26 @@ fn controller_overrides_reach_every_run() {
         .parse()
         .unwrap();
     sinar_lab::reproduce::reproduce(&opts).unwrap();
+    // With `rooms_only`, the drawn rooms' runs alone, and the same bytes.
+    let only = scratch("across-rooms-overrides-only");
+    let mut rooms_only = ReproduceOptions {
+        run: RunOptions {
+            out_dir: only.clone(),
+            ..opts.run.clone()
+        },
+        report: only.join("reproduction.md"),
+        rooms_only: true,
+        ..opts.clone()
+    };
+    sinar_lab::reproduce::reproduce(&rooms_only).unwrap();
+    assert!(!only.join("table-5.2").exists(), "no bundled-room runs");
+    let room_run = "table-5.2.room-00/run-000/events.csv";
+    assert_eq!(
+        std::fs::read(out.join(room_run)).unwrap(),
+        std::fs::read(only.join(room_run)).unwrap()
+    );
+    rooms_only.rooms = None;
+    assert!(sinar_lab::reproduce::reproduce(&rooms_only).is_err());
     for dir in ["table-5.2/run-000", "table-5.2.room-00/run-000"] {
         let state = std::fs::read_to_string(out.join(dir).join("controller.json")).unwrap();
         let state: serde_json::Value = serde_json::from_str(&state).unwrap();

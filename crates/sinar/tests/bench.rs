@@ -49,5 +49,15 @@ fn bench_smoke_prints_a_table_and_writes_json() {
         );
     }
     assert!(v["full_run_seconds"].as_f64().unwrap() > 0.0);
+    let extensions: Vec<&str> = v["extension_iterations_per_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|pair| pair[0].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        extensions,
+        ["full", "symmetric", "memory", "evolved", "all three"]
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

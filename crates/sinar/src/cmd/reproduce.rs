@@ -50,6 +50,10 @@ pub struct Args {
     /// every script's `[controller]`: the thesis reproduced with a change of one's own.
     #[arg(long, value_name = "FILE")]
     pub controller: Option<PathBuf>,
+    /// With `--rooms`: only the runs in the drawn rooms (no bundled-room or printed pass); the
+    /// report holds the rooms' section alone.
+    #[arg(long, requires = "rooms")]
+    pub rooms_only: bool,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
@@ -104,6 +108,7 @@ pub fn run(args: Args) -> Result<()> {
             Some(path) => controller_overrides(path)?,
             None => toml::Table::new(),
         },
+        rooms_only: args.rooms_only,
     };
     let done = reproduce(&options).context("reproducing the thesis")?;
     let defaults: Vec<_> = done.iter().collect();
