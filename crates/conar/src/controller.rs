@@ -497,6 +497,9 @@ impl Conar {
                 c.repulsive_with_turn_away += u64::from(turned);
                 c.repulsive_recognised_without_turn +=
                     u64::from(recognised && self.learned_direction.abs() <= 1.0);
+                let (right, left) = self.rr.outputs().split_at(self.params.columns / 2);
+                let fires = |half: &[f64]| half.iter().any(|&y| y > kappa);
+                c.repulsive_with_rr_firing_both_sides += u64::from(fires(right) && fires(left));
             }
             ContactKind::Attractive => {
                 c.attractive_with_ar_firing += u64::from(self.ar.outputs()[column] > kappa);

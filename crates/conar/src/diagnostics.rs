@@ -132,6 +132,11 @@ pub struct ContactCounts {
     /// expects of a corner once both sides have learned alike).
     #[serde(default)]
     pub repulsive_recognised_without_turn: u64,
+    /// Repulsive contacts while RR neurons fired in columns on both halves of the network
+    /// (the left half and the right half of the columns): opposite turns asked at once, which
+    /// eq. (7)'s weighted mean cancels (ch. 7.2's objection to symmetric learning).
+    #[serde(default)]
+    pub repulsive_with_rr_firing_both_sides: u64,
     /// Attractive contacts whose column's AR neuron was firing.
     pub attractive_with_ar_firing: u64,
     /// Attractive contacts whose learned direction already turned towards the contact side by

@@ -113,8 +113,25 @@ fn collisions_on_one_side_teach_the_turn_for_the_other() {
             .clone()
             .step(&object_frame(5..21, 0.2, BLUE))
             .direction_deg;
+        // A corner: walls on both sides, touched on the left.
+        let mut corner = brain.clone();
+        let mut frame = object_frame(46..62, 0.05, BLUE);
+        for i in 5..21 {
+            frame.distances[i] = 0.05;
+            frame.colours[i] = BLUE;
+        }
+        let before = corner
+            .diagnostics()
+            .contacts
+            .repulsive_with_rr_firing_both_sides;
+        corner.step(&with_contact(frame, ContactKind::Repulsive, 50));
+        let both = corner
+            .diagnostics()
+            .contacts
+            .repulsive_with_rr_firing_both_sides
+            - before;
         let left = brain.step(&object_frame(46..62, 0.2, BLUE)).direction_deg;
-        (right, left)
+        (right, left, both)
     };
     let without = turn_for_right_obstacle(false);
     let with = turn_for_right_obstacle(true);
@@ -128,6 +145,8 @@ fn collisions_on_one_side_teach_the_turn_for_the_other() {
         with.0 > 0.5,
         "taught by the mirror, it turns left: {with:?}"
     );
+    // In a corner RR fires on both halves only once both have learned.
+    assert_eq!((without.2, with.2), (0, 1));
 }
 
 fn memory_only() -> ConarParams {
