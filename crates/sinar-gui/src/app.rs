@@ -9,7 +9,7 @@
 
 use crate::doc::Selection;
 use crate::editor::Editor;
-use crate::files::{Effect, Files, Guarded};
+use crate::files::{Effect, FileRequest, Files, Guarded};
 use crate::frames::{FrameClock, FrameWork};
 use crate::live_drag;
 use crate::naming;
@@ -198,6 +198,8 @@ impl SinarApp {
     fn keys(&mut self, ctx: &egui::Context) {
         for action in shortcuts::pressed(ctx) {
             match action {
+                KeyAction::Open => self.file_request(FileRequest::OpenDialog),
+                KeyAction::Save => self.file_request(FileRequest::Save),
                 KeyAction::StartPause => match self.run.state() {
                     Some(RunState::Running) => self.run.pause(),
                     Some(RunState::Finished) => {}
@@ -272,7 +274,7 @@ impl SinarApp {
             self.keys(ui.ctx());
         }
         if let Some(sim) = &mut self.run.sim {
-            sim.trail_length = self.view.trails.length;
+            sim.trail_length = self.view.trails.length.at(sim.iteration());
         }
         let running = self.run.is_running();
         let iterations = self.step_world(ui.ctx(), dt);
@@ -368,13 +370,21 @@ impl SinarApp {
         let outcome = toolbar::show(ui, &mut self.editor, editing, recent, end);
         self.view_request(request);
         if let Some(file) = outcome.file {
-            let (editor, run) = (&mut self.editor, &mut self.run);
-            let effect = self.files.request(file, editor, run, &mut self.status);
-            self.carry_out(effect);
+            self.file_request(file);
         }
         if outcome.robots_changed {
             self.sync_configs();
         }
+        if self.files.take_focus_file_box() {
+            ui.memory_mut(|m| m.request_focus(toolbar::file_box_id()));
+        }
+    }
+
+    /// What the file menu, the file box or a key asked of the files.
+    fn file_request(&mut self, request: FileRequest) {
+        let (editor, run) = (&mut self.editor, &mut self.run);
+        let effect = self.files.request(request, editor, run, &mut self.status);
+        self.carry_out(effect);
     }
 
     /// What the View menu asked for.
@@ -402,7 +412,9 @@ impl SinarApp {
             simbar::pace(ui, &mut self.run);
             simbar::script_phase(ui, &self.run);
         });
-        let frame_rate = self.view.show_frame_rate.then(|| {
+        // Paused or editing, the app redraws only on input: a rate then says nothing.
+        let shown = self.view.show_frame_rate && self.run.is_running();
+        let frame_rate = shown.then(|| {
             let (fps, ms) = (self.frames.stats.fps(), self.frames.last_work_ms());
             format!("{fps:.0} fps, {ms:.1} ms/frame")
         });
@@ -456,6 +468,15 @@ impl SinarApp {
 
     fn world_view(&mut self, ui: &mut egui::Ui) {
         let room = self.room();
+        // A zoom and pan chosen for another room would show the new one off centre.
+        if self
+            .view
+            .room
+            .replace(room)
+            .is_some_and(|before| before != room)
+        {
+            self.view.camera.fit();
+        }
         let camera_follows = self.view.camera.follow;
         let followed = camera_follows
             .then(|| self.robot_position(self.view.selected_robot))

@@ -62,8 +62,9 @@ pub struct Doc {
     source: Option<String>,
     undo: Vec<Snapshot>,
     redo: Vec<Snapshot>,
-    /// Changed since the last load or save.
-    pub dirty: bool,
+    /// What was last loaded or saved: the document is modified while it differs from this
+    /// (an edit undone back to it leaves nothing to save).
+    saved: Snapshot,
 }
 
 /// An empty 150 × 100 room with one robot: what `sinar gui` opens without a file.
@@ -79,17 +80,29 @@ heading_deg = 0
 
 impl Doc {
     pub fn new(env: Environment, path: Option<PathBuf>) -> Self {
-        Self {
+        let saved = Snapshot {
             objects: env.objects().to_vec(),
             starts: env.start_poses().to_vec(),
             size: env.size(),
+        };
+        Self {
+            objects: saved.objects.clone(),
+            starts: saved.starts.clone(),
+            size: saved.size,
             base: env,
             path,
             source: None,
             undo: Vec::new(),
             redo: Vec::new(),
-            dirty: false,
+            saved,
         }
+    }
+
+    /// Whether the document differs from what was last loaded or saved.
+    pub fn is_modified(&self) -> bool {
+        self.objects != self.saved.objects
+            || self.starts != self.saved.starts
+            || self.size != self.saved.size
     }
 
     /// The default empty room.
@@ -177,7 +190,7 @@ impl Doc {
         self.base = env;
         self.path = Some(path.to_path_buf());
         self.source = Some(written.text);
-        self.dirty = false;
+        self.saved = self.snapshot();
         Ok(written.kept_layout)
     }
 
@@ -202,7 +215,6 @@ impl Doc {
         self.objects = s.objects;
         self.starts = s.starts;
         self.size = s.size;
-        self.dirty = true;
     }
 
     /// Call before an edit: remembers the state for undo.
@@ -215,7 +227,6 @@ impl Doc {
             }
         }
         self.redo.clear();
-        self.dirty = true;
     }
 
     /// Drops the last checkpoint if nothing changed since (e.g. a click without a drag).
@@ -466,4 +477,41 @@ pub fn moved(obj: &ShapeDef, delta: Vec2, grid: f64) -> ShapeDef {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn undoing_every_edit_leaves_the_document_unmodified() {
+        let mut doc = Doc::empty();
+        assert!(!doc.is_modified());
+        doc.checkpoint();
+        doc.size = [200.0, 100.0];
+        doc.checkpoint();
+        doc.starts[0].x = 30.0;
+        assert!(doc.is_modified());
+        doc.undo();
+        assert!(doc.is_modified(), "one edit left");
+        doc.undo();
+        assert!(!doc.is_modified(), "back to the file");
+        doc.redo();
+        assert!(doc.is_modified());
+    }
+
+    #[test]
+    fn a_save_is_the_new_unmodified_state() {
+        let dir = std::env::temp_dir().join(format!("sinar-doc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("room.toml");
+        let mut doc = Doc::empty();
+        doc.checkpoint();
+        doc.size = [200.0, 100.0];
+        doc.save(&path).unwrap();
+        assert!(!doc.is_modified());
+        doc.undo();
+        assert!(doc.is_modified(), "the saved file has the edit");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -198,8 +198,6 @@ impl Editor {
         if !self.field_gesture {
             self.doc.checkpoint();
             self.field_gesture = true;
-        } else {
-            self.doc.dirty = true;
         }
     }
 

@@ -49,11 +49,13 @@ pub enum Guarded {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Prompt {
     /// `action` would lose work: the document's `unsaved` edits, a run of `trained`
-    /// iterations. `note`: why the last answer did not go through (a failed save).
+    /// iterations, the parameter drafts of the robots in `drafts`, not applied. `note`: why
+    /// the last answer did not go through (a failed save).
     Discard {
         action: Guarded,
         unsaved: bool,
         trained: Option<u64>,
+        drafts: Vec<usize>,
         note: Option<String>,
     },
     /// Save would write over `path`, which is not the document's file.
@@ -80,8 +82,13 @@ pub enum Effect {
     Close,
 }
 
-/// Said when a dialog is asked for where there is none.
+/// Said when a dialog is asked for where there is none (tests, headless).
 pub const NO_DIALOG: &str = "no file dialog here: type the path in the file box, then Open or Save";
+
+/// Said when a dialog is asked for where there is none, and why.
+pub fn no_dialog_message(why: &str) -> String {
+    format!("{why}: type the path in the file box, then Open or Save")
+}
 
 /// The files part of the app.
 pub struct Files {
@@ -93,6 +100,8 @@ pub struct Files {
     pub close_confirmed: bool,
     /// The app is to close the window at its next frame.
     close_pending: bool,
+    /// A dialog was asked for where there is none: the file box takes the keyboard.
+    focus_file_box: bool,
 }
 
 impl Files {
@@ -104,7 +113,13 @@ impl Files {
             prompt: None,
             close_confirmed: unattended,
             close_pending: false,
+            focus_file_box: false,
         }
+    }
+
+    /// Whether the file box is to take the keyboard now (once).
+    pub fn take_focus_file_box(&mut self) -> bool {
+        std::mem::take(&mut self.focus_file_box)
     }
 
     /// Whether the app is to close the window now (once).
@@ -123,14 +138,19 @@ impl Files {
         match request {
             FileRequest::Open(path) => return self.guard(Guarded::Open(path), editor, run, status),
             FileRequest::OpenDialog => {
+                if self.no_dialog(status) {
+                    return None;
+                }
                 let dir = document_dir(&editor.doc);
-                match self.dialogs.open_environment(dir.as_deref()) {
-                    Some(path) => return self.guard(Guarded::Open(path), editor, run, status),
-                    None => self.no_dialog(status),
+                if let Some(path) = self.dialogs.open_environment(dir.as_deref()) {
+                    return self.guard(Guarded::Open(path), editor, run, status);
                 }
             }
             FileRequest::Save => self.save_file_box(editor, status),
             FileRequest::SaveAsDialog => {
+                if self.no_dialog(status) {
+                    return None;
+                }
                 let dir = document_dir(&editor.doc);
                 let name = editor
                     .doc
@@ -141,11 +161,8 @@ impl Files {
                         || format!("{}.toml", file_stem(editor.doc.name())),
                         |n| n.to_string_lossy().into_owned(),
                     );
-                match self.dialogs.save_environment(dir.as_deref(), &name) {
-                    Some(path) => {
-                        self.save(editor, &path, status);
-                    }
-                    None => self.no_dialog(status),
+                if let Some(path) = self.dialogs.save_environment(dir.as_deref(), &name) {
+                    self.save(editor, &path, status);
                 }
             }
             FileRequest::SaveLive => self.save_live(editor, run, status),
@@ -158,10 +175,14 @@ impl Files {
         None
     }
 
-    fn no_dialog(&self, status: &mut Status) {
-        if !self.dialogs.available() {
-            status.fail(NO_DIALOG.into());
-        }
+    /// Whether there is no dialog: then the status says why and the file box takes over.
+    fn no_dialog(&mut self, status: &mut Status) -> bool {
+        let Some(why) = self.dialogs.unavailable() else {
+            return false;
+        };
+        status.fail(no_dialog_message(why));
+        self.focus_file_box = true;
+        true
     }
 
     /// `action` at once if it loses nothing; otherwise the prompt asks first.
@@ -179,15 +200,22 @@ impl Files {
             status.fail(format!("{}: no such file", path.display()));
             return None;
         }
-        let unsaved = action != Guarded::Reset && editor.doc.dirty;
+        // Reset keeps the document and the robots' set-ups, drafts included.
+        let keeps_settings = action == Guarded::Reset;
+        let unsaved = !keeps_settings && editor.doc.is_modified();
         let trained = trained_run(run.sim.as_ref());
-        if !unsaved && trained.is_none() {
+        let drafts = match keeps_settings {
+            true => Vec::new(),
+            false => run.unapplied_drafts(),
+        };
+        if !unsaved && trained.is_none() && drafts.is_empty() {
             return self.perform(action, editor, run, status);
         }
         self.prompt = Some(Prompt::Discard {
             action,
             unsaved,
             trained,
+            drafts,
             note: None,
         });
         None
@@ -232,6 +260,17 @@ impl Files {
     ) -> Option<Effect> {
         let prompt = self.prompt.take()?;
         match (prompt, answer) {
+            (
+                Prompt::Discard {
+                    action: Guarded::Open(_),
+                    ..
+                },
+                Answer::Cancel,
+            ) => {
+                // The path typed for the Open not made must not become the next Save's.
+                editor.file_path = editor.document_file();
+                None
+            }
             (_, Answer::Cancel) => None,
             (Prompt::Overwrite { path }, Answer::Overwrite) => {
                 self.save(editor, &path, status);
@@ -245,6 +284,7 @@ impl Files {
                     action,
                     unsaved,
                     trained,
+                    drafts,
                     ..
                 },
                 Answer::Save,
@@ -255,6 +295,7 @@ impl Files {
                         action,
                         unsaved,
                         trained,
+                        drafts,
                         note: Some(note),
                     });
                     None
@@ -273,7 +314,11 @@ impl Files {
             Some(p) => p,
             None => {
                 let name = format!("{}.toml", file_stem(editor.doc.name()));
-                self.dialogs.save_environment(None, &name).ok_or(
+                let dialog = match self.dialogs.unavailable() {
+                    None => self.dialogs.save_environment(None, &name),
+                    Some(_) => None,
+                };
+                dialog.ok_or(
                     "the environment has no file yet: choose one with Save as…, or type it in the file box and Save",
                 )?
             }
@@ -326,7 +371,7 @@ impl Files {
         };
         let name = format!("{}-live-{}.toml", file_stem(env.name()), sim.iteration());
         let dir = document_dir(&editor.doc);
-        let path = if self.dialogs.available() {
+        let path = if self.dialogs.unavailable().is_none() {
             match self.dialogs.save_environment(dir.as_deref(), &name) {
                 Some(p) => p,
                 None => return,

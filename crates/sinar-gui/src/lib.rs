@@ -17,7 +17,8 @@
 //! * Robots are driven through [`sim::Brain`]: a local [`conar::Conar`], a remote controller over
 //!   TCP ([`remote`]: the listener and [`remote::RemoteLink`], on `sinar_net`'s handshake), or
 //!   any `Box<dyn sinar_proto::Controller>`.
-//! * [`a11y`]: accessible names for widgets without a visible label of their own.
+//! * [`a11y`]: accessible names for widgets without a visible label of their own; [`field`]:
+//!   editable fields with ids from what they edit, so that they keep the keyboard.
 //!
 //! `sinar gui [ENV]` opens it; see `docs/gui.md`.
 
@@ -30,6 +31,7 @@ pub mod dialogs;
 pub mod doc;
 pub mod editor;
 pub mod env_file;
+pub mod field;
 pub mod files;
 pub mod frames;
 pub mod gesture;
@@ -81,7 +83,7 @@ pub fn run_native(options: Options) -> anyhow::Result<()> {
         Box::new(move |cc| {
             cc.egui_ctx.set_visuals(egui::Visuals::light());
             let mut app = SinarApp::new(options);
-            app.files.dialogs = Box::new(dialogs::NativeDialogs);
+            app.files.dialogs = Box::new(dialogs::NativeDialogs::probe());
             Ok(Box::new(app))
         }),
     )

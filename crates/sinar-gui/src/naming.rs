@@ -33,6 +33,12 @@ pub fn document_problem(doc: &Doc) -> Option<Message> {
     }
 }
 
+/// `n` with its noun: "1 iteration", "2 iterations".
+pub fn count(n: impl Into<u64>, one: &str, many: &str) -> String {
+    let n = n.into();
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// `x` to a tenth, without a trailing `.0`.
 pub fn round(x: f64) -> String {
     let r = (x * 10.0).round() / 10.0;

@@ -312,11 +312,15 @@ impl RemoteLink {
 
     /// One line about the connection.
     pub fn status(&self) -> String {
+        let frames = |n: u64| crate::naming::count(n, "frame", "frames");
         match self.fault() {
-            None => format!("connected, {} frames answered", self.frames),
+            None => format!("connected, {} answered", frames(self.frames)),
             Some(f) => format!(
-                "{} at iteration {} after {} frames ({}); the robot stands still",
-                f.kind, f.iteration, self.frames, f.message
+                "{} at iteration {} after {} ({}); the robot stands still",
+                f.kind,
+                f.iteration,
+                frames(self.frames),
+                f.message
             ),
         }
     }

@@ -60,12 +60,11 @@ impl RobotConfig {
     pub fn choose_variant(&mut self, v: Variant, live: Option<&mut Conar>) {
         let p = ConarParams::for_variant(v);
         self.draft = as_draft(&p);
-        if let Some(c) = live {
-            self.message = Some(match c.set_params(p.clone()) {
-                Ok(()) => Ok(format!("variant {v} applied")),
-                Err(e) => Err(format!("{e}; the new variant takes effect on Reset")),
-            });
-        }
+        // The message, if any, was about the parameters this choice replaces.
+        self.message = live.map(|c| match c.set_params(p.clone()) {
+            Ok(()) => Ok(format!("variant {v} applied")),
+            Err(e) => Err(format!("{e}; the new variant takes effect on Reset")),
+        });
         self.params = p;
         self.loaded = None;
     }
@@ -117,10 +116,12 @@ impl RobotConfig {
         self.loaded = Some(c);
     }
 
-    /// The draft back to the parameters in use (`live`'s, while running).
+    /// The draft back to the parameters in use (`live`'s, while running); what was said about
+    /// the draft (a refusal) goes with it.
     pub fn revert_draft(&mut self, live: Option<&Conar>) {
         let p = live.map_or(&self.params, Conar::params);
         self.draft = as_draft(p);
+        self.message = None;
     }
 
     /// Which parameters apply: those of `live`, the running controller, or else those the next

@@ -116,7 +116,20 @@ impl RunControl {
         };
         let sim = self.sim.insert(sim);
         self.remote.hand_waiting_to(sim, status);
+        // What the panels said about the last run's controllers is not about this one.
+        self.configs.iter_mut().for_each(|c| c.message = None);
         Ok(())
+    }
+
+    /// The robots whose parameter draft is edited but not applied (to the running controller,
+    /// or to the next Start's).
+    pub fn unapplied_drafts(&self) -> Vec<usize> {
+        let live = |i| self.sim.as_ref()?.brain(i)?.conar();
+        let local = |i: &usize| self.remote_of(*i).is_none();
+        (0..self.configs.len())
+            .filter(local)
+            .filter(|&i| self.configs[i].draft_pending(live(i)))
+            .collect()
     }
 
     /// The simulation of `doc` with local CONAR controllers.

@@ -1,10 +1,15 @@
-//! The app's keys outside the editor's: the run (start or pause, one step) and the view (fit,
-//! follow, zoom, trails). Each has one shortcut, named in the tooltip of the control it
-//! stands for. They are left to a focused widget (a text box being typed in, a button reached
-//! with Tab) and do not fire with Ctrl, Alt or Cmd held (the editor's Ctrl+Z and Ctrl+Y).
+//! The app's keys outside the editor's: the files (Ctrl+O, Ctrl+S), the run (start or pause,
+//! one step) and the view (fit, follow, zoom, trails). Each has one shortcut, named in the
+//! tooltip of the control it stands for. They are left to a focused widget (a text box being
+//! typed in, a button reached with Tab); the plain keys do not fire with Ctrl, Alt or Cmd held
+//! (the editor's Ctrl+Z and Ctrl+Y).
 
 use egui::{Key, KeyboardShortcut, Modifiers};
 
+/// File ▸ Open… (the dialog, or the file box where there is none).
+pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+/// The Save button: the environment to the file box's path.
+pub const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
 pub const START_PAUSE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Space);
 /// One iteration (the period key: `S` would sit next to the Ctrl+S of the file menus).
 pub const STEP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Period);
@@ -22,6 +27,8 @@ pub const ZOOM_STEP: f32 = 1.25;
 /// What a key asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KeyAction {
+    Open,
+    Save,
     StartPause,
     Step,
     Fit,
@@ -38,6 +45,8 @@ pub fn pressed(ctx: &egui::Context) -> Vec<KeyAction> {
     }
     ctx.input_mut(|i| {
         [
+            (OPEN, KeyAction::Open),
+            (SAVE, KeyAction::Save),
             (START_PAUSE, KeyAction::StartPause),
             (STEP, KeyAction::Step),
             (FIT, KeyAction::Fit),

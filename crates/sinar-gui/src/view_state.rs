@@ -36,33 +36,62 @@ pub struct ViewState {
     pub trails: Trails,
     /// Which of the side and bottom panels are shown.
     pub panels: Panels,
+    /// The room's size in the last frame (another size fits the view to it again).
+    pub room: Option<[f64; 2]>,
 }
 
 /// How the trajectories and contact marks are shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Trails {
     pub shown: bool,
-    /// Only the last this many iterations of trajectory and marks are kept (none: all, as
-    /// the thesis's figures draw them).
-    pub length: Option<u64>,
+    pub length: TrailLength,
 }
 
 impl Default for Trails {
     fn default() -> Self {
         Self {
             shown: true,
-            length: None,
+            length: TrailLength::Automatic,
+        }
+    }
+}
+
+/// How much of the trajectories and marks is kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrailLength {
+    /// The whole run (as the thesis's figures draw it) while it is short; the last
+    /// [`AUTOMATIC_KEEP`] iterations once it passes [`AUTOMATIC_FROM`], before the trails
+    /// cover the floor.
+    Automatic,
+    /// The whole run, however long.
+    WholeRun,
+    /// The last this many iterations.
+    Last(u64),
+}
+
+/// Where [`TrailLength::Automatic`] stops keeping the whole run, and what it keeps then.
+pub const AUTOMATIC_FROM: u64 = 100_000;
+pub const AUTOMATIC_KEEP: u64 = 20_000;
+
+impl TrailLength {
+    /// The iterations kept at iteration `now` (none: all of them).
+    pub fn at(self, now: u64) -> Option<u64> {
+        match self {
+            TrailLength::Automatic => (now > AUTOMATIC_FROM).then_some(AUTOMATIC_KEEP),
+            TrailLength::WholeRun => None,
+            TrailLength::Last(n) => Some(n),
         }
     }
 }
 
 /// The trail lengths offered.
-pub const TRAIL_LENGTHS: [Option<u64>; 5] = [
-    None,
-    Some(5_000),
-    Some(20_000),
-    Some(100_000),
-    Some(500_000),
+pub const TRAIL_LENGTHS: [TrailLength; 6] = [
+    TrailLength::Automatic,
+    TrailLength::WholeRun,
+    TrailLength::Last(5_000),
+    TrailLength::Last(20_000),
+    TrailLength::Last(100_000),
+    TrailLength::Last(500_000),
 ];
 
 /// Whether the left, right and bottom panels are shown: none follows the window's size, `Some`
@@ -113,6 +142,22 @@ impl Default for ViewState {
             camera: Camera::default(),
             trails: Trails::default(),
             panels: Panels::default(),
+            room: None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_automatic_length_keeps_the_whole_run_until_it_grows_long() {
+        let auto = TrailLength::Automatic;
+        assert_eq!(auto.at(0), None);
+        assert_eq!(auto.at(AUTOMATIC_FROM), None);
+        assert_eq!(auto.at(AUTOMATIC_FROM + 1), Some(AUTOMATIC_KEEP));
+        assert_eq!(TrailLength::WholeRun.at(10_000_000), None);
+        assert_eq!(TrailLength::Last(5_000).at(1), Some(5_000));
     }
 }

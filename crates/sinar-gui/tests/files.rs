@@ -51,7 +51,7 @@ fn opening(path: &Path) -> Options {
 fn edit(h: &mut Harness<'_, SinarApp>) {
     h.state_mut().editor.doc.delete(Selection::Object(0));
     h.step();
-    assert!(h.state().editor.doc.dirty);
+    assert!(h.state().editor.doc.is_modified());
 }
 
 /// Types `path` into the file box and clicks Open.
@@ -132,7 +132,7 @@ fn open_asks_before_dropping_unsaved_edits() {
     open_by_box(&mut h, &diverse);
     click(&mut h, "Save first");
     assert_eq!(h.state().editor.doc.name(), "diverse");
-    assert!(!h.state().editor.doc.dirty);
+    assert!(!h.state().editor.doc.is_modified());
     let saved = Environment::load(&simple).unwrap();
     assert_eq!(
         saved.objects().len(),
@@ -397,7 +397,7 @@ fn the_live_world_is_saved_with_objects_where_they_are() {
     assert!((centre(&live).x - (centre(&original).x - 10.0)).abs() < 1e-9);
     assert_eq!(live.objects()[1..], original.objects()[1..]);
     assert!(
-        !h.state().editor.doc.dirty,
+        !h.state().editor.doc.is_modified(),
         "the document is left as it was"
     );
     std::fs::remove_dir_all(&dir).ok();
@@ -605,6 +605,9 @@ fn opening_a_missing_file_says_so_without_asking() {
     open_by_box(&mut h, &repo().join("environments/no-such-room.toml"));
     assert!(h.state().files.prompt.is_none());
     h.get_by_label_contains("no-such-room.toml: no such file");
-    assert!(h.state().editor.doc.dirty, "the edits are still there");
+    assert!(
+        h.state().editor.doc.is_modified(),
+        "the edits are still there"
+    );
     assert_eq!(h.state().editor.doc.name(), "diverse");
 }

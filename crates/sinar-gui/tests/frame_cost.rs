@@ -67,6 +67,8 @@ fn median(v: &mut [f64]) -> f64 {
 #[test]
 fn a_long_run_costs_no_more_per_frame_than_a_short_one() {
     let mut h = harness();
+    // The whole run kept, the heaviest the layer gets (the default keeps less past 100,000).
+    h.state_mut().view.trails.length = sinar_gui::view_state::TrailLength::WholeRun;
     h.step();
     h.get_by_label("Start").click();
     h.step();

@@ -7,10 +7,12 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use sinar_gui::camera::Camera;
 use sinar_gui::doc::Doc;
+use sinar_gui::panels::view_menu::trail_length_label;
 use sinar_gui::sim::RunState;
 use sinar_gui::sim::{Brain, Sim};
 use sinar_gui::status::{LINE_SECONDS, Subject};
 use sinar_gui::view::ViewTransform;
+use sinar_gui::view_state::{TRAIL_LENGTHS, TrailLength};
 use sinar_gui::{Options, SinarApp};
 use sinar_proto::{Command, Controller, SensorFrame};
 use sinar_world::{Environment, Pose, Vec2};
@@ -195,10 +197,25 @@ fn space_starts_and_pauses_and_period_steps() {
 }
 
 #[test]
+fn the_trail_length_is_picked_in_the_view_menu() {
+    let mut h = harness(diverse());
+    steps(&mut h, 2);
+    assert_eq!(h.state().view.trails.length, TrailLength::Automatic);
+    // Every choice by a click, the default last, each from the menu opened anew.
+    for choice in TRAIL_LENGTHS.into_iter().rev() {
+        h.get_by_label("View").click();
+        steps(&mut h, 2);
+        h.get_by_label(&trail_length_label(choice)).click();
+        steps(&mut h, 2);
+        assert_eq!(h.state().view.trails.length, choice);
+    }
+}
+
+#[test]
 fn trails_keep_their_length_and_clear() {
     let mut h = harness(diverse());
     steps(&mut h, 2);
-    h.state_mut().view.trails.length = Some(5_000);
+    h.state_mut().view.trails.length = TrailLength::Last(5_000);
     // The run is built by the first step; the next frame hands it the length.
     h.state_mut().step();
     h.step();

@@ -3,6 +3,7 @@
 //! parameter.
 
 use crate::a11y::Named;
+use crate::field;
 use crate::panels::param_tree;
 use crate::panels::remote_robots;
 use crate::robot_config::RobotConfig;
@@ -46,7 +47,7 @@ pub fn show(
         .and_then(|s| s.brain_mut(i))
         .and_then(Brain::conar_mut);
     if let Some(cfg) = run.configs.get_mut(i) {
-        config(ui, cfg, live, running);
+        config(ui, i, cfg, live, running);
     }
 }
 
@@ -65,11 +66,18 @@ fn robot_choice(ui: &mut Ui, robots: usize, selected_robot: &mut usize) {
     });
 }
 
-/// A local controller's set-up, and `live`, the running controller, while `running`.
-fn config(ui: &mut Ui, cfg: &mut RobotConfig, mut live: Option<&mut Conar>, running: bool) {
-    variant_and_seed(ui, cfg, live.as_deref_mut(), running);
+/// Robot `robot`'s local controller set-up, and `live`, the running controller, while
+/// `running`.
+fn config(
+    ui: &mut Ui,
+    robot: usize,
+    cfg: &mut RobotConfig,
+    mut live: Option<&mut Conar>,
+    running: bool,
+) {
+    variant_and_seed(ui, robot, cfg, live.as_deref_mut(), running);
     switches(ui, cfg, live.as_deref_mut());
-    state_file(ui, cfg, live.as_deref_mut());
+    state_file(ui, robot, cfg, live.as_deref_mut());
     if let Some(m) = &cfg.message {
         match m {
             Ok(t) => ui.label(t),
@@ -80,12 +88,18 @@ fn config(ui: &mut Ui, cfg: &mut RobotConfig, mut live: Option<&mut Conar>, runn
         live_values(ui, c);
     }
     ui.separator();
-    parameters(ui, cfg, live, running);
+    parameters(ui, robot, cfg, live, running);
 }
 
 /// Variant and seed: they take effect when the controller is built (a variant also at once,
 /// where the network's shape allows).
-fn variant_and_seed(ui: &mut Ui, cfg: &mut RobotConfig, live: Option<&mut Conar>, running: bool) {
+fn variant_and_seed(
+    ui: &mut Ui,
+    robot: usize,
+    cfg: &mut RobotConfig,
+    live: Option<&mut Conar>,
+    running: bool,
+) {
     ui.horizontal(|ui| {
         ui.label("Variant");
         let current = cfg.params.variant;
@@ -105,8 +119,9 @@ fn variant_and_seed(ui: &mut Ui, cfg: &mut RobotConfig, live: Option<&mut Conar>
             cfg.choose_variant(chosen, live);
         }
         ui.label("seed");
-        ui.add_enabled(!running, egui::DragValue::new(&mut cfg.seed))
-            .named("Controller seed");
+        let seed = egui::DragValue::new(&mut cfg.seed);
+        let key = ("controller seed", robot);
+        field::add_enabled(ui, !running, key, "Controller seed", seed);
     });
 }
 
@@ -127,11 +142,12 @@ fn switches(ui: &mut Ui, cfg: &mut RobotConfig, live: Option<&mut Conar>) {
 }
 
 /// The state file box, Save state and Load state.
-fn state_file(ui: &mut Ui, cfg: &mut RobotConfig, live: Option<&mut Conar>) {
+fn state_file(ui: &mut Ui, robot: usize, cfg: &mut RobotConfig, live: Option<&mut Conar>) {
     ui.horizontal(|ui| {
         ui.label("State file");
-        ui.add(egui::TextEdit::singleline(&mut cfg.state_path).desired_width(140.0))
-            .named("Controller state file");
+        let edit = egui::TextEdit::singleline(&mut cfg.state_path).desired_width(140.0);
+        let key = ("controller state file", robot);
+        field::add(ui, key, "Controller state file", edit);
     });
     ui.horizontal(|ui| {
         if ui
@@ -175,7 +191,13 @@ fn live_values(ui: &mut Ui, c: &Conar) {
 }
 
 /// The parameter tree with Apply and Revert.
-fn parameters(ui: &mut Ui, cfg: &mut RobotConfig, mut live: Option<&mut Conar>, running: bool) {
+fn parameters(
+    ui: &mut Ui,
+    robot: usize,
+    cfg: &mut RobotConfig,
+    mut live: Option<&mut Conar>,
+    running: bool,
+) {
     ui.horizontal(|ui| {
         ui.strong("Parameters");
         if ui.button("Apply").clicked() {
@@ -202,5 +224,5 @@ fn parameters(ui: &mut Ui, cfg: &mut RobotConfig, mut live: Option<&mut Conar>, 
         );
     }
     let outside = cfg.draft_out_of_bounds();
-    param_tree::show(ui, "params", &mut cfg.draft, &outside);
+    param_tree::show(ui, robot, "params", &mut cfg.draft, &outside);
 }

@@ -1,9 +1,9 @@
 //! The left panel's *Environment* section (the room, the selected object or robot, whether the
 //! environment is valid) and its *Experiment script* section.
 
-use crate::a11y::Named;
 use crate::doc::Selection;
 use crate::editor::Editor;
+use crate::field;
 use crate::panels::object_editor;
 use crate::run::RunControl;
 use egui::{Color32, Ui};
@@ -18,17 +18,22 @@ pub fn environment(ui: &mut Ui, editor: &mut Editor, editing: bool) -> bool {
     ui.label(format!(
         "{}{}",
         editor.doc.name(),
-        if editor.doc.dirty { " (modified)" } else { "" }
+        if editor.doc.is_modified() {
+            " (modified)"
+        } else {
+            ""
+        }
     ));
     if !editing {
         ui.label("Running: drag objects and robots in the world; edits to the file take effect on Reset.");
     }
     editor.settle_field_gesture(ui.ctx());
     room(ui, editor, editing);
+    let (objects, robots) = (editor.doc.objects.len(), editor.doc.starts.len());
     ui.label(format!(
-        "{} objects, {} robots",
-        editor.doc.objects.len(),
-        editor.doc.starts.len()
+        "{}, {}",
+        crate::naming::count(objects as u64, "object", "objects"),
+        crate::naming::count(robots as u64, "robot", "robots")
     ));
     ui.separator();
     let robot_deleted = match editor.selection {
@@ -54,11 +59,11 @@ fn room(ui: &mut Ui, editor: &mut Editor, editing: bool) {
     let mut size = editor.doc.size;
     ui.horizontal(|ui| {
         ui.label("Room");
-        ui.add(egui::DragValue::new(&mut size[0]).range(10.0..=5000.0))
-            .named("Room width");
+        let width = egui::DragValue::new(&mut size[0]).range(10.0..=5000.0);
+        field::add_named(ui, "Room width", width);
         ui.label("×");
-        ui.add(egui::DragValue::new(&mut size[1]).range(10.0..=5000.0))
-            .named("Room height");
+        let height = egui::DragValue::new(&mut size[1]).range(10.0..=5000.0);
+        field::add_named(ui, "Room height", height);
     });
     if size != editor.doc.size && editing {
         editor.begin_field_edit();
@@ -69,7 +74,7 @@ fn room(ui: &mut Ui, editor: &mut Editor, editing: bool) {
 fn object(ui: &mut Ui, editor: &mut Editor, i: usize, editing: bool) {
     let mut obj = editor.doc.objects[i].clone();
     ui.heading(format!("Object {i}"));
-    ui.add_enabled_ui(editing, |ui| object_editor::show(ui, &mut obj));
+    ui.add_enabled_ui(editing, |ui| object_editor::show(ui, i, &mut obj));
     if obj != editor.doc.objects[i] && editing {
         editor.begin_field_edit();
         editor.doc.objects[i] = obj;
@@ -87,24 +92,23 @@ fn robot(ui: &mut Ui, editor: &mut Editor, i: usize, editing: bool) -> bool {
     ui.add_enabled_ui(editing, |ui| {
         ui.horizontal(|ui| {
             ui.label("Name");
-            ui.text_edit_singleline(&mut s.name).named("Robot name");
+            let name = egui::TextEdit::singleline(&mut s.name);
+            field::add(ui, ("robot name", i), "Robot name", name);
         });
         ui.horizontal(|ui| {
             ui.label("x");
-            ui.add(egui::DragValue::new(&mut s.x).speed(0.5))
-                .named("Robot x");
+            let x = egui::DragValue::new(&mut s.x).speed(0.5);
+            field::add(ui, ("robot x", i), "Robot x", x);
             ui.label("y");
-            ui.add(egui::DragValue::new(&mut s.y).speed(0.5))
-                .named("Robot y");
+            let y = egui::DragValue::new(&mut s.y).speed(0.5);
+            field::add(ui, ("robot y", i), "Robot y", y);
         });
         ui.horizontal(|ui| {
             ui.label("Heading");
-            ui.add(
-                egui::DragValue::new(&mut s.heading_deg)
-                    .speed(1.0)
-                    .suffix("°"),
-            )
-            .named("Robot heading");
+            let heading = egui::DragValue::new(&mut s.heading_deg)
+                .speed(1.0)
+                .suffix("°");
+            field::add(ui, ("robot heading", i), "Robot heading", heading);
         });
     });
     if s != editor.doc.starts[i] && editing {
@@ -125,8 +129,8 @@ pub fn script(ui: &mut Ui, run: &mut RunControl) -> Option<PathBuf> {
     ui.heading("Experiment script");
     let mut load = None;
     ui.horizontal(|ui| {
-        ui.add(egui::TextEdit::singleline(&mut run.script_path).desired_width(150.0))
-            .named("Script file");
+        let edit = egui::TextEdit::singleline(&mut run.script_path).desired_width(150.0);
+        field::add_named(ui, "Script file", edit);
         if ui.button("Load script").clicked() {
             load = Some(PathBuf::from(run.script_path.trim()));
         }

@@ -1,26 +1,40 @@
 //! The side panel's editor of one object: name, class, colour, touches to capture, motion and
-//! the shape's numbers.
+//! the shape's numbers. Each field is keyed by the object and its name, so that it keeps the
+//! keyboard however the panel above it changes.
 
 use crate::a11y::{self, Named};
+use crate::field;
 use crate::view;
 use egui::{Sense, Ui};
 use sinar_world::{Colour, Motion, ObjectClass, ObjectDef, ShapeDef};
 
-/// Edits `obj` in place.
-pub fn show(ui: &mut Ui, obj: &mut ObjectDef) {
-    name_and_class(ui, obj);
-    colour(ui, obj);
-    touches(ui, obj);
-    motion(ui, obj);
+/// Edits `obj`, object number `index`, in place.
+pub fn show(ui: &mut Ui, index: usize, obj: &mut ObjectDef) {
+    let f = Fields(index);
+    name_and_class(ui, f, obj);
+    colour(ui, f, obj);
+    touches(ui, f, obj);
+    motion(ui, f, obj);
     ui.separator();
-    shape(ui, &mut obj.shape);
+    shape(ui, f, &mut obj.shape);
 }
 
-fn name_and_class(ui: &mut Ui, obj: &mut ObjectDef) {
+/// The fields of one object.
+#[derive(Clone, Copy)]
+struct Fields(usize);
+
+impl Fields {
+    /// Adds the field `name` of this object.
+    fn add(self, ui: &mut Ui, name: &str, widget: impl egui::Widget) -> egui::Response {
+        field::add(ui, ("object", self.0, name), name, widget)
+    }
+}
+
+fn name_and_class(ui: &mut Ui, f: Fields, obj: &mut ObjectDef) {
     let mut name = obj.name.clone().unwrap_or_default();
     ui.horizontal(|ui| {
         ui.label("Name");
-        ui.text_edit_singleline(&mut name).named("Object name");
+        f.add(ui, "Object name", egui::TextEdit::singleline(&mut name));
     });
     obj.name = (!name.is_empty()).then_some(name);
     ui.horizontal(|ui| {
@@ -31,7 +45,7 @@ fn name_and_class(ui: &mut Ui, obj: &mut ObjectDef) {
 }
 
 /// A palette name or a hue, with a swatch.
-fn colour(ui: &mut Ui, obj: &mut ObjectDef) {
+fn colour(ui: &mut Ui, f: Fields, obj: &mut ObjectDef) {
     ui.horizontal(|ui| {
         ui.label("Colour");
         let current = match &obj.colour {
@@ -50,15 +64,10 @@ fn colour(ui: &mut Ui, obj: &mut ObjectDef) {
             .response
             .named("Colour name");
         let mut hue = obj.hue();
-        if ui
-            .add(
-                egui::DragValue::new(&mut hue)
-                    .range(0.0..=359.0)
-                    .suffix("°"),
-            )
-            .named("Hue")
-            .changed()
-        {
+        let drag = egui::DragValue::new(&mut hue)
+            .range(0.0..=359.0)
+            .suffix("°");
+        if f.add(ui, "Hue", drag).changed() {
             obj.colour = Colour::Hue(hue.round());
         }
         let (r, swatch) = ui.allocate_exact_size(egui::vec2(16.0, 16.0), Sense::hover());
@@ -69,12 +78,12 @@ fn colour(ui: &mut Ui, obj: &mut ObjectDef) {
 }
 
 /// Touches to capture: targets only (an obstacle is never captured).
-fn touches(ui: &mut Ui, obj: &mut ObjectDef) {
+fn touches(ui: &mut Ui, f: Fields, obj: &mut ObjectDef) {
     ui.add_enabled_ui(obj.class == ObjectClass::Attractive, |ui| {
         ui.horizontal(|ui| {
             ui.label("Touches to capture");
-            ui.add(egui::DragValue::new(&mut obj.touches_to_capture).range(1..=100))
-                .named("Touches to capture");
+            let drag = egui::DragValue::new(&mut obj.touches_to_capture).range(1..=100);
+            f.add(ui, "Touches to capture", drag);
         });
     });
     if obj.class == ObjectClass::Repulsive {
@@ -82,7 +91,7 @@ fn touches(ui: &mut Ui, obj: &mut ObjectDef) {
     }
 }
 
-fn motion(ui: &mut Ui, obj: &mut ObjectDef) {
+fn motion(ui: &mut Ui, f: Fields, obj: &mut ObjectDef) {
     let mut moves = obj.motion.is_some();
     ui.checkbox(&mut moves, "Moves");
     if !moves {
@@ -95,15 +104,21 @@ fn motion(ui: &mut Ui, obj: &mut ObjectDef) {
     });
     ui.horizontal(|ui| {
         ui.label("Velocity");
-        ui.add(egui::DragValue::new(&mut m.velocity[0]).speed(0.01))
-            .named("Velocity x");
-        ui.add(egui::DragValue::new(&mut m.velocity[1]).speed(0.01))
-            .named("Velocity y");
+        f.add(
+            ui,
+            "Velocity x",
+            egui::DragValue::new(&mut m.velocity[0]).speed(0.01),
+        );
+        f.add(
+            ui,
+            "Velocity y",
+            egui::DragValue::new(&mut m.velocity[1]).speed(0.01),
+        );
     });
     ui.checkbox(&mut m.bounce, "Bounce (else stop when blocked)");
 }
 
-fn shape(ui: &mut Ui, shape: &mut ShapeDef) {
+fn shape(ui: &mut Ui, f: Fields, shape: &mut ShapeDef) {
     match shape {
         ShapeDef::Rectangle {
             centre,
@@ -111,14 +126,14 @@ fn shape(ui: &mut Ui, shape: &mut ShapeDef) {
             rotation_deg,
         } => {
             ui.label("Rectangle");
-            xy(ui, "Centre", centre);
-            xy(ui, "Size", size);
-            rotation(ui, rotation_deg);
+            xy(ui, f, "Centre", centre);
+            xy(ui, f, "Size", size);
+            rotation(ui, f, rotation_deg);
         }
         ShapeDef::Disc { centre, radius } => {
             ui.label("Disc");
-            xy(ui, "Centre", centre);
-            ui.horizontal(|ui| radius_field(ui, radius));
+            xy(ui, f, "Centre", centre);
+            ui.horizontal(|ui| radius_field(ui, f, radius));
         }
         ShapeDef::Regular {
             centre,
@@ -127,14 +142,13 @@ fn shape(ui: &mut Ui, shape: &mut ShapeDef) {
             rotation_deg,
         } => {
             ui.label("Regular polygon");
-            xy(ui, "Centre", centre);
+            xy(ui, f, "Centre", centre);
             ui.horizontal(|ui| {
-                radius_field(ui, radius);
+                radius_field(ui, f, radius);
                 ui.label("Sides");
-                ui.add(egui::DragValue::new(sides).range(3..=64))
-                    .named("Sides");
+                f.add(ui, "Sides", egui::DragValue::new(sides).range(3..=64));
             });
-            rotation(ui, rotation_deg);
+            rotation(ui, f, rotation_deg);
         }
         ShapeDef::Polygon { vertices } => {
             ui.label(format!("Polygon of {} vertices", vertices.len()));
@@ -142,26 +156,35 @@ fn shape(ui: &mut Ui, shape: &mut ShapeDef) {
     }
 }
 
-fn radius_field(ui: &mut Ui, radius: &mut f64) {
+fn radius_field(ui: &mut Ui, f: Fields, radius: &mut f64) {
     ui.label("Radius");
-    ui.add(egui::DragValue::new(radius).speed(0.2).range(0.1..=1000.0))
-        .named("Radius");
+    f.add(
+        ui,
+        "Radius",
+        egui::DragValue::new(radius).speed(0.2).range(0.1..=1000.0),
+    );
 }
 
-fn rotation(ui: &mut Ui, rotation_deg: &mut f64) {
+fn rotation(ui: &mut Ui, f: Fields, rotation_deg: &mut f64) {
     ui.horizontal(|ui| {
         ui.label("Rotation");
-        ui.add(egui::DragValue::new(rotation_deg).speed(1.0).suffix("°"))
-            .named("Rotation");
+        let drag = egui::DragValue::new(rotation_deg).speed(1.0).suffix("°");
+        f.add(ui, "Rotation", drag);
     });
 }
 
-fn xy(ui: &mut Ui, label: &str, v: &mut [f64; 2]) {
+fn xy(ui: &mut Ui, f: Fields, label: &str, v: &mut [f64; 2]) {
     ui.horizontal(|ui| {
         ui.label(label);
-        ui.add(egui::DragValue::new(&mut v[0]).speed(0.5))
-            .named(&format!("{label} x"));
-        ui.add(egui::DragValue::new(&mut v[1]).speed(0.5))
-            .named(&format!("{label} y"));
+        f.add(
+            ui,
+            &format!("{label} x"),
+            egui::DragValue::new(&mut v[0]).speed(0.5),
+        );
+        f.add(
+            ui,
+            &format!("{label} y"),
+            egui::DragValue::new(&mut v[1]).speed(0.5),
+        );
     });
 }

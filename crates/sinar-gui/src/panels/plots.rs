@@ -2,11 +2,12 @@
 //! colour readings of the current frame (fig. B.3).
 
 use crate::a11y;
+use crate::naming::count;
 use crate::robot_run::RobotRun;
 use crate::sim::Sim;
 use crate::view;
 use egui::{Color32, Ui};
-use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, Points, VLine};
+use egui_plot::{Line, Plot, PlotPoint, PlotPoints, Points, VLine};
 
 /// Height of the bottom panel's plots.
 pub const PLOT_HEIGHT: f32 = 190.0;
@@ -43,6 +44,88 @@ pub fn short_number(v: f64) -> String {
 /// An axis mark in short form.
 fn short_mark(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
     short_number(mark.value)
+}
+
+/// The plot's smallest grid spacing, in points (egui_plot's default, set explicitly: the
+/// marks below are computed from it).
+const GRID_SPACING_MIN: f32 = 8.0;
+/// How far apart labelled marks are, at least, in points: egui_plot labels a mark only if
+/// its step is wider than 60 points on the x axis and 20 on the y axis.
+const X_LABEL_GAP: f64 = 80.0;
+const Y_LABEL_GAP: f64 = 30.0;
+
+/// The smallest step of 1, 2 or 5 × 10^k that is at least `at_least`.
+fn nice_step(at_least: f64) -> f64 {
+    let power = 10f64.powf(at_least.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * power)
+        .find(|&step| step >= at_least)
+        .unwrap_or(10.0 * power)
+}
+
+/// Grid marks whose labelled step is a 1-2-5 step at least `label_gap` points wide, with
+/// unlabelled lines at a fifth and a tenth of it. egui_plot's own marks are powers of ten in
+/// three tiers, so a plot whose tenth of a power is too narrow for a label and whose power is
+/// wider than the range shows no number at all (a learning plot past a few million
+/// iterations); these always show two or more.
+fn labelled_marks(input: egui_plot::GridInput, label_gap: f64) -> Vec<egui_plot::GridMark> {
+    let per_point = input.base_step_size / GRID_SPACING_MIN as f64;
+    if !per_point.is_finite() || per_point <= 0.0 {
+        return Vec::new();
+    }
+    let major = nice_step(per_point * label_gap);
+    let (lo, hi) = input.bounds;
+    let mut marks: Vec<egui_plot::GridMark> = Vec::new();
+    for step in [major, major / 5.0, major / 10.0] {
+        let first = (lo / step).ceil() as i64;
+        let last = (hi / step).floor() as i64;
+        for k in first..=last {
+            let value = k as f64 * step;
+            // A coarser tier's mark is already there, with the coarser step.
+            if !marks.iter().any(|m| (m.value - value).abs() < step * 1e-6) {
+                marks.push(egui_plot::GridMark {
+                    value,
+                    step_size: step,
+                });
+            }
+        }
+    }
+    marks
+}
+
+/// The learning evolution's title, its legend too: each count in its curve's colour, after a
+/// swatch of it. A legend inside the plot would cover the newest end of the curves, which
+/// rise towards the top right.
+fn evolution_title(ui: &mut Ui, run: &RobotRun, robot: usize) {
+    let collisions = count(
+        run.collisions + run.rear_contacts,
+        "collision",
+        "collisions",
+    );
+    let attractive = format!("{} attractive", run.attractive);
+    let captures = count(run.captures, "capture", "captures");
+    let monotonies = count(run.monotonies, "monotony", "monotonies");
+    let plain = format!(
+        "Learning evolution, robot {robot}: {collisions}, {attractive}, {captures}, {monotonies}"
+    );
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let text = ui.visuals().text_color();
+    let mut job = egui::text::LayoutJob::default();
+    let mut add = |s: &str, colour: Color32| {
+        job.append(s, 0.0, egui::TextFormat::simple(font.clone(), colour));
+    };
+    add(&format!("Learning evolution, robot {robot}: "), text);
+    add("— ", view::EVOLUTION_REPULSIVE);
+    add(&format!("{collisions}, "), text);
+    add("— ", view::EVOLUTION_ATTRACTIVE);
+    add(&format!("{attractive}, {captures}, "), text);
+    add("| ", view::EVOLUTION_MONOTONY);
+    add(&monotonies, text);
+    ui.add(egui::Label::new(job).truncate())
+        .on_hover_text(format!(
+            "{plain}\nBlue: repulsive contacts (collisions), accumulated; yellow: attractive contacts; red lines: monotonies."
+        ));
 }
 
 /// A title line that never wraps: cut with "…" where the plot is narrow, whole on hover.
@@ -120,20 +203,13 @@ pub fn show(ui: &mut Ui, sim: Option<&Sim>, robot: usize) {
 /// The learning evolution graphic: accumulated repulsive and attractive contacts up to
 /// iteration `it`, a line at each monotony.
 fn evolution(ui: &mut Ui, run: &RobotRun, robot: usize, it: f64, w: f32) {
-    title(
-        ui,
-        format!(
-            "Learning evolution, robot {robot}: {} collisions, {} attractive, {} captures, {} monotonies",
-            run.collisions + run.rear_contacts,
-            run.attractive,
-            run.captures,
-            run.monotonies
-        ),
-    );
+    evolution_title(ui, run, robot);
     let plot = Plot::new("evolution")
         .height(PLOT_HEIGHT - 20.0)
         .width(w)
-        .legend(Legend::default())
+        .grid_spacing(GRID_SPACING_MIN..=300.0)
+        .x_grid_spacer(|input| labelled_marks(input, X_LABEL_GAP))
+        .y_grid_spacer(|input| labelled_marks(input, Y_LABEL_GAP))
         .x_axis_formatter(short_mark)
         .y_axis_formatter(short_mark)
         .include_x(0.0)
@@ -219,7 +295,60 @@ fn readings(ui: &mut Ui, title: &str, values: &[f64], colour: Color32, id: &str,
 
 #[cfg(test)]
 mod tests {
-    use super::short_number;
+    use super::*;
+
+    /// The marks egui_plot would label on an axis `points` long showing `0..=range`: those
+    /// whose step is wider than `min_gap` points.
+    fn labelled(
+        spacer: impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark>,
+        range: f64,
+        points: f64,
+        min_gap: f64,
+    ) -> Vec<String> {
+        let input = egui_plot::GridInput {
+            bounds: (0.0, range),
+            base_step_size: range / points * GRID_SPACING_MIN as f64,
+        };
+        let mut marks: Vec<_> = spacer(input)
+            .into_iter()
+            .filter(|m| m.step_size * points / range > min_gap)
+            .collect();
+        marks.sort_by(|a, b| a.value.total_cmp(&b.value));
+        marks.into_iter().map(|m| short_number(m.value)).collect()
+    }
+
+    #[test]
+    fn the_iteration_axis_has_numbers_at_any_length() {
+        for range in [50.0, 900.0, 12_000.0, 2.2e6, 3.3e6, 7.5e6, 9.9e6, 4e7, 2e9] {
+            for points in [180.0, 300.0, 430.0] {
+                let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), range, points, 60.0);
+                assert!(x.len() >= 2, "{range} over {points} points: {x:?}");
+                let y = labelled(
+                    |i| labelled_marks(i, Y_LABEL_GAP),
+                    range,
+                    points / 3.0,
+                    20.0,
+                );
+                assert!(
+                    y.len() >= 2,
+                    "y {range} over {} points: {y:?}",
+                    points / 3.0
+                );
+            }
+        }
+        let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), 3.3e6, 430.0, 60.0);
+        assert_eq!(x, ["0", "1M", "2M", "3M"]);
+        let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), 3.3e6, 800.0, 60.0);
+        assert_eq!(x, ["0", "500k", "1M", "1.5M", "2M", "2.5M", "3M"]);
+    }
+
+    #[test]
+    fn egui_plots_own_marks_lose_the_numbers_of_a_long_run() {
+        // Why the plot has marks of its own: at 7.5M iterations over 300 points the powers of
+        // ten leave only "0".
+        let default = egui_plot::log_grid_spacer(10);
+        assert_eq!(labelled(default, 7.5e6, 300.0, 60.0), ["0"]);
+    }
 
     #[test]
     fn numbers_in_short_form() {

@@ -3,6 +3,7 @@
 //! before Save writes over another file. Escape or a click beside it cancels.
 
 use crate::files::{Answer, Guarded, Prompt};
+use crate::naming;
 use egui::{Color32, Ui};
 
 /// The prompt over the window; the answer given this frame.
@@ -14,8 +15,16 @@ pub fn show(ctx: &egui::Context, prompt: &Prompt, document: &str) -> Option<Answ
                 action,
                 unsaved,
                 trained,
+                drafts,
                 note,
-            } => discard(ui, action, *unsaved, *trained, note.as_deref(), document),
+            } => {
+                let losses = Losses {
+                    unsaved: *unsaved,
+                    trained: *trained,
+                    drafts,
+                };
+                discard(ui, action, &losses, note.as_deref(), document)
+            }
             Prompt::Overwrite { path } => overwrite(ui, &path.display().to_string()),
         }
     });
@@ -25,14 +34,21 @@ pub fn show(ctx: &egui::Context, prompt: &Prompt, document: &str) -> Option<Answ
     modal.inner
 }
 
+/// What an action would lose.
+struct Losses<'a> {
+    unsaved: bool,
+    trained: Option<u64>,
+    drafts: &'a [usize],
+}
+
 fn discard(
     ui: &mut Ui,
     action: &Guarded,
-    unsaved: bool,
-    trained: Option<u64>,
+    losses: &Losses,
     note: Option<&str>,
     document: &str,
 ) -> Option<Answer> {
+    let unsaved = losses.unsaved;
     ui.heading(match action {
         Guarded::Open(_) => "Open another environment?",
         Guarded::Reset => "Reset the run?",
@@ -56,10 +72,14 @@ fn discard(
             "The environment `{document}` has edits that are not saved."
         ));
     }
-    if let Some(n) = trained {
+    if let Some(n) = losses.trained {
         ui.label(format!(
-            "The run will be dropped: {n} iterations, with controllers that have learnt (Save state in the controller panel keeps a controller)."
+            "The run will be dropped: {}, with controllers that have learnt (Save state in the controller panel keeps a controller).",
+            naming::count(n, "iteration", "iterations")
         ));
+    }
+    if !losses.drafts.is_empty() {
+        ui.label(unapplied_drafts(losses.drafts));
     }
     if let Some(note) = note {
         ui.colored_label(Color32::from_rgb(200, 0, 0), note);
@@ -99,4 +119,17 @@ fn overwrite(ui: &mut Ui, path: &str) -> Option<Answer> {
         }
     });
     answer
+}
+
+/// "The parameter draft of robot 0 is not applied: ...".
+fn unapplied_drafts(robots: &[usize]) -> String {
+    let names: Vec<String> = robots.iter().map(|i| format!("robot {i}")).collect();
+    let whose = match names.as_slice() {
+        [one] => format!("The parameter draft of {one} is not applied"),
+        _ => format!(
+            "The parameter drafts of {} are not applied",
+            names.join(", ")
+        ),
+    };
+    format!("{whose}: it will be lost (Cancel, then Apply in the controller panel, keeps it).")
 }

@@ -61,8 +61,8 @@ fn listening(ui: &mut Ui, run: &mut RunControl, status: &mut Status) {
         return;
     }
     ui.horizontal(|ui| {
-        ui.add(egui::TextEdit::singleline(&mut remote.address).desired_width(130.0))
-            .named("Remote listen address");
+        let edit = egui::TextEdit::singleline(&mut remote.address).desired_width(130.0);
+        crate::field::add_named(ui, "Remote listen address", edit);
         if ui.button("Listen").clicked() {
             let addr = remote.address.clone();
             match remote.listen(&addr, status) {

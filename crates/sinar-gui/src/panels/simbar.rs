@@ -2,6 +2,7 @@
 //! line under it.
 
 use crate::a11y::Named;
+use crate::naming::count;
 use crate::panels::plots::short_number;
 use crate::panels::robots;
 use crate::run::RunControl;
@@ -79,7 +80,13 @@ pub fn pace(ui: &mut Ui, run: &mut RunControl) {
     .named("Iterations per second");
     ui.label("stop at");
     let r = ui
-        .add(egui::TextEdit::singleline(&mut run.limit_text).desired_width(60.0))
+        .add(
+            // Its own id, so that it keeps the keyboard; not a scope (`field`), which would
+            // keep the bar from wrapping before it.
+            egui::TextEdit::singleline(&mut run.limit_text)
+                .id(egui::Id::unique("Stop at iteration"))
+                .desired_width(60.0),
+        )
         .named("Stop at iteration");
     if r.changed() {
         run.limit_changed();
@@ -132,9 +139,12 @@ pub fn counters(ui: &mut Ui, run: &RunControl, names: &[StartPose], frame_rate: 
         }
         let [col, cap, mono] = robots::totals(sim);
         let text = format!(
-            "({} it/s, run {}) All robots: {col} collisions, {cap} captures, {mono} monotonies",
+            "({} it/s, run {}) All robots: {}, {}, {}",
             short_number(sim.rate.round()),
-            duration(sim.running_for)
+            duration(sim.running_for),
+            count(col, "collision", "collisions"),
+            count(cap, "capture", "captures"),
+            count(mono, "monotony", "monotonies"),
         );
         ui.add(egui::Label::new(text).truncate()).on_hover_ui(|ui| {
             ui.label(

@@ -5,6 +5,7 @@ use crate::a11y::Named;
 use crate::editor::Editor;
 use crate::files::FileRequest;
 use crate::gesture::Tool;
+use crate::shortcuts;
 use egui::Ui;
 use sinar_world::ObjectClass;
 use std::path::PathBuf;
@@ -57,15 +58,25 @@ fn file_buttons(
     recent: &[PathBuf],
 ) -> Option<FileRequest> {
     let mut request = file_menu(ui, live_run, recent);
-    ui.add(egui::TextEdit::singleline(&mut editor.file_path).desired_width(200.0))
-        .named("Environment file");
+    // An id of its own, not a scope (`field`): a scope would keep the bar from wrapping
+    // before the box.
+    let file_box = egui::TextEdit::singleline(&mut editor.file_path)
+        .id(file_box_id())
+        .desired_width(200.0);
+    ui.add(file_box).named("Environment file");
     if ui.button("Open").clicked() {
         request = Some(FileRequest::Open(editor.file_box_path()));
     }
-    if ui.button("Save").clicked() {
+    let save_tip = shortcuts::tip(ui.ctx(), "Save to the file box's path", &shortcuts::SAVE);
+    if ui.button("Save").on_hover_text(save_tip).clicked() {
         request = Some(FileRequest::Save);
     }
     request
+}
+
+/// The file box's id (a dialog that cannot open hands it the keyboard).
+pub fn file_box_id() -> egui::Id {
+    egui::Id::unique("Environment file")
 }
 
 /// File: Open…, Save as…, Save live world…, the recent files.
@@ -73,7 +84,8 @@ fn file_menu(ui: &mut Ui, live_run: bool, recent: &[PathBuf]) -> Option<FileRequ
     let mut request = None;
     ui.menu_button("File", |ui| {
         let mut ask = |r| request = Some(r);
-        if ui.button("Open…").clicked() {
+        let open_tip = shortcuts::tip(ui.ctx(), "Choose a file to open", &shortcuts::OPEN);
+        if ui.button("Open…").on_hover_text(open_tip).clicked() {
             ask(FileRequest::OpenDialog);
         }
         if ui.button("Save as…").clicked() {

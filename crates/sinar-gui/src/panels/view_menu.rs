@@ -1,9 +1,8 @@
 //! The top bar's *View* menu: rays, trails (shown, length, clear), the camera (fit, follow,
 //! zoom) and which panels are shown.
 
-use crate::a11y::Named;
 use crate::shortcuts::{self, tip};
-use crate::view_state::{TRAIL_LENGTHS, ViewState};
+use crate::view_state::{AUTOMATIC_FROM, AUTOMATIC_KEEP, TRAIL_LENGTHS, TrailLength, ViewState};
 use egui::Ui;
 
 /// What the menu asks of the others.
@@ -15,13 +14,16 @@ pub struct ViewRequest {
 }
 
 /// `length` as the menu says it.
-pub fn trail_length_label(length: Option<u64>) -> String {
+pub fn trail_length_label(length: TrailLength) -> String {
+    let short = |n: u64| crate::panels::plots::short_number(n as f64);
     match length {
-        None => "whole run".into(),
-        Some(n) => format!(
-            "last {} iterations",
-            crate::panels::plots::short_number(n as f64)
+        TrailLength::Automatic => format!(
+            "whole run, the last {} after {}",
+            short(AUTOMATIC_KEEP),
+            short(AUTOMATIC_FROM)
         ),
+        TrailLength::WholeRun => "whole run, however long".into(),
+        TrailLength::Last(n) => format!("last {} iterations", short(n)),
     }
 }
 
@@ -38,20 +40,7 @@ pub fn show(ui: &mut Ui, view: &mut ViewState) -> ViewRequest {
                 "Show the trajectories and contact marks",
                 &shortcuts::TRAILS,
             ));
-        ui.horizontal(|ui| {
-            ui.label("Keep");
-            egui::ComboBox::from_id_salt("trail length")
-                .selected_text(trail_length_label(view.trails.length))
-                .show_ui(ui, |ui| {
-                    for length in TRAIL_LENGTHS {
-                        let label = trail_length_label(length);
-                        ui.selectable_value(&mut view.trails.length, length, label);
-                    }
-                })
-                .response
-                .named("Trail length")
-                .on_hover_text("How much of the trajectories and marks stays drawn in a long run");
-        });
+        trail_length(ui, &mut view.trails.length);
         request.clear_trails = ui
             .button("Clear trails")
             .on_hover_text("Drop the trajectories and contact marks drawn so far")
@@ -78,6 +67,18 @@ pub fn show(ui: &mut Ui, view: &mut ViewState) -> ViewRequest {
         panel_toggles(ui, view);
     });
     request
+}
+
+/// The trail length as radio buttons in the menu itself: a combo box inside a menu does not
+/// open (its popup closes the menu).
+fn trail_length(ui: &mut Ui, length: &mut TrailLength) {
+    ui.label("Keep of the trails")
+        .on_hover_text("How much of the trajectories and marks stays drawn in a long run");
+    ui.indent("trail length", |ui| {
+        for choice in TRAIL_LENGTHS {
+            ui.radio_value(length, choice, trail_length_label(choice));
+        }
+    });
 }
 
 /// Each panel: shown as the window's size allows, or as chosen here.
