@@ -338,7 +338,7 @@ impl SinarApp {
                 .frame(bare)
                 .default_size(crate::view_state::LEFT_WIDTH)
                 .show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| self.inspector(ui));
+                    side_panel_scroll().show(ui, |ui| self.inspector(ui));
                 });
         }
         if right {
@@ -456,7 +456,7 @@ impl SinarApp {
         });
         ui.separator();
         let tab = self.view.right_tab;
-        egui::ScrollArea::vertical().show(ui, |ui| match tab {
+        side_panel_scroll().show(ui, |ui| match tab {
             RightTab::Controller => {
                 let robots = self.run.robot_count(&self.editor.doc);
                 let selected = &mut self.view.selected_robot;
@@ -538,6 +538,13 @@ impl SinarApp {
         }
         canvas.paint_camera_note(&self.view.camera);
     }
+}
+
+/// A side panel's contents: scrolled both ways within the panel's width, so that a wide line
+/// (a message, a bound marked in the parameter tree) scrolls rather than widening the panel
+/// and moving the world view. The width is the user's, by the panel's edge.
+fn side_panel_scroll() -> egui::ScrollArea {
+    egui::ScrollArea::both().auto_shrink([false, true])
 }
 
 impl eframe::App for SinarApp {

@@ -611,3 +611,147 @@ fn opening_a_missing_file_says_so_without_asking() {
     );
     assert_eq!(h.state().editor.doc.name(), "diverse");
 }
+
+#[test]
+fn undoing_every_edit_leaves_nothing_to_save() {
+    let dir = temp_dir("undo-all");
+    let diverse = copy_env(&dir, "diverse.toml");
+    let simple = copy_env(&dir, "simple.toml");
+    let mut h = harness(opening(&diverse));
+    h.step();
+    h.get_by_label("Room width").set_value_accesskit(180.0);
+    h.step();
+    h.step();
+    h.get_by_label("diverse (modified)");
+    click(&mut h, "Undo");
+    assert!(h.query_by_label("diverse (modified)").is_none());
+    h.get_by_label("diverse");
+    open_by_box(&mut h, &simple);
+    assert_eq!(
+        h.state().files.prompt,
+        None,
+        "nothing to lose, nothing asked"
+    );
+    assert_eq!(h.state().editor.doc.name(), "simple");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_cancelled_open_leaves_the_file_box_on_the_documents_file() {
+    let dir = temp_dir("cancelled-open");
+    let diverse = copy_env(&dir, "diverse.toml");
+    let simple = copy_env(&dir, "simple.toml");
+    let mut h = harness(opening(&diverse));
+    h.step();
+    edit(&mut h);
+    open_by_box(&mut h, &simple);
+    click(&mut h, "Cancel");
+    assert_eq!(h.state().editor.file_path, diverse.display().to_string());
+    // So Save goes to the document's own file, without asking.
+    click(&mut h, "Save");
+    assert_eq!(h.state().files.prompt, None);
+    assert!(!h.state().editor.doc.is_modified());
+    assert_eq!(Environment::load(&simple).unwrap().name(), "simple");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn closing_names_a_parameter_draft_not_applied() {
+    let mut h = harness(common::diverse());
+    h.step();
+    h.state_mut().run.configs[0].draft["monotony"]["lambda_growth"] = 0.45.into();
+    h.step();
+    assert!(request_close(&mut h).contains(&ViewportCommand::CancelClose));
+    assert!(matches!(
+        &h.state().files.prompt,
+        Some(Prompt::Discard { action: Guarded::Close, drafts, .. }) if drafts == &[0]
+    ));
+    h.get_by_label_contains("The parameter draft of robot 0 is not applied");
+    click(&mut h, "Cancel");
+    // Applied, it is no longer at stake.
+    click(&mut h, "Apply");
+    assert!(request_close(&mut h).contains(&ViewportCommand::Close));
+}
+
+#[test]
+fn the_prompt_counts_one_iteration_as_one() {
+    let mut h = harness(common::diverse());
+    h.step();
+    click(&mut h, "Step");
+    click(&mut h, "Reset");
+    h.get_by_label_contains("The run will be dropped: 1 iteration, with controllers");
+}
+
+#[test]
+fn ctrl_s_saves_and_ctrl_o_opens_or_says_to_use_the_file_box() {
+    let dir = temp_dir("keys");
+    let diverse = copy_env(&dir, "diverse.toml");
+    let simple = copy_env(&dir, "simple.toml");
+    let mut h = harness(opening(&diverse));
+    h.step();
+    edit(&mut h);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    h.step();
+    h.step();
+    assert!(!h.state().editor.doc.is_modified(), "saved");
+    assert_eq!(
+        Environment::load(&diverse).unwrap().objects().len(),
+        h.state().editor.doc.objects.len()
+    );
+    // Ctrl+O without a dialog: the message, and the file box takes the keyboard.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.step();
+    h.step();
+    assert_eq!(
+        h.state().status.error.as_deref(),
+        Some(sinar_gui::files::NO_DIALOG)
+    );
+    assert!(h.get_by_label("Environment file").is_focused());
+    // With one, Ctrl+O opens what it answers.
+    h.state_mut().files.dialogs = Box::new(StandIn {
+        answer: Some(simple.clone()),
+        ..StandIn::default()
+    });
+    h.get_by_label("World view").click();
+    h.step();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.doc.name(), "simple");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A desktop whose dialogs cannot open: the app says why and points to the file box.
+struct Missing;
+
+impl FileDialogs for Missing {
+    fn open_environment(&mut self, _dir: Option<&Path>) -> Option<PathBuf> {
+        panic!("no dialog is asked for where none can open")
+    }
+
+    fn save_environment(&mut self, _dir: Option<&Path>, _name: &str) -> Option<PathBuf> {
+        panic!("no dialog is asked for where none can open")
+    }
+
+    fn unavailable(&self) -> Option<&str> {
+        Some("no file dialog on this desktop (no D-Bus session bus, and no zenity)")
+    }
+}
+
+#[test]
+fn a_desktop_without_dialogs_is_told_to_use_the_file_box() {
+    let mut h = harness(common::diverse());
+    h.step();
+    h.state_mut().files.dialogs = Box::new(Missing);
+    for item in ["Open…", "Save as…"] {
+        open_file_menu(&mut h);
+        click(&mut h, item);
+        let error = h.state().status.error.clone().unwrap_or_default();
+        assert_eq!(
+            error,
+            "no file dialog on this desktop (no D-Bus session bus, and no zenity): type the path in the file box, then Open or Save"
+        );
+        assert!(h.get_by_label("Environment file").is_focused());
+        h.state_mut().status.dismiss();
+    }
+}
