@@ -9,10 +9,14 @@
 //! as a single textured quad. The layer is opaque: it is also the room's white floor, drawn
 //! below the objects (trajectories and marks are robot centres, which never lie within an
 //! object's robot radius, so nothing is hidden that was visible), so the room's pixels are
-//! painted once rather than twice. Everything is redrawn from the run's histories only when the
-//! view's scale or size changes (a resize, another room) or a history was cleared (a new script
-//! phase, a new run); a trail halved at its cap is a subset of what is drawn and needs nothing,
-//! and a layout shift by whole pixels just moves the quad.
+//! painted once rather than twice. A new run is drawn at once (its histories are short). When
+//! the view's scale, size or place on the pixel grid changes (a zoom, a pan, a resize) or a
+//! history is rewritten (Clear trails, a trail length), the layer is drawn anew behind the
+//! one shown, at most [`REDRAW_PIXELS_PER_FRAME`] pixels a frame, and the one shown stands in
+//! meanwhile, scaled and moved to the new view (coarse while the view moves, then refined):
+//! a zoom on a long run no longer stalls a frame for the whole redraw. A trail halved at its
+//! cap is a subset of what is drawn and needs nothing, and a layout shift by whole pixels just
+//! moves the quad.
 //!
 //! The rasteriser is a few lines of its own ([`Canvas`]): line segments and rings with a
 //! one-pixel coverage ramp, the trajectory composited by "darken" (its joints and crossings do
@@ -53,64 +57,44 @@ struct Drawn {
 /// An integer pixel rectangle, `[x0, y0, x1, y1)`.
 type PixelRect = [u32; 4];
 
-/// The cached trajectory-and-marks layer of the world view.
-#[derive(Default)]
-pub struct TrailLayer {
-    pixmap: Option<Canvas>,
-    texture: Option<TextureHandle>,
-    geometry: Option<Geometry>,
+/// Pixels a frame may rasterise while the layer is drawn anew behind the one shown (about a
+/// 1400 × 900 view's worth, a few milliseconds): a zoom or a pan on a long run costs a frame
+/// no more than that, however many points the trails hold.
+pub const REDRAW_PIXELS_PER_FRAME: u64 = 1_500_000;
+
+/// A pixmap of the histories in one geometry, and how much of them is in it.
+struct Drawing {
+    pixmap: Canvas,
+    geometry: Geometry,
     drawn: Vec<Drawn>,
-    /// Full repaints so far (tests check that incremental frames stay incremental).
-    pub full_repaints: u64,
-    /// How long the last full repaint took (painting and converting the whole pixmap).
-    pub last_full_repaint: std::time::Duration,
-    /// Pixels uploaded in the last frame.
-    pub uploaded_pixels: usize,
 }
 
-impl TrailLayer {
-    /// Brings the layer up to date with `sim` and draws it: the room's floor with the
-    /// trajectories and marks (below the objects and the robots).
-    pub fn paint(
-        &mut self,
-        ctx: &egui::Context,
-        painter: &egui::Painter,
-        t: &ViewTransform,
-        room: Rect,
-        mark_radius: f32,
-        sim: &Sim,
-    ) {
-        self.uploaded_pixels = 0;
-        let ppp = ctx.pixels_per_point();
-        let area = room.intersect(painter.clip_rect());
-        let Some(placed) = Placed::on_pixels(area, t, ppp, mark_radius, sim.id()) else {
-            return;
-        };
-        self.follow_halvings(sim);
-        let full = self.needs_full_repaint(sim, placed.geometry);
-        let started = std::time::Instant::now();
-        if full {
-            self.start_over(sim, placed.geometry);
-        }
-        let Some(pixmap) = &mut self.pixmap else {
-            return;
-        };
-        let pen = Pen::new(placed.geometry);
-        let dirty: Vec<PixelRect> = sim
+impl Drawing {
+    /// A white pixmap of `geometry`, nothing of `sim`'s histories drawn yet.
+    fn new(sim: &Sim, geometry: Geometry) -> Self {
+        let [w, h] = geometry.size;
+        let drawn = sim
             .robots
             .iter()
-            .zip(&mut self.drawn)
-            .filter_map(|(robot, drawn)| pen.update(pixmap, robot, drawn))
+            .map(|r| Drawn {
+                trail_halvings: r.trail_halvings,
+                ..Drawn::default()
+            })
             .collect();
-        if full || self.texture.is_none() {
-            self.upload_all(ctx, placed.geometry.size);
-            self.last_full_repaint = started.elapsed();
-        } else {
-            self.upload_changes(dirty);
+        Self {
+            pixmap: Canvas::new(w, h),
+            geometry,
+            drawn,
         }
-        if let Some(texture) = &self.texture {
-            painter.image(texture.id(), placed.rect, FULL_UV, Color32::WHITE);
-        }
+    }
+
+    /// Whether `sim`'s histories lost what is drawn (cleared, cut to a length, another run).
+    fn rewritten(&self, sim: &Sim) -> bool {
+        self.geometry.sim != sim.id()
+            || self.drawn.len() != sim.robots.len()
+            || sim.robots.iter().zip(&self.drawn).any(|(r, d)| {
+                r.trail_generation != d.trail_generation || r.trail.len() < d.trail_points
+            })
     }
 
     /// A trail halved at its cap keeps the points at odd indices, all of them on the path
@@ -125,58 +109,200 @@ impl TrailLayer {
         }
     }
 
-    /// Whether the pixels must be drawn anew: another geometry, or a history rewritten.
-    fn needs_full_repaint(&self, sim: &Sim, geometry: Geometry) -> bool {
-        let rewritten = self.drawn.len() != sim.robots.len()
-            || sim.robots.iter().zip(&self.drawn).any(|(r, d)| {
-                r.trail_generation != d.trail_generation || r.trail.len() < d.trail_points
-            });
-        self.geometry != Some(geometry) || rewritten || self.pixmap.is_none()
-    }
-
-    /// An empty pixmap of `geometry`, nothing of `sim`'s histories drawn yet.
-    fn start_over(&mut self, sim: &Sim, geometry: Geometry) {
-        self.full_repaints += 1;
-        let [w, h] = geometry.size;
-        let pixmap = match self.pixmap.take() {
-            Some(p) if p.width == w && p.height == h => self.pixmap.insert(p),
-            _ => self.pixmap.insert(Canvas::new(w, h)),
-        };
-        pixmap.clear();
-        self.drawn = sim
-            .robots
+    /// Draws what is new in `sim`'s histories until `work` (pixels looked at, added to) reaches
+    /// `limit`; the rectangles touched.
+    fn draw(&mut self, sim: &Sim, work: &mut u64, limit: u64) -> Vec<PixelRect> {
+        let pen = Pen::new(self.geometry);
+        let mut budget = Budget { work, limit };
+        sim.robots
             .iter()
-            .map(|r| Drawn {
-                trail_halvings: r.trail_halvings,
-                ..Drawn::default()
-            })
-            .collect();
-        self.geometry = Some(geometry);
+            .zip(&mut self.drawn)
+            .filter_map(|(robot, drawn)| pen.update(&mut self.pixmap, robot, drawn, &mut budget))
+            .collect()
     }
 
-    /// Uploads the whole pixmap, `[w, h]` pixels.
-    fn upload_all(&mut self, ctx: &egui::Context, [w, h]: [u32; 2]) {
-        let Some(pixmap) = &self.pixmap else {
+    /// Whether everything of `sim`'s histories is drawn.
+    fn complete(&self, sim: &Sim) -> bool {
+        sim.robots.iter().zip(&self.drawn).all(|(r, d)| {
+            (r.trail.len() < 2 || d.trail_points >= r.trail.len())
+                && d.marks_pushed >= r.marks_pushed
+        })
+    }
+}
+
+/// The cached trajectory-and-marks layer of the world view.
+#[derive(Default)]
+pub struct TrailLayer {
+    /// What the texture holds.
+    shown: Option<Drawing>,
+    /// The layer being drawn anew for the view's new geometry (a zoom, a pan, a resize) or
+    /// for histories rewritten, a budget a frame, while the one shown stands in for it.
+    redraw: Option<Drawing>,
+    texture: Option<TextureHandle>,
+    /// Layers begun from scratch so far, at once or a budget a frame (tests check that
+    /// incremental frames stay incremental).
+    pub full_repaints: u64,
+    /// How long the last layer drawn at once took (painting and converting the whole pixmap).
+    pub last_full_repaint: std::time::Duration,
+    /// Pixels uploaded in the last frame.
+    pub uploaded_pixels: usize,
+    /// Pixels rasterised in the last frame.
+    pub rasterised_pixels: u64,
+}
+
+impl TrailLayer {
+    /// Brings the layer up to date with `sim` and draws it: the room's floor with the
+    /// trajectories and marks (below the objects and the robots). A new run is drawn at once
+    /// (its histories are short); a new view of the same run is drawn a budget a frame, the
+    /// layer shown meanwhile scaled and moved to the new view.
+    pub fn paint(
+        &mut self,
+        ctx: &egui::Context,
+        painter: &egui::Painter,
+        t: &ViewTransform,
+        room: Rect,
+        mark_radius: f32,
+        sim: &Sim,
+    ) {
+        self.uploaded_pixels = 0;
+        self.rasterised_pixels = 0;
+        let ppp = ctx.pixels_per_point();
+        let area = room.intersect(painter.clip_rect());
+        let Some(placed) = Placed::on_pixels(area, t, ppp, mark_radius, sim.id()) else {
             return;
         };
+        for d in self.shown.iter_mut().chain(self.redraw.iter_mut()) {
+            d.follow_halvings(sim);
+        }
+        match &self.shown {
+            Some(shown) if shown.geometry.sim == sim.id() && self.texture.is_some() => {
+                self.bring_up_to_date(sim, placed.geometry);
+            }
+            _ => self.draw_at_once(ctx, sim, placed.geometry),
+        }
+        self.draw_texture(painter, t, &placed, area);
+    }
+
+    /// A new run, or the first frame: the layer drawn whole now.
+    fn draw_at_once(&mut self, ctx: &egui::Context, sim: &Sim, geometry: Geometry) {
+        let started = std::time::Instant::now();
+        self.full_repaints += 1;
+        self.redraw = None;
+        let mut drawing = Drawing::new(sim, geometry);
+        drawing.draw(sim, &mut self.rasterised_pixels, u64::MAX);
+        self.shown = Some(drawing);
+        self.upload_all(ctx);
+        self.last_full_repaint = started.elapsed();
+    }
+
+    /// The layer shown, extended with what is new; or, if it is of another geometry or its
+    /// histories were rewritten, the layer drawn anew, a budget a frame, shown once complete.
+    fn bring_up_to_date(&mut self, sim: &Sim, geometry: Geometry) {
+        let Some(shown) = &mut self.shown else {
+            return;
+        };
+        let stale = shown.geometry != geometry || shown.rewritten(sim);
+        if !stale {
+            self.redraw = None;
+            let dirty = shown.draw(sim, &mut self.rasterised_pixels, u64::MAX);
+            self.upload_changes(dirty);
+            return;
+        }
+        let restart = self
+            .redraw
+            .as_ref()
+            .is_none_or(|r| r.geometry != geometry || r.rewritten(sim));
+        if restart {
+            self.full_repaints += 1;
+            self.redraw = Some(Drawing::new(sim, geometry));
+        }
+        let Some(redraw) = &mut self.redraw else {
+            return;
+        };
+        redraw.draw(sim, &mut self.rasterised_pixels, REDRAW_PIXELS_PER_FRAME);
+        if redraw.complete(sim) {
+            self.shown = self.redraw.take();
+            self.replace_texture();
+        } else if !shown.rewritten(sim) {
+            // The layer standing in keeps up with the robots meanwhile (cheap: what is new).
+            let dirty = shown.draw(sim, &mut self.rasterised_pixels, u64::MAX);
+            self.upload_changes(dirty);
+        }
+    }
+
+    /// The texture where the view shows it: in place, or, while a new one is drawn, the one
+    /// shown scaled and moved to the new view over the bare floor.
+    fn draw_texture(
+        &self,
+        painter: &egui::Painter,
+        t: &ViewTransform,
+        placed: &Placed,
+        area: Rect,
+    ) {
+        let (Some(texture), Some(shown)) = (&self.texture, &self.shown) else {
+            return;
+        };
+        if shown.geometry == placed.geometry {
+            painter.image(texture.id(), placed.rect, FULL_UV, Color32::WHITE);
+            return;
+        }
+        painter.rect_filled(area, 0.0, Color32::WHITE);
+        let stand_in = stand_in_rect(shown.geometry, t);
+        painter
+            .with_clip_rect(area)
+            .image(texture.id(), stand_in, FULL_UV, Color32::WHITE);
+    }
+
+    /// Uploads the whole pixmap shown as a new texture.
+    fn upload_all(&mut self, ctx: &egui::Context) {
+        let Some(shown) = &self.shown else {
+            return;
+        };
+        let [w, h] = shown.geometry.size;
         self.uploaded_pixels = (w * h) as usize;
-        let all = region(pixmap, [0, 0, w, h]);
+        let all = region(&shown.pixmap, [0, 0, w, h]);
         match &mut self.texture {
             Some(texture) => texture.set(all, OPTIONS),
             None => self.texture = Some(ctx.load_texture("trail layer", all, OPTIONS)),
         }
     }
 
+    /// The texture takes the pixmap shown (a redraw just completed).
+    fn replace_texture(&mut self) {
+        let (Some(shown), Some(texture)) = (&self.shown, &mut self.texture) else {
+            return;
+        };
+        let [w, h] = shown.geometry.size;
+        self.uploaded_pixels = (w * h) as usize;
+        texture.set(region(&shown.pixmap, [0, 0, w, h]), OPTIONS);
+    }
+
     /// Uploads the rectangles that changed.
     fn upload_changes(&mut self, dirty: Vec<PixelRect>) {
-        let (Some(pixmap), Some(texture)) = (&self.pixmap, &mut self.texture) else {
+        let (Some(shown), Some(texture)) = (&self.shown, &mut self.texture) else {
             return;
         };
         for r in merge(dirty) {
             self.uploaded_pixels += ((r[2] - r[0]) * (r[3] - r[1])) as usize;
-            texture.set_partial([r[0] as usize, r[1] as usize], region(pixmap, r), OPTIONS);
+            let pixels = region(&shown.pixmap, r);
+            texture.set_partial([r[0] as usize, r[1] as usize], pixels, OPTIONS);
         }
     }
+
+    /// Whether a layer is being drawn anew behind the one shown.
+    pub fn is_redrawing(&self) -> bool {
+        self.redraw.is_some()
+    }
+}
+
+/// Where a layer of `geometry` lies, in points, under the view transform `t`: its pixel
+/// `(u, v)` is the world point `((u - ox) / s, (oy - v) / s)`.
+fn stand_in_rect(geometry: Geometry, t: &ViewTransform) -> Rect {
+    let [ox, oy, s] = geometry.transform;
+    let k = t.scale / s;
+    let min = pos2(t.origin.x - ox * k, t.origin.y - oy * k);
+    let [w, h] = geometry.size;
+    Rect::from_min_size(min, egui::vec2(w as f32 * k, h as f32 * k))
 }
 
 /// The whole texture.
@@ -251,34 +377,47 @@ impl Pen {
         (ox + p[0] * s, oy - p[1] * s)
     }
 
-    /// Draws what is new in `robot`'s histories; returns the pixels touched.
+    /// Draws what is new in `robot`'s histories within `budget` (a segment or a mark at least,
+    /// so that a redraw always advances); the pixels touched.
     fn update(
         &self,
         canvas: &mut Canvas,
         robot: &RobotRun,
         drawn: &mut Drawn,
+        budget: &mut Budget,
     ) -> Option<PixelRect> {
         let mut bounds = Bounds::default();
         let pad = self.half + 1.5;
+        drawn.trail_generation = robot.trail_generation;
         // The trail from the last point drawn (a segment joins old and new).
-        let from = drawn.trail_points.saturating_sub(1);
         if robot.trail.len() >= 2 && robot.trail.len() > drawn.trail_points {
+            let from = drawn.trail_points.saturating_sub(1);
             let mut last = self.at(robot.trail[from]);
             bounds.add(last.0, last.1, pad);
-            for &p in &robot.trail[from + 1..] {
+            for (k, &p) in robot.trail.iter().enumerate().skip(from + 1) {
+                if budget.spent() {
+                    return bounds.clip(canvas.width, canvas.height);
+                }
                 let next = self.at(p);
                 bounds.add(next.0, next.1, pad);
-                canvas.segment(last, next, self.half, rgb(view::TRAJECTORY));
+                let cost = canvas.segment(last, next, self.half, rgb(view::TRAJECTORY));
+                budget.take(cost);
+                drawn.trail_points = k + 1;
                 last = next;
             }
-            drawn.trail_points = robot.trail.len();
         }
-        drawn.trail_generation = robot.trail_generation;
         // Marks pushed since (the deque holds the newest ones).
         let new = robot.marks_pushed.saturating_sub(drawn.marks_pushed) as usize;
         let skip = robot.marks.len().saturating_sub(new);
         let r = self.geometry.mark_radius * self.geometry.ppp;
+        if new > robot.marks.len() {
+            // Older ones left the deque before they were drawn: they are not to be drawn.
+            drawn.marks_pushed = robot.marks_pushed - robot.marks.len() as u64;
+        }
         for m in robot.marks.iter().skip(skip) {
+            if budget.spent() {
+                break;
+            }
             let c = self.at(m.position);
             bounds.add(c.0, c.1, r + pad);
             let colour = if m.repulsive {
@@ -286,10 +425,29 @@ impl Pen {
             } else {
                 view::ATTRACTIVE_MARK
             };
-            canvas.ring(c, r, self.half, rgb(colour));
+            let cost = canvas.ring(c, r, self.half, rgb(colour));
+            budget.take(cost);
+            drawn.marks_pushed += 1;
         }
-        drawn.marks_pushed = robot.marks_pushed;
         bounds.clip(canvas.width, canvas.height)
+    }
+}
+
+/// The pixels a frame may look at while drawing: `work` counts them, up to `limit`.
+struct Budget<'a> {
+    work: &'a mut u64,
+    limit: u64,
+}
+
+impl Budget<'_> {
+    fn spent(&self) -> bool {
+        *self.work >= self.limit
+    }
+
+    /// A segment or a mark off the canvas costs nothing to draw but still counts, so that
+    /// a redraw of points all out of view ends too.
+    fn take(&mut self, pixels: u64) {
+        *self.work = self.work.saturating_add(pixels.max(1));
     }
 }
 
@@ -311,10 +469,6 @@ impl Canvas {
         }
     }
 
-    fn clear(&mut self) {
-        self.pixels.fill(Color32::WHITE);
-    }
-
     /// The pixels within `reach` of the box `[x0, x1] × [y0, y1]`, clipped to the canvas.
     fn span(&self, x0: f32, x1: f32, y0: f32, y1: f32, reach: f32) -> Option<[usize; 4]> {
         let lo = |v: f32| (v - reach).floor().max(0.0) as usize;
@@ -325,7 +479,8 @@ impl Canvas {
 
     /// A segment of the trajectory, composited by darken: each channel keeps the smaller of
     /// what it was and the colour at this pixel's coverage over white.
-    fn segment(&mut self, a: (f32, f32), b: (f32, f32), half: f32, colour: [u8; 3]) {
+    /// Returns the pixels looked at.
+    fn segment(&mut self, a: (f32, f32), b: (f32, f32), half: f32, colour: [u8; 3]) -> u64 {
         let Some([x0, x1, y0, y1]) = self.span(
             a.0.min(b.0),
             a.0.max(b.0),
@@ -333,7 +488,7 @@ impl Canvas {
             a.1.max(b.1),
             half + 1.0,
         ) else {
-            return;
+            return 0;
         };
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let len2 = (dx * dx + dy * dy).max(1e-12);
@@ -358,13 +513,15 @@ impl Canvas {
                 );
             }
         }
+        ((x1 - x0) * (y1 - y0)) as u64
     }
 
-    /// A contact mark: a ring of radius `r`, blended over what is there.
-    fn ring(&mut self, c: (f32, f32), r: f32, half: f32, colour: [u8; 3]) {
+    /// A contact mark: a ring of radius `r`, blended over what is there. Returns the pixels
+    /// looked at.
+    fn ring(&mut self, c: (f32, f32), r: f32, half: f32, colour: [u8; 3]) -> u64 {
         let Some([x0, x1, y0, y1]) = self.span(c.0 - r, c.0 + r, c.1 - r, c.1 + r, half + 1.0)
         else {
-            return;
+            return 0;
         };
         let w = self.width as usize;
         for y in y0..y1 {
@@ -387,6 +544,7 @@ impl Canvas {
                 );
             }
         }
+        ((x1 - x0) * (y1 - y0)) as u64
     }
 
     fn pixel(&self, x: u32, y: u32) -> Option<Color32> {
@@ -458,7 +616,7 @@ fn region(canvas: &Canvas, r: PixelRect) -> ColorImage {
 
 /// World → pixmap pixel position (tests use it to probe the layer).
 pub fn pixel_of(layer: &TrailLayer, p: Vec2) -> Option<(u32, u32)> {
-    let g = layer.geometry?;
+    let g = layer.shown.as_ref()?.geometry;
     let [ox, oy, s] = g.transform;
     let (x, y) = (ox + p.x as f32 * s, oy - p.y as f32 * s);
     (x >= 0.0 && y >= 0.0 && (x as u32) < g.size[0] && (y as u32) < g.size[1])
@@ -469,11 +627,11 @@ impl TrailLayer {
     /// The layer's colour at world position `p` (white: the bare floor), as RGBA.
     pub fn pixel_at(&self, p: Vec2) -> Option<[u8; 4]> {
         let (x, y) = pixel_of(self, p)?;
-        Some(self.pixmap.as_ref()?.pixel(x, y)?.to_array())
+        Some(self.shown.as_ref()?.pixmap.pixel(x, y)?.to_array())
     }
 
     /// The layer's size in pixels (0 × 0 before the first run is drawn).
     pub fn size(&self) -> [u32; 2] {
-        self.geometry.map_or([0, 0], |g| g.size)
+        self.shown.as_ref().map_or([0, 0], |d| d.geometry.size)
     }
 }

@@ -290,3 +290,112 @@ fn learning_curves_are_thinned_for_drawing() {
         short.to_vec()
     );
 }
+
+/// Trails as 2,000,000 iterations leave them with the whole run kept: every robot's at its cap
+/// of 30,000 points (a walk about the room), and 20,000 contact marks.
+fn long_histories(app: &mut SinarApp) {
+    let sim = app.run.sim.as_mut().unwrap();
+    let [w, h] = sim.world().size();
+    let mut seed = 12345u64;
+    let mut random = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 33) as f32 / (1u64 << 31) as f32
+    };
+    for robot in &mut sim.robots {
+        let mut p = [w as f32 / 2.0, h as f32 / 2.0];
+        let mut heading = 0.0f32;
+        robot.trail.clear();
+        robot.trail_iterations.clear();
+        robot.marks.clear();
+        for k in 0..30_000u64 {
+            heading += (random() - 0.5) * 0.8;
+            p[0] = (p[0] + 1.5 * heading.cos()).clamp(5.0, w as f32 - 5.0);
+            p[1] = (p[1] + 1.5 * heading.sin()).clamp(5.0, h as f32 - 5.0);
+            robot.trail.push(p);
+            robot.trail_iterations.push(k * 66);
+            if k % 3 == 0 && robot.marks.len() < 20_000 {
+                robot.marks.push_back(sinar_gui::robot_run::Mark {
+                    position: p,
+                    repulsive: random() < 0.7,
+                    iteration: k * 66,
+                });
+            }
+        }
+        robot.marks_pushed = 2 * robot.marks.len() as u64;
+        robot.trail_generation += 1;
+    }
+}
+
+#[test]
+fn zooming_a_long_run_redraws_the_layer_a_budget_a_frame() {
+    use sinar_gui::layer::REDRAW_PIXELS_PER_FRAME;
+    let mut h = harness();
+    h.state_mut().view.trails.length = sinar_gui::view_state::TrailLength::WholeRun;
+    h.step();
+    h.get_by_label("Step").click();
+    h.step();
+    h.step();
+    long_histories(h.state_mut());
+    let mut frames = 0;
+    while frames < 200 && (frames == 0 || h.state().view.layer.is_redrawing()) {
+        h.step();
+        frames += 1;
+    }
+    assert!(
+        !h.state().view.layer.is_redrawing(),
+        "drawn in {frames} frames"
+    );
+    // One rasterised pixel more than a segment or a mark can cover: the budget's overshoot.
+    let bound = REDRAW_PIXELS_PER_FRAME + 20_000;
+    let centre = h.state().view.world_rect.center();
+    let mut most = 0;
+    // A zoom of six wheel notches about the room's centre (to about ten times the fitted
+    // size, where a whole redraw looks at millions of pixels), then the view at rest.
+    h.hover_at(centre);
+    h.step();
+    for _ in 0..6 {
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: vec2(0.0, 100.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+            modifiers: egui::Modifiers::NONE,
+        });
+        for _ in 0..3 {
+            h.step();
+            most = most.max(h.state().view.layer.rasterised_pixels);
+        }
+    }
+    assert!(h.state().view.camera.zoom > 8.0, "zoomed in");
+    let mut settled = 0;
+    while settled < 200 && h.state().view.layer.is_redrawing() {
+        h.step();
+        most = most.max(h.state().view.layer.rasterised_pixels);
+        settled += 1;
+    }
+    assert!(most <= bound, "a frame rasterised {most} pixels");
+    assert!(
+        !h.state().view.layer.is_redrawing(),
+        "refined within {settled} frames"
+    );
+    eprintln!(
+        "zoom ×{:.1} on 2 × 30,000 trail points and 2 × 20,000 marks: at most {most} pixels rasterised a frame, refined {settled} frames after the wheel",
+        h.state().view.camera.zoom
+    );
+    // The refined layer is of the new view: the trail is on its line there.
+    let app = h.state();
+    let sim = app.run.sim.as_ref().unwrap();
+    let visible = app.view.world_rect;
+    let on_screen = sim.robots[0].trail.iter().rev().find(|p| {
+        let at = app
+            .view
+            .transform
+            .to_screen(Vec2::new(p[0] as f64, p[1] as f64));
+        visible.shrink(10.0).contains(at)
+    });
+    let p = on_screen.expect("a trail point in view");
+    let c = darkest(app, Vec2::new(p[0] as f64, p[1] as f64));
+    assert!(c[0] < 150, "trail pixel {c:?} at {p:?}");
+}

@@ -72,7 +72,6 @@ fn first_number_of_each_section(draft: &Value) -> Vec<(Vec<String>, String, Valu
     map.iter()
         .filter(|(_, v)| v.is_object())
         .filter_map(|(k, v)| first(v, k, vec![k.clone()]))
-        .map(|(headers, path, v)| (headers, path, v))
         .collect()
 }
 
