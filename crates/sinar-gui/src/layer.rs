@@ -114,11 +114,11 @@ impl Drawing {
     fn draw(&mut self, sim: &Sim, work: &mut u64, limit: u64) -> Vec<PixelRect> {
         let pen = Pen::new(self.geometry);
         let mut budget = Budget { work, limit };
-        sim.robots
-            .iter()
-            .zip(&mut self.drawn)
-            .filter_map(|(robot, drawn)| pen.update(&mut self.pixmap, robot, drawn, &mut budget))
-            .collect()
+        let mut touched = Touched::default();
+        for (robot, drawn) in sim.robots.iter().zip(&mut self.drawn) {
+            pen.update(&mut self.pixmap, robot, drawn, &mut budget, &mut touched);
+        }
+        touched.finish(self.pixmap.width, self.pixmap.height)
     }
 
     /// Whether everything of `sim`'s histories is drawn.
@@ -282,7 +282,14 @@ impl TrailLayer {
         let (Some(shown), Some(texture)) = (&self.shown, &mut self.texture) else {
             return;
         };
-        for r in merge(dirty) {
+        // Overlapping rectangles are uploaded as they are (the overlaps are a pad wide): merged,
+        // a path's chain of them would become its whole bounding box again.
+        let rects = if dirty.len() > MAX_UPLOADS {
+            merge(dirty)
+        } else {
+            dirty
+        };
+        for r in rects {
             self.uploaded_pixels += ((r[2] - r[0]) * (r[3] - r[1])) as usize;
             let pixels = region(&shown.pixmap, r);
             texture.set_partial([r[0] as usize, r[1] as usize], pixels, OPTIONS);
@@ -385,21 +392,20 @@ impl Pen {
         robot: &RobotRun,
         drawn: &mut Drawn,
         budget: &mut Budget,
-    ) -> Option<PixelRect> {
-        let mut bounds = Bounds::default();
+        touched: &mut Touched,
+    ) {
         let pad = self.half + 1.5;
         drawn.trail_generation = robot.trail_generation;
         // The trail from the last point drawn (a segment joins old and new).
         if robot.trail.len() >= 2 && robot.trail.len() > drawn.trail_points {
             let from = drawn.trail_points.saturating_sub(1);
             let mut last = self.at(robot.trail[from]);
-            bounds.add(last.0, last.1, pad);
             for (k, &p) in robot.trail.iter().enumerate().skip(from + 1) {
                 if budget.spent() {
-                    return bounds.clip(canvas.width, canvas.height);
+                    return;
                 }
                 let next = self.at(p);
-                bounds.add(next.0, next.1, pad);
+                touched.segment(last, next, pad, canvas);
                 let cost = canvas.segment(last, next, self.half, rgb(view::TRAJECTORY));
                 budget.take(cost);
                 drawn.trail_points = k + 1;
@@ -419,7 +425,7 @@ impl Pen {
                 break;
             }
             let c = self.at(m.position);
-            bounds.add(c.0, c.1, r + pad);
+            touched.mark(c, r + pad, canvas);
             let colour = if m.repulsive {
                 view::REPULSIVE_MARK
             } else {
@@ -429,7 +435,6 @@ impl Pen {
             budget.take(cost);
             drawn.marks_pushed += 1;
         }
-        bounds.clip(canvas.width, canvas.height)
     }
 }
 
@@ -583,7 +588,54 @@ impl Bounds {
     }
 }
 
-/// Merges overlapping rectangles (a few per frame: one per robot).
+/// The pixels a frame's drawing touched, as a few rectangles hugging the new segments and
+/// marks: a box around a whole frame's path (hundreds of points at full speed) would upload a
+/// third of the layer every frame, most of it unchanged, and a software renderer pays for each
+/// pixel uploaded.
+#[derive(Default)]
+struct Touched {
+    done: Vec<PixelRect>,
+    open: Bounds,
+    /// Segments in the open box.
+    segments: usize,
+}
+
+/// Uploads a frame makes at most, before the rectangles are merged.
+const MAX_UPLOADS: usize = 64;
+
+/// Segments a rectangle gathers at most.
+const SEGMENTS_PER_RECT: usize = 8;
+
+impl Touched {
+    fn segment(&mut self, a: (f32, f32), b: (f32, f32), pad: f32, canvas: &Canvas) {
+        self.open.add(a.0, a.1, pad);
+        self.open.add(b.0, b.1, pad);
+        self.segments += 1;
+        if self.segments >= SEGMENTS_PER_RECT {
+            self.close(canvas);
+        }
+    }
+
+    fn mark(&mut self, c: (f32, f32), reach: f32, canvas: &Canvas) {
+        let mut one = Bounds::default();
+        one.add(c.0, c.1, reach);
+        self.done.extend(one.clip(canvas.width, canvas.height));
+    }
+
+    fn close(&mut self, canvas: &Canvas) {
+        let open = std::mem::take(&mut self.open);
+        self.done.extend(open.clip(canvas.width, canvas.height));
+        self.segments = 0;
+    }
+
+    fn finish(mut self, w: u32, h: u32) -> Vec<PixelRect> {
+        let open = std::mem::take(&mut self.open);
+        self.done.extend(open.clip(w, h));
+        self.done
+    }
+}
+
+/// Merges overlapping rectangles.
 fn merge(mut rects: Vec<PixelRect>) -> Vec<PixelRect> {
     let overlaps =
         |a: &PixelRect, b: &PixelRect| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];

@@ -166,9 +166,9 @@ pub enum RunState {
     Finished,
 }
 
-/// The redraw interval the stepping budget aims at, at full speed (about 36 redraws per
-/// second: a margin over the 30 the view must keep).
-pub const FRAME_TARGET: Duration = Duration::from_millis(28);
+/// The redraw interval the stepping budget aims at, at full speed: 50 redraws per second,
+/// a margin over the 30 the view must keep (the world takes what the display leaves of it).
+pub const FRAME_TARGET: Duration = Duration::from_millis(20);
 /// The stepping budget per frame at full speed is kept within these bounds.
 pub const BUDGET_MAX: Duration = Duration::from_millis(8);
 pub const BUDGET_MIN: Duration = Duration::from_millis(1);

@@ -250,12 +250,12 @@ fn the_stepping_budget_yields_to_a_slow_display() {
         "{:?}",
         sim.budget
     );
-    // 20 ms: what is left of the target.
+    // 15 ms: what is left of the target.
     for _ in 0..40 {
         sim.last_advance = sim.budget;
-        sim.adapt_budget(sim.budget + Duration::from_millis(20));
+        sim.adapt_budget(sim.budget + Duration::from_millis(15));
     }
-    let left = FRAME_TARGET - Duration::from_millis(20);
+    let left = FRAME_TARGET - Duration::from_millis(15);
     assert!(
         sim.budget.abs_diff(left) < Duration::from_micros(200),
         "{:?}",
