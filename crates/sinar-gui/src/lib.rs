@@ -87,5 +87,42 @@ pub fn run_native(options: Options) -> anyhow::Result<()> {
             Ok(Box::new(app))
         }),
     )
-    .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
+    .map_err(|e| anyhow::anyhow!("cannot open the window: {}", window_error(&e.to_string())))
+}
+
+/// The windowing library's error as the user should read it: winit prefixes its own with the
+/// place in its source it came from (`os error at /.../winit-0.30/src/...rs:78: ...`), a path
+/// inside the build's dependencies that means nothing to the user.
+pub fn window_error(error: &str) -> String {
+    let Some(at) = error.find("os error at ") else {
+        return error.to_string();
+    };
+    let after = &error[at + "os error at ".len()..];
+    // The place ends with `:LINE: `; the message follows.
+    let message = after
+        .match_indices(": ")
+        .find(|(i, _)| {
+            let place = &after[..*i];
+            place
+                .rsplit(':')
+                .next()
+                .is_some_and(|line| !line.is_empty() && line.chars().all(|c| c.is_ascii_digit()))
+        })
+        .map_or(after, |(i, sep)| &after[i + sep.len()..]);
+    format!("{}{message}", &error[..at])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::window_error;
+
+    #[test]
+    fn the_window_error_names_no_source_file_of_a_dependency() {
+        let winit = "failed to initialize the event loop: os error at /root/.cargo/registry/src/index.crates.io-1949cf8c6b5b557f/winit-0.30.12/src/platform_impl/linux/mod.rs:764: neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set.";
+        assert_eq!(
+            window_error(winit),
+            "failed to initialize the event loop: neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
+        );
+        assert_eq!(window_error("no GL context"), "no GL context");
+    }
 }
