@@ -435,7 +435,7 @@ fn at_1024_by_768_nothing_overlaps() {
     assert_apart(&h, plots[0], plots[1]);
     assert_apart(&h, plots[1], plots[2]);
     // The titles over the plots, below the world view.
-    for title in ["Learning evolution, robot 0", "Distance readings (sensor"] {
+    for title in ["Robot 0: ", "Distance readings (sensor"] {
         let r = h.get_by_label_contains(title).rect();
         assert!(
             r.min.y >= world.max.y,

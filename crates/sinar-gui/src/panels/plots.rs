@@ -106,26 +106,23 @@ fn evolution_title(ui: &mut Ui, run: &RobotRun, robot: usize) {
     let attractive = format!("{} attractive", run.attractive);
     let captures = count(run.captures, "capture", "captures");
     let monotonies = count(run.monotonies, "monotony", "monotonies");
-    let plain = format!(
-        "Learning evolution, robot {robot}: {collisions}, {attractive}, {captures}, {monotonies}"
-    );
     let font = egui::TextStyle::Body.resolve(ui.style());
     let text = ui.visuals().text_color();
     let mut job = egui::text::LayoutJob::default();
     let mut add = |s: &str, colour: Color32| {
         job.append(s, 0.0, egui::TextFormat::simple(font.clone(), colour));
     };
-    add(&format!("Learning evolution, robot {robot}: "), text);
+    // Short, so that the three swatches fit a third of a 1400-point window; the rest on hover.
+    add(&format!("Robot {robot}: "), text);
     add("— ", view::EVOLUTION_REPULSIVE);
     add(&format!("{collisions}, "), text);
     add("— ", view::EVOLUTION_ATTRACTIVE);
-    add(&format!("{attractive}, {captures}, "), text);
+    add(&format!("{attractive}, "), text);
     add("| ", view::EVOLUTION_MONOTONY);
     add(&monotonies, text);
-    ui.add(egui::Label::new(job).truncate())
-        .on_hover_text(format!(
-            "{plain}\nBlue: repulsive contacts (collisions), accumulated; yellow: attractive contacts; red lines: monotonies."
-        ));
+    ui.add(egui::Label::new(job).truncate()).on_hover_text(format!(
+        "Learning evolution of robot {robot}: {collisions}, {attractive}, {captures}, {monotonies}.\nBlue: repulsive contacts (collisions), accumulated; yellow: attractive contacts; red lines: monotonies."
+    ));
 }
 
 /// A title line that never wraps: cut with "…" where the plot is narrow, whole on hover.
@@ -278,6 +275,8 @@ fn readings(ui: &mut Ui, title: &str, values: &[f64], colour: Color32, id: &str,
             .include_y(1.0)
             .include_x(0.0)
             .include_x(values.len().saturating_sub(1) as f64)
+            .grid_spacing(GRID_SPACING_MIN..=300.0)
+            .x_grid_spacer(|input| labelled_marks(input, X_LABEL_GAP))
             .allow_drag(false)
             .allow_zoom(false)
             .allow_scroll(false)
