@@ -21,6 +21,8 @@ fn harness() -> Harness<'static, SinarApp> {
     app.view.show_frame_rate = false;
     // The file box shows the path as given; keep it the same on every machine.
     app.editor.file_path = "environments/diverse.toml".into();
+    // So does the message that says it was opened.
+    app.status.say("opened environments/diverse.toml".into());
     let mut h = common::builder()
         .wgpu()
         .build_ui_state(|ui, app: &mut SinarApp| app.show(ui), app);
@@ -86,6 +88,8 @@ fn live_run_in_a_1024_by_768_window() {
     let mut app = SinarApp::new(common::diverse());
     app.view.show_frame_rate = false;
     app.editor.file_path = "environments/diverse.toml".into();
+    // So does the message that says it was opened.
+    app.status.say("opened environments/diverse.toml".into());
     let mut h = common::builder()
         .with_size(egui::vec2(1024.0, 768.0))
         .wgpu()

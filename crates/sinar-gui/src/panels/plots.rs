@@ -49,10 +49,21 @@ fn short_mark(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>)
 /// The plot's smallest grid spacing, in points (egui_plot's default, set explicitly: the
 /// marks below are computed from it).
 const GRID_SPACING_MIN: f32 = 8.0;
-/// How far apart labelled marks are, at least, in points: egui_plot labels a mark only if
-/// its step is wider than 60 points on the x axis and 20 on the y axis.
-const X_LABEL_GAP: f64 = 80.0;
+/// How far apart labelled marks are, at least, in points. egui_plot labels a mark only if
+/// its step is wider than the axis's label spacing (fading it in up to the spacing's end):
+/// 20 to 30 points on the y axis; on the x axis the plot's own 40 to 50 ([`x_axis`]), where a
+/// short number (`2.25M`) fits, so that a narrow plot still has two numbers.
+const X_LABEL_GAP: f64 = 50.0;
 const Y_LABEL_GAP: f64 = 30.0;
+
+/// The x axis: numbers in short form, labelled from 40 points apart.
+fn x_axis<'a>() -> Vec<egui_plot::AxisHints<'a>> {
+    vec![
+        egui_plot::AxisHints::new_x()
+            .formatter(short_mark)
+            .label_spacing(40.0..=X_LABEL_GAP as f32),
+    ]
+}
 
 /// The smallest step of 1, 2 or 5 × 10^k that is at least `at_least`.
 fn nice_step(at_least: f64) -> f64 {
@@ -207,7 +218,7 @@ fn evolution(ui: &mut Ui, run: &RobotRun, robot: usize, it: f64, w: f32) {
         .grid_spacing(GRID_SPACING_MIN..=300.0)
         .x_grid_spacer(|input| labelled_marks(input, X_LABEL_GAP))
         .y_grid_spacer(|input| labelled_marks(input, Y_LABEL_GAP))
-        .x_axis_formatter(short_mark)
+        .custom_x_axes(x_axis())
         .y_axis_formatter(short_mark)
         .include_x(0.0)
         .include_x(it.max(1.0))
@@ -277,6 +288,7 @@ fn readings(ui: &mut Ui, title: &str, values: &[f64], colour: Color32, id: &str,
             .include_x(values.len().saturating_sub(1) as f64)
             .grid_spacing(GRID_SPACING_MIN..=300.0)
             .x_grid_spacer(|input| labelled_marks(input, X_LABEL_GAP))
+            .custom_x_axes(x_axis())
             .allow_drag(false)
             .allow_zoom(false)
             .allow_scroll(false)
@@ -319,26 +331,18 @@ mod tests {
     #[test]
     fn the_iteration_axis_has_numbers_at_any_length() {
         for range in [50.0, 900.0, 12_000.0, 2.2e6, 3.3e6, 7.5e6, 9.9e6, 4e7, 2e9] {
-            for points in [180.0, 300.0, 430.0] {
-                let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), range, points, 60.0);
+            for points in [110.0, 180.0, 300.0, 430.0] {
+                let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), range, points, 40.0);
                 assert!(x.len() >= 2, "{range} over {points} points: {x:?}");
-                let y = labelled(
-                    |i| labelled_marks(i, Y_LABEL_GAP),
-                    range,
-                    points / 3.0,
-                    20.0,
-                );
-                assert!(
-                    y.len() >= 2,
-                    "y {range} over {} points: {y:?}",
-                    points / 3.0
-                );
+                // The plot is 170 points high, its y axis about 150 of them.
+                let y = labelled(|i| labelled_marks(i, Y_LABEL_GAP), range, 150.0, 20.0);
+                assert!(y.len() >= 2, "y {range}: {y:?}");
             }
         }
-        let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), 3.3e6, 430.0, 60.0);
-        assert_eq!(x, ["0", "1M", "2M", "3M"]);
-        let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), 3.3e6, 800.0, 60.0);
+        let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), 3.3e6, 430.0, 40.0);
         assert_eq!(x, ["0", "500k", "1M", "1.5M", "2M", "2.5M", "3M"]);
+        let x = labelled(|i| labelled_marks(i, X_LABEL_GAP), 3.3e6, 110.0, 40.0);
+        assert_eq!(x, ["0", "2M"]);
     }
 
     #[test]
