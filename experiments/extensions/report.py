@@ -58,8 +58,14 @@ COLOURS = ["#555555", "#1f77b4", "#d62728", "#2ca02c"]
 CURVE_POINTS = 200
 
 
+# A diagnostic sweep beside the comparisons: its runs carry the count of collisions with RR
+# firing on both halves (the comparisons' runs may predate that count).
+CORNERS = "symmetric-corners"
+CORNER_TABLES = ["4.1", "5.2", "6.2"]
+
+
 def run_sweeps(sinar: str, out: Path) -> None:
-    for name in SWEEPS:
+    for name in [*SWEEPS, CORNERS]:
         sweep = HERE / f"{name}.toml"
         cmd = [sinar, "sweep", str(sweep), "-o", str(out), "--resume", "-q"]
         print("+", " ".join(cmd), flush=True)
@@ -130,25 +136,41 @@ def controller_counts(run: Path, phase: str) -> dict:
     for path in paths:
         if not path.exists():
             continue
-        d = json.loads(path.read_text())["controller"]["diagnostics"]
+        brain = json.loads(path.read_text())["controller"]
+        d = brain["diagnostics"]
+        counts["iterations"] += d["iterations"]
+        counts["monotonies"] += d["monotonies"]
         counts["repulsive_contacts"] += d["repulsive_contacts"]
         c = d.get("contacts", {})
         counts["recognised"] += c.get("repulsive_with_rr_firing", 0)
         counts["turned_away"] += c.get("repulsive_with_turn_away", 0)
         counts["recognised_without_turn"] += c.get("repulsive_recognised_without_turn", 0)
+        counts["both_sides"] += c.get("repulsive_with_rr_firing_both_sides", 0)
+        counts["control_runs"] += sum(d.get("control_branches", [0]))
         counts["risky_branch"] += d.get("control_branches", [0])[0]
         for key, value in (d.get("extensions") or {}).items():
             counts[key] += value
+        evolved = brain.get("evolved_control")
+        if evolved and evolved.get("history"):
+            history = evolved["history"]
+            counts["evolved_robots"] += 1
+            counts["first_best"] += history[0]["best_fitness"]
+            counts["last_best"] += history[-1]["best_fitness"]
+            counts["first_mean"] += history[0]["mean_fitness"]
+            counts["last_mean"] += history[-1]["mean_fitness"]
+            genes = evolved["best"][0]["genes"]
+            counts["best_theta"] += sum(g[0] for g in genes) / len(genes)
+            counts["best_phi"] += sum(g[1] for g in genes) / len(genes)
     return counts
 
 
-def load_sweep(out: Path, name: str) -> dict:
+def load_sweep(out: Path, name: str, conditions=None, tables=None) -> dict:
     """condition → table → replicate → record."""
     root = out / f"extensions-{name}"
     data: dict = {}
-    for condition in SWEEPS[name]:
+    for condition in conditions or SWEEPS[name]:
         data[condition] = {}
-        for table in TABLES[name]:
+        for table in tables or TABLES[name]:
             runs = {}
             for run in sorted((root / condition / f"table-{table}").glob("run-*")):
                 record = run_record(run)
@@ -254,12 +276,90 @@ def tally(data: dict, conditions: list[str], tables: list[str]) -> list[str]:
     return lines + [""]
 
 
+# Per sweep, the measures of its mechanism per table: (title, numerator, denominator, scale); a
+# ratio of sums over the table's runs (and robots).
+MECHANISM = {
+    "symmetric": [
+        ("collisions with RR firing on both halves, %", "both_sides", "repulsive_contacts", 100),
+        ("collisions already turning away, %", "turned_away", "repulsive_contacts", 100),
+        ("control runs in the risky branch, %", "risky_branch", "control_runs", 100),
+    ],
+    "memory": [
+        ("monotonies per 100k iterations", "monotonies", "iterations", 1e5),
+        ("revisits per 100 looks", "memory_revisits", "memory_looks", 100),
+        ("looks that stored a new pattern, %", "memory_stored", "memory_looks", 100),
+    ],
+    "evolved": [
+        ("control runs in the risky branch, %", "risky_branch", "control_runs", 100),
+        ("generations per robot", "generations", "evolved_robots", 1),
+        ("best fitness, first generation, °", "first_best", "evolved_robots", 1),
+        ("best fitness, last generation, °", "last_best", "evolved_robots", 1),
+        ("mean fitness, first → last generation, °", ("first_mean", "last_mean"), "evolved_robots", 1),
+        ("best individual's mean Θ_k, ϕ_k", ("best_theta", "best_phi"), "evolved_robots", 1),
+    ],
+}
+
+
+def mechanism_table(name: str, data: dict, conditions: list[str], tables: list[str]) -> list[str]:
+    """Each table's measures of the mechanism, per condition (whole runs, training included)."""
+    measures = MECHANISM[name]
+    lines = ["The mechanism, per table (ratios of sums over the table's runs, whole runs with "
+             "their training phases, from each run's `controller.json`):", "",
+             "| table | " + " | ".join(f"{title}: {' / '.join(conditions)}" for title, *_ in measures) + " |",
+             "|---|" + "---|" * len(measures)]
+
+    def ratio(runs, numerator, denominator, scale):
+        below = sum(r.get(denominator, 0) for r in runs)
+        if not below:
+            return "—"
+        keys = numerator if isinstance(numerator, tuple) else (numerator,)
+        values = [scale * sum(r.get(k, 0) for r in runs) / below for k in keys]
+        return (", " if "Θ" in numerator_title(numerator) else " → ").join(f"{v:.3g}" for v in values)
+
+    for table in tables:
+        cells = []
+        for _, numerator, denominator, scale in measures:
+            cells.append(" / ".join(
+                ratio(list(data[c].get(table, {}).values()), numerator, denominator, scale)
+                for c in conditions))
+        lines.append(f"| {table} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
+def numerator_title(numerator) -> str:
+    """Pairs of genes are listed side by side; pairs of generations as a change."""
+    return "Θ" if numerator == ("best_theta", "best_phi") else ""
+
+
+def corners_section(out: Path) -> list[str]:
+    data = load_sweep(out, CORNERS, ["default", "symmetric"], CORNER_TABLES)
+    lines = ["## Symmetric learning: RR on both halves at a collision", "",
+             f"`{CORNERS}.toml`: ten paired runs of Tables {', '.join(CORNER_TABLES)} "
+             "(whole runs).", "",
+             "| table | collisions (counted phase): default / symmetric | RR fired on both halves "
+             "at a collision, %: default / symmetric | already turning away, %: default / symmetric |",
+             "|---|---|---|---|"]
+    for table in CORNER_TABLES:
+        cells = []
+        for key in ("collisions",):
+            cells.append(" / ".join(fmt(float(np.median([r[key] for r in data[c][table].values()])))
+                                    for c in ("default", "symmetric")))
+        for numerator in ("both_sides", "turned_away"):
+            cells.append(" / ".join(
+                f"{100 * sum(r[numerator] for r in data[c][table].values()) / max(1, sum(r['repulsive_contacts'] for r in data[c][table].values())):.1f}"
+                for c in ("default", "symmetric")))
+        lines.append(f"| {table} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
 def mechanism_counts(data: dict, conditions: list[str], tables: list[str]) -> list[str]:
     keys = [("repulsive_contacts", "repulsive contacts"),
             ("recognised", "RR firing at a contact"),
             ("recognised_without_turn", "RR firing, no turn (≤ 1°)"),
+            ("both_sides", "RR firing on both halves"),
             ("turned_away", "already turning away"),
             ("symmetric_events", "mirrored events"),
+            ("monotonies", "monotonies"),
             ("monotonies_by_memory", "monotonies by the memory"),
             ("monotonies_by_timer", "monotonies by the timer"),
             ("memory_stored", "patterns stored"),
@@ -389,12 +489,15 @@ def main() -> int:
         lines += [f"## {name}", "", "How many tables move, by the paired test:", ""]
         lines += tally(data, conditions, tables)
         lines += comparison_table(data, conditions, tables, lambda t: t)
+        lines += mechanism_table(name, data, conditions, tables)
         lines += mechanism_counts(data, conditions, tables)
         box_plots(data, conditions, tables, args.docs / f"{name}-boxes.png",
                   f"{name} against default (bundled rooms)")
         learning_curves(data, conditions, tables, args.docs / f"{name}-learning.png", name)
         lines += [f"![{name} box plots](extensions/{name}-boxes.png)", "",
                   f"![{name} learning curves](extensions/{name}-learning.png)", ""]
+    if (args.out / f"extensions-{CORNERS}").exists():
+        lines += corners_section(args.out)
     if not args.no_rooms:
         lines += rooms_section(load_rooms(args.rooms_out), args.rooms, args.room_replicates, args.docs)
     (args.docs.parent / "extensions-results.md").write_text("\n".join(lines))
