@@ -75,6 +75,12 @@ struct Scratch {
     column: Vec<f64>,
     /// (C + εI)⁻¹, P × P, for the patterns stored now; `None` when they changed since.
     inverse: Option<Vec<f64>>,
+    /// C, P × P, exact (sums of ±1), kept up to date as patterns come and go; empty when it
+    /// must be rebuilt (after loading a state).
+    gram: Vec<f64>,
+    /// ξ_i^μ by unit, `[unit][pattern]`: one unit's P values side by side for its local field;
+    /// empty when the patterns changed since.
+    by_unit: Vec<f64>,
 }
 
 /// What a look counts, for the diagnostics.
@@ -103,6 +109,8 @@ impl DeclarativeMemory {
             v.resize(capacity, 0.0);
         }
         s.inverse = None;
+        s.gram.clear();
+        s.by_unit.clear();
         self.patterns
             .reserve(capacity.saturating_sub(self.patterns.len()));
     }
@@ -171,9 +179,7 @@ impl DeclarativeMemory {
             return None;
         }
         let projection = params.learning_rule == MemoryRule::Projection;
-        if projection && self.scratch.0.inverse.is_none() {
-            self.scratch.0.inverse = Some(gram_inverse(&self.patterns));
-        }
+        self.refresh(projection);
         let Scratch {
             probe,
             state,
@@ -181,6 +187,8 @@ impl DeclarativeMemory {
             coefficients,
             column,
             inverse,
+            by_unit,
+            ..
         } = &mut self.scratch.0;
         let (m, c, column) = (
             &mut overlaps[..count],
@@ -199,13 +207,8 @@ impl DeclarativeMemory {
         let self_coupling = if projection { 0.0 } else { count as f64 };
         for _ in 0..params.recall_sweeps {
             let mut changed = false;
-            for (i, unit) in state.iter_mut().enumerate() {
-                let field = self
-                    .patterns
-                    .iter()
-                    .zip(c.iter())
-                    .map(|(p, &c)| f64::from(p.units[i]) * c)
-                    .sum::<f64>()
+            for (unit, xi) in state.iter_mut().zip(by_unit.chunks_exact(count)) {
+                let field = xi.iter().zip(c.iter()).map(|(x, c)| x * c).sum::<f64>()
                     - self_coupling * f64::from(*unit);
                 let next = if field > 0.0 {
                     1
@@ -221,9 +224,7 @@ impl DeclarativeMemory {
                 changed = true;
                 // The flip changes every overlap by 2 s_i ξ_i^μ, and c with it.
                 let step = 2.0 * f64::from(next);
-                for (x, p) in column.iter_mut().zip(&self.patterns) {
-                    *x = f64::from(p.units[i]);
-                }
+                column.copy_from_slice(xi);
                 for (m, x) in m.iter_mut().zip(column.iter()) {
                     *m += step * x;
                 }
@@ -250,13 +251,68 @@ impl DeclarativeMemory {
         (overlap >= params.match_overlap).then_some((settled, overlap, settled != nearest_to_probe))
     }
 
+    /// Rebuilds what the patterns changed: the by-unit layout, and for the projection rule C
+    /// (in full only after loading a state) and its inverse.
+    fn refresh(&mut self, projection: bool) {
+        let count = self.patterns.len();
+        let s = &mut self.scratch.0;
+        if s.by_unit.len() != count * s.probe.len() {
+            s.by_unit.clear();
+            for i in 0..s.probe.len() {
+                s.by_unit
+                    .extend(self.patterns.iter().map(|p| f64::from(p.units[i])));
+            }
+        }
+        if !projection {
+            return;
+        }
+        if s.gram.len() != count * count {
+            s.gram = gram(&self.patterns);
+        }
+        if s.inverse.is_none() {
+            let ridge = s.probe.len() as f64 / 100.0;
+            let mut regularised = s.gram.clone();
+            for a in 0..count {
+                regularised[a * count + a] += ridge;
+            }
+            s.inverse = Some(symmetric_inverse(&regularised, count));
+        }
+    }
+
+    /// C after storing the probe: without the oldest pattern's row and column when it is
+    /// forgotten, with the probe's dots with the others and itself appended.
+    fn grown_gram(&self, forgets_oldest: bool) -> Vec<f64> {
+        let s = &self.scratch.0;
+        let old = self.patterns.len();
+        if s.gram.len() != old * old {
+            return Vec::new();
+        }
+        let kept = usize::from(forgets_oldest)..old;
+        let count = kept.len() + 1;
+        let mut grown = Vec::with_capacity(count * count);
+        for a in kept.clone() {
+            grown.extend_from_slice(&s.gram[a * old + kept.start..(a + 1) * old]);
+            grown.push(dot(&self.patterns[a].units, &s.probe) as f64);
+        }
+        grown.extend(
+            self.patterns[kept]
+                .iter()
+                .map(|p| dot(&p.units, &s.probe) as f64),
+        );
+        grown.push(s.probe.len() as f64);
+        grown
+    }
+
     /// Stores the probe, forgetting the oldest pattern when the memory is full.
     fn store(&mut self, iteration: u64, capacity: usize) -> u64 {
         let id = self.next_id;
         self.next_id += 1;
+        let full = self.patterns.len() >= capacity;
+        self.scratch.0.gram = self.grown_gram(full);
         self.scratch.0.inverse = None;
+        self.scratch.0.by_unit.clear();
         let probe = &self.scratch.0.probe;
-        if self.patterns.len() >= capacity {
+        if full {
             // The oldest pattern's units are reused: a full memory stores without allocating.
             let mut oldest = self.patterns.remove(0);
             oldest.units.copy_from_slice(probe);
@@ -300,22 +356,18 @@ fn dot(a: &[i8], b: &[i8]) -> i64 {
         .sum()
 }
 
-/// (C + εI)⁻¹ of the patterns' Gram matrix C_μν = ξ^μ · ξ^ν, row-major. The ridge ε = N/100
-/// keeps it invertible when patterns are linearly dependent; for independent patterns it
-/// leaves each one a fixed point of the recall (its field keeps every unit's sign).
-fn gram_inverse(patterns: &[StoredPattern]) -> Vec<f64> {
+/// The patterns' Gram matrix C_μν = ξ^μ · ξ^ν, row-major. The recall inverts C + εI: the ridge
+/// ε = N/100 keeps it invertible when patterns are linearly dependent, and for independent
+/// patterns leaves each one a fixed point of the recall (its field keeps every unit's sign).
+fn gram(patterns: &[StoredPattern]) -> Vec<f64> {
     let p = patterns.len();
-    let ridge = patterns
-        .first()
-        .map_or(1.0, |x| x.units.len() as f64 / 100.0);
     let mut gram = vec![0.0; p * p];
     for a in 0..p {
         for b in 0..p {
             gram[a * p + b] = dot(&patterns[a].units, &patterns[b].units) as f64;
         }
-        gram[a * p + a] += ridge;
     }
-    symmetric_inverse(&gram, p)
+    gram
 }
 
 /// The inverse of a symmetric positive definite matrix by its Cholesky factor L (A = L Lᵀ):
@@ -548,6 +600,8 @@ mod tests {
             assert!(!cycle && !counts.revisit, "at {iteration}");
         }
         assert_eq!(memory.patterns.len(), p.capacity);
+        // C kept up to date store by store, the oldest forgotten each time, is C rebuilt.
+        assert_eq!(memory.scratch.0.gram, gram(&memory.patterns));
         let ids: Vec<u64> = memory.patterns.iter().map(|p| p.id).collect();
         let newest = *ids.last().unwrap();
         assert_eq!(

@@ -105,7 +105,9 @@ impl<'a> Locator<'a> {
     pub fn field_of_error(&self, error: &toml::de::Error) -> String {
         let span = error.span().unwrap_or(0..0);
         let Some(missing) = missing_field(error.message()) else {
-            return self.field_at(span.start);
+            return self
+                .broken_header_at(span.start)
+                .unwrap_or_else(|| self.field_at(span.start));
         };
         let table = self
             .fields()
@@ -120,6 +122,18 @@ impl<'a> Locator<'a> {
                 table => format!("{table}.{missing}"),
             },
         }
+    }
+
+    /// The table a header line names when the error is on that line (`[room` without its
+    /// `]`): the parser cannot place such a line, and the keys around it are not what is wrong.
+    fn broken_header_at(&self, offset: usize) -> Option<String> {
+        let offset = floor_char_boundary(self.text, offset);
+        let start = self.text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        let end = self.text[offset..].find('\n').map_or(self.text.len(), |i| offset + i);
+        let line = self.text[start..end].trim();
+        let name = line.strip_prefix('[')?.trim_start_matches('[');
+        let name = name.split([']', '#']).next().unwrap_or("").trim();
+        (!name.is_empty()).then(|| name.to_string())
     }
 
     /// The span of the key at `keys` (`["monotony", "lambda_initial"]`), or of the deepest of
@@ -363,6 +377,19 @@ mod tests {
         let locator = Locator::new(text, Indices::FromZero);
         assert_eq!(locator.field_at(0), "\"a.b\"");
         assert_eq!(locator.field_at(text.find("= 2").unwrap()), "\"\"");
+    }
+
+    #[test]
+    fn a_broken_header_names_its_table_not_a_key_nearby() {
+        for (text, expected) in [
+            ("name = \"b\"\n[room\nwidth = 100\nheight = 60\n", "room"),
+            ("[[object\nx = 1\n", "object"),
+            ("[robot] x\nrange = 3\n", "robot"),
+        ] {
+            let error = toml::from_str::<toml::Table>(text).unwrap_err();
+            let locator = Locator::new(text, Indices::FromZero);
+            assert_eq!(locator.field_of_error(&error), expected, "{text:?}: {error}");
+        }
     }
 
     #[test]
