@@ -129,7 +129,9 @@ impl<'a> Locator<'a> {
     fn broken_header_at(&self, offset: usize) -> Option<String> {
         let offset = floor_char_boundary(self.text, offset);
         let start = self.text[..offset].rfind('\n').map_or(0, |i| i + 1);
-        let end = self.text[offset..].find('\n').map_or(self.text.len(), |i| offset + i);
+        let end = self.text[offset..]
+            .find('\n')
+            .map_or(self.text.len(), |i| offset + i);
         let line = self.text[start..end].trim();
         let name = line.strip_prefix('[')?.trim_start_matches('[');
         let name = name.split([']', '#']).next().unwrap_or("").trim();
@@ -388,7 +390,11 @@ mod tests {
         ] {
             let error = toml::from_str::<toml::Table>(text).unwrap_err();
             let locator = Locator::new(text, Indices::FromZero);
-            assert_eq!(locator.field_of_error(&error), expected, "{text:?}: {error}");
+            assert_eq!(
+                locator.field_of_error(&error),
+                expected,
+                "{text:?}: {error}"
+            );
         }
     }
 
