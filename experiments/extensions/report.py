@@ -139,7 +139,7 @@ def controller_counts(run: Path, phase: str) -> dict:
         brain = json.loads(path.read_text())["controller"]
         d = brain["diagnostics"]
         counts["iterations"] += d["iterations"]
-        counts["monotonies"] += d["monotonies"]
+        counts["whole_run_monotonies"] += d["monotonies"]
         counts["repulsive_contacts"] += d["repulsive_contacts"]
         c = d.get("contacts", {})
         counts["recognised"] += c.get("repulsive_with_rr_firing", 0)
@@ -280,12 +280,11 @@ def tally(data: dict, conditions: list[str], tables: list[str]) -> list[str]:
 # ratio of sums over the table's runs (and robots).
 MECHANISM = {
     "symmetric": [
-        ("collisions with RR firing on both halves, %", "both_sides", "repulsive_contacts", 100),
         ("collisions already turning away, %", "turned_away", "repulsive_contacts", 100),
         ("control runs in the risky branch, %", "risky_branch", "control_runs", 100),
     ],
     "memory": [
-        ("monotonies per 100k iterations", "monotonies", "iterations", 1e5),
+        ("monotonies per 100k iterations", "whole_run_monotonies", "iterations", 1e5),
         ("revisits per 100 looks", "memory_revisits", "memory_looks", 100),
         ("looks that stored a new pattern, %", "memory_stored", "memory_looks", 100),
     ],
@@ -359,7 +358,7 @@ def mechanism_counts(data: dict, conditions: list[str], tables: list[str]) -> li
             ("both_sides", "RR firing on both halves"),
             ("turned_away", "already turning away"),
             ("symmetric_events", "mirrored events"),
-            ("monotonies", "monotonies"),
+            ("whole_run_monotonies", "monotonies"),
             ("monotonies_by_memory", "monotonies by the memory"),
             ("monotonies_by_timer", "monotonies by the timer"),
             ("memory_stored", "patterns stored"),
