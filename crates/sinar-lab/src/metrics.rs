@@ -525,6 +525,35 @@ mod tests {
     }
 
     #[test]
+    fn a_repulsive_and_a_rear_contact_in_one_iteration_are_one_collision() {
+        use EventKind::*;
+        // The world logs a blocked robot once per iteration, but a sensed and a rear contact
+        // of the same iteration must still be one collision, whatever their kinds: counted
+        // twice, they would inflate Tables 6.6/6.7. Robot 1's events are listed out of order
+        // so that sorting, not the log's order, brings the pair together.
+        let events = vec![
+            ev(20, 1, Rear),
+            ev(10, 0, Repulsive),
+            ev(10, 0, Rear),
+            ev(20, 1, Repulsive),
+            ev(30, 1, Rear),
+        ];
+        let m = PhaseMetrics::from_events(&events, &span(1, 100), 2, &MetricConfig::default());
+        // Robot 0: iteration 10 once; the repulsive contact sorts first and is the one kept,
+        // so no rear contact is counted.
+        assert_eq!(m.per_robot[0].collisions, 1);
+        assert_eq!(m.per_robot[0].rear_contacts, 0);
+        assert_eq!(m.per_robot[0].collision_episodes, 1);
+        // Robot 1: iterations 20 (repulsive kept) and 30 (rear): two collisions, one rear,
+        // two episodes (gap 10 >= 4).
+        assert_eq!(m.per_robot[1].collisions, 2);
+        assert_eq!(m.per_robot[1].rear_contacts, 1);
+        assert_eq!(m.per_robot[1].collision_episodes, 2);
+        assert_eq!(m.total.collisions, 3);
+        assert_eq!(m.total.rear_contacts, 1);
+    }
+
+    #[test]
     fn episode_gap_and_tail_are_parameters() {
         use EventKind::*;
         let events = vec![
