@@ -31,8 +31,18 @@ def test_registered_environments_pass_check_env(env_id):
 def test_speed_adds_an_action_and_every_bundled_room_is_registered():
     env = sinar.gym.SinarEnv("corridor", speed=True)
     assert env.action_space.shape == (2,)
-    env.reset(seed=0)
-    env.step(np.array([5.0, 0.05], dtype=np.float32))
+
+    def straight(speed_up: float) -> np.ndarray:
+        obs, _ = env.reset(seed=0)
+        trace = [obs]
+        for _ in range(30):
+            obs, *_ = env.step(np.array([0.0, speed_up], dtype=np.float32))
+            trace.append(obs)
+        return np.array(trace)
+
+    # The second action changes the speed: the same start and turns, other readings.
+    np.testing.assert_array_equal(straight(0.0), straight(0.0))
+    assert not np.array_equal(straight(0.0), straight(env.action_space.high[1]))
     for name in sinar.bundled_environments():
         assert name in sinar.gym.ENVIRONMENT_IDS.values(), name
 

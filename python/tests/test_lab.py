@@ -92,7 +92,7 @@ def local_sweep(tmp_path_factory, root):
 
 def test_a_sweep_returns_its_results_and_matches_sinar_sweep(local_sweep, tmp_path, root, sinar_cli):
     df, folder = local_sweep
-    assert {"condition", "script", "metric", "value"} <= set(df.columns) or len(df.columns) > 3
+    assert {"condition", "script", "metric", "value"} <= set(df.columns)
     assert (folder / "sweep.md").is_file()
     cli = subprocess.run(
         [sinar_cli, "sweep", str(root / SWEEP), "-o", str(tmp_path), "-q", "--replicates", "1",

@@ -798,12 +798,17 @@ mod tests {
         let options =
             LearningPlotOptions::new("Table 4.1 run 3: learning evolution", 1, 150_000, 1);
         let png = learning_png(&events, &options).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "a PNG file");
         std::fs::write(
             std::env::temp_dir().join("sinar-lab-learning-single.png"),
             png,
         )
         .unwrap();
         let svg = learning_svg(&events, &options).unwrap();
+        assert!(
+            svg.contains("Table 4.1 run 3: learning evolution"),
+            "the title"
+        );
         std::fs::write(
             std::env::temp_dir().join("sinar-lab-learning-single.svg"),
             svg,
@@ -816,13 +821,14 @@ mod tests {
         events.sort_by_key(|e| e.iteration);
         let mut options = LearningPlotOptions::new("Table 6.6 run 0", 1, 300_000, 2);
         options.phase_starts = vec![(150_001, "multi".into())];
-        let png = learning_png(&events, &options).unwrap();
-        std::fs::write(std::env::temp_dir().join("sinar-lab-learning-two.png"), png).unwrap();
+        let two = learning_png(&events, &options).unwrap();
         options.layout = Layout::Combined;
-        let png = learning_png(&events, &options).unwrap();
+        let combined = learning_png(&events, &options).unwrap();
+        assert_ne!(two, combined, "the layouts draw different pictures");
+        std::fs::write(std::env::temp_dir().join("sinar-lab-learning-two.png"), two).unwrap();
         std::fs::write(
             std::env::temp_dir().join("sinar-lab-learning-combined.png"),
-            png,
+            combined,
         )
         .unwrap();
     }

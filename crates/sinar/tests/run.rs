@@ -53,10 +53,22 @@ fn the_default_experiment_runs_and_says_where_the_pictures_are() {
         String::from_utf8_lossy(&result.stderr)
     );
     let text = String::from_utf8_lossy(&result.stdout);
-    assert!(
-        text.contains("Mann-Whitney") || text.contains("U"),
-        "{text}"
-    );
+    assert!(text.contains("Two-sided Mann-Whitney U"), "{text}");
+    // Every tested metric: the same mean, p = 1, no effect.
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| metric") && l.contains("±"))
+        .map(|l| l.split('|').map(str::trim).collect())
+        .collect();
+    assert!(rows.len() >= 6, "{text}");
+    for cells in rows {
+        // | metric | A mean ± sd | B mean ± sd | A median | B median | U | p | test | r | P |
+        assert_eq!(cells[2], cells[3], "{cells:?}");
+        assert_eq!(cells[4], cells[5], "{cells:?}");
+        assert_eq!(cells[7], "1.000", "{cells:?}");
+        assert_eq!(cells[9], "+0.00", "{cells:?}");
+        assert_eq!(cells[10], "0.50", "{cells:?}");
+    }
     std::fs::remove_dir_all(&out).unwrap();
 }
 
@@ -118,6 +130,36 @@ fn reproduce_writes_a_report_with_verdicts() {
     assert!(
         out.join("reproduction/table-6.7-worst-learning.png")
             .is_file()
+    );
+    // The verdict follows from the runs: captures summed over every run of the counted phase.
+    let captures = |experiment: &str| -> u64 {
+        let dir = out.join(experiment);
+        let mut total = 0;
+        for run in std::fs::read_dir(&dir).unwrap() {
+            let path = run.unwrap().path().join("summary.json");
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+                let phase = summary["phases"].as_array().unwrap().last().unwrap();
+                total += phase["total"]["captures"].as_u64().unwrap();
+            }
+        }
+        total
+    };
+    let (two, four) = (captures("table-6.6"), captures("table-6.7"));
+    let holds = two == 0 || four as f64 / two as f64 >= 1.8;
+    let line = text
+        .lines()
+        .find(|l| l.contains("Four robots capture"))
+        .unwrap_or_else(|| panic!("no verdict on four robots:\n{text}"));
+    let verdict = if holds {
+        "**holds**"
+    } else {
+        "**does not hold**"
+    };
+    assert!(line.starts_with(&format!("- {verdict}")), "{line}");
+    assert!(
+        line.contains(&format!("{two} with 2 robots, {four} with 4")),
+        "{two}, {four}: {line}"
     );
     std::fs::remove_dir_all(&out).unwrap();
 }
