@@ -379,12 +379,19 @@ fn silent_peers_share_one_deadline_and_answers_that_came_in_time_count() {
     let server = server(config(3, silent_logger()));
     let addr = server.local_addr();
     // Two silent peers first, so that they take slots 0 and 1 and are read before the good one.
+    // Each waits for its welcome, which names its slot, before the next connects.
     let mut silent: Vec<_> = ["silent-a", "silent-b"]
         .iter()
-        .map(|name| {
-            let peer = raw_peer(addr, name);
-            std::thread::sleep(Duration::from_millis(100));
-            peer
+        .enumerate()
+        .map(|(slot, name)| {
+            let (mut reader, writer) = raw_peer(addr, name);
+            let mut welcome = String::new();
+            reader.read_line(&mut welcome).unwrap();
+            assert!(
+                welcome.contains("\"welcome\"") && welcome.contains(&format!("\"robot\":{slot},")),
+                "{welcome}"
+            );
+            (reader, writer)
         })
         .collect();
     let good = spawn_good(addr);

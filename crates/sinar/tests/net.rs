@@ -58,6 +58,8 @@ struct Serve {
     child: Child,
     addr: String,
     stderr: Arc<Mutex<Vec<String>>>,
+    /// The thread reading serve's stderr: it ends when serve closes the pipe.
+    reader: Option<std::thread::JoinHandle<()>>,
 }
 
 impl Serve {
@@ -81,7 +83,7 @@ impl Serve {
         let lines = Arc::clone(&stderr);
         let pipe = child.stderr.take().unwrap();
         let (tx, rx) = mpsc::channel();
-        std::thread::spawn(move || {
+        let reader = std::thread::spawn(move || {
             for line in BufReader::new(pipe).lines().map_while(Result::ok) {
                 if let Some(rest) = line.split("listening on ").nth(1) {
                     let _ = tx.send(rest.split(';').next().unwrap().to_string());
@@ -103,6 +105,7 @@ impl Serve {
             child,
             addr,
             stderr,
+            reader: Some(reader),
         }
     }
 
@@ -126,8 +129,10 @@ impl Serve {
 
     fn finish(mut self) -> (ExitStatus, String) {
         let status = wait(&mut self.child, "sinar serve");
-        // Let the reader thread collect the last lines.
-        std::thread::sleep(Duration::from_millis(50));
+        // The reader has every line once serve, having exited, closed its end of the pipe.
+        if let Some(reader) = self.reader.take() {
+            reader.join().unwrap();
+        }
         let text = self.stderr.lock().unwrap().join("\n");
         (status, text)
     }
@@ -411,7 +416,7 @@ fn a_silent_controller_ends_the_run_under_end_run_and_late_comers_are_refused() 
     ]);
     let sleeper = raw_client(&serve.addr, 50, Some(Duration::from_secs(3)));
     // While the server waits for the silent one, a second controller asks to join.
-    std::thread::sleep(Duration::from_millis(300));
+    serve.wait_for_line("connected from");
     let late = connect(&serve.addr, &[]);
     let late = late.wait_with_output().unwrap();
     let late_err = String::from_utf8_lossy(&late.stderr);
