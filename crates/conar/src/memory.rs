@@ -54,8 +54,6 @@ pub struct DeclarativeMemory {
     pub patterns: Vec<StoredPattern>,
     /// Revisits since the last contact or monotony.
     pub revisits: u32,
-    /// The pattern the last look recognised or stored.
-    pub current: Option<u64>,
     pub last_look: Option<Look>,
     next_id: u64,
     /// Scratch: the frame's pattern, the recall's state and the overlaps m_μ.
@@ -142,10 +140,9 @@ impl DeclarativeMemory {
                 counts.recall_moved = moved;
                 let pattern = &mut self.patterns[index];
                 pattern.recognitions += 1;
-                let arrived = self.current != Some(pattern.id);
+                let arrived = current(self.last_look) != Some(pattern.id);
                 let revisit =
                     arrived && iteration.saturating_sub(pattern.stored_at) >= params.min_age;
-                self.current = Some(pattern.id);
                 counts.recognised = true;
                 counts.revisit = revisit;
                 self.revisits += u32::from(revisit);
@@ -328,9 +325,15 @@ impl DeclarativeMemory {
                 recognitions: 0,
             });
         }
-        self.current = Some(id);
         id
     }
+}
+
+/// The pattern a look recognised or stored: where the robot was at that look.
+pub fn current(look: Option<Look>) -> Option<u64> {
+    look.map(|look| match look {
+        Look::Stored { id } | Look::Recognised { id, .. } => id,
+    })
 }
 
 /// The frame as ±1 units: per ray, thermometer codes of its distance (unit b on below

@@ -5,7 +5,7 @@
 use crate::a11y;
 use conar::Conar;
 use conar::evolution::EvolvedControl;
-use conar::memory::{DeclarativeMemory, Look};
+use conar::memory::DeclarativeMemory;
 use egui::{Color32, Rect, Sense, Stroke, Ui, pos2, vec2};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
@@ -165,9 +165,7 @@ fn memory_patterns(ui: &mut Ui, memory: &DeclarativeMemory, rays: usize) {
         ),
     );
     let painter = ui.painter_at(rect);
-    let last = memory.last_look.map(|look| match look {
-        Look::Stored { id } | Look::Recognised { id, .. } => id,
-    });
+    let last = conar::memory::current(memory.last_look);
     for (row, pattern) in memory.patterns.iter().enumerate() {
         let top = rect.min.y + row as f32 * strip;
         for (unit, &sign) in pattern.units.iter().enumerate() {
