@@ -310,20 +310,24 @@ fn four_remote_conars_reproduce_a_four_robot_sinar_run() {
     }
 }
 
+/// A connection to `addr` that has said hello as `client`: its reader (20 s timeout) and writer.
+fn say_hello(addr: &str, client: &str) -> (BufReader<TcpStream>, TcpStream) {
+    let stream = TcpStream::connect(addr).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(20)))
+        .unwrap();
+    let mut writer = stream.try_clone().unwrap();
+    let hello = format!("{{\"type\":\"hello\",\"protocol\":1,\"client\":\"{client}\"}}\n");
+    writer.write_all(hello.as_bytes()).unwrap();
+    (BufReader::new(stream), writer)
+}
+
 /// A hand-written client: answers `answers` frames (turning by 1°), then either closes the
 /// connection or goes silent for `hang`.
 fn raw_client(addr: &str, answers: usize, hang: Option<Duration>) -> std::thread::JoinHandle<()> {
     let addr = addr.to_string();
     std::thread::spawn(move || {
-        let stream = TcpStream::connect(&addr).unwrap();
-        stream
-            .set_read_timeout(Some(Duration::from_secs(20)))
-            .unwrap();
-        let mut writer = stream.try_clone().unwrap();
-        let mut reader = BufReader::new(stream);
-        writer
-            .write_all(b"{\"type\":\"hello\",\"protocol\":1,\"client\":\"quitter\"}\n")
-            .unwrap();
+        let (mut reader, mut writer) = say_hello(&addr, "quitter");
         let mut line = String::new();
         let mut frames = 0;
         while frames < answers {
@@ -938,15 +942,7 @@ fn assert_only_out_written_except(dir: &Path, existing: &str) {
 fn claiming_client(addr: &str, claim: &'static str) -> std::thread::JoinHandle<()> {
     let addr = addr.to_string();
     std::thread::spawn(move || {
-        let stream = TcpStream::connect(&addr).unwrap();
-        stream
-            .set_read_timeout(Some(Duration::from_secs(20)))
-            .unwrap();
-        let mut writer = stream.try_clone().unwrap();
-        let mut reader = BufReader::new(stream);
-        writer
-            .write_all(b"{\"type\":\"hello\",\"protocol\":1,\"client\":\"claimer\"}\n")
-            .unwrap();
+        let (mut reader, mut writer) = say_hello(&addr, "claimer");
         let mut line = String::new();
         loop {
             line.clear();
