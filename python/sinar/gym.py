@@ -118,7 +118,27 @@ class _Lifecycle:
             raise ResetNeeded(f"{call}() before reset(): call reset() first")
 
 
-class SinarEnv(_Lifecycle, gym.Env):
+class _OneWorld(_Lifecycle):
+    """The drawing of an environment of one world (one robot's or several robots'):
+    ``render`` and the ``human`` window draw the episode's ``_core`` at ``render_scale``."""
+
+    def render(self):
+        self._check("render")
+        if self.render_mode == "rgb_array":
+            return self._core.render(self.render_scale)
+        return None
+
+    def _show(self) -> None:
+        if self._window is not None:
+            self._window.show(self._core.render(self.render_scale))
+
+    def close(self):
+        if self._window is not None:
+            self._window.close()
+        self._closed = True
+
+
+class SinarEnv(_OneWorld, gym.Env):
     """One robot in a SINAR world, driven by an agent.
 
     ``environment`` is a bundled environment's name, a file or TOML text; ``rewards`` a dict
@@ -183,20 +203,6 @@ class SinarEnv(_Lifecycle, gym.Env):
         self._show()
         return obs[0], float(rewards[0]), False, bool(truncated), info
 
-    def render(self):
-        self._check("render")
-        if self.render_mode == "rgb_array":
-            return self._core.render(self.render_scale)
-        return None
-
-    def _show(self) -> None:
-        if self._window is not None:
-            self._window.show(self._core.render(self.render_scale))
-
-    def close(self):
-        if self._window is not None:
-            self._window.close()
-        self._closed = True
 
 
 class SinarVectorEnv(_Lifecycle, VectorEnv):

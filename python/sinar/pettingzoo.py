@@ -14,13 +14,18 @@ import functools
 from typing import Any
 
 import numpy as np
-from gymnasium.error import ClosedEnvironmentError
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from sinar import _sinar, environment_path
 from sinar._window import Window
-from sinar.gym import _as_actions, _episode_options, action_space, observation_space
+from sinar.gym import (
+    _as_actions,
+    _episode_options,
+    _OneWorld,
+    action_space,
+    observation_space,
+)
 
 __all__ = ["SinarParallelEnv", "env", "max_robots", "parallel_env"]
 
@@ -33,7 +38,7 @@ def max_robots(environment: str = "multi", start_poses: list[str] | None = None)
     return len(_sinar.start_pose_names(environment_path(environment)))
 
 
-class SinarParallelEnv(ParallelEnv):
+class SinarParallelEnv(_OneWorld, ParallelEnv):
     """``robots`` robots in ``environment`` (default the bundled ``multi`` room, whose four start
     poses hold up to four robots; :func:`max_robots` tells for any file); see
     :class:`sinar.gym.SinarEnv` for the other arguments. ``render_mode="human"`` shows every
@@ -79,7 +84,6 @@ class SinarParallelEnv(ParallelEnv):
         self._action_space = action_space(max_turn_deg, speed, max_velocity_delta)
         self._rng = np.random.default_rng()
         self._window = Window(self.metadata["render_fps"]) if render_mode == "human" else None
-        self._closed = False
 
     @functools.lru_cache(maxsize=None)  # noqa: B019  (one space per agent, for ever)
     def observation_space(self, agent: str):
@@ -88,10 +92,6 @@ class SinarParallelEnv(ParallelEnv):
     @functools.lru_cache(maxsize=None)  # noqa: B019
     def action_space(self, agent: str):
         return self._action_space
-
-    def _check(self, call: str) -> None:
-        if self._closed:
-            raise ClosedEnvironmentError(f"{call}() on a closed SinarParallelEnv")
 
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
         self._check("reset")
@@ -135,21 +135,6 @@ class SinarParallelEnv(ParallelEnv):
             self.agents = []
         self._show()
         return observations, rewards_by, terminations, truncations, infos
-
-    def render(self):
-        self._check("render")
-        if self.render_mode == "rgb_array":
-            return self._core.render(self.render_scale)
-        return None
-
-    def _show(self) -> None:
-        if self._window is not None:
-            self._window.show(self._core.render(self.render_scale))
-
-    def close(self):
-        if self._window is not None:
-            self._window.close()
-        self._closed = True
 
 
 def parallel_env(**kwargs: Any) -> SinarParallelEnv:
