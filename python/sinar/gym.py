@@ -122,6 +122,11 @@ class _OneWorld(_Lifecycle):
     """The drawing of an environment of one world (one robot's or several robots'):
     ``render`` and the ``human`` window draw the episode's ``_core`` at ``render_scale``."""
 
+    _core: Any
+    _window: Window | None
+    render_mode: str | None
+    render_scale: float
+
     def render(self):
         self._check("render")
         if self.render_mode == "rgb_array":
