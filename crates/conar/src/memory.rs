@@ -71,11 +71,18 @@ struct Scratch {
     coefficients: Vec<f64>,
     /// C⁻¹ ξ_i of the unit that flipped.
     column: Vec<f64>,
-    /// (C + εI)⁻¹, P × P, for the patterns stored now; `None` when they changed since.
-    inverse: Option<Vec<f64>>,
+    /// (C + εI)⁻¹, P × P, for the patterns stored now when `inverse_valid`.
+    inverse: Vec<f64>,
+    inverse_valid: bool,
+    /// The Cholesky factor and the solution vector of the inversion.
+    factor: Vec<f64>,
+    solve: Vec<f64>,
     /// C, P × P, exact (sums of ±1), kept up to date as patterns come and go; empty when it
     /// must be rebuilt (after loading a state).
     gram: Vec<f64>,
+    /// The next C while a store writes it, and the probe's dots with the patterns kept.
+    gram_next: Vec<f64>,
+    probe_dots: Vec<f64>,
     /// ξ_i^μ by unit, `[unit][pattern]`: one unit's P values side by side for its local field;
     /// empty when the patterns changed since.
     by_unit: Vec<f64>,
@@ -106,7 +113,7 @@ impl DeclarativeMemory {
         for v in [&mut s.overlaps, &mut s.coefficients, &mut s.column] {
             v.resize(capacity, 0.0);
         }
-        s.inverse = None;
+        s.inverse_valid = false;
         s.gram.clear();
         s.by_unit.clear();
         self.patterns
@@ -197,9 +204,10 @@ impl DeclarativeMemory {
             *m = dot(&p.units, state) as f64;
         }
         let nearest_to_probe = argmax(m);
-        match inverse {
-            Some(inverse) if projection => multiply(inverse, m, c),
-            _ => c.copy_from_slice(m),
+        if projection {
+            multiply(inverse, m, c);
+        } else {
+            c.copy_from_slice(m);
         }
         let self_coupling = if projection { 0.0 } else { count as f64 };
         for _ in 0..params.recall_sweeps {
@@ -225,18 +233,17 @@ impl DeclarativeMemory {
                 for (m, x) in m.iter_mut().zip(column.iter()) {
                     *m += step * x;
                 }
-                match inverse {
-                    Some(inverse) if projection => {
-                        for (c, row) in c.iter_mut().zip(inverse.chunks_exact(count)) {
-                            *c += step
-                                * row
-                                    .iter()
-                                    .zip(column.iter())
-                                    .map(|(a, x)| a * x)
-                                    .sum::<f64>();
-                        }
+                if projection {
+                    for (c, row) in c.iter_mut().zip(inverse.chunks_exact(count)) {
+                        *c += step
+                            * row
+                                .iter()
+                                .zip(column.iter())
+                                .map(|(a, x)| a * x)
+                                .sum::<f64>();
                     }
-                    _ => c.copy_from_slice(m),
+                } else {
+                    c.copy_from_slice(m);
                 }
             }
             if !changed {
@@ -266,38 +273,50 @@ impl DeclarativeMemory {
         if s.gram.len() != count * count {
             s.gram = gram(&self.patterns);
         }
-        if s.inverse.is_none() {
+        if !s.inverse_valid {
             let ridge = s.probe.len() as f64 / 100.0;
-            let mut regularised = s.gram.clone();
-            for a in 0..count {
-                regularised[a * count + a] += ridge;
-            }
-            s.inverse = Some(symmetric_inverse(&regularised, count));
+            let regularised = |i: usize, j: usize| {
+                let g = s.gram[i * count + j];
+                if i == j { g + ridge } else { g }
+            };
+            symmetric_inverse(
+                regularised,
+                count,
+                &mut s.factor,
+                &mut s.solve,
+                &mut s.inverse,
+            );
+            s.inverse_valid = true;
         }
     }
 
     /// C after storing the probe: without the oldest pattern's row and column when it is
-    /// forgotten, with the probe's dots with the others and itself appended.
-    fn grown_gram(&self, forgets_oldest: bool) -> Vec<f64> {
-        let s = &self.scratch.0;
+    /// forgotten, with the probe's dots with the others and itself appended (written beside C
+    /// and swapped in, so that a store allocates nothing once the buffers have grown).
+    fn grow_gram(&mut self, forgets_oldest: bool) {
+        let s = &mut self.scratch.0;
         let old = self.patterns.len();
         if s.gram.len() != old * old {
-            return Vec::new();
+            // Stale (after loading a state): rebuilt whole at the next recall.
+            s.gram.clear();
+            return;
         }
         let kept = usize::from(forgets_oldest)..old;
-        let count = kept.len() + 1;
-        let mut grown = Vec::with_capacity(count * count);
-        for a in kept.clone() {
-            grown.extend_from_slice(&s.gram[a * old + kept.start..(a + 1) * old]);
-            grown.push(dot(&self.patterns[a].units, &s.probe) as f64);
-        }
-        grown.extend(
-            self.patterns[kept]
+        s.probe_dots.clear();
+        s.probe_dots.extend(
+            self.patterns[kept.clone()]
                 .iter()
                 .map(|p| dot(&p.units, &s.probe) as f64),
         );
-        grown.push(s.probe.len() as f64);
-        grown
+        s.gram_next.clear();
+        for (row, a) in kept.clone().enumerate() {
+            s.gram_next
+                .extend_from_slice(&s.gram[a * old + kept.start..(a + 1) * old]);
+            s.gram_next.push(s.probe_dots[row]);
+        }
+        s.gram_next.extend_from_slice(&s.probe_dots);
+        s.gram_next.push(s.probe.len() as f64);
+        std::mem::swap(&mut s.gram, &mut s.gram_next);
     }
 
     /// Stores the probe, forgetting the oldest pattern when the memory is full.
@@ -305,8 +324,8 @@ impl DeclarativeMemory {
         let id = self.next_id;
         self.next_id += 1;
         let full = self.patterns.len() >= capacity;
-        self.scratch.0.gram = self.grown_gram(full);
-        self.scratch.0.inverse = None;
+        self.grow_gram(full);
+        self.scratch.0.inverse_valid = false;
         self.scratch.0.by_unit.clear();
         let probe = &self.scratch.0.probe;
         if full {
@@ -373,22 +392,33 @@ fn gram(patterns: &[StoredPattern]) -> Vec<f64> {
     gram
 }
 
-/// The inverse of a symmetric positive definite matrix by its Cholesky factor L (A = L Lᵀ):
-/// A⁻¹ = L⁻ᵀ L⁻¹, column by column.
-fn symmetric_inverse(a: &[f64], n: usize) -> Vec<f64> {
-    let mut l = vec![0.0; n * n];
+/// The inverse of the symmetric positive definite n × n matrix `a(i, j)` by its Cholesky factor
+/// L (A = L Lᵀ): A⁻¹ = L⁻ᵀ L⁻¹, column by column, into `inverse` (`factor` and `solve` are the
+/// working buffers).
+fn symmetric_inverse(
+    a: impl Fn(usize, usize) -> f64,
+    n: usize,
+    factor: &mut Vec<f64>,
+    solve: &mut Vec<f64>,
+    inverse: &mut Vec<f64>,
+) {
+    let (l, y) = (factor, solve);
+    l.clear();
+    l.resize(n * n, 0.0);
     for i in 0..n {
         for j in 0..=i {
             let sum: f64 = (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum();
             l[i * n + j] = if i == j {
-                (a[i * n + i] - sum).max(f64::MIN_POSITIVE).sqrt()
+                (a(i, i) - sum).max(f64::MIN_POSITIVE).sqrt()
             } else {
-                (a[i * n + j] - sum) / l[j * n + j]
+                (a(i, j) - sum) / l[j * n + j]
             };
         }
     }
-    let mut inverse = vec![0.0; n * n];
-    let mut y = vec![0.0; n];
+    inverse.clear();
+    inverse.resize(n * n, 0.0);
+    y.clear();
+    y.resize(n, 0.0);
     for col in 0..n {
         // L y = e_col, then Lᵀ x = y.
         for i in 0..n {
@@ -403,7 +433,6 @@ fn symmetric_inverse(a: &[f64], n: usize) -> Vec<f64> {
             inverse[i * n + col] = (y[i] - sum) / l[i * n + i];
         }
     }
-    inverse
 }
 
 /// out = A x for a square row-major A.
