@@ -735,7 +735,7 @@ impl Conar {
             return false;
         }
         let (look, cycle) = memory.look(&frame.distances, &frame.colours, self.steps, params);
-        let counts = self.diagnostics.extensions.get_or_insert_default();
+        let counts = self.extension_counts();
         counts.memory_looks += 1;
         counts.memory_stored += u64::from(look.stored);
         counts.memory_recognitions += u64::from(look.recognised);
