@@ -166,9 +166,12 @@ pub enum RunState {
     Finished,
 }
 
-/// The redraw interval the stepping budget aims at, at full speed: 50 redraws per second,
-/// a margin over the 30 the view must keep (the world takes what the display leaves of it).
-pub const FRAME_TARGET: Duration = Duration::from_millis(20);
+/// The redraw interval the stepping budget aims at, at full speed: 19 ms, so that the rate
+/// stays at or above 50 redraws per second, a margin over the 30 the view must keep (the world
+/// takes what the display leaves of it). Intervals scatter a millisecond or two around the aim
+/// (frame pacing, the smoothing of the budget), so aiming at exactly 20 ms gave 48.8 a second
+/// under software rendering.
+pub const FRAME_TARGET: Duration = Duration::from_millis(19);
 /// The stepping budget per frame at full speed is kept within these bounds.
 pub const BUDGET_MAX: Duration = Duration::from_millis(8);
 pub const BUDGET_MIN: Duration = Duration::from_millis(1);

@@ -351,6 +351,14 @@ fn zooming_a_long_run_redraws_the_layer_a_budget_a_frame() {
     let bound = REDRAW_PIXELS_PER_FRAME + 20_000;
     let centre = h.state().view.world_rect.center();
     let mut most = 0;
+    // The app's work in the slowest frame of the gesture, printed for docs/gui.md and never
+    // asserted (it depends on the machine): the pixel budget above is the check.
+    let mut slowest = std::time::Duration::ZERO;
+    let mut timed_step = |h: &mut Harness<'static, SinarApp>| {
+        let start = std::time::Instant::now();
+        h.step();
+        slowest = slowest.max(start.elapsed());
+    };
     // A zoom of six wheel notches about the room's centre (to about ten times the fitted
     // size, where a whole redraw looks at millions of pixels), then the view at rest.
     h.hover_at(centre);
@@ -364,14 +372,14 @@ fn zooming_a_long_run_redraws_the_layer_a_budget_a_frame() {
             modifiers: egui::Modifiers::NONE,
         });
         for _ in 0..3 {
-            h.step();
+            timed_step(&mut h);
             most = most.max(h.state().view.layer.rasterised_pixels);
         }
     }
     assert!(h.state().view.camera.zoom > 8.0, "zoomed in");
     let mut settled = 0;
     while settled < 200 && h.state().view.layer.is_redrawing() {
-        h.step();
+        timed_step(&mut h);
         most = most.max(h.state().view.layer.rasterised_pixels);
         settled += 1;
     }
@@ -381,8 +389,9 @@ fn zooming_a_long_run_redraws_the_layer_a_budget_a_frame() {
         "refined within {settled} frames"
     );
     eprintln!(
-        "zoom ×{:.1} on 2 × 30,000 trail points and 2 × 20,000 marks: at most {most} pixels rasterised a frame, refined {settled} frames after the wheel",
-        h.state().view.camera.zoom
+        "zoom ×{:.1} on 2 × 30,000 trail points and 2 × 20,000 marks: at most {most} pixels rasterised a frame, refined {settled} frames after the wheel; the slowest frame's app work {:.1} ms",
+        h.state().view.camera.zoom,
+        slowest.as_secs_f64() * 1e3
     );
     // The refined layer is of the new view: the trail is on its line there.
     let app = h.state();
