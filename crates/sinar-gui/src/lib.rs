@@ -8,7 +8,7 @@
 //!   [`remote_robots::RemoteRobots`], the [`script`]), [`view_state::ViewState`] (what is
 //!   shown), [`status::Status`] and [`frames::FrameClock`].
 //! * [`panels`]: one module per panel, each handed the parts it shows.
-//! * [`sim::Sim`] steps a lab session (`sinar_lab::session::Session`) on the UI thread within a
+//! * [`sim::Sim`] steps a session (`sinar_session::Session`) on the UI thread within a
 //!   time budget per frame tied to a redraw target, so the display redraws at its own rate while
 //!   the world runs ahead; remote controllers answer on threads of their own and are waited for
 //!   only within that budget. [`robot_run::RobotRun`] keeps each robot's counters and histories.

@@ -3,8 +3,8 @@
 
 use conar::Conar;
 use egui_plot::PlotPoint;
-use sinar_lab::metrics::EventKind;
 use sinar_proto::Command;
+use sinar_session::EventKind;
 use std::collections::VecDeque;
 
 /// A contact mark on the world (thesis: repulsive green circle, attractive red circle).

@@ -8,9 +8,9 @@
 //! worlds, controller 0's.
 
 use crate::sim::{Brain, Driver, Drivers, Sim};
-use sinar_lab::plan::ScriptPlan;
-use sinar_lab::script::Script;
-use sinar_lab::session::Session;
+use sinar_script::plan::ScriptPlan;
+use sinar_script::script::Script;
+use sinar_session::Session;
 use sinar_world::Environment;
 use std::path::Path;
 

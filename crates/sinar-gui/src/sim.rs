@@ -11,8 +11,8 @@
 use crate::remote::RemoteLink;
 use crate::robot_run::RobotRun;
 use conar::Conar;
-use sinar_lab::session::Session;
 use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
+use sinar_session::Session;
 use sinar_world::{Environment, Pose, World};
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
@@ -57,11 +57,6 @@ impl Brain {
             Brain::Remote(r) => Some(r),
             _ => None,
         }
-    }
-
-    /// A remote controller still connected.
-    pub fn is_live_remote(&self) -> bool {
-        self.remote().is_some_and(RemoteLink::is_connected)
     }
 
     pub fn label(&self) -> String {

@@ -48,13 +48,6 @@ impl ViewTransform {
         )
     }
 
-    pub fn to_screen32(&self, p: [f32; 2]) -> Pos2 {
-        pos2(
-            self.origin.x + p[0] * self.scale,
-            self.origin.y - p[1] * self.scale,
-        )
-    }
-
     pub fn to_world(&self, p: Pos2) -> Vec2 {
         Vec2::new(
             ((p.x - self.origin.x) / self.scale) as f64,

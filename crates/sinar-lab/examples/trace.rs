@@ -11,10 +11,10 @@
 //! ```
 
 use conar::Conar;
-use sinar_lab::plan::ScriptPlan;
 use sinar_lab::probe::nearest_in_view;
-use sinar_lab::script::Script;
 use sinar_proto::ContactKind;
+use sinar_script::plan::ScriptPlan;
+use sinar_script::script::Script;
 use std::io::Write;
 use std::path::Path;
 

@@ -9,8 +9,8 @@
 
 use crate::reproduce::{ReproduceOptions, Reproduced, Verdict, mean as run_mean, values, verdicts};
 use crate::runner::{RunError, run_experiment};
-use crate::script::Script;
 use crate::stats::{mean, quantile};
+use sinar_script::script::Script;
 use sinar_world::Environment;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;

@@ -1,6 +1,6 @@
 //! Run events and the thesis's metrics (docs/experiments.md, "How metrics are counted").
 //!
-//! A [`crate::session::Session`] turns what the world and the controllers report into
+//! A [`sinar_session::Session`] turns what the world and the controllers report into
 //! [`RunEvent`]s; this module writes and reads them (`events.csv`), writes trajectories
 //! (`trajectory.csv`) and counts, per phase, exactly what the thesis's tables count.
 //!
@@ -9,82 +9,10 @@
 //! 150,001..=300,000. A [`PhaseSpan`] says which iterations belong to which phase.
 
 use serde::{Deserialize, Serialize};
+use sinar_script::{MetricConfig, PhaseSpan};
+use sinar_session::{EventKind, RunEvent};
 use std::collections::BTreeMap;
-use std::fmt;
 use std::io::{self, BufRead, Write};
-use std::str::FromStr;
-
-/// What happened to a robot in one iteration.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum EventKind {
-    /// A contact with an obstacle, a wall or another robot that a contact sensor detected.
-    Repulsive,
-    /// A touch of a target.
-    Attractive,
-    /// A target removed after enough touches (`touches_to_capture`).
-    Capture,
-    /// The controller detected a monotony (and punished).
-    Monotony,
-    /// A repulsive contact behind the robot (|bearing| > 90°, outside the sensors' −90°..+90° of
-    /// ch. 3.2): no contact sensor fires, but the robot was blocked all the same, so it counts as
-    /// a collision. Logged as its own kind, never also as `Repulsive`.
-    Rear,
-}
-
-impl EventKind {
-    pub const ALL: [EventKind; 5] = [
-        EventKind::Repulsive,
-        EventKind::Attractive,
-        EventKind::Capture,
-        EventKind::Monotony,
-        EventKind::Rear,
-    ];
-
-    /// The word used in `events.csv`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            EventKind::Repulsive => "repulsive",
-            EventKind::Attractive => "attractive",
-            EventKind::Capture => "capture",
-            EventKind::Monotony => "monotony",
-            EventKind::Rear => "rear",
-        }
-    }
-
-    /// Whether the thesis would count it as a collision ("No. Collisions").
-    pub fn is_collision(self) -> bool {
-        matches!(self, EventKind::Repulsive | EventKind::Rear)
-    }
-}
-
-impl fmt::Display for EventKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl FromStr for EventKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        EventKind::ALL
-            .into_iter()
-            .find(|k| k.as_str() == s)
-            .ok_or_else(|| {
-                format!("unknown event kind `{s}` (expected repulsive, attractive, capture, monotony or rear)")
-            })
-    }
-}
-
-/// One line of `events.csv`: what happened, to which robot, when and where (the robot's centre).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunEvent {
-    pub iteration: u64,
-    pub robot: usize,
-    pub kind: EventKind,
-    pub x: f64,
-    pub y: f64,
-}
 
 /// Header of `events.csv`.
 pub const EVENTS_HEADER: &str = "iteration,robot,kind,x,y";
@@ -252,73 +180,6 @@ impl<W: Write> TrajectoryWriter<W> {
     pub fn finish(mut self) -> io::Result<W> {
         self.out.flush()?;
         Ok(self.out)
-    }
-}
-
-/// The iterations `first..=last` of the run that make up one phase.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct PhaseSpan {
-    pub name: String,
-    pub first: u64,
-    pub last: u64,
-}
-
-impl PhaseSpan {
-    /// Consecutive spans for phases of the given lengths, the first starting at iteration 1.
-    pub fn sequence<'a>(phases: impl IntoIterator<Item = (&'a str, u64)>) -> Vec<PhaseSpan> {
-        let mut next = 1;
-        phases
-            .into_iter()
-            .map(|(name, iterations)| {
-                let span = PhaseSpan {
-                    name: name.to_string(),
-                    first: next,
-                    last: next + iterations.max(1) - 1,
-                };
-                next = span.last + 1;
-                span
-            })
-            .collect()
-    }
-
-    /// Number of iterations in the phase.
-    pub fn len(&self) -> u64 {
-        self.last + 1 - self.first
-    }
-
-    /// Always false: a phase has at least one iteration.
-    pub fn is_empty(&self) -> bool {
-        false
-    }
-
-    pub fn contains(&self, iteration: u64) -> bool {
-        (self.first..=self.last).contains(&iteration)
-    }
-
-    /// First iteration of the final `fraction` of the phase: its last round(fraction·len)
-    /// iterations (150,000 × 0.2 = the last 30,000).
-    pub fn tail_start(&self, fraction: f64) -> u64 {
-        let tail = (fraction.clamp(0.0, 1.0) * self.len() as f64).round() as u64;
-        self.last + 1 - tail
-    }
-}
-
-/// The knobs of counting, which the thesis does not give; a script's `[metrics]` table.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct MetricConfig {
-    /// Contacts less than this many iterations apart belong to one collision episode (4).
-    pub episode_gap: u64,
-    /// Share of the phase, at its end, inspected for stabilisation (0.2).
-    pub tail_fraction: f64,
-}
-
-impl Default for MetricConfig {
-    fn default() -> Self {
-        Self {
-            episode_gap: 4,
-            tail_fraction: 0.2,
-        }
     }
 }
 
@@ -578,7 +439,13 @@ mod tests {
     fn phases_and_robots_are_separated() {
         use EventKind::*;
         let spans = PhaseSpan::sequence([("train", 100), ("test", 50)]);
-        assert_eq!(spans[0], span(1, 100).renamed("train"));
+        assert_eq!(
+            spans[0],
+            PhaseSpan {
+                name: "train".into(),
+                ..span(1, 100)
+            }
+        );
         assert_eq!((spans[1].first, spans[1].last), (101, 150));
         assert_eq!(spans[1].tail_start(0.2), 141);
         let events = vec![
@@ -600,13 +467,6 @@ mod tests {
         let m = PhaseMetrics::from_events(&[], &spans[0], 4, &MetricConfig::default());
         assert_eq!(m.per_robot.len(), 4);
         assert!(m.collisions_stabilised && !m.captures_continued);
-    }
-
-    impl PhaseSpan {
-        fn renamed(mut self, name: &str) -> Self {
-            self.name = name.into();
-            self
-        }
     }
 
     #[test]

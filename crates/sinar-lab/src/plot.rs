@@ -7,10 +7,10 @@ use crate::chart::{
     ATTRACTIVE, Area, COLLISIONS, FONT, GRID, MONOTONY, MUTED, drawing_error, render_png,
     render_svg,
 };
-use crate::metrics::{EventKind, RunEvent};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use sinar_session::{EventKind, RunEvent};
 
 /// Colours of the thesis's graphic, as RGB triples.
 pub const COLLISION_BLUE: (u8, u8, u8) = (COLLISIONS.0, COLLISIONS.1, COLLISIONS.2);

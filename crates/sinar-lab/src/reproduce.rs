@@ -10,9 +10,9 @@ use crate::across_rooms::{
 };
 use crate::atomic::write_atomic;
 use crate::runner::{ExperimentOutcome, RunError, RunOptions, run_experiment};
-use crate::script::{Readings, Script};
 use crate::stats::mann_whitney;
 use crate::summary::{ExperimentSummary, MetricSummary, PhaseSummary, resolved_figure};
+use sinar_script::script::{Readings, Script};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

@@ -11,19 +11,21 @@
 //! with the same settings, and otherwise refuses before running anything.
 
 use crate::atomic::write_atomic;
-use crate::metrics::{EventKind, RunEvent, TrajectoryWriter, run_metrics, write_events_file};
-use crate::plan::{PlanError, ScriptPlan};
+use crate::metrics::{TrajectoryWriter, run_metrics, write_events_file};
 use crate::plot::{LearningPlotOptions, write_learning_png};
 use crate::probe::{FiringProbe, PhaseRecord, phase_diagnostics};
-use crate::script::Script;
-use crate::session::{RunEnded, Session};
+use crate::progress::{self, Counting};
 use crate::settings::{RunSettings, SETTINGS_FILE};
 use crate::summary::{ExperimentSummary, RunSummary};
 use conar::{Conar, Diagnostics};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 use sinar_proto::ControllerGroup;
 use sinar_render::{ContactMark, RenderOptions, Scene};
+use sinar_script::plan::{PlanError, ScriptPlan};
+use sinar_script::script::Script;
+use sinar_session::{EventKind, RunEvent};
+use sinar_session::{RunEnded, Session};
 use sinar_world::{Pose, World};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -75,8 +77,8 @@ pub enum RunError {
     Mismatch(String),
 }
 
-impl From<crate::script::ScriptError> for RunError {
-    fn from(e: crate::script::ScriptError) -> Self {
+impl From<sinar_script::script::ScriptError> for RunError {
+    fn from(e: sinar_script::script::ScriptError) -> Self {
         RunError::Plan(e.into())
     }
 }
@@ -165,9 +167,10 @@ pub fn run_replicates(
     let per_run = script
         .total_iterations()
         .saturating_mul(plan.plan.controllers() as u64);
-    let bar = progress_bar(
+    let bar = progress::bar(
         &script.name,
         (replicates.len() as u64).saturating_mul(per_run),
+        Counting::Iterations,
         options.quiet,
     );
     let pool = rayon::ThreadPoolBuilder::new()
@@ -192,22 +195,6 @@ pub fn run_replicates(
     });
     bar.finish_and_clear();
     results.into_iter().collect()
-}
-
-fn progress_bar(name: &str, total: u64, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix:>12} [{bar:30}] {percent:>3}% {human_pos}/{human_len} it · {per_sec} · ETA {eta}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    bar.set_prefix(name.to_string());
-    bar
 }
 
 impl Plan {
@@ -671,7 +658,7 @@ pub struct WorldRun {
     pub iterations: u64,
     /// Keep every k-th iteration in `trajectory.csv`.
     pub trajectory_stride: u64,
-    pub metrics: crate::metrics::MetricConfig,
+    pub metrics: sinar_script::MetricConfig,
     pub dir: PathBuf,
     /// Draw `final.png` and `learning.png`.
     pub pictures: bool,
@@ -708,7 +695,7 @@ impl WorldRun {
         let events_path = dir.join("events.csv");
         write_events_file(&events_path, &log.events).map_err(io_error(&events_path))?;
         // A run aborted before its first iteration still gets a (one-iteration, empty) span.
-        let spans = crate::metrics::PhaseSpan::sequence([(self.phase.as_str(), done.max(1))]);
+        let spans = sinar_script::PhaseSpan::sequence([(self.phase.as_str(), done.max(1))]);
         if self.pictures {
             draw_final(
                 session.world(),

@@ -8,9 +8,10 @@
 //! replicate. Only the number of replicates may differ: a run does not depend on how many
 //! others there are, so a resume may add replicates to an experiment.
 
-use crate::script::{Script, fnv1a64};
 use conar::{Readings, Variant};
 use serde::{Deserialize, Serialize};
+use sinar_script::script::Script;
+use sinar_session::seeds::fnv1a64;
 use std::path::Path;
 
 /// The file name, in a run's directory.

@@ -317,6 +317,16 @@ pub fn erfc(x: f64) -> f64 {
     }
 }
 
+/// A p-value as the reports print it: three decimals, or two significant digits in scientific
+/// notation below 0.001 (`0.042`, `3.2e-5`).
+pub fn format_p(p: f64) -> String {
+    if p >= 0.001 {
+        format!("{p:.3}")
+    } else {
+        format!("{p:.1e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::quantile;
@@ -337,6 +347,14 @@ mod tests {
     }
 
     use super::*;
+
+    #[test]
+    fn p_values_print_three_decimals_or_two_digits_below_a_thousandth() {
+        assert_eq!(format_p(0.5), "0.500");
+        assert_eq!(format_p(0.001), "0.001");
+        assert_eq!(format_p(0.00002), "2.0e-5");
+        assert_eq!(format_p(0.000012), "1.2e-5");
+    }
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
         (a - b).abs() <= tol

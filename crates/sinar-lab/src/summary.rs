@@ -4,9 +4,9 @@
 
 use crate::atomic::write_atomic;
 use crate::metrics::{Counts, PhaseMetrics};
-use crate::script::{Reference, ReferenceFigure, Script};
-use crate::stats::{self, Describe};
+use crate::stats::{self, Describe, format_p};
 use serde::{Deserialize, Serialize};
+use sinar_script::script::{Reference, ReferenceFigure, Script};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -589,7 +589,7 @@ pub fn compare(a: &ExperimentSummary, b: &ExperimentSummary) -> String {
             fmt_count(ma.describe.median),
             fmt_count(mb.describe.median),
             test.map_or("—".into(), |t| fmt_count(Some(t.u_a))),
-            test.map_or("—".into(), |t| fmt_p(t.p_value)),
+            test.map_or("—".into(), |t| format_p(t.p_value)),
             test.map_or("—".into(), |t| match t.method {
                 stats::PValueMethod::Exact => "exact".to_string(),
                 stats::PValueMethod::Normal => "normal".to_string(),
@@ -670,18 +670,12 @@ fn fmt_percent(f: f64) -> String {
     format!("{:.0}%", f * 100.0)
 }
 
-fn fmt_p(p: f64) -> String {
-    if p >= 0.001 {
-        format!("{p:.3}")
-    } else {
-        format!("{p:.1e}")
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::metrics::{EventKind, MetricConfig, PhaseSpan, RunEvent, run_metrics};
+    use crate::metrics::run_metrics;
+    use sinar_script::{MetricConfig, PhaseSpan};
+    use sinar_session::{EventKind, RunEvent};
 
     const SCRIPT: &str = r#"
 name = "table-4.1"
@@ -941,8 +935,6 @@ min = 15
 
     #[test]
     fn formatting_helpers() {
-        assert_eq!(fmt_p(0.5), "0.500");
-        assert_eq!(fmt_p(0.000012), "1.2e-5");
         assert_eq!(fmt_count(Some(2.5)), "2.5");
         assert_eq!(fmt_count(None), "—");
         assert_eq!(fmt_share(Share { count: 0, of: 0 }), "—");

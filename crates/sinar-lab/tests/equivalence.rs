@@ -10,8 +10,8 @@
 //! default reading set changed.
 
 use conar::{Conar, ConarParams, Readings, Variant};
-use sinar_lab::session::Session;
 use sinar_proto::{Command, SensorFrame};
+use sinar_session::Session;
 use sinar_world::{Environment, Event, EventKind, ObjectRef, Pose};
 use std::path::PathBuf;
 

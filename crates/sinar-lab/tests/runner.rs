@@ -6,7 +6,7 @@ mod common;
 use common::{repo, scratch};
 
 use sinar_lab::runner::{RunOptions, run_experiment};
-use sinar_lab::script::Script;
+use sinar_script::script::Script;
 use std::path::{Path, PathBuf};
 
 fn options(out: &Path, jobs: usize, resume: bool, pictures: bool) -> RunOptions {

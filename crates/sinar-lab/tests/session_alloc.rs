@@ -2,7 +2,7 @@
 //! in-process: the events of an iteration go to reused buffers and the log into reserved room.
 
 use conar::{Conar, ConarParams, Variant};
-use sinar_lab::session::Session;
+use sinar_session::Session;
 use sinar_world::{Environment, Pose};
 use std::path::PathBuf;
 

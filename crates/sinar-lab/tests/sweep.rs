@@ -7,9 +7,9 @@ mod common;
 use common::{repo, scratch};
 
 use sinar_lab::runner::{RunOptions, run_experiment};
-use sinar_lab::script::Script;
 use sinar_lab::sweep::materialise::Lengths;
 use sinar_lab::sweep::{Shard, Sweep, SweepError, SweepOptions, merge, run_sweep};
+use sinar_script::script::Script;
 use std::path::{Path, PathBuf};
 
 const TINY_CORRIDOR: &str = r#"# A few hundred iterations in the corridor.

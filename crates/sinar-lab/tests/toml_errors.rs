@@ -4,7 +4,7 @@
 
 use conar::{ConarParams, ParamError};
 use proptest::prelude::*;
-use sinar_lab::script::{Script, ScriptError};
+use sinar_script::script::{Script, ScriptError};
 use sinar_world::{Environment, EnvironmentError};
 use std::path::{Path, PathBuf};
 

@@ -6,7 +6,7 @@
 //!
 //! Each controller is CONAR (`full`, the seed the server suggests) in a client thread of this
 //! process; the world is `environments/multi.toml` with its first one or two start poses. The
-//! figure is lockstep iterations per second of a lab session (an iteration answers every
+//! figure is lockstep iterations per second of a session (an iteration answers every
 //! robot's frame, then steps the world), the median of REPEATS runs, for both encodings and
 //! both ways of gathering the commands: one round trip after another (a `Vec` of remote
 //! controllers as the session's controller group), and the group exchange (a `RemoteGroup`:
@@ -20,11 +20,11 @@
 //! the group exchange overlaps and one round trip after another adds up.
 
 use conar::{Conar, ConarParams, Variant};
-use sinar_lab::session::Session;
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{RemoteGroup, RunInfo, Server, ServerConfig};
 use sinar_net::{Encoding, silent_logger};
 use sinar_proto::{Command, Controller, ControllerGroup};
+use sinar_session::Session;
 use sinar_world::{Environment, World};
 use std::time::{Duration, Instant};
 

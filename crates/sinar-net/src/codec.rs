@@ -77,12 +77,7 @@ pub enum CodecError {
     Io(#[from] io::Error),
 }
 
-impl CodecError {
-    /// Whether the connection can carry further messages after this error.
-    pub fn is_recoverable(&self) -> bool {
-        matches!(self, CodecError::TooLarge { .. } | CodecError::Timeout)
-    }
-}
+impl CodecError {}
 
 /// Cuts messages out of a byte stream, within a size limit.
 #[derive(Debug)]

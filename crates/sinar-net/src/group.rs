@@ -16,7 +16,7 @@
 //!
 //! # In a session
 //!
-//! The group is a [`ControllerGroup`]: a lab session (the one stepping loop of every front
+//! The group is a [`ControllerGroup`]: a session (the one stepping loop of every front
 //! end) asks it for every robot's command once per iteration, through
 //! [`RemoteGroup::exchange`]. A faulted controller's slot gets [`STOP_COMMAND`], so under
 //! [`DisconnectPolicy::StopRobot`] its robot stands still and the others go on; under
@@ -58,10 +58,6 @@ impl RemoteGroup {
 
     pub fn controllers_mut(&mut self) -> &mut [RemoteController] {
         &mut self.controllers
-    }
-
-    pub fn into_controllers(self) -> Vec<RemoteController> {
-        self.controllers
     }
 
     /// One lockstep iteration: sends `frames[slot]` to every live slot's controller, then

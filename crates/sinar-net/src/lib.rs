@@ -7,7 +7,7 @@
 //!   capped connections, refusing extra, late or malformed ones) and hands out one
 //!   [`server::RemoteController`] per robot. A remote controller implements
 //!   [`sinar_proto::Controller`]; [`group::RemoteGroup`] holds all of a run's and implements
-//!   [`sinar_proto::ControllerGroup`], stepping them concurrently, so the lab session that
+//!   [`sinar_proto::ControllerGroup`], stepping them concurrently, so the session that
 //!   steps in-process brains steps remote ones unchanged. [`server::Handshake`] is the same
 //!   handshake in two steps, for simulators that assign robots themselves (the desktop app).
 //! - [`client`]: the controller's side. [`client::Client`] wraps any [`sinar_proto::Controller`]

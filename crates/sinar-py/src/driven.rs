@@ -5,9 +5,9 @@
 
 use crate::given::{CommandError, Given};
 use serde::{Deserialize, Serialize};
-use sinar_lab::metrics::RunEvent;
-use sinar_lab::session::{EnvironmentRun, Session};
 use sinar_proto::Command;
+use sinar_session::RunEvent;
+use sinar_session::{EnvironmentRun, Session};
 use sinar_world::Environment;
 use std::path::Path;
 
@@ -129,7 +129,7 @@ impl DrivenWorld {
     /// it (otherwise from the seed it was made with).
     pub fn reset(&mut self, seed: Option<u64>) -> Result<(), String> {
         if let Some(seed) = seed {
-            self.run.seeds = sinar_lab::session::Seeds::new(seed, 0);
+            self.run.seeds = sinar_session::Seeds::new(seed, 0);
             self.made.reset_seed = Some(seed);
         }
         self.session = build_session(&self.env, &self.source.name, &self.run)?;

@@ -11,9 +11,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use sinar_lab::Session;
-use sinar_lab::metrics::EventKind;
 use sinar_proto::Command;
+use sinar_session::EventKind;
+use sinar_session::Session;
 use sinar_world::{Environment, Pose, World};
 use std::sync::Arc;
 

@@ -2,8 +2,8 @@
 //! asked for its robot's frame. The session still runs the iteration (the controllers' answers,
 //! the world's step, the events' kinds), so Python steps the same loop as `sinar run`.
 
-use sinar_lab::Session;
 use sinar_proto::{Command, ControllerGroup, SensorFrame};
+use sinar_session::Session;
 use sinar_world::World;
 use std::ops::ControlFlow;
 
@@ -20,7 +20,7 @@ pub enum CommandError {
     },
 }
 
-/// The next iteration's commands, one per robot, set before [`sinar_lab::Session::step`].
+/// The next iteration's commands, one per robot, set before [`sinar_session::Session::step`].
 #[derive(Clone, Debug)]
 pub struct Given {
     commands: Vec<Command>,

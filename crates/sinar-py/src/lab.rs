@@ -5,8 +5,8 @@
 
 use sinar_lab::error_text::chain;
 use sinar_lab::runner::{RunOptions, run_replicates};
-use sinar_lab::script::{MAX_ITERATIONS, MAX_REPLICATES, Script};
 use sinar_lab::summary::{ExperimentSummary, RunSummary, run_metric_values};
+use sinar_script::script::{MAX_ITERATIONS, MAX_REPLICATES, Script};
 use std::path::{Path, PathBuf};
 
 /// The name errors give a script passed as TOML text.

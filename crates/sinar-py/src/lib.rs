@@ -1,6 +1,6 @@
 //! The Python bindings of SINAR and CONAR (`import sinar`; docs/python.md).
 //!
-//! The crate's pure-Rust core steps the lab's one [`sinar_lab::Session`] with commands given
+//! The crate's pure-Rust core steps the lab's one [`sinar_session::Session`] with commands given
 //! from outside ([`given`], [`driven`]), runs reinforcement-learning episodes of it one by one
 //! or many in parallel in one call ([`episode`], [`observation`]), and runs experiment scripts
 //! with the lab's batch runner, whole or one replicate per task ([`lab`]). The module `python`

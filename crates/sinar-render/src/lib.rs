@@ -7,7 +7,6 @@
 
 #![forbid(unsafe_code)]
 
-use sinar_world::environment::wall_shapes;
 use sinar_world::{Environment, ObjectClass, Pose, Shape, World};
 use std::path::Path;
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
@@ -218,14 +217,6 @@ impl Scene {
         }
         for r in world.robots() {
             self.draw_robot(r.pose, r.radius);
-        }
-        self
-    }
-
-    /// Draws the walls of a room without its objects.
-    pub fn draw_walls(&mut self) -> &mut Self {
-        for wall in wall_shapes(self.room) {
-            self.fill_shape(&wall, hsv(240.0, 0.9, 0.8));
         }
         self
     }

@@ -136,9 +136,6 @@ impl ObjectState {
     pub fn motion(&self) -> Option<Motion> {
         self.motion
     }
-    pub fn is_wall(&self) -> bool {
-        self.wall
-    }
 
     pub(crate) fn set_shape(&mut self, shape: Shape) {
         self.aabb = shape.aabb();

@@ -276,11 +276,6 @@ impl World {
         &self.frames
     }
 
-    /// [`World::step`], returning owned frames.
-    pub fn step_vec(&mut self, commands: &[MotorCommand]) -> Vec<SensorFrame> {
-        self.step(commands).to_vec()
-    }
-
     /// The latest frames, one per robot.
     pub fn frames(&self) -> &[SensorFrame] {
         &self.frames

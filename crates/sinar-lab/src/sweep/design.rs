@@ -8,9 +8,9 @@
 
 use super::error::SweepError;
 use super::locate::{Located, Step, field_name};
-use crate::script::Script;
 use conar::{ConarParams, ParamError};
 use serde::{Deserialize, Serialize};
+use sinar_script::script::Script;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use toml::Spanned;

@@ -14,7 +14,7 @@ pub enum SweepError {
         message: String,
     },
     #[error(transparent)]
-    Script(#[from] crate::script::ScriptError),
+    Script(#[from] sinar_script::script::ScriptError),
     #[error("{context}: {error}")]
     Run {
         context: String,

@@ -12,7 +12,7 @@ use super::materialise::script_path;
 use super::report::{ReportOutcome, write_reports};
 use super::run::read_design;
 use crate::atomic::write_atomic;
-use crate::script::Script;
+use sinar_script::script::Script;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

@@ -11,9 +11,9 @@ use super::error::{SweepError, io_error};
 use super::materialise::script_path;
 use super::plot::{self, ATTRACTIVE, COLLISIONS, Panel};
 use crate::atomic::write_atomic;
-use crate::script::{Reference, Script};
-use crate::stats::{mann_whitney, quantile};
+use crate::stats::{format_p, mann_whitney, quantile};
 use crate::summary::{ExperimentSummary, METRICS, RunSummary, resolved_figure, run_metric_values};
+use sinar_script::script::{Reference, Script};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -358,7 +358,12 @@ fn table_section(md: &mut String, design: &DesignRecord, table: &Table, baseline
             } else {
                 mann_whitney(v, &per_condition[baseline]).map(|t| t.p_value)
             };
-            let _ = write!(md, " {} | {} |", median_iqr(v), p.map_or("—".into(), fmt_p));
+            let _ = write!(
+                md,
+                " {} | {} |",
+                median_iqr(v),
+                p.map_or("—".into(), format_p)
+            );
         }
         let s = &stabilised[c];
         let _ = writeln!(
@@ -392,14 +397,6 @@ fn number(v: f64) -> String {
     } else {
         let text = format!("{v:.2}");
         text.trim_end_matches('0').trim_end_matches('.').to_string()
-    }
-}
-
-fn fmt_p(p: f64) -> String {
-    if p >= 0.001 {
-        format!("{p:.3}")
-    } else {
-        format!("{p:.1e}")
     }
 }
 
@@ -443,12 +440,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn numbers_and_p_values() {
+    fn numbers_and_medians() {
         assert_eq!(number(48.0), "48");
         assert_eq!(number(20.25), "20.25");
         assert_eq!(number(12.5), "12.5");
-        assert_eq!(fmt_p(0.5), "0.500");
-        assert_eq!(fmt_p(0.00002), "2.0e-5");
         assert_eq!(median_iqr(&[]), "—");
         assert_eq!(median_iqr(&[1.0, 2.0, 3.0, 4.0]), "2.5 (1.75–3.25)");
     }

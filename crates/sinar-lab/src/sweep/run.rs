@@ -10,9 +10,9 @@ use super::error::{SweepError, io_error};
 use super::materialise::{File, Lengths, materialise, script_path};
 use super::report::{ReportOutcome, write_reports};
 use crate::atomic::write_atomic;
+use crate::progress::{self, Counting};
 use crate::runner::{RunOptions, check_experiment, run_replicates};
-use crate::script::Script;
-use indicatif::{ProgressBar, ProgressStyle};
+use sinar_script::script::Script;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -228,7 +228,12 @@ fn run_units(
     units: &[Unit],
     options: &SweepOptions,
 ) -> Result<usize, SweepError> {
-    let bar = progress_bar(&sweep.name, units.len() as u64, options.quiet);
+    let bar = progress::bar(
+        &sweep.name,
+        units.len() as u64,
+        Counting::Runs,
+        options.quiet,
+    );
     let threads = match options.jobs {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         n => n,
@@ -284,20 +289,6 @@ fn run_units(
         resumed += usize::from(outcome?);
     }
     Ok(resumed)
-}
-
-fn progress_bar(name: &str, total: u64, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix:>12} [{bar:30}] {pos}/{len} runs · ETA {eta}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    bar.set_prefix(name.to_string());
-    bar
 }
 
 /// The design a sweep directory was made with.

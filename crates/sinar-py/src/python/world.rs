@@ -8,8 +8,8 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sinar_lab::metrics::RunEvent;
 use sinar_proto::{Command as ProtoCommand, SensorFrame};
+use sinar_session::RunEvent;
 use std::path::PathBuf;
 
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use sinar_lab::runner::{RunOptions, run_experiment};
-use sinar_lab::script::{MAX_ITERATIONS, MAX_REPLICATES, Script};
+use sinar_script::script::{MAX_ITERATIONS, MAX_REPLICATES, Script};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

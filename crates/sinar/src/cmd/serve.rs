@@ -1,17 +1,17 @@
 //! `sinar serve ENV [--robots N] [--bind ADDR] [--iterations N] [--out DIR] ...`: SINAR in
 //! networked mode. Waits for one controller per robot (see `docs/protocol.md`), runs the world in
-//! lockstep with them as a lab session, and writes the per-run outputs of `sinar run` into
+//! lockstep with them as a session, and writes the per-run outputs of `sinar run` into
 //! `--out`: events.csv, trajectory.csv, final.png, learning.png, summary.json, plus serve.json
 //! (who drove which robot, faults, counters).
 
 use anyhow::{Context, Result, anyhow, bail, ensure};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
-use sinar_lab::metrics::MetricConfig;
+use sinar_lab::progress::{self, Counting};
 use sinar_lab::runner::WorldRun;
-use sinar_lab::session::{EnvironmentRun, Session};
 use sinar_net::server::{DisconnectPolicy, RemoteGroup, RunInfo, Server, ServerConfig};
 use sinar_net::{Counters, Encoding, NetError, PhaseEvent, stderr_logger};
+use sinar_script::MetricConfig;
+use sinar_session::{EnvironmentRun, Session};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -223,7 +223,12 @@ pub fn run(args: Args) -> Result<()> {
     let mut group = RemoteGroup::new(server.wait_for_controllers()?);
     let started = Instant::now();
     group.phase_all(&phase, PhaseEvent::Start);
-    let bar = progress_bar(args.iterations * args.robots as u64, args.quiet);
+    let bar = progress::bar(
+        "serve",
+        args.iterations * args.robots as u64,
+        Counting::Iterations,
+        args.quiet,
+    );
     let spec = WorldRun {
         experiment: "serve".into(),
         run: phase.clone(),
@@ -367,18 +372,4 @@ fn end_sessions(
             }
         });
     Ok(records.collect())
-}
-
-fn progress_bar(total: u64, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix:>12} [{bar:30}] {percent:>3}% {human_pos}/{human_len} it · {per_sec} · ETA {eta}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    bar.set_prefix("serve");
-    bar
 }

@@ -10,20 +10,33 @@
 //! The per-iteration path allocates nothing once the buffers have grown (the event log grows
 //! with the events it keeps; [`Session::without_log`] turns it off).
 
-use crate::metrics::{EventKind, RunEvent};
-use crate::script::derive_seed;
+use crate::events::{EventKind, RunEvent};
+use crate::seeds::derive_seed;
 use sinar_proto::{Command, ControllerGroup, MotorCommand};
 use sinar_world::{Environment, EventKind as WorldEventKind, Pose, World, WorldError};
 
 /// Why a session could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
+    /// The world could not be built.
     #[error(transparent)]
     World(#[from] WorldError),
+    /// Not one controller per robot.
     #[error("{controllers} controllers for {robots} robots")]
-    Controllers { controllers: usize, robots: usize },
+    Controllers {
+        /// Controllers given.
+        controllers: usize,
+        /// Robots in the world.
+        robots: usize,
+    },
+    /// Not one run-wide number per robot.
     #[error("{robot_ids} robot numbers for {robots} robots")]
-    RobotIds { robot_ids: usize, robots: usize },
+    RobotIds {
+        /// Numbers given.
+        robot_ids: usize,
+        /// Robots in the world.
+        robots: usize,
+    },
 }
 
 /// The controllers ended the run before the iteration (a remote controller failed and the
@@ -155,6 +168,7 @@ impl<C: ControllerGroup> Session<C> {
 }
 
 impl<C> Session<C> {
+    /// The world as the last iteration left it.
     pub fn world(&self) -> &World {
         &self.world
     }
@@ -164,10 +178,12 @@ impl<C> Session<C> {
         &mut self.world
     }
 
+    /// The robots' controllers.
     pub fn controllers(&self) -> &C {
         &self.controllers
     }
 
+    /// The robots' controllers, to change or replace one between iterations.
     pub fn controllers_mut(&mut self) -> &mut C {
         &mut self.controllers
     }
@@ -253,6 +269,7 @@ pub struct Seeds {
 }
 
 impl Seeds {
+    /// The streams of replicate `replicate` of an experiment seeded with `experiment_seed`.
     pub fn new(experiment_seed: u64, replicate: usize) -> Self {
         Self {
             experiment: experiment_seed,
@@ -279,8 +296,11 @@ impl Seeds {
 /// robot i taking the (i mod count)-th, and the seeds of replicate 0.
 #[derive(Clone, Debug)]
 pub struct EnvironmentRun {
+    /// The phase's name, which names the world's random stream.
     pub phase: String,
+    /// Replicate 0's seeds of the experiment seed.
     pub seeds: Seeds,
+    /// Robot i's start pose.
     pub poses: Vec<Pose>,
 }
 

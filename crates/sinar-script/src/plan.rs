@@ -4,9 +4,9 @@
 //! them). The batch runner and the desktop app's script view both take their sessions from here.
 
 use crate::script::{Script, ScriptError};
-use crate::session::{Seeds, Session, SessionError};
 use conar::{Conar, ConarError, ConarParams};
 use sinar_proto::ControllerGroup;
+use sinar_session::{Seeds, Session, SessionError};
 use sinar_world::{Environment, Pose, World, WorldError};
 use std::path::Path;
 
