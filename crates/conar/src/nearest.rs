@@ -57,8 +57,8 @@ pub(crate) fn proud_or_free_columns(
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    use super::PerColumn;
-    use super::scalar::{
+    use crate::per_column::PerColumn;
+    use crate::nearest::scalar::{
         first_candidate_at, first_member, proud_or_free_reference, root_below, rounding_band,
     };
     use std::arch::x86_64::{

@@ -16,30 +16,18 @@
 
 use crate::params::{ConarParams, Readings, Variant};
 use toml::Value;
-use toml_locate::{Indices, Locator};
+use toml_locate::{Indices, LocatedError, Locator};
 
 /// A parameter file that could not be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ParamError {
     /// The text is not TOML (or not a table).
-    #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
-    Syntax {
-        source_name: String,
-        line: usize,
-        column: usize,
-        field: String,
-        message: String,
-    },
+    #[error(transparent)]
+    Syntax(LocatedError),
     /// A key that is no parameter, or a value of the wrong type. Line and column are 0 when the
     /// overrides did not come from a text.
-    #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
-    Field {
-        source_name: String,
-        line: usize,
-        column: usize,
-        field: String,
-        message: String,
-    },
+    #[error(transparent)]
+    Field(LocatedError),
     #[error("{source_name}: {message}")]
     Invalid {
         source_name: String,
@@ -219,15 +207,11 @@ fn coerce(old: &Value, new: &Value) -> Value {
 }
 
 fn syntax(error: toml::de::Error, text: &str, source_name: &str) -> ParamError {
-    let locator = Locator::new(text, Indices::FromZero);
-    let (line, column) = locator.line_column(error.span().map_or(0, |s| s.start));
-    ParamError::Syntax {
-        source_name: source_name.into(),
-        line,
-        column,
-        field: locator.field_of_error(&error),
-        message: error.message().trim().to_string(),
-    }
+    ParamError::Syntax(
+        Locator::new(text, Indices::FromZero)
+            .in_file(source_name)
+            .toml_error(&error),
+    )
 }
 
 /// An error about the parameter at `keys`, at the line and column where `text` writes it (or
@@ -237,13 +221,13 @@ fn field_error(text: &str, source_name: &str, keys: &[&str], message: String) ->
     let (line, column) = locator
         .key_span(keys)
         .map_or((0, 0), |span| locator.line_column(span.start));
-    ParamError::Field {
-        source_name: source_name.into(),
+    ParamError::Field(LocatedError {
+        file: source_name.into(),
         line,
         column,
         field: keys.join("."),
         message,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -313,7 +297,10 @@ mod tests {
     #[test]
     fn syntax_errors_have_a_position() {
         let err = ConarParams::from_toml_str("columns = = 3", "p.toml").unwrap_err();
-        assert!(matches!(err, ParamError::Syntax { line: 1, .. }), "{err}");
+        assert!(
+            matches!(err, ParamError::Syntax(LocatedError { line: 1, .. })),
+            "{err}"
+        );
         assert!(err.to_string().starts_with("p.toml:1:"), "{err}");
         assert!(err.to_string().contains("field `columns`"), "{err}");
     }

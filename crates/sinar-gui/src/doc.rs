@@ -11,6 +11,7 @@ use sinar_world::{
     Environment, EnvironmentError, ObjectClass, ObjectDef, ShapeDef, StartPose, Vec2,
 };
 use std::path::{Path, PathBuf};
+use toml_locate::LocatedError;
 
 /// Why the document does not build.
 #[derive(Debug)]
@@ -133,7 +134,7 @@ impl Doc {
     pub fn problem(&self) -> Option<Problem> {
         let e = self.validate().err()?;
         let at = match &e {
-            BuildError::Invalid(EnvironmentError::Invalid { field, .. }) => {
+            BuildError::Invalid(EnvironmentError::Invalid(LocatedError { field, .. })) => {
                 selection_of_field(field)
             }
             BuildError::Invalid(EnvironmentError::Io { .. }) | BuildError::Internal(_) => None,

@@ -10,6 +10,7 @@
 use crate::doc::{BuildError, Doc};
 use crate::status::Subject;
 use sinar_world::{EnvironmentError, ObjectClass, ObjectDef, StartPose, Vec2, World, WorldError};
+use toml_locate::LocatedError;
 
 /// A message and what it is about.
 #[derive(Clone, Debug, PartialEq)]
@@ -152,7 +153,7 @@ impl<'a> Names<'a> {
     /// A validation error of the document being edited: the field by the names of what it
     /// is about, no file line (the text checked is the editor's, not the file's).
     pub fn document_error(&self, e: &EnvironmentError) -> Message {
-        let EnvironmentError::Invalid { field, message, .. } = e else {
+        let EnvironmentError::Invalid(LocatedError { field, message, .. }) = e else {
             return Message {
                 text: e.to_string(),
                 subjects: Vec::new(),

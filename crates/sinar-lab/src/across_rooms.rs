@@ -5,11 +5,13 @@
 //! of every family a script names stands in for that family's bundled room, so a chapter 6
 //! experiment trains in rich room k and is tested in, say, corridor room k. Each room gets the
 //! same replicates with the same seeds (a paired design across rooms), and each claim is judged
-//! room by room with the thresholds of [`crate::reproduce::verdicts`].
+//! room by room with the thresholds of [`crate::verdicts::verdicts`].
 
-use crate::reproduce::{ReproduceOptions, Reproduced, Verdict, mean as run_mean, values, verdicts};
+use crate::runner::RunOptions;
 use crate::runner::{RunError, run_experiment};
 use crate::stats::{mean, quantile};
+use crate::verdicts::{Reproduced, Verdict, mean as run_mean, values, verdicts};
+use sinar_script::Metric;
 use sinar_script::script::Script;
 use sinar_world::Environment;
 use std::collections::BTreeMap;
@@ -163,15 +165,15 @@ fn in_room(
 /// Runs `scripts` (already loaded and scaled) in every generated room.
 pub fn run_across_rooms(
     scripts: &[&Script],
-    options: &ReproduceOptions,
+    run: &RunOptions,
     rooms: &RoomOptions,
 ) -> Result<AcrossRooms, RunError> {
-    let dir = options.run.out_dir.join("rooms");
+    let dir = run.out_dir.join("rooms");
     let mut drawn = Drawn::new();
     let mut placed = Vec::new();
     for &script in scripts {
         if let Some(families) = families_of(script) {
-            let bundled = bundled_rooms(script, &options.run.environments_dir)?;
+            let bundled = bundled_rooms(script, &run.environments_dir)?;
             placed.push((script, families, bundled));
         }
     }
@@ -195,7 +197,7 @@ pub fn run_across_rooms(
                 rooms.replicates,
                 &dir,
             )?;
-            if !options.run.quiet {
+            if !run.quiet {
                 eprintln!(
                     "{} (room {index}): {} runs x {} iterations",
                     script.name,
@@ -203,7 +205,7 @@ pub fn run_across_rooms(
                     moved.total_iterations()
                 );
             }
-            let outcome = run_experiment(&moved, &options.run)?;
+            let outcome = run_experiment(&moved, run)?;
             experiments.push(Reproduced {
                 name: script.name.clone(),
                 script: moved,
@@ -277,7 +279,7 @@ pub fn claims_across_rooms(across: &AcrossRooms) -> Vec<ClaimAcrossRooms> {
 
 /// One metric of one table across rooms: each room's mean over its runs.
 pub struct MetricAcrossRooms {
-    pub metric: String,
+    pub metric: Metric,
     pub per_room: Vec<f64>,
     pub thesis: Option<f64>,
 }
@@ -306,11 +308,11 @@ pub struct TableAcrossRooms {
 
 /// The metrics the thesis's tables give: collisions, captures (or attractive contacts, the
 /// "captures*" of Tables 5.1 and 5.2) and monotonies.
-const TABLE_METRICS: [&str; 4] = [
-    "collisions",
-    "captures",
-    "attractive_contacts",
-    "monotonies",
+const TABLE_METRICS: [Metric; 4] = [
+    Metric::Collisions,
+    Metric::Captures,
+    Metric::AttractiveContacts,
+    Metric::Monotonies,
 ];
 
 /// Per experiment with a thesis table, each room's means of the table's metrics.
@@ -334,7 +336,7 @@ pub fn tables_across_rooms(across: &AcrossRooms) -> Vec<TableAcrossRooms> {
                 .filter_map(|room| run_mean(room.experiments.get(e)?, name))
                 .collect();
             metrics.push(MetricAcrossRooms {
-                metric: name.to_string(),
+                metric: name,
                 per_room,
                 thesis: crate::summary::resolved_figure(thesis_figure).mean,
             });
@@ -359,7 +361,7 @@ pub fn write_box_plots(
     use crate::sweep::plot::{ATTRACTIVE, COLLISIONS, Panel, box_plots_png};
     let mut written = Vec::new();
     for t in tables_across_rooms(across) {
-        let runs_of = |metric: &str| {
+        let runs_of = |metric: Metric| {
             named(bundled, &t.experiment)
                 .map(|r| values(r, metric))
                 .unwrap_or_default()
@@ -367,17 +369,17 @@ pub fn write_box_plots(
         let panels: Vec<Panel> = t
             .metrics
             .iter()
-            .filter(|m| m.metric != "monotonies")
+            .filter(|m| m.metric != Metric::Monotonies)
             .map(|m| Panel {
-                metric: m.metric.replace('_', " "),
+                metric: m.metric.label(),
                 thesis: m.thesis,
-                colour: if m.metric == "collisions" {
+                colour: if m.metric == Metric::Collisions {
                     COLLISIONS
                 } else {
                     ATTRACTIVE
                 },
                 boxes: vec![
-                    ("bundled room: runs".to_string(), runs_of(&m.metric)),
+                    ("bundled room: runs".to_string(), runs_of(m.metric)),
                     (
                         format!("{} generated rooms: means", m.per_room.len()),
                         m.per_room.clone(),
@@ -469,13 +471,13 @@ pub fn report_section(
             else {
                 continue;
             };
-            let in_bundled = named(bundled, &t.experiment).and_then(|r| run_mean(r, &m.metric));
+            let in_bundled = named(bundled, &t.experiment).and_then(|r| run_mean(r, m.metric));
             let within = m.thesis.map(|th| within_factor(mean, th, 2.0));
             let _ = writeln!(
                 s,
                 "| {} | {} | {median:.1} [{q1:.1}, {q3:.1}] | {mean:.1} | {} | {} | {} |",
                 t.table,
-                m.metric.replace('_', " "),
+                m.metric.label(),
                 in_bundled.map_or("—".into(), |v| format!("{v:.1}")),
                 m.thesis.map_or("—".into(), |v| format!("{v:.2}")),
                 match within {

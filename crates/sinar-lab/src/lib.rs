@@ -23,3 +23,4 @@ pub mod settings;
 pub mod stats;
 pub mod summary;
 pub mod sweep;
+pub mod verdicts;

@@ -6,35 +6,25 @@ use crate::atomic::write_atomic;
 use crate::metrics::{Counts, PhaseMetrics};
 use crate::stats::{self, Describe, format_p};
 use serde::{Deserialize, Serialize};
+use sinar_script::Metric;
 use sinar_script::script::{Reference, ReferenceFigure, Script};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The metrics summarised, in table order, by the names used in files and in `[reference]`.
-pub const METRICS: [&str; 6] = [
-    "collisions",
-    "collision_episodes",
-    "rear_contacts",
-    "attractive_contacts",
-    "captures",
-    "monotonies",
-];
-
-/// A metric's value in one phase's counts, `None` for an unknown name.
-pub fn metric_value(counts: &Counts, metric: &str) -> Option<f64> {
-    Some(match metric {
-        "collisions" => counts.collisions,
-        "collision_episodes" => counts.collision_episodes,
-        "rear_contacts" => counts.rear_contacts,
-        "attractive_contacts" => counts.attractive_contacts,
-        "captures" => counts.captures,
-        "monotonies" => counts.monotonies,
-        _ => return None,
-    } as f64)
+/// A metric's value in one phase's counts.
+pub fn metric_value(counts: &Counts, metric: Metric) -> f64 {
+    (match metric {
+        Metric::Collisions => counts.collisions,
+        Metric::CollisionEpisodes => counts.collision_episodes,
+        Metric::RearContacts => counts.rear_contacts,
+        Metric::AttractiveContacts => counts.attractive_contacts,
+        Metric::Captures => counts.captures,
+        Metric::Monotonies => counts.monotonies,
+    }) as f64
 }
 
 /// Every numeric figure of one run in one phase, by name, in a fixed order: the counts of
-/// [`Counts`] (the [`METRICS`], then the tail counts) and the stabilisation flags as 0 or 1.
+/// [`Counts`] (every [`Metric`], then the tail counts) and the stabilisation flags as 0 or 1.
 /// Empty when the run has no such phase. The sweep's `results.csv` has one row per entry, so a
 /// new per-run figure reaches it by being added here.
 pub fn run_metric_values(run: &RunSummary, phase: &str) -> Vec<(String, f64)> {
@@ -42,9 +32,9 @@ pub fn run_metric_values(run: &RunSummary, phase: &str) -> Vec<(String, f64)> {
         return Vec::new();
     };
     let counts = &metrics.total;
-    let mut values: Vec<(String, f64)> = METRICS
-        .iter()
-        .filter_map(|m| metric_value(counts, m).map(|v| (m.to_string(), v)))
+    let mut values: Vec<(String, f64)> = Metric::ALL
+        .into_iter()
+        .map(|m| (m.name().to_string(), metric_value(counts, m)))
         .collect();
     values.extend([
         ("tail_collisions".to_string(), counts.tail_collisions as f64),
@@ -148,6 +138,7 @@ impl Share {
 /// One metric over the runs of one phase.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MetricSummary {
+    /// A [`Metric`]'s name, or a diagnostic's.
     pub metric: String,
     /// Per run, in replicate order (kept so `compare` can test them).
     pub values: Vec<f64>,
@@ -178,8 +169,9 @@ pub struct PhaseSummary {
 }
 
 impl PhaseSummary {
-    pub fn metric(&self, name: &str) -> Option<&MetricSummary> {
-        self.metrics.iter().find(|m| m.metric == name)
+    /// The summary of `metric` over the phase's runs.
+    pub fn metric(&self, metric: Metric) -> Option<&MetricSummary> {
+        self.metrics.iter().find(|m| m.metric == metric.name())
     }
 }
 
@@ -273,15 +265,15 @@ impl ExperimentSummary {
                     first_iteration: first,
                     last_iteration: last,
                     runs: metrics_per_run.len(),
-                    metrics: METRICS
-                        .iter()
+                    metrics: Metric::ALL
+                        .into_iter()
                         .map(|metric| {
                             let values: Vec<f64> = metrics_per_run
                                 .iter()
-                                .filter_map(|m| metric_value(&m.total, metric))
+                                .map(|m| metric_value(&m.total, metric))
                                 .collect();
                             MetricSummary {
-                                metric: metric.to_string(),
+                                metric: metric.name().to_string(),
                                 describe: Describe::of(&values),
                                 values,
                                 reference: reference_here.and_then(|r| r.figure(metric)).cloned(),
@@ -435,13 +427,13 @@ impl ExperimentSummary {
             }
         }
         if let Some(r) = &self.reference {
-            let listed: Vec<String> = METRICS
-                .iter()
+            let listed: Vec<String> = Metric::ALL
+                .into_iter()
                 .filter_map(|m| r.figure(m).filter(|f| !f.values.is_empty()).map(|f| (m, f)))
                 .map(|(m, f)| {
                     let values: Vec<String> =
                         f.values.iter().map(|v| fmt_count(Some(*v))).collect();
-                    format!("{} {}", m.replace('_', " "), values.join(", "))
+                    format!("{} {}", m.label(), values.join(", "))
                 })
                 .collect();
             if !listed.is_empty() {
@@ -575,7 +567,7 @@ pub fn compare(a: &ExperimentSummary, b: &ExperimentSummary) -> String {
     );
     md.push_str("| metric | A mean ± sd | B mean ± sd | A median | B median | U (A) | p | test | rank-biserial | P(A > B) |\n");
     md.push_str("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n");
-    for metric in METRICS {
+    for metric in Metric::ALL {
         let (Some(ma), Some(mb)) = (pa.metric(metric), pb.metric(metric)) else {
             continue;
         };
@@ -583,7 +575,7 @@ pub fn compare(a: &ExperimentSummary, b: &ExperimentSummary) -> String {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            metric.replace('_', " "),
+            metric.label(),
             mean_sd(&ma.describe),
             mean_sd(&mb.describe),
             fmt_count(ma.describe.median),
@@ -751,7 +743,7 @@ min = 15
         assert_eq!(s.runs, ["run-000", "run-001", "run-002"]);
         let p = s.main_phase().unwrap();
         assert!(p.is_reference_phase);
-        let c = p.metric("collisions").unwrap();
+        let c = p.metric(Metric::Collisions).unwrap();
         assert_eq!(c.values, vec![10.0, 20.0, 25.0]);
         // mean 55/3; deviations −25/3, 5/3, 20/3: Σ² = (625+25+400)/9 = 1050/9; sd = √(1050/18).
         assert!((c.describe.mean.unwrap() - 55.0 / 3.0).abs() < 1e-12);
@@ -762,11 +754,11 @@ min = 15
         );
         assert_eq!(c.reference.as_ref().unwrap().mean, Some(72.16));
         assert_eq!(
-            p.metric("collision_episodes").unwrap().values,
+            p.metric(Metric::CollisionEpisodes).unwrap().values,
             vec![10.0, 20.0, 25.0]
         );
         assert_eq!(
-            p.metric("attractive_contacts").unwrap().values,
+            p.metric(Metric::AttractiveContacts).unwrap().values,
             vec![0.0, 3.0, 2.0]
         );
         // Tail = 81..=100. Last collisions at 37, 77, 97 → 2 of 3 stabilised.

@@ -4,6 +4,7 @@
 mod common;
 
 use common::{repo, scratch};
+use sinar_script::Metric;
 
 use sinar_lab::across_rooms::RoomOptions;
 use sinar_lab::reproduce::{ReproduceOptions, reproduce};
@@ -45,7 +46,7 @@ fn mean(values: &[f64]) -> f64 {
 }
 
 /// A room's mean of `metric` in its experiment's reference phase, from its summary.json.
-fn room_mean(out: &Path, experiment: &str, room: usize, metric: &str) -> f64 {
+fn room_mean(out: &Path, experiment: &str, room: usize, metric: Metric) -> f64 {
     let path = out
         .join(format!("{experiment}.room-{room:02}"))
         .join("summary.json");
@@ -73,7 +74,7 @@ fn every_experiment_runs_in_each_drawn_room_and_the_report_follows_from_their_su
     assert!(claim2.contains(" of 2 |"), "{claim2}");
 
     // With two rooms the median across rooms is the mean of the two rooms' means.
-    let [a, b] = [0, 1].map(|k| room_mean(&out, "table-5.1", k, "collisions"));
+    let [a, b] = [0, 1].map(|k| room_mean(&out, "table-5.1", k, Metric::Collisions));
     let median = (a + b) / 2.0;
     let row = section
         .lines()

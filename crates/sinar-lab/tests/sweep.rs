@@ -278,7 +278,7 @@ fn bad_sweep_files_name_the_line_column_and_field() {
     let text = SWEEP.replace("\"simple.toml\" = ", "\"simpel.toml\" = ");
     let err = error_of(&text);
     assert!(
-        err.contains("field `condition[2].environments.simpel.toml`: no phase of the scripts uses `simpel.toml`"),
+        err.contains("field `condition[2].environments.\"simpel.toml\"`: no phase of the scripts uses `simpel.toml`"),
         "{err}"
     );
 

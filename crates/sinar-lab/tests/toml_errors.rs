@@ -1,19 +1,24 @@
-//! The three TOML readers (environments, experiment scripts, controller parameter files) on bad
-//! input: arbitrary bytes and mutated copies of the repository's own files give an error value
-//! that names the file, the line, the column and the field, and never a panic.
+//! The five TOML readers (environments, experiment scripts, controller parameter files, sweeps,
+//! room families) on bad input: arbitrary bytes and mutated copies of the repository's own files
+//! (multi-byte UTF-8 characters among the edits) give an error value that names the file, the
+//! line, the column and the field, and never a panic.
 
 use conar::{ConarParams, ParamError};
 use proptest::prelude::*;
+use sinar_lab::sweep::{Sweep, SweepError};
+use sinar_rooms::{Family, RoomsError};
 use sinar_script::script::{Script, ScriptError};
 use sinar_world::{Environment, EnvironmentError};
 use std::path::{Path, PathBuf};
+use toml_locate::LocatedError;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The repository's environment and experiment files, and a parameter file with every key.
-fn originals() -> (Vec<String>, Vec<String>, Vec<String>) {
+/// The repository's environment, experiment, sweep and room-family files, and a parameter file
+/// with every key, each set with its reader.
+fn originals() -> Vec<(Vec<String>, (&'static str, Reader))> {
     let read_dir = |dir: &str| -> Vec<String> {
         let mut paths: Vec<PathBuf> = std::fs::read_dir(repo().join(dir))
             .unwrap()
@@ -30,7 +35,13 @@ fn originals() -> (Vec<String>, Vec<String>, Vec<String>) {
         toml::to_string(&ConarParams::full()).unwrap(),
         "variant = \"punishment\"\ncolumns = 20\n[monotony]\nlambda_initial = 8000\n".to_string(),
     ];
-    (read_dir("environments"), read_dir("experiments"), params)
+    vec![
+        (read_dir("environments"), READERS[0]),
+        (read_dir("experiments"), READERS[1]),
+        (params, READERS[2]),
+        (read_dir("sweeps"), READERS[3]),
+        (read_dir("rooms"), READERS[4]),
+    ]
 }
 
 /// Where an error says it is: `Some((line, column, field))` for content errors.
@@ -40,12 +51,12 @@ fn environment(text: &str) -> Result<(), (String, Place)> {
     match Environment::from_toml_str(text, "env.toml") {
         Ok(_) => Ok(()),
         Err(e) => Err(match &e {
-            EnvironmentError::Invalid {
+            EnvironmentError::Invalid(LocatedError {
                 line,
                 column,
                 field,
                 ..
-            } => (e.to_string(), Some((*line, *column, field.clone()))),
+            }) => (e.to_string(), Some((*line, *column, field.clone()))),
             EnvironmentError::Io { .. } => (e.to_string(), None),
         }),
     }
@@ -55,12 +66,12 @@ fn script(text: &str) -> Result<(), (String, Place)> {
     match Script::from_str(text, Path::new("env.toml")) {
         Ok(_) => Ok(()),
         Err(e) => Err(match &e {
-            ScriptError::Invalid {
+            ScriptError::Invalid(LocatedError {
                 line,
                 column,
                 field,
                 ..
-            } => (e.to_string(), Some((*line, *column, field.clone()))),
+            }) => (e.to_string(), Some((*line, *column, field.clone()))),
             _ => (e.to_string(), None),
         }),
     }
@@ -70,28 +81,66 @@ fn params(text: &str) -> Result<(), (String, Place)> {
     match ConarParams::from_toml_str(text, "env.toml") {
         Ok(_) => Ok(()),
         Err(e) => Err(match &e {
-            ParamError::Syntax {
+            ParamError::Syntax(LocatedError {
                 line,
                 column,
                 field,
                 ..
-            }
-            | ParamError::Field {
+            })
+            | ParamError::Field(LocatedError {
                 line,
                 column,
                 field,
                 ..
-            } => (e.to_string(), Some((*line, *column, field.clone()))),
+            }) => (e.to_string(), Some((*line, *column, field.clone()))),
+            _ => (e.to_string(), None),
+        }),
+    }
+}
+
+fn sweep(text: &str) -> Result<(), (String, Place)> {
+    // Placed in the repository's `sweeps/`, so that the scripts it names are found.
+    match Sweep::from_str(text, &repo().join("sweeps/env.toml")) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(match &e {
+            SweepError::Invalid(LocatedError {
+                line,
+                column,
+                field,
+                ..
+            }) => (
+                e.to_string()
+                    .replace(&repo().join("sweeps/").display().to_string(), ""),
+                Some((*line, *column, field.clone())),
+            ),
+            // An error of another file (a script the sweep names): that file's reader's, above.
+            _ => return Ok(()),
+        }),
+    }
+}
+
+fn rooms(text: &str) -> Result<(), (String, Place)> {
+    match Family::from_toml_str(text, "env.toml") {
+        Ok(_) => Ok(()),
+        Err(e) => Err(match &e {
+            RoomsError::Spec(LocatedError {
+                line,
+                column,
+                field,
+                ..
+            }) => (e.to_string(), Some((*line, *column, field.clone()))),
             _ => (e.to_string(), None),
         }),
     }
 }
 
 type Reader = fn(&str) -> Result<(), (String, Place)>;
-const READERS: [(&str, Reader); 3] = [
+const READERS: [(&str, Reader); 5] = [
     ("environment", environment),
     ("script", script),
     ("parameters", params),
+    ("sweep", sweep),
+    ("room family", rooms),
 ];
 
 /// An error's place lies in the text, and its message names the file and that place.
@@ -216,8 +265,7 @@ proptest! {
         at in any::<prop::sample::Index>(),
         value in prop::sample::select(EXTREMES.to_vec()),
     ) {
-        let (environments, scripts, parameter_files) = originals();
-        let sets = [(environments, READERS[0]), (scripts, READERS[1]), (parameter_files, READERS[2])];
+        let sets = originals();
         for (texts, (name, read)) in sets {
             let original: &String = which.get(&texts);
             let spots = numbers(original);
@@ -272,8 +320,7 @@ proptest! {
         which in any::<prop::sample::Index>(),
         edits in prop::collection::vec((any::<usize>(), 0usize..4, piece()), 1..5),
     ) {
-        let (environments, scripts, parameter_files) = originals();
-        let sets = [(environments, READERS[0]), (scripts, READERS[1]), (parameter_files, READERS[2])];
+        let sets = originals();
         for (texts, (name, read)) in sets {
             let text = mutate(which.get::<String>(&texts), &edits);
             if let Err((message, place)) = read(&text) {
@@ -289,8 +336,7 @@ proptest! {
         which in any::<prop::sample::Index>(),
         line in any::<prop::sample::Index>(),
     ) {
-        let (environments, scripts, parameter_files) = originals();
-        let sets = [(environments, READERS[0]), (scripts, READERS[1]), (parameter_files, READERS[2])];
+        let sets = originals();
         for (texts, (name, read)) in sets {
             let original: &String = which.get(&texts);
             let mut lines: Vec<&str> = original.split('\n').collect();

@@ -16,12 +16,16 @@
 #![forbid(unsafe_code)]
 
 mod draw;
+mod error;
 mod families;
 mod playable;
+mod room;
 mod sheet;
 mod spec;
 
+pub use error::RoomsError;
 pub use playable::{Gap, Playability, Rules, Unplayable, check_playable, gaps};
+pub use room::GeneratedRoom;
 pub use sheet::contact_sheet;
 
 use rand::SeedableRng;
@@ -30,35 +34,6 @@ use serde::Serialize;
 use sinar_world::{Environment, ObjectDef, StartPose};
 use spec::Spec;
 use std::path::{Path, PathBuf};
-
-/// Why a family could not be read or a room not be drawn or written.
-#[derive(Debug, thiserror::Error)]
-pub enum RoomsError {
-    #[error("{path}: {message}")]
-    Io { path: String, message: String },
-    #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
-    Spec {
-        source_name: String,
-        line: usize,
-        column: usize,
-        field: String,
-        message: String,
-    },
-    #[error(
-        "family {family:?}, seed {seed}, index {index}: no valid and playable room in {attempts} attempts (the last one: {last})"
-    )]
-    Exhausted {
-        family: String,
-        seed: u64,
-        index: usize,
-        attempts: usize,
-        last: String,
-    },
-    #[error("unknown family {0:?}: use rich, corridor, simple, maze, dynamic or multi")]
-    UnknownFamily(String),
-    #[error("cannot draw the contact sheet: {0}")]
-    Render(String),
-}
 
 const BUNDLED: [(&str, &str); 6] = [
     ("rich", include_str!("../../../rooms/rich.toml")),
@@ -77,16 +52,6 @@ pub struct Family {
     name: String,
     source: String,
     spec: Spec,
-}
-
-/// One drawn room: its name (`rich-s1-007`), its file's text and the environment it parses to.
-#[derive(Clone, Debug)]
-pub struct GeneratedRoom {
-    pub name: String,
-    pub toml: String,
-    pub environment: Environment,
-    /// How many draws it took (1 = the first was accepted).
-    pub attempts: usize,
 }
 
 impl Family {

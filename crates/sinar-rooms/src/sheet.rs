@@ -4,7 +4,8 @@
 //! Names are written with a small built-in 5×7 pixel font (lower-case letters, digits and a
 //! few signs), so that the crate needs no font files and the picture is the same everywhere.
 
-use crate::{GeneratedRoom, RoomsError};
+use crate::error::RoomsError;
+use crate::room::GeneratedRoom;
 use sinar_render::{RenderOptions, render_environment};
 use std::path::Path;
 use tiny_skia::{Color, Paint, Pixmap, PixmapPaint, Rect, Transform};

@@ -3,7 +3,7 @@
 //! default) and checked for meaning (low ≤ high, passages wider than the robot), each error
 //! naming the file, the line and the field.
 
-use crate::RoomsError;
+use crate::error::RoomsError;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use toml_locate::{Indices, Locator};
@@ -233,8 +233,7 @@ impl Spec {
 /// Reads a family file: its `family` key says which ranges it holds.
 pub fn parse(text: &str, source_name: &str) -> Result<Spec, RoomsError> {
     let c = Checker {
-        source_name,
-        locator: Locator::new(text, Indices::FromZero),
+        locator: Locator::new(text, Indices::FromZero).in_file(source_name),
     };
     #[derive(Deserialize)]
     struct Head {
@@ -286,7 +285,6 @@ pub fn parse(text: &str, source_name: &str) -> Result<Spec, RoomsError> {
 
 /// Turns problems of a family file into errors at their line and field.
 pub struct Checker<'a> {
-    source_name: &'a str,
     locator: Locator<'a>,
 }
 
@@ -296,27 +294,12 @@ impl Checker<'_> {
     }
 
     fn toml_error(&self, e: &toml::de::Error) -> RoomsError {
-        let span = e.span().unwrap_or(0..0);
-        let (line, column) = self.locator.line_column(span.start);
-        RoomsError::Spec {
-            source_name: self.source_name.to_string(),
-            line,
-            column,
-            field: self.locator.field_of_error(e),
-            message: e.message().trim().to_string(),
-        }
+        self.locator.toml_error(e).into()
     }
 
     pub fn err(&self, keys: &[&str], message: impl Into<String>) -> RoomsError {
         let span = self.locator.key_span(keys).unwrap_or(0..0);
-        let (line, column) = self.locator.line_column(span.start);
-        RoomsError::Spec {
-            source_name: self.source_name.to_string(),
-            line,
-            column,
-            field: keys.join("."),
-            message: message.into(),
-        }
+        self.locator.error_at(span, keys.join("."), message)
     }
 
     /// A range of positive numbers, low ≤ high.

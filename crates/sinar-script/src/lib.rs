@@ -7,10 +7,12 @@
 
 #![forbid(unsafe_code)]
 
+pub mod metric;
 pub mod plan;
 pub mod script;
 pub mod span;
 
+pub use metric::Metric;
 pub use plan::ScriptPlan;
 pub use script::{Script, ScriptError};
 pub use span::{MetricConfig, PhaseSpan};

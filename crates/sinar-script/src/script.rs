@@ -4,12 +4,13 @@
 //! Every error names the file, the line (and column) and the field. Fields are spelt
 //! `phase[2].iterations` with 1-based array indices, as a person counts `[[phase]]` blocks.
 
+use crate::metric::Metric;
 use crate::span::{MetricConfig, PhaseSpan};
 use serde::{Deserialize, Serialize};
 use sinar_session::seeds::derive_seed;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
+use toml_locate::{Indices, LocatedError, Locator};
 
 /// Which reading set of the thesis a script's controllers and worlds start from.
 pub use conar::Readings;
@@ -68,16 +69,15 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// The figure for a metric by its summary name (`collisions`, `captures`, ...).
-    pub fn figure(&self, metric: &str) -> Option<&ReferenceFigure> {
+    /// The thesis's figure for `metric`, if the table gives one.
+    pub fn figure(&self, metric: Metric) -> Option<&ReferenceFigure> {
         match metric {
-            "collisions" => self.collisions.as_ref(),
-            "collision_episodes" => self.collision_episodes.as_ref(),
-            "rear_contacts" => self.rear_contacts.as_ref(),
-            "attractive_contacts" => self.attractive_contacts.as_ref(),
-            "captures" => self.captures.as_ref(),
-            "monotonies" => self.monotonies.as_ref(),
-            _ => None,
+            Metric::Collisions => self.collisions.as_ref(),
+            Metric::CollisionEpisodes => self.collision_episodes.as_ref(),
+            Metric::RearContacts => self.rear_contacts.as_ref(),
+            Metric::AttractiveContacts => self.attractive_contacts.as_ref(),
+            Metric::Captures => self.captures.as_ref(),
+            Metric::Monotonies => self.monotonies.as_ref(),
         }
     }
 }
@@ -136,14 +136,9 @@ pub enum ScriptError {
         #[source]
         source: std::io::Error,
     },
-    #[error("{}:{line}:{column}: field `{field}`: {message}", file.display())]
-    Invalid {
-        file: PathBuf,
-        line: usize,
-        column: usize,
-        field: String,
-        message: String,
-    },
+    /// The script says something wrong, at a place in it.
+    #[error(transparent)]
+    Invalid(#[from] LocatedError),
 }
 
 #[derive(Deserialize)]
@@ -196,48 +191,6 @@ pub const MAX_REPLICATES: usize = 100_000;
 /// without overflow.
 pub const MAX_ITERATIONS: u64 = 1_000_000_000_000;
 
-/// Turns byte spans into "file:line:column: field" errors.
-struct Locator<'a> {
-    file: &'a Path,
-    /// `[[phase]]` blocks count from 1.
-    spans: toml_locate::Locator<'a>,
-}
-
-impl<'a> Locator<'a> {
-    fn new(file: &'a Path, text: &'a str) -> Locator<'a> {
-        Locator {
-            file,
-            spans: toml_locate::Locator::new(text, toml_locate::Indices::FromOne),
-        }
-    }
-
-    fn line_column(&self, offset: usize) -> (usize, usize) {
-        self.spans.line_column(offset)
-    }
-
-    fn error(
-        &self,
-        span: Range<usize>,
-        field: impl Into<String>,
-        message: impl Into<String>,
-    ) -> ScriptError {
-        let (line, column) = self.line_column(span.start);
-        ScriptError::Invalid {
-            file: self.file.to_path_buf(),
-            line,
-            column,
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-
-    /// A syntax or serde error of `toml`, with the field it is about.
-    fn toml_error(&self, e: &toml::de::Error) -> ScriptError {
-        let span = e.span().unwrap_or(0..0);
-        self.error(span, self.spans.field_of_error(e), e.message().trim())
-    }
-}
-
 fn is_safe_name(name: &str) -> bool {
     !name.is_empty()
         && !name.starts_with('.')
@@ -259,12 +212,14 @@ impl Script {
     /// Parses and validates script text; `source` names it in errors and anchors relative
     /// environment paths.
     pub fn from_str(text: &str, source: &Path) -> Result<Script, ScriptError> {
-        let locator = Locator::new(source, text);
+        let file = source.display().to_string();
+        // `[[phase]]` blocks count from 1, as a person counts them.
+        let locator = Locator::new(text, Indices::FromOne).in_file(&file);
         let raw: RawScript = toml::from_str(text).map_err(|e| locator.toml_error(&e))?;
 
         let name = raw.name.get_ref().clone();
         if !is_safe_name(&name) {
-            return Err(locator.error(
+            return Err(locator.error_at(
                 raw.name.span(),
                 "name",
                 format!("`{name}` must be letters, digits, `-`, `_` or `.` (it names the output directory)"),
@@ -290,11 +245,11 @@ impl Script {
         };
         if let Some((key, message)) = bad_metric {
             // MetricConfig is plain data shared with the runner, without spans of its own.
-            let span = locator.spans.key_span(&["metrics", key]).unwrap_or(0..0);
-            return Err(locator.error(span, format!("metrics.{key}"), message));
+            let span = locator.key_span(&["metrics", key]).unwrap_or(0..0);
+            return Err(locator.error_at(span, format!("metrics.{key}"), message));
         }
         if raw.phases.is_empty() {
-            return Err(locator.error(0..0, "phase", "a script needs at least one [[phase]]"));
+            return Err(locator.error_at(0..0, "phase", "a script needs at least one [[phase]]"));
         }
 
         let mut phases: Vec<Phase> = Vec::new();
@@ -302,7 +257,7 @@ impl Script {
             let field = |f: &str| format!("phase[{}].{f}", index + 1);
             let phase_name = phase.name.get_ref().clone();
             if !is_safe_name(&phase_name) {
-                return Err(locator.error(
+                return Err(locator.error_at(
                     phase.name.span(),
                     field("name"),
                     format!(
@@ -311,14 +266,14 @@ impl Script {
                 ));
             }
             if phases.iter().any(|p| p.name == phase_name) {
-                return Err(locator.error(
+                return Err(locator.error_at(
                     phase.name.span(),
                     field("name"),
                     format!("phase name `{phase_name}` is used twice"),
                 ));
             }
             if phase.environment.get_ref().trim().is_empty() {
-                return Err(locator.error(
+                return Err(locator.error_at(
                     phase.environment.span(),
                     field("environment"),
                     "must not be empty",
@@ -336,14 +291,14 @@ impl Script {
             };
             let poses = phase.start_poses.get_ref();
             if poses.is_empty() {
-                return Err(locator.error(
+                return Err(locator.error_at(
                     phase.start_poses.span(),
                     field("start_poses"),
                     "list at least one start pose of the environment",
                 ));
             }
             if poses.len() < robots {
-                return Err(locator.error(
+                return Err(locator.error_at(
                     phase.start_poses.span(),
                     field("start_poses"),
                     format!(
@@ -371,8 +326,8 @@ impl Script {
             .enumerate()
             .find(|(_, p)| p.robots != 1 && p.robots != controllers)
         {
-            let span = locator.spans.element_span("phase", index).unwrap_or(0..0);
-            return Err(locator.error(
+            let span = locator.element_span("phase", index).unwrap_or(0..0);
+            return Err(locator.error_at(
                 span,
                 format!("phase[{}].robots", index + 1),
                 format!(
@@ -389,7 +344,7 @@ impl Script {
                 if let Some(phase) = &reference.phase
                     && !phases.iter().any(|p| &p.name == phase)
                 {
-                    return Err(locator.error(
+                    return Err(locator.error_at(
                         span,
                         "reference.phase",
                         format!("no phase is named `{phase}`"),
@@ -529,8 +484,8 @@ impl Script {
             .iter()
             .find(|c| c.is_file())
             .cloned()
-            .ok_or_else(|| ScriptError::Invalid {
-                file: self.source.clone(),
+            .ok_or_else(|| LocatedError {
+                file: self.source.display().to_string(),
                 line: p.environment_line,
                 column: 1,
                 field: format!("phase[{}].environment", phase + 1),
@@ -543,6 +498,7 @@ impl Script {
                         .join(" and ")
                 ),
             })
+            .map_err(ScriptError::from)
     }
 }
 
@@ -555,7 +511,7 @@ fn bounded(
 ) -> Result<u64, ScriptError> {
     let v = positive(locator, value, field)?;
     if v > max {
-        return Err(locator.error(
+        return Err(locator.error_at(
             value.span(),
             field,
             format!("must be at most {max}, found {v}"),
@@ -567,7 +523,7 @@ fn bounded(
 fn positive(locator: &Locator, value: &Spanned<i64>, field: &str) -> Result<u64, ScriptError> {
     let v = *value.get_ref();
     if v < 1 {
-        return Err(locator.error(
+        return Err(locator.error_at(
             value.span(),
             field,
             format!("must be at least 1, found {v}"),
@@ -634,12 +590,12 @@ min = 15
 
     fn error_of(text: &str) -> (usize, String, String) {
         match parse(text).unwrap_err() {
-            ScriptError::Invalid {
+            ScriptError::Invalid(LocatedError {
                 line,
                 field,
                 message,
                 ..
-            } => (line, field, message),
+            }) => (line, field, message),
             other => panic!("unexpected {other}"),
         }
     }
@@ -663,8 +619,8 @@ min = 15
         let r = s.reference.as_ref().unwrap();
         assert_eq!(r.table, "4.1");
         assert_eq!(r.collisions.as_ref().unwrap().mean, Some(72.16));
-        assert_eq!(r.figure("collisions").unwrap().min, Some(15.0));
-        assert!(r.figure("captures").is_none());
+        assert_eq!(r.figure(Metric::Collisions).unwrap().min, Some(15.0));
+        assert!(r.figure(Metric::Captures).is_none());
         assert_eq!(s.reference_phase(), 0);
         assert_eq!(s.controllers(), 1);
         assert_eq!(s.total_iterations(), 150_000);
@@ -929,7 +885,7 @@ start_poses = ["p"]
             s.reference
                 .as_ref()
                 .unwrap()
-                .figure("captures")
+                .figure(Metric::Captures)
                 .unwrap()
                 .values,
             vec![115.0, 94.0]

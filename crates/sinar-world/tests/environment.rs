@@ -94,12 +94,12 @@ fn error_of(text: &str) -> (usize, String, String) {
         Err(e @ EnvironmentError::Invalid { .. }) => {
             let shown = e.to_string();
             assert!(shown.starts_with("bad.toml:"), "{shown}");
-            let EnvironmentError::Invalid {
+            let EnvironmentError::Invalid(toml_locate::LocatedError {
                 line,
                 field,
                 message,
                 ..
-            } = e
+            }) = e
             else {
                 unreachable!()
             };

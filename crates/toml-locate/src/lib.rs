@@ -17,9 +17,14 @@
 //! ```
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
+mod error;
+
+pub use error::LocatedError;
 use std::cell::OnceCell;
 use std::ops::Range;
+use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 /// The path of [`Locator::field_at`] when an offset lies outside every field and table.
@@ -36,10 +41,23 @@ pub enum Indices {
 
 /// One step of a field's path.
 #[derive(Clone, Debug, PartialEq, Eq)]
-enum Step {
+pub enum Step {
+    /// A key of a table.
     Key(String),
-    /// An element of an array of tables, from 0.
+    /// An element of an array, from 0 (spelt from 0 or 1 by the locator's [`Indices`]).
     Element(usize),
+}
+
+impl Step {
+    /// The step to key `key`.
+    pub fn key(key: &str) -> Step {
+        Step::Key(key.to_string())
+    }
+
+    /// The steps of a dotted key path (`repulsion.beta`).
+    pub fn keys(dotted: &str) -> impl Iterator<Item = Step> + '_ {
+        dotted.split('.').map(Step::key)
+    }
 }
 
 /// A key or table of the document with its spans.
@@ -54,24 +72,105 @@ struct Field {
     header: bool,
 }
 
-/// Turns byte offsets of one text into lines, columns and field paths.
+/// Turns byte offsets of one text into lines, columns and field paths, and makes the
+/// [`LocatedError`]s of the file the text was read from.
 pub struct Locator<'a> {
     text: &'a str,
     indices: Indices,
+    /// The name errors give the text (a file's path as shown).
+    file: &'a str,
+    document: OnceCell<Spanned<DeTable<'a>>>,
     fields: OnceCell<Vec<Field>>,
 }
 
 impl<'a> Locator<'a> {
+    /// A locator of `text`, its arrays' elements counted as `indices` says.
     pub fn new(text: &'a str, indices: Indices) -> Locator<'a> {
         Locator {
             text,
             indices,
+            file: "",
+            document: OnceCell::new(),
             fields: OnceCell::new(),
         }
     }
 
+    /// The same locator, its errors naming the text `file`.
+    pub fn in_file(mut self, file: &'a str) -> Locator<'a> {
+        self.file = file;
+        self
+    }
+
+    /// The text located in.
     pub fn text(&self) -> &'a str {
         self.text
+    }
+
+    /// An error at byte `span.start` about `field`.
+    pub fn error_at<E: From<LocatedError>>(
+        &self,
+        span: Range<usize>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> E {
+        let (line, column) = self.line_column(span.start);
+        E::from(LocatedError {
+            file: self.file.to_string(),
+            line,
+            column,
+            field: field.into(),
+            message: message.into(),
+        })
+    }
+
+    /// An error about the field at `path`, placed at its key (or at the deepest part of the path
+    /// the text writes, e.g. for a missing field).
+    pub fn error<E: From<LocatedError>>(&self, path: &[Step], message: impl Into<String>) -> E {
+        self.error_at(self.span_of(path), self.name(path), message)
+    }
+
+    /// A `toml` error of the whole text, placed where it points and naming the field it is
+    /// about ([`Locator::field_of_error`]); `?` turns it into the reader's error.
+    pub fn toml_error(&self, error: &toml::de::Error) -> LocatedError {
+        let span = error.span().unwrap_or(0..0);
+        self.error_at(span, self.field_of_error(error), error.message().trim())
+    }
+
+    /// The span of the key (or array element) at `path`, or of the deepest part of the path the
+    /// text writes; `0..0` if it writes not even the first.
+    pub fn span_of(&self, path: &[Step]) -> Range<usize> {
+        let mut span = 0..0;
+        let mut table: Option<&DeTable> = Some(self.document().get_ref());
+        let mut array: Option<&[Spanned<DeValue>]> = None;
+        for step in path {
+            let next = match (step, table, array) {
+                (Step::Key(key), Some(t), _) => t.get_key_value(key.as_str()).map(|(k, v)| {
+                    span = k.span();
+                    v
+                }),
+                (Step::Element(i), _, Some(items)) => items.get(*i).inspect(|v| {
+                    span = v.span();
+                }),
+                _ => None,
+            };
+            let Some(next) = next else { break };
+            (table, array) = match next.get_ref() {
+                DeValue::Table(t) => (Some(t), None),
+                DeValue::Array(a) => (None, Some(&a[..])),
+                _ => (None, None),
+            };
+        }
+        span
+    }
+
+    /// `path` as people name the field: `condition[2].controller.repulsion`.
+    pub fn name(&self, path: &[Step]) -> String {
+        self.spell(path)
+    }
+
+    fn document(&self) -> &Spanned<DeTable<'a>> {
+        self.document
+            .get_or_init(|| DeTable::parse_recoverable(self.text).0)
     }
 
     /// The 1-based line and column (in characters) of byte `offset`; an offset past the end is
@@ -163,9 +262,13 @@ impl<'a> Locator<'a> {
 
     fn fields(&self) -> &[Field] {
         self.fields.get_or_init(|| {
-            let (document, _errors) = DeTable::parse_recoverable(self.text);
             let mut fields = Vec::new();
-            collect(self.text, document.get_ref(), &mut Vec::new(), &mut fields);
+            collect(
+                self.text,
+                self.document().get_ref(),
+                &mut Vec::new(),
+                &mut fields,
+            );
             fields
         })
     }

@@ -7,13 +7,13 @@
 //! are checked by the controller's own parameter parser before anything runs.
 
 use super::error::SweepError;
-use super::locate::{Located, Step, field_name};
 use conar::{ConarParams, ParamError};
 use serde::{Deserialize, Serialize};
 use sinar_script::script::Script;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
+use toml_locate::{Indices, LocatedError, Locator, Step};
 
 /// How listed conditions and the factorial axes' conditions are put together.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -275,7 +275,8 @@ impl Sweep {
 
     /// Parses sweep text; `source` names it in errors and anchors the relative paths in it.
     pub fn from_str(text: &str, source: &Path) -> Result<Sweep, SweepError> {
-        let at = Located::new(source, text);
+        let file = source.display().to_string();
+        let at = Locator::new(text, Indices::FromOne).in_file(&file);
         let raw: RawSweep = toml::from_str(text).map_err(|e| at.toml_error(&e))?;
         let dir = source.parent().unwrap_or(Path::new("."));
         let name = raw.name.get_ref().clone();
@@ -379,12 +380,13 @@ impl Sweep {
     /// An error about a condition found after loading (when its scripts are materialised or
     /// checked), placed at the first part of the sweep file it comes from.
     pub fn condition_error(&self, condition: &Condition, message: impl Into<String>) -> SweepError {
-        let at = Located::new(&self.source, &self.text);
+        let file = self.source.display().to_string();
+        let at = Locator::new(&self.text, Indices::FromOne).in_file(&file);
         let first = condition.origin.first().cloned().unwrap_or_default();
         let field = condition
             .origin
             .iter()
-            .map(|steps| field_name(steps))
+            .map(|steps| at.name(steps))
             .collect::<Vec<_>>()
             .join(" + ");
         at.error_at(at.span_of(&first), field, message)
@@ -467,14 +469,14 @@ struct Level {
 
 /// What parsing the parts of a sweep file needs.
 struct Parts<'a> {
-    at: &'a Located<'a>,
+    at: &'a Locator<'a>,
     dir: &'a Path,
     scripts: &'a [SweepScript],
 }
 
 impl Parts<'_> {
     fn listed(&self, index: usize, raw: RawSettings) -> Result<Condition, SweepError> {
-        let origin = vec![Step::key("condition"), Step::Index(index)];
+        let origin = vec![Step::key("condition"), Step::Element(index)];
         if !is_safe(&raw.name, CONDITION_EXTRA) {
             return Err(self.bad_name(&origin, &raw.name, "`-`, `_`, `.`, `=`, `,` or `+`"));
         }
@@ -549,7 +551,7 @@ impl Parts<'_> {
     /// once combined with each script (a value may be valid only with the script's others).
     fn check_controller(&self, table: &toml::Table, at: &[Step]) -> Result<(), SweepError> {
         match ConarParams::default().with_overrides(table, "", "") {
-            Err(ParamError::Field { field, message, .. }) => {
+            Err(ParamError::Field(LocatedError { field, message, .. })) => {
                 let mut steps = at.to_vec();
                 steps.extend(Step::keys(&field));
                 Err(self.at.error(&steps, message))
@@ -565,7 +567,7 @@ impl Parts<'_> {
         earlier: &[String],
     ) -> Result<(String, Vec<Level>), SweepError> {
         let steps = |rest: &[Step]| {
-            let mut s = vec![Step::key("axis"), Step::Index(index)];
+            let mut s = vec![Step::key("axis"), Step::Element(index)];
             s.extend_from_slice(rest);
             s
         };
@@ -587,7 +589,7 @@ impl Parts<'_> {
         }
         let mut levels: Vec<Level> = Vec::new();
         for (l, value) in raw.levels.into_iter().enumerate() {
-            let origin = steps(&[Step::key("levels"), Step::Index(l)]);
+            let origin = steps(&[Step::key("levels"), Step::Element(l)]);
             let level = match (value, &raw.param) {
                 (toml::Value::Table(table), None) => self.table_level(&origin, table)?,
                 (toml::Value::Table(_), Some(_)) => {
@@ -627,7 +629,7 @@ impl Parts<'_> {
                     {
                         steps.push(Step::key(field));
                     }
-                    self.at.error(&steps, message)
+                    self.at.error::<SweepError>(&steps, message)
                 })?;
         if !is_safe(&raw.name, "+") {
             return Err(self.bad_name(origin, &raw.name, "`-`, `_`, `.` or `+`"));
@@ -654,7 +656,7 @@ impl Parts<'_> {
             },
             None => {
                 let controller = nest(param, value);
-                if let Err(ParamError::Field { field, message, .. }) =
+                if let Err(ParamError::Field(LocatedError { field, message, .. })) =
                     ConarParams::default().with_overrides(&controller, "", "")
                 {
                     // An unknown parameter is the `param`'s fault, a wrong type the level's.
@@ -680,7 +682,7 @@ impl Parts<'_> {
 }
 
 fn load_scripts(
-    at: &Located,
+    at: &Locator,
     dir: &Path,
     written: &Spanned<Vec<Spanned<String>>>,
 ) -> Result<Vec<SweepScript>, SweepError> {
@@ -695,8 +697,9 @@ fn load_scripts(
     for (i, entry) in written.get_ref().iter().enumerate() {
         let field = format!("scripts[{}]", i + 1);
         let path = dir.join(entry.get_ref());
-        let text = toml_locate::read_text(&path)
-            .map_err(|e| at.error_at(entry.span(), &field, format!("{}: {e}", path.display())))?;
+        let text = toml_locate::read_text(&path).map_err(|e| {
+            at.error_at::<SweepError>(entry.span(), &field, format!("{}: {e}", path.display()))
+        })?;
         let script = Script::from_str(&text, &path)?;
         if scripts.iter().any(|s| s.script.name == script.name) {
             return Err(at.error_at(
@@ -726,7 +729,7 @@ fn load_scripts(
 }
 
 fn check_names(
-    at: &Located,
+    at: &Locator,
     conditions: &[Condition],
     scripts: &[SweepScript],
 ) -> Result<(), SweepError> {
@@ -747,7 +750,7 @@ fn check_names(
             let field = c
                 .origin
                 .iter()
-                .map(|s| field_name(s))
+                .map(|s| at.name(s))
                 .collect::<Vec<_>>()
                 .join(" + ");
             return Err(at.error_at(at.span_of(&first), field, message));

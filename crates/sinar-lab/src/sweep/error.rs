@@ -5,14 +5,9 @@ use std::path::PathBuf;
 /// Why a sweep could not be loaded, run or merged.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    #[error("{}:{line}:{column}: field `{field}`: {message}", file.display())]
-    Invalid {
-        file: PathBuf,
-        line: usize,
-        column: usize,
-        field: String,
-        message: String,
-    },
+    /// The sweep file says something wrong, at a place in it.
+    #[error(transparent)]
+    Invalid(#[from] toml_locate::LocatedError),
     #[error(transparent)]
     Script(#[from] sinar_script::script::ScriptError),
     #[error("{context}: {error}")]

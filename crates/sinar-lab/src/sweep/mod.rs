@@ -14,7 +14,6 @@
 
 pub mod design;
 mod error;
-mod locate;
 pub mod materialise;
 pub mod merge;
 pub mod plot;

@@ -12,7 +12,8 @@ use super::materialise::script_path;
 use super::plot::{self, ATTRACTIVE, COLLISIONS, Panel};
 use crate::atomic::write_atomic;
 use crate::stats::{format_p, mann_whitney, quantile};
-use crate::summary::{ExperimentSummary, METRICS, RunSummary, resolved_figure, run_metric_values};
+use crate::summary::{ExperimentSummary, RunSummary, resolved_figure, run_metric_values};
+use sinar_script::Metric;
 use sinar_script::script::{Reference, Script};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -44,8 +45,9 @@ impl Table {
         }
     }
 
-    /// Each condition's values of a metric of the reference phase.
-    fn values(&self, metric: &str) -> Vec<Vec<f64>> {
+    /// Each condition's values of a figure of `run_metric_values` (a [`Metric`]'s name, or
+    /// another per-run figure such as `collisions_stabilised`) in the reference phase.
+    fn values(&self, figure: &str) -> Vec<Vec<f64>> {
         self.runs
             .iter()
             .map(|(runs, _)| {
@@ -53,7 +55,7 @@ impl Table {
                     .filter_map(|r| {
                         run_metric_values(r, &self.phase)
                             .into_iter()
-                            .find(|(name, _)| name == metric)
+                            .find(|(name, _)| name == figure)
                             .map(|(_, v)| v)
                     })
                     .collect()
@@ -62,17 +64,18 @@ impl Table {
     }
 
     /// The thesis's mean of a metric, from its figures or per-run values.
-    fn thesis_mean(&self, metric: &str) -> Option<f64> {
+    fn thesis_mean(&self, metric: Metric) -> Option<f64> {
         let figure = self.reference.as_ref()?.figure(metric)?;
         resolved_figure(figure).mean
     }
 
     /// The metrics shown: collisions and attractive contacts always, and those the thesis gives.
-    fn metrics(&self) -> Vec<&'static str> {
-        METRICS
+    fn metrics(&self) -> Vec<Metric> {
+        Metric::ALL
             .into_iter()
-            .filter(|m| {
-                matches!(*m, "collisions" | "attractive_contacts") || self.thesis_mean(m).is_some()
+            .filter(|&m| {
+                matches!(m, Metric::Collisions | Metric::AttractiveContacts)
+                    || self.thesis_mean(m).is_some()
             })
             .collect()
     }
@@ -205,11 +208,11 @@ fn factor_cells(design: &DesignRecord, condition: &ConditionRecord) -> Vec<Strin
 /// d = Σ over the metrics with a thesis mean of |ln((median + 1)/(thesis mean + 1))|.
 fn distance(table: &Table, c: usize) -> Option<f64> {
     let mut total = None;
-    for metric in METRICS {
+    for metric in Metric::ALL {
         let Some(mean) = table.thesis_mean(metric) else {
             continue;
         };
-        let median = quantile(&table.values(metric)[c], 0.5)?;
+        let median = quantile(&table.values(metric.name())[c], 0.5)?;
         *total.get_or_insert(0.0) += ((median + 1.0) / (mean + 1.0)).ln().abs();
     }
     total
@@ -311,7 +314,7 @@ fn table_section(md: &mut String, design: &DesignRecord, table: &Table, baseline
     let metrics = table.metrics();
     md.push_str("| rank | condition | n | d |");
     for m in &metrics {
-        let _ = write!(md, " {} median (Q1–Q3) | p |", m.replace('_', " "));
+        let _ = write!(md, " {} median (Q1–Q3) | p |", m.label());
     }
     md.push_str(" stabilised |\n|---:|---|---:|---:|");
     md.push_str(&"---:|---:|".repeat(metrics.len()));
@@ -320,7 +323,7 @@ fn table_section(md: &mut String, design: &DesignRecord, table: &Table, baseline
         let runs = reference.runs.map_or("—".to_string(), |n| n.to_string());
         let _ = write!(md, "| | thesis (mean) | {runs} | |");
         for m in &metrics {
-            let mean = table.thesis_mean(m);
+            let mean = table.thesis_mean(*m);
             let _ = write!(md, " {} | |", mean.map_or("—".to_string(), number));
         }
         let share = reference
@@ -328,7 +331,7 @@ fn table_section(md: &mut String, design: &DesignRecord, table: &Table, baseline
             .map_or("—".to_string(), |s| format!("{:.0}%", s * 100.0));
         let _ = writeln!(md, " {share} |");
     }
-    let values: Vec<Vec<Vec<f64>>> = metrics.iter().map(|m| table.values(m)).collect();
+    let values: Vec<Vec<Vec<f64>>> = metrics.iter().map(|m| table.values(m.name())).collect();
     let stabilised = table.values("collisions_stabilised");
     let mut order: Vec<(usize, Option<f64>)> = (0..design.conditions.len())
         .map(|c| (c, distance(table, c)))
@@ -413,11 +416,15 @@ fn table_plot(design: &DesignRecord, table: &Table) -> Result<Vec<u8>, String> {
             }
         })
         .collect();
-    let panel = |metric: &str, colour| Panel {
-        metric: metric.replace('_', " "),
+    let panel = |metric: Metric, colour| Panel {
+        metric: metric.label(),
         thesis: table.thesis_mean(metric),
         colour,
-        boxes: labels.iter().cloned().zip(table.values(metric)).collect(),
+        boxes: labels
+            .iter()
+            .cloned()
+            .zip(table.values(metric.name()))
+            .collect(),
     };
     let reference = table
         .reference
@@ -429,8 +436,8 @@ fn table_plot(design: &DesignRecord, table: &Table) -> Result<Vec<u8>, String> {
             table.script, design.sweep, table.phase
         ),
         &[
-            panel("collisions", COLLISIONS),
-            panel("attractive_contacts", ATTRACTIVE),
+            panel(Metric::Collisions, COLLISIONS),
+            panel(Metric::AttractiveContacts, ATTRACTIVE),
         ],
     )
 }

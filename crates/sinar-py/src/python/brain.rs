@@ -151,7 +151,7 @@ fn params_from(variant: &str, params: Option<&Bound<'_, PyAny>>) -> PyResult<Con
     let params = base
         .with_overrides(&overrides, "", "params")
         .map_err(|e| match e {
-            conar::ParamError::Field { field, message, .. } => {
+            conar::ParamError::Field(toml_locate::LocatedError { field, message, .. }) => {
                 value_error(format!("params: {field}: {message}"))
             }
             other => value_error(other.to_string()),

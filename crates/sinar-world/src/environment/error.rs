@@ -1,7 +1,7 @@
 //! Errors that name where they are: the file, the line, the column and the field.
 
 use std::ops::Range;
-use toml_locate::{Indices, Locator};
+use toml_locate::{Indices, LocatedError, Locator};
 
 /// Why an environment could not be loaded. The message always names the file; for content
 /// errors also the line, the column and the field.
@@ -12,17 +12,10 @@ pub enum EnvironmentError {
         source_name: String,
         message: String,
     },
-    #[error("{source_name}:{line}:{column}: field `{field}`: {message}")]
-    Invalid {
-        source_name: String,
-        /// 1-based line of the offending text.
-        line: usize,
-        /// 1-based column (in characters) of the offending text.
-        column: usize,
-        /// Dotted path of the field, e.g. `object[3].radius` (objects and starts count from 0).
-        field: String,
-        message: String,
-    },
+    /// The file says something wrong, at a place in it (objects and starts count from 0 in
+    /// the field's path, `object[3].radius`, as the world's `object[i]` does).
+    #[error(transparent)]
+    Invalid(#[from] LocatedError),
 }
 
 /// The text being read and the name errors give it.
@@ -36,7 +29,7 @@ impl<'a> Source<'a> {
         Source {
             name,
             // Objects and starts count from 0, as the world's `object[i]` does.
-            locator: Locator::new(text, Indices::FromZero),
+            locator: Locator::new(text, Indices::FromZero).in_file(name),
         }
     }
 
@@ -47,19 +40,11 @@ impl<'a> Source<'a> {
         field: impl Into<String>,
         message: impl Into<String>,
     ) -> EnvironmentError {
-        let (line, column) = self.locator.line_column(span.start);
-        EnvironmentError::Invalid {
-            source_name: self.name.to_string(),
-            line,
-            column,
-            field: field.into(),
-            message: message.into(),
-        }
+        self.locator.error_at(span, field, message)
     }
 
     /// A syntax or serde error of `toml`, with the field it is about.
     pub fn toml_error(&self, e: &toml::de::Error) -> EnvironmentError {
-        let span = e.span().unwrap_or(0..0);
-        self.err(span, self.locator.field_of_error(e), e.message().trim())
+        self.locator.toml_error(e).into()
     }
 }

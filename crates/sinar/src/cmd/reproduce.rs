@@ -112,7 +112,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     let done = reproduce(&options).context("reproducing the thesis")?;
     let defaults: Vec<_> = done.iter().collect();
-    for v in sinar_lab::reproduce::verdicts(&defaults) {
+    for v in sinar_lab::verdicts::verdicts(&defaults) {
         let mark = match v.holds {
             Some(true) => "holds",
             Some(false) => "DOES NOT HOLD",
