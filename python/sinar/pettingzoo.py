@@ -3,7 +3,9 @@
 Every agent observes its robot's 67 distance, colour and contact readings and acts with a
 direction adjustment (and a velocity adjustment with ``speed=True``), as in :mod:`sinar.gym`;
 a robot's reward counts its own captures and collisions (robots colliding with each other
-both pay). All agents are truncated together after ``max_steps``. Each robot stands at its own
+both pay), and its step's ``info`` holds the step's ``iteration`` and its own ``events`` (as
+:mod:`sinar.gym`'s; the reset's infos are empty, so SuperSuit's merge of the reset's info
+into the last step's keeps them). All agents are truncated together after ``max_steps``. Each robot stands at its own
 start pose of the file (or of ``start_poses``), so there are at most as many robots as poses
 (:func:`max_robots`; the bundled ``multi`` room has four).
 """
@@ -130,7 +132,14 @@ class SinarParallelEnv(_OneWorld, ParallelEnv):
         rewards_by = {a: float(rewards[i]) for i, a in enumerate(agents)}
         terminations = {a: False for a in agents}
         truncations = {a: bool(truncated) for a in agents}
-        infos = {a: {} for a in agents}
+        # Each agent's own events, as sinar.gym's info gives its one robot's: what a learner's
+        # callback (through SuperSuit too) counts captures and collisions from.
+        events: list[list[Any]] = [[] for _ in agents]
+        for event in self._core.events:
+            events[event["robot"]].append(event)
+        infos = {
+            a: {"iteration": self._core.steps, "events": events[i]} for i, a in enumerate(agents)
+        }
         if truncated:
             self.agents = []
         self._show()

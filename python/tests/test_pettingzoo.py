@@ -110,3 +110,24 @@ def test_supersuit_concat_vec_envs_in_process_and_in_workers():
     assert local[2][49].all() and not local[2][:49].any()
     for a, b in zip(local, workers):
         np.testing.assert_array_equal(a, b)
+
+
+def test_each_agents_info_holds_its_own_events_and_they_make_its_reward():
+    env = SinarParallelEnv("multi", robots=4, max_steps=400)
+    _, infos = env.reset(seed=5)
+    assert infos == {a: {} for a in env.possible_agents}
+    rng = np.random.default_rng(5)
+    seen = steps = 0
+    while env.agents:
+        actions = {a: rng.uniform(-15, 15, 1).astype(np.float32) for a in env.agents}
+        _, rewards, _, _, infos = env.step(actions)
+        steps += 1
+        for i, agent in enumerate(env.possible_agents):
+            info = infos[agent]
+            assert info["iteration"] == steps
+            assert all(e["robot"] == i for e in info["events"])
+            kinds = [e["kind"] for e in info["events"]]
+            expected = kinds.count("capture") - kinds.count("repulsive") - kinds.count("rear")
+            assert rewards[agent] == expected
+            seen += len(kinds)
+    assert seen > 0, "random turns for 400 steps in the multi room touch something"
