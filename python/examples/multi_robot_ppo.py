@@ -33,6 +33,8 @@ after scripts/python-setup.sh:
 
     .venv/bin/pip install stable-baselines3 matplotlib   # pulls torch; a CPU-only one is enough
 
+(SuperSuit comes with the script's default extras.)
+
 Run (a few minutes per seed on one core):
 
     .venv/bin/python python/examples/multi_robot_ppo.py --steps 200000 --seeds 0 1 2
@@ -56,6 +58,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from sinar import SENSORS
+
 ROOM = "multi"
 # Every start pose of the room holds a robot.
 ROBOTS = 4
@@ -71,12 +75,11 @@ EVAL_SEED_OFFSET = 1_000_000
 CURVE_UNIT = 1000
 # ... over bins of this many training steps (all robots together).
 CURVE_BIN = 8192
-SENSORS = 67
 
-MISSING = """this example needs Stable-Baselines3 and torch (and matplotlib for the picture),
-which the sinar package does not install:
+MISSING = """this example needs Stable-Baselines3 (with torch), SuperSuit and matplotlib, which
+the sinar package does not install:
 
-    pip install stable-baselines3 matplotlib
+    pip install stable-baselines3 supersuit matplotlib
 
 (torch comes with Stable-Baselines3; a CPU-only torch is enough:
  pip install torch --index-url https://download.pytorch.org/whl/cpu first, where reachable)"""

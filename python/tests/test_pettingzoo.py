@@ -131,3 +131,38 @@ def test_each_agents_info_holds_its_own_events_and_they_make_its_reward():
             assert rewards[agent] == expected
             seen += len(kinds)
     assert seen > 0, "random turns for 400 steps in the multi room touch something"
+
+
+def test_the_multi_robot_example_gives_conar_the_worlds_own_contact(monkeypatch):
+    """python/examples/multi_robot_ppo.py drives CONAR through the PettingZoo environment: the
+    frame it rebuilds from an observation and the last step's events must carry the contact
+    the world's frame has, a contact behind the robot (no sensor reading) included."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "python/examples/multi_robot_ppo.py"
+    spec = importlib.util.spec_from_file_location("multi_robot_ppo", path)
+    assert spec is not None and spec.loader is not None
+    example = importlib.util.module_from_spec(spec)
+    # Its dataclasses look their module up while it loads.
+    monkeypatch.setitem(sys.modules, spec.name, example)
+    spec.loader.exec_module(example)
+
+    world = sinar.World(sinar.environment_path("multi"), seed=3, robots=4)
+    brains = [sinar.Conar("full", seed=s) for s in world.controller_seeds]
+    infos: list = [None] * 4
+    contacts = behind = 0
+    for t in range(20_000):
+        frames = world.frames
+        for i in range(4):
+            observation = np.concatenate(
+                [frames["distances"][i], frames["colours"][i], frames["contacts"][i]]
+            ).astype(np.float32)
+            real = world.frame(i).contact
+            assert example.frame_of(observation, infos[i], t)["contact"] == real, (t, i)
+            contacts += real is not None
+            behind += real is not None and real[1] is None
+        events = world.step(brains)
+        infos = [{"events": [e for e in events if e["robot"] == i]} for i in range(4)]
+    assert contacts > 100 and behind > 0, (contacts, behind)
