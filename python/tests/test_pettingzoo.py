@@ -110,3 +110,59 @@ def test_supersuit_concat_vec_envs_in_process_and_in_workers():
     assert local[2][49].all() and not local[2][:49].any()
     for a, b in zip(local, workers):
         np.testing.assert_array_equal(a, b)
+
+
+def test_each_agents_info_holds_its_own_events_and_they_make_its_reward():
+    env = SinarParallelEnv("multi", robots=4, max_steps=400)
+    _, infos = env.reset(seed=5)
+    assert infos == {a: {} for a in env.possible_agents}
+    rng = np.random.default_rng(5)
+    seen = steps = 0
+    while env.agents:
+        actions = {a: rng.uniform(-15, 15, 1).astype(np.float32) for a in env.agents}
+        _, rewards, _, _, infos = env.step(actions)
+        steps += 1
+        for i, agent in enumerate(env.possible_agents):
+            info = infos[agent]
+            assert info["iteration"] == steps
+            assert all(e["robot"] == i for e in info["events"])
+            kinds = [e["kind"] for e in info["events"]]
+            expected = kinds.count("capture") - kinds.count("repulsive") - kinds.count("rear")
+            assert rewards[agent] == expected
+            seen += len(kinds)
+    assert seen > 0, "random turns for 400 steps in the multi room touch something"
+
+
+def test_the_multi_robot_example_gives_conar_the_worlds_own_contact(monkeypatch):
+    """python/examples/multi_robot_ppo.py drives CONAR through the PettingZoo environment: the
+    frame it rebuilds from an observation and the last step's events must carry the contact
+    the world's frame has, a contact behind the robot (no sensor reading) included."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "python/examples/multi_robot_ppo.py"
+    spec = importlib.util.spec_from_file_location("multi_robot_ppo", path)
+    assert spec is not None and spec.loader is not None
+    example = importlib.util.module_from_spec(spec)
+    # Its dataclasses look their module up while it loads.
+    monkeypatch.setitem(sys.modules, spec.name, example)
+    spec.loader.exec_module(example)
+
+    world = sinar.World(sinar.environment_path("multi"), seed=3, robots=4)
+    brains = [sinar.Conar("full", seed=s) for s in world.controller_seeds]
+    infos: list = [None] * 4
+    contacts = behind = 0
+    for t in range(20_000):
+        frames = world.frames
+        for i in range(4):
+            observation = np.concatenate(
+                [frames["distances"][i], frames["colours"][i], frames["contacts"][i]]
+            ).astype(np.float32)
+            real = world.frame(i).contact
+            assert example.frame_of(observation, infos[i], t)["contact"] == real, (t, i)
+            contacts += real is not None
+            behind += real is not None and real[1] is None
+        events = world.step(brains)
+        infos = [{"events": [e for e in events if e["robot"] == i]} for i in range(4)]
+    assert contacts > 100 and behind > 0, (contacts, behind)
