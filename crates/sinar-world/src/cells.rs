@@ -1,6 +1,6 @@
 //! Uniform square cells over a box, each listing the items (edges, robots) whose bounding box
 //! covers it, in compressed-row form: the one bucketing mechanism behind the edge grid
-//! (`grid.rs`) and the grid of robot centres (`robot_cells.rs`).
+//! (`ray::grid`) and the grid of robot centres (`robot_cells.rs`).
 
 use crate::geometry::{Aabb, Vec2};
 

@@ -1,8 +1,7 @@
 //! Solid shapes in world coordinates: simple polygons (convex or not) and exact discs.
 
 use crate::geometry::{
-    Aabb, Vec2, closest_point_on_segment, point_in_polygon, polygon_double_area, ray_circle,
-    ray_segment, segment_distance,
+    Aabb, Vec2, closest_point_on_segment, point_in_polygon, polygon_double_area, segment_distance,
 };
 use serde::{Deserialize, Serialize};
 
@@ -198,21 +197,6 @@ impl Shape {
         }
     }
 
-    /// Distance along the ray (unit `dir`) to the first boundary crossing, by testing every edge.
-    pub fn ray_hit(&self, origin: Vec2, dir: Vec2) -> Option<f64> {
-        match self {
-            Shape::Disc { centre, radius } => ray_circle(origin, dir, *centre, *radius),
-            Shape::Polygon { vertices } => {
-                let n = vertices.len();
-                (0..n)
-                    .filter_map(|i| ray_segment(origin, dir, vertices[i], vertices[(i + 1) % n]))
-                    .fold(None, |best: Option<f64>, t| {
-                        Some(best.map_or(t, |b| b.min(t)))
-                    })
-            }
-        }
-    }
-
     /// Centre and radius, if this is a disc.
     pub fn as_disc(&self) -> Option<(Vec2, f64)> {
         match self {
@@ -230,6 +214,7 @@ impl Shape {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ray::RayCast;
 
     fn v(x: f64, y: f64) -> Vec2 {
         Vec2::new(x, y)

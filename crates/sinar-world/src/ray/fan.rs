@@ -19,9 +19,11 @@
 //! (`sinar-lab/tests/equivalence.rs`) check that this does not happen in random worlds nor in
 //! the bundled environments.
 
+use super::primitives::{CircleFromOrigin, EdgeFromOrigin, mask, select};
+use super::space::Space;
+use super::{RayCast, RayHit};
 use crate::bodies::{ObjectRef, RobotState, body_ref};
-use crate::geometry::{CircleFromOrigin, EdgeFromOrigin, Vec2, mask, select};
-use crate::sensors::{RayHit, Space};
+use crate::geometry::Vec2;
 use std::ops::Range;
 
 /// Bins of the lookup from a pseudo-angle to the rays around it (over (−2, 2]).
@@ -197,7 +199,7 @@ const ROBOT: Nearest = 1 << 32;
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NearEdges {
     centre: Vec2,
-    /// The [`EdgeGrid::generation`](crate::grid::EdgeGrid::generation) they come from; 0 before
+    /// The [`EdgeGrid::generation`](super::grid::EdgeGrid::generation) they come from; 0 before
     /// the first gathering.
     generation: u64,
     edges: Vec<u32>,
@@ -782,8 +784,8 @@ fn gather_near_edges(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::ray_circle;
     use crate::pose::Pose;
+    use crate::ray::primitives::ray_circle;
     use crate::test_rng::Xs;
 
     /// A fan of `rays` rays evenly over a field of view of `fov` degrees, centred ahead.

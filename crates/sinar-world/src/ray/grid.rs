@@ -3,8 +3,9 @@
 //! Rays are short (range + radius, about 53 units) and rooms hold a few hundred edges, so a flat
 //! grid with cells of a few robot diameters touches only a handful of edges per ray.
 
+use super::primitives::ray_edge;
 use crate::cells::CellLists;
-use crate::geometry::{Aabb, Vec2, ray_edge};
+use crate::geometry::{Aabb, Vec2};
 
 /// One polygon edge, remembering which body it belongs to.
 #[derive(Clone, Copy, Debug)]
@@ -23,7 +24,7 @@ fn edge_box(e: &GridEdge) -> (Vec2, Vec2) {
 }
 
 /// Uniform grid over the static edges: fine cells for traversing one ray (DDA), coarse cells for
-/// gathering every edge near a robot at once (the fan of `fan.rs`).
+/// gathering every edge near a robot at once (the fan).
 #[derive(Clone, Debug)]
 pub struct EdgeGrid {
     fine: CellLists,
