@@ -1,0 +1,126 @@
+use super::*;
+use crate::pose::Pose;
+use crate::ray::primitives::ray_circle;
+use crate::test_rng::Xs;
+
+/// A fan of `rays` rays evenly over a field of view of `fov` degrees, centred ahead.
+fn even_fan(fov: f64, rays: usize) -> RayFan {
+    let angles: Vec<f64> = (0..rays)
+        .map(|k| -fov / 2.0 + fov * k as f64 / (rays - 1) as f64)
+        .collect();
+    let rel = angles
+        .iter()
+        .map(|a: &f64| Vec2::new(a.to_radians().cos(), a.to_radians().sin()))
+        .collect();
+    RayFan::new(&angles, rel)
+}
+
+/// A viewpoint of reach 53 with a random heading, within `spread` of the world's origin.
+fn random_viewpoint(rng: &mut Xs, spread: f64) -> Viewpoint {
+    let heading = rng.range(-180.0, 180.0f64).to_radians();
+    Viewpoint {
+        origin: Vec2::new(rng.range(-spread, spread), rng.range(-spread, spread)),
+        sin: heading.sin(),
+        cos: heading.cos(),
+        max_t: 53.0,
+        ignore: None,
+    }
+}
+
+/// The robots' arcs computed together give each robot the ranges [`RayFan::disc_ranges`]
+/// gives it alone, or send it to `disc_ranges` exactly when that takes another way (the
+/// origin near or inside the disc, or the disc across straight behind).
+#[test]
+fn robot_arcs_give_the_ranges_of_each_disc() {
+    let mut rng = Xs(0x2545_F491_4F6C_DD1D);
+    let fan = even_fan(180.0, 67);
+    let mut arcs = RobotArcs::default();
+    let (mut specials, mut plain) = (0, 0);
+    for _ in 0..400 {
+        // Robots around the origin, some touching it, some behind, of various radii.
+        let robots: Vec<RobotState> = (0..37)
+            .map(|_| RobotState {
+                pose: Pose::new(rng.range(-60.0, 60.0), rng.range(-60.0, 60.0), 0.0),
+                speed: 0.0,
+                radius: 0.05 * 200f64.powf(rng.next_f64()),
+            })
+            .collect();
+        let from = random_viewpoint(&mut rng, 3.0);
+        let columns = RobotColumns::new(&robots, from.max_t);
+        // Every robot (odd counts too, for the loop's remainder), not only the visible.
+        let visible: Vec<usize> = (0..robots.len()).collect();
+        fan.robot_arcs(&columns, &visible, &from, &mut arcs);
+        for (i, &j) in visible.iter().enumerate() {
+            let r = &robots[j];
+            let p = r.pose.position() - from.origin;
+            assert_eq!((arcs.x[i], arcs.y[i]), (p.x, p.y));
+            let d_sq = p.length_sq();
+            let (lo, hi) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, r.radius);
+            let other_way = d_sq <= 2.25 * r.radius * r.radius || !(lo > -2.0 && hi < 2.0);
+            assert_eq!(arcs.special[i] != 0, other_way, "robot {j} at {p:?}");
+            if other_way {
+                specials += 1;
+                continue;
+            }
+            plain += 1;
+            assert_eq!(
+                (arcs.lo[i].to_bits(), arcs.hi[i].to_bits()),
+                (lo.to_bits(), hi.to_bits())
+            );
+            assert_eq!(
+                [fan.rays_within(arcs.lo[i], arcs.hi[i]), 0..0],
+                fan.disc_ranges(&from, p, r.radius)
+            );
+        }
+    }
+    assert!(
+        specials > 100 && plain > 5000,
+        "{specials} special, {plain} plain"
+    );
+}
+
+/// Every ray that [`ray_circle`] says meets a disc lies in the disc's ranges, for fans of
+/// closely spaced rays (so that rays graze the discs' edges) seen from every side, near
+/// and far discs, and discs around the directions where the pseudo-angle's rate is lowest.
+#[test]
+fn disc_ranges_hold_every_ray_that_meets_the_disc() {
+    let mut rng = Xs(0x9E37_79B9_7F4A_7C15);
+    for (fov, rays) in [(180.0, 67), (180.0, 2001), (358.0, 3001), (40.0, 801)] {
+        let fan = even_fan(fov, rays);
+        assert!(fan.usable);
+        for _ in 0..3000 {
+            let from = random_viewpoint(&mut rng, 5.0);
+            // Log-uniform: small far discs leave the bound the least slack.
+            let radius = 0.01 * 600f64.powf(rng.next_f64());
+            let distance = rng.range(0.0, 62.0);
+            let bearing = rng.range(-180.0, 180.0f64).to_radians();
+            let p = Vec2::new(bearing.cos(), bearing.sin()) * distance;
+            if fan.disc_missed(&from, p, radius) {
+                continue;
+            }
+            let ranges = fan.disc_ranges(&from, p, radius);
+            let pr = from.in_robot_frame(p);
+            let d_sq = p.length_sq();
+            let around = d_sq <= 2.25 * radius * radius;
+            let (lo, hi) = disc_pseudo_angles(pr, d_sq, radius);
+            let centre = from.origin + p;
+            for k in 0..rays {
+                let dir = fan.direction(k, from.sin, from.cos);
+                if ray_circle(from.origin, dir, centre, radius).is_some() {
+                    assert!(
+                        ranges.iter().any(|r| r.contains(&k)),
+                        "ray {k} of {rays} meets the disc at {p:?} (radius {radius}), \
+                         outside {ranges:?}"
+                    );
+                    // The bounds themselves, before the table rounds them out.
+                    // (Or a turn of 4 away: bounds may pass ±2, where it wraps.)
+                    let v = pseudo_angle(fan.rel[k]);
+                    assert!(
+                        around || [v - 4.0, v, v + 4.0].iter().any(|u| (lo..=hi).contains(u)),
+                        "ray {k} at pseudo-angle {v} outside [{lo}, {hi}]"
+                    );
+                }
+            }
+        }
+    }
+}
