@@ -27,7 +27,7 @@ pub mod environment;
 pub mod events;
 pub mod geometry;
 mod motion;
-mod normal;
+mod noise;
 pub mod palette;
 pub mod pose;
 pub mod ray;

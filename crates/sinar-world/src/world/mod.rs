@@ -9,7 +9,7 @@ use crate::environment::{Environment, ObjectClass, RobotParams, TargetRemoval, d
 use crate::events::{Event, EventKind};
 use crate::geometry::{Vec2, normalize_deg};
 use crate::motion::{Blocker, deepest_overlap};
-use crate::normal::normal;
+use crate::noise::normal;
 use crate::palette::ROBOT_HUE;
 use crate::pose::Pose;
 use crate::ray::fan::{FanScratch, NearEdges, RayFan, RobotColumns, Viewpoint};

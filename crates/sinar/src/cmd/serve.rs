@@ -8,7 +8,9 @@ use anyhow::{Context, Result, anyhow, bail, ensure};
 use serde::Serialize;
 use sinar_lab::progress::{self, Counting};
 use sinar_lab::runner::WorldRun;
-use sinar_net::server::{DisconnectPolicy, RemoteGroup, RunInfo, Server, ServerConfig};
+use sinar_net::server::{
+    DisconnectPolicy, Fault, FaultKind, RemoteGroup, RunInfo, Server, ServerConfig,
+};
 use sinar_net::{Counters, Encoding, NetError, PhaseEvent, stderr_logger};
 use sinar_script::MetricConfig;
 use sinar_session::{EnvironmentRun, Session};
@@ -116,14 +118,45 @@ struct ServeRecord {
     robots: Vec<RobotRecord>,
 }
 
+/// How a robot's controller finished the run: `ok`, or how it failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+enum RobotStatus {
+    Ok,
+    Disconnected,
+    Timeout,
+    Protocol,
+}
+
+impl RobotStatus {
+    fn of(fault: Option<&Fault>) -> RobotStatus {
+        match fault.map(|f| f.kind) {
+            None => RobotStatus::Ok,
+            Some(FaultKind::Disconnected) => RobotStatus::Disconnected,
+            Some(FaultKind::Timeout) => RobotStatus::Timeout,
+            Some(FaultKind::Protocol) => RobotStatus::Protocol,
+        }
+    }
+}
+
+impl std::fmt::Display for RobotStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            RobotStatus::Ok => "ok",
+            RobotStatus::Disconnected => "disconnected",
+            RobotStatus::Timeout => "timeout",
+            RobotStatus::Protocol => "protocol",
+        })
+    }
+}
+
 #[derive(Serialize)]
 struct RobotRecord {
     robot: usize,
     client: String,
     peer: String,
     encoding: Encoding,
-    /// `ok`, `disconnected`, `timeout` or `protocol`.
-    status: String,
+    status: RobotStatus,
     /// The first iteration computed without this controller (`iterations_run + 1` for a fault
     /// after the last iteration, while the control messages were exchanged).
     fault_iteration: Option<u64>,
@@ -363,7 +396,7 @@ fn end_sessions(
                 client: c.client().to_string(),
                 peer: c.peer().to_string(),
                 encoding: c.encoding(),
-                status: fault.map_or("ok".to_string(), |f| f.kind.to_string()),
+                status: RobotStatus::of(fault),
                 fault_iteration: fault.map(|f| f.iteration),
                 fault: fault.map(|f| f.message.clone()),
                 save_requested,
