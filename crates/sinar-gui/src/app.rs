@@ -381,7 +381,7 @@ impl SinarApp {
     }
 
     /// What the file menu, the file box or a key asked of the files.
-    fn file_request(&mut self, request: FileRequest) {
+    pub fn file_request(&mut self, request: FileRequest) {
         let (editor, run) = (&mut self.editor, &mut self.run);
         let effect = self.files.request(request, editor, run, &mut self.status);
         self.carry_out(effect);

@@ -43,11 +43,13 @@ impl FileDialogs for NoDialogs {
 
 /// The desktop's dialogs (`rfd`): the XDG desktop portal over D-Bus (libdbus is loaded at run
 /// time), or zenity where no portal answers. The frame waits while a dialog is open.
+#[cfg(not(target_arch = "wasm32"))]
 pub struct NativeDialogs {
     /// Why no dialog can open on this desktop, found when the window opened.
     missing: Option<String>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl NativeDialogs {
     /// The dialogs of this desktop, probed in the process's environment.
     pub fn probe() -> Self {
@@ -104,6 +106,7 @@ fn portal_registered(
     dirs.iter().any(|d| exists(&d.join(PORTAL_SERVICE)))
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 fn toml_dialog(dir: Option<&Path>) -> rfd::FileDialog {
     let dialog = rfd::FileDialog::new().add_filter("SINAR environment", &["toml"]);
     match dir {
@@ -112,6 +115,7 @@ fn toml_dialog(dir: Option<&Path>) -> rfd::FileDialog {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl FileDialogs for NativeDialogs {
     fn open_environment(&mut self, dir: Option<&Path>) -> Option<PathBuf> {
         toml_dialog(dir)

@@ -120,7 +120,7 @@ impl Doc {
     /// it, as the file's lines give them (later, [`Doc::problem`] says what is still wrong).
     pub fn open(path: &Path) -> Result<(Self, Vec<EnvironmentError>), String> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = crate::disk::read_to_string(path)
             .map_err(|e| format!("{name}: cannot read the file: {e}"))?;
         let (env, problems) =
             Environment::from_toml_str_for_editing(&text, &name).map_err(|e| e.to_string())?;
@@ -198,7 +198,7 @@ impl Doc {
     /// document's text at `path`, leaving the document as it is.
     pub fn write(&self, env: &Environment, path: &Path) -> Result<env_file::Written, String> {
         let written = env_file::write_into(self.source.as_deref(), env, path);
-        atomic_file::write_atomic(path, written.text.as_bytes())
+        crate::disk::write(path, written.text.as_bytes())
             .map_err(|e| format!("{}: cannot write the file: {e}", path.display()))?;
         Ok(written)
     }

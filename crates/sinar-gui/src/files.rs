@@ -194,7 +194,7 @@ impl Files {
         status: &mut Status,
     ) -> Option<Effect> {
         if let Guarded::Open(path) | Guarded::LoadScript(path) = &action
-            && !path.is_file()
+            && !crate::disk::is_file(path)
         {
             // Nothing would be opened, so nothing is at stake: no question first.
             status.fail(format!("{}: no such file", path.display()));
@@ -333,7 +333,7 @@ impl Files {
     /// Save at the file box's path, asking first if that is another existing file.
     fn save_file_box(&mut self, editor: &mut Editor, status: &mut Status) {
         let path = editor.file_box_path();
-        if path.exists()
+        if crate::disk::exists(&path)
             && !editor
                 .doc
                 .path
@@ -378,7 +378,7 @@ impl Files {
             }
         } else {
             let path = dir.unwrap_or_default().join(&name);
-            if path.exists() {
+            if crate::disk::exists(&path) {
                 status.fail(format!("live world not saved: {} exists", path.display()));
                 return;
             }

@@ -6,7 +6,8 @@ use crate::measure::{MEASURE_WARMUP, Measurement, percentile};
 use crate::options::Options;
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use web_time::Instant;
 
 /// Frames kept for the redraw rate shown.
 const RECENT: usize = 120;

@@ -185,7 +185,7 @@ impl TrailLayer {
 
     /// A new run, or the first frame: the layer drawn whole now.
     fn draw_at_once(&mut self, ctx: &egui::Context, sim: &Sim, geometry: Geometry) {
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         self.full_repaints += 1;
         self.redraw = None;
         let mut drawing = Drawing::new(sim, geometry);

@@ -28,6 +28,7 @@ pub mod a11y;
 pub mod app;
 pub mod camera;
 pub mod dialogs;
+pub mod disk;
 pub mod doc;
 pub mod editor;
 pub mod env_file;
@@ -53,6 +54,8 @@ pub mod sim;
 pub mod status;
 pub mod view;
 pub mod view_state;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 pub use app::SinarApp;
 pub use options::Options;
@@ -62,6 +65,7 @@ pub const MIN_WINDOW: [f32; 2] = [640.0, 480.0];
 
 /// Opens the window and runs the app until it is closed (glow backend: OpenGL, works with
 /// Mesa's software renderer under Xvfb).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(options: Options) -> anyhow::Result<()> {
     let size = options.window_size.unwrap_or([1400.0, 900.0]);
     let native = eframe::NativeOptions {

@@ -18,6 +18,7 @@ pub struct RecentFiles {
 
 /// Where `sinar gui` keeps the list: `recent-files.txt` in the `sinar` folder of the user's
 /// configuration directory (`$XDG_CONFIG_HOME`, `~/.config` on Linux).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn default_store() -> Option<PathBuf> {
     dirs::config_dir().map(|d| d.join("sinar").join("recent-files.txt"))
 }

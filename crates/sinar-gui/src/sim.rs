@@ -15,7 +15,8 @@ use sinar_lab::session::Session;
 use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
 use sinar_world::{Environment, Pose, World};
 use std::ops::ControlFlow;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use web_time::Instant;
 
 /// Who drives a robot.
 pub enum Brain {

@@ -98,6 +98,18 @@ fn file_menu(ui: &mut Ui, live_run: bool, recent: &[PathBuf]) -> Option<FileRequ
         {
             ask(FileRequest::SaveLive);
         }
+        // The page has no folder to open them from: the repository's environments are built in.
+        #[cfg(target_arch = "wasm32")]
+        {
+            ui.separator();
+            ui.label("Bundled environments");
+            for (path, _) in crate::disk::BUNDLED {
+                let name = path.trim_start_matches("environments/");
+                if ui.button(name).clicked() {
+                    ask(FileRequest::Open(PathBuf::from(path)));
+                }
+            }
+        }
         ui.separator();
         ui.label("Recent files");
         if recent.is_empty() {
