@@ -148,3 +148,33 @@ def test_a_link_opens_its_room(site, browser):
     assert broken.call("sinar_document") == "diverse"
     assert broken.call("sinar_status").startswith("the link's room")
     assert page.errors == [] and again.errors == [] and broken.errors == []
+
+
+FINGERPRINT_ITERATIONS = 1000
+
+
+def native_fingerprint(environment, iterations):
+    """The desktop app's fingerprint of the same run, by the `fingerprint` example that
+    `cargo test --workspace` builds (or `cargo build -p sinar-gui --example fingerprint`)."""
+    import subprocess
+
+    for profile in ("debug", "release"):
+        exe = ROOT / "target" / profile / "examples" / "fingerprint"
+        if exe.is_file():
+            out = subprocess.run(
+                [str(exe), str(environment), str(iterations)],
+                cwd=ROOT, capture_output=True, text=True, check=True,
+            )
+            return out.stdout.strip()
+    missing("no native fingerprint example: cargo build -p sinar-gui --example fingerprint")
+
+
+def test_the_page_runs_bit_for_bit_as_the_desktop_app(site, browser):
+    native = native_fingerprint("environments/diverse.toml", FINGERPRINT_ITERATIONS)
+    page = Page(browser, site)
+    in_page = page.page.evaluate(
+        f"() => window.sinar.sinar_fingerprint('environments/diverse.toml', {FINGERPRINT_ITERATIONS})"
+    )
+    assert len(native) == 16
+    assert in_page == native
+    assert page.errors == []

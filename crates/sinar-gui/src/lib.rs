@@ -34,6 +34,7 @@ pub mod editor;
 pub mod env_file;
 pub mod field;
 pub mod files;
+pub mod fingerprint;
 pub mod frames;
 pub mod gesture;
 pub mod layer;

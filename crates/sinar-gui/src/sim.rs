@@ -14,6 +14,7 @@ use conar::Conar;
 use sinar_lab::session::Session;
 use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
 use sinar_world::{Environment, Pose, World};
+use std::hash::{DefaultHasher, Hasher};
 use std::ops::ControlFlow;
 use std::time::Duration;
 use web_time::Instant;
@@ -204,6 +205,8 @@ pub struct Sim {
     pub running_for: Duration,
     /// Iterations per second of wall-clock time, smoothed over the last frames.
     pub rate: f64,
+    /// Every event of the run so far, folded (see [`Sim::fingerprint`]).
+    events: DefaultHasher,
 }
 
 impl Sim {
@@ -238,6 +241,7 @@ impl Sim {
             trail_length: None,
             running_for: Duration::ZERO,
             rate: 0.0,
+            events: DefaultHasher::new(),
         }
     }
 
@@ -291,6 +295,20 @@ impl Sim {
 
     pub fn iteration(&self) -> u64 {
         self.session.iteration()
+    }
+
+    /// The run's fingerprint: every event so far (iteration, robot, kind, place, to the bit)
+    /// and the robots' poses and speeds now, hashed. The same environment and seeds give the
+    /// same fingerprint natively and in the page ([`crate::fingerprint`]).
+    pub fn fingerprint(&self) -> u64 {
+        let mut h = self.events.clone();
+        h.write_u64(self.iteration());
+        for r in self.world().robots() {
+            for v in [r.pose.x, r.pose.y, r.pose.heading_deg, r.speed] {
+                h.write_u64(v.to_bits());
+            }
+        }
+        h.finish()
     }
 
     /// Unique per simulation built in this process (caches key on it).
@@ -402,6 +420,16 @@ impl Sim {
             .step()
             .expect("the live run's drivers never end a run");
         for e in events {
+            // Only fixed-width integers go in, so that the page (32-bit) folds the same.
+            for word in [
+                e.iteration,
+                e.robot as u64,
+                e.kind as u64,
+                e.x.to_bits(),
+                e.y.to_bits(),
+            ] {
+                self.events.write_u64(word);
+            }
             if let Some(r) = self.robots.get_mut(e.robot) {
                 r.count(e.kind, e.iteration, [e.x as f32, e.y as f32]);
             }

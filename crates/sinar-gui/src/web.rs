@@ -84,6 +84,15 @@ pub fn sinar_status() -> String {
     probe(|p| p.status.clone()).unwrap_or_default()
 }
 
+/// The fingerprint of the app's run of the page's file `environment` (a bundled one is
+/// `environments/NAME.toml`) after `iterations` ([`crate::fingerprint`]); it runs at once, on
+/// the page's thread.
+#[wasm_bindgen]
+pub fn sinar_fingerprint(environment: &str, iterations: f64) -> Result<String, JsValue> {
+    crate::fingerprint::of_run(Path::new(environment), iterations as u64)
+        .map_err(|e| JsValue::from_str(&e))
+}
+
 /// Starts the app in the page's canvas once the module is loaded.
 #[wasm_bindgen(start)]
 pub fn start() -> Result<(), JsValue> {
