@@ -36,8 +36,16 @@ build() {
   wasm-bindgen --target web --no-typescript --out-dir "$out" \
     "target/wasm32-unknown-unknown/$profile/sinar_gui.wasm"
   if command -v wasm-opt >/dev/null 2>&1; then
-    wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-      "$out/sinar_gui_bg.wasm" -o "$out/sinar_gui_bg.wasm"
+    # The features rustc enables for this target by default; an older wasm-opt that cannot
+    # read the module leaves it as it is.
+    if wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+      --enable-mutable-globals --enable-reference-types --enable-multivalue \
+      "$out/sinar_gui_bg.wasm" -o "$out/sinar_gui_bg.opt.wasm"; then
+      mv "$out/sinar_gui_bg.opt.wasm" "$out/sinar_gui_bg.wasm"
+    else
+      echo "web.sh: wasm-opt could not optimise the module; it is kept as wasm-bindgen wrote it" >&2
+      rm -f "$out/sinar_gui_bg.opt.wasm"
+    fi
   fi
   cp crates/sinar-gui/web/index.html "$out/index.html"
   echo "web.sh: built $out/ ($(wc -c <"$out/sinar_gui_bg.wasm") bytes of wasm)"
