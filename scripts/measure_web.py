@@ -19,15 +19,19 @@ from pathlib import Path
 
 from playwright.sync_api import sync_playwright
 
+class Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
 ROOT = Path(__file__).resolve().parents[1]
-SITE = ROOT / "target" / "web"
+SITE = ROOT / "target" / "page"
 
 
 def main():
     seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 20.0
     width, height = (int(v) for v in (sys.argv[2] if len(sys.argv) > 2 else "1400x900").split("x"))
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(SITE))
-    handler.log_message = lambda *args: None
+    handler = functools.partial(Quiet, directory=str(SITE))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{server.server_address[1]}/#env=diverse"
@@ -40,7 +44,7 @@ def main():
         )
         page = browser.new_page(viewport={"width": width, "height": height})
         page.goto(url)
-        page.wait_for_function("() => window.sinar && window.sinar.sinar_frames() > 3", timeout=60_000)
+        page.wait_for_function("() => window.sinar && window.sinar.sinar_frames() > 0", timeout=60_000)
         page.mouse.click(width // 2, height // 2)
         page.keyboard.press("Space")
         page.wait_for_function("() => window.sinar.sinar_iteration() > 0", timeout=60_000)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The desktop app built for the browser (README, "Web"; docs/gui.md, "In the browser").
 #
-#   scripts/web.sh build         build into target/web/ (index.html, sinar_gui.js, sinar_gui_bg.wasm)
-#   scripts/web.sh serve [PORT]  build, then serve target/web/ at http://127.0.0.1:PORT/ (8080)
+#   scripts/web.sh build         build into target/page/ (index.html, sinar_gui.js, sinar_gui_bg.wasm)
+#   scripts/web.sh serve [PORT]  build, then serve target/page/ at http://127.0.0.1:PORT/ (8080)
 #
 # Needs the wasm32-unknown-unknown target (`rustup target add wasm32-unknown-unknown`) and
 # wasm-bindgen-cli of exactly the wasm-bindgen version in Cargo.lock (the script says which).
@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-out=target/web
+out=target/page
 profile=web
 
 wasm_bindgen_version() {
@@ -35,9 +35,15 @@ build() {
   mkdir -p "$out"
   wasm-bindgen --target web --no-typescript --out-dir "$out" \
     "target/wasm32-unknown-unknown/$profile/sinar_gui.wasm"
-  if command -v wasm-opt >/dev/null 2>&1; then
-    # The features rustc enables for this target by default; an older wasm-opt that cannot
-    # read the module leaves it as it is.
+  local opt_version
+  opt_version="$(wasm-opt --version 2>/dev/null | grep -o '[0-9]\+' | head -n 1 || true)"
+  if [ -n "$opt_version" ] && [ "$opt_version" -lt 116 ]; then
+    # Debian 12's wasm-opt 108 writes a module whose function table the browser refuses
+    # ("WebAssembly.Table.set(): Argument 1 is invalid for table").
+    echo "web.sh: wasm-opt $opt_version is too old to optimise this module (116 or later needed); skipped" >&2
+  elif [ -n "$opt_version" ]; then
+    # The features rustc enables for this target by default; a wasm-opt that cannot read the
+    # module leaves it as it is.
     if wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
       --enable-mutable-globals --enable-reference-types --enable-multivalue \
       "$out/sinar_gui_bg.wasm" -o "$out/sinar_gui_bg.opt.wasm"; then

@@ -1,4 +1,4 @@
-"""The app in a real browser: the web build (`scripts/web.sh build`, into target/web/) served
+"""The app in a real browser: the web build (`scripts/web.sh build`, into target/page/) served
 locally and driven in headless Chromium through Playwright.
 
 Skipped, with the reason, when the build, Chromium or Playwright is missing; with CI set, the
@@ -17,8 +17,13 @@ from pathlib import Path
 
 import pytest
 
+class Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
 ROOT = Path(__file__).resolve().parents[2]
-SITE = ROOT / "target" / "web"
+SITE = ROOT / "target" / "page"
 ENVIRONMENTS = ROOT / "environments"
 
 
@@ -40,8 +45,7 @@ def chromium_path():
 def site():
     if not (SITE / "index.html").is_file() or not (SITE / "sinar_gui_bg.wasm").is_file():
         missing(f"no web build in {SITE.relative_to(ROOT)}: run scripts/web.sh build")
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(SITE))
-    handler.log_message = lambda *args: None
+    handler = functools.partial(Quiet, directory=str(SITE))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
@@ -81,8 +85,8 @@ class Page:
             lambda m: self.errors.append(f"console: {m.text}") if m.type == "error" else None,
         )
         self.page.goto(url)
-        # The app has drawn a few frames.
-        self.page.wait_for_function("() => window.sinar && window.sinar.sinar_frames() > 3", timeout=60_000)
+        # The app has drawn (it draws again only on input or while running).
+        self.page.wait_for_function("() => window.sinar && window.sinar.sinar_frames() > 0", timeout=60_000)
 
     def call(self, name):
         return self.page.evaluate(f"() => window.sinar.{name}()")
@@ -142,7 +146,7 @@ def test_a_link_opens_its_room(site, browser):
     again = Page(browser, site + "#env=simple")
     again.page.goto(link)
     again.page.reload()
-    again.wait("window.sinar && window.sinar.sinar_frames() > 3")
+    again.wait("window.sinar && window.sinar.sinar_frames() > 0")
     assert again.call("sinar_document") == "maze"
     broken = Page(browser, site + "#room=not-a-room")
     assert broken.call("sinar_document") == "diverse"
