@@ -5,7 +5,7 @@ diverse environment at full speed (the full controller), measured like `sinar gu
 
     python3 scripts/measure_web.py [SECONDS] [WIDTHxHEIGHT]
 
-Needs Debian's chromium and Python's playwright (pip install playwright).
+SINAR_WEB_SCREENSHOT=PATH saves the page at the end (docs/web.png). Needs Debian's chromium and Python's playwright (pip install playwright).
 """
 
 import functools
@@ -53,6 +53,9 @@ def main():
         i0, f0, t0 = page.evaluate(sample)
         time.sleep(seconds)
         i1, f1, t1 = page.evaluate(sample)
+        shot = os.environ.get("SINAR_WEB_SCREENSHOT")
+        if shot:
+            page.screenshot(path=shot)
         browser.close()
     dt = (t1 - t0) / 1000.0
     print(f"measure-web: diverse, {width}x{height} page, headless Chromium (SwiftShader WebGL), full speed, {dt:.1f} s after a 2 s warm-up")

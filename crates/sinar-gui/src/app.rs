@@ -14,9 +14,11 @@ use crate::frames::{FrameClock, FrameWork};
 use crate::live_drag;
 use crate::naming;
 use crate::options::Options;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::panels::remote_robots;
 use crate::panels::simbar::{self, RunCommand};
 use crate::panels::{
-    controller, inspector, neural, plots, prompt, remote_robots, robots, toolbar, view_menu, world,
+    controller, inspector, neural, plots, prompt, robots, toolbar, view_menu, world,
 };
 use crate::run::RunControl;
 use crate::shortcuts::{self, KeyAction};
@@ -436,16 +438,21 @@ impl SinarApp {
             robots::section(ui, sim, names, &mut self.view.selected_robot);
             ui.separator();
         }
-        if let Some(script) = inspector::script(ui, &mut self.run) {
-            let (editor, run) = (&mut self.editor, &mut self.run);
-            let action = Guarded::LoadScript(script);
-            let effect = self.files.guard(action, editor, run, &mut self.status);
-            self.carry_out(effect);
+        // A page has neither the folders a script names its environments by nor sockets to
+        // listen on: no script box and no remote robots there (docs/gui.md, "In the browser").
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(script) = inspector::script(ui, &mut self.run) {
+                let (editor, run) = (&mut self.editor, &mut self.run);
+                let action = Guarded::LoadScript(script);
+                let effect = self.files.guard(action, editor, run, &mut self.status);
+                self.carry_out(effect);
+            }
+            ui.separator();
+            let robots = self.run.robot_count(&self.editor.doc);
+            let selected = &mut self.view.selected_robot;
+            remote_robots::section(ui, &mut self.run, robots, selected, &mut self.status);
         }
-        ui.separator();
-        let robots = self.run.robot_count(&self.editor.doc);
-        let selected = &mut self.view.selected_robot;
-        remote_robots::section(ui, &mut self.run, robots, selected, &mut self.status);
     }
 
     fn right_panel(&mut self, ui: &mut egui::Ui) {

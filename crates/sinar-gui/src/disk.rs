@@ -72,7 +72,6 @@ mod page {
     use std::io;
     use std::path::{Path, PathBuf};
 
-
     thread_local! {
         static FILES: RefCell<BTreeMap<PathBuf, String>> = RefCell::new(
             super::BUNDLED.iter().map(|(p, t)| (PathBuf::from(p), t.to_string())).collect()
