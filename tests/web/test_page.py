@@ -182,3 +182,15 @@ def test_the_page_runs_bit_for_bit_as_the_desktop_app(site, browser):
     assert len(native) == 16
     assert in_page == native
     assert page.errors == []
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the page's run and the desktop's part between iterations 3,500 and 4,000 of diverse "
+    "(docs/gui.md, 'In the browser'): a last-bit difference, cause not found yet",
+)
+def test_the_page_runs_bit_for_bit_as_the_desktop_app_past_4000_iterations(site, browser):
+    native = native_fingerprint("environments/diverse.toml", 4000)
+    page = Page(browser, site)
+    in_page = page.page.evaluate("() => window.sinar.sinar_fingerprint('environments/diverse.toml', 4000)")
+    assert in_page == native
