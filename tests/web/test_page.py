@@ -186,8 +186,8 @@ def test_the_page_runs_bit_for_bit_as_the_desktop_app(site, browser):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="the page's run and the desktop's part between iterations 3,500 and 4,000 of diverse "
-    "(docs/gui.md, 'In the browser'): a last-bit difference, cause not found yet",
+    reason="the page's run and the desktop's part at iteration 3,637 of diverse "
+    "(docs/gui.md, 'In the browser'): cause not found yet",
 )
 def test_the_page_runs_bit_for_bit_as_the_desktop_app_past_4000_iterations(site, browser):
     native = native_fingerprint("environments/diverse.toml", 4000)
