@@ -8,6 +8,8 @@ use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+/// The actuator network: r first-layer neurons (eq. 6) with learnable weights from all 2q AR and
+/// RR outputs, and the output neuron (eq. 7) that turns their activations into Δ.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ActuatorNetwork {
     neurons: usize,
@@ -151,6 +153,8 @@ pub fn innate_activation(v: f64, sigma: f64, out: &mut [f64]) {
 }
 
 impl ActuatorNetwork {
+    /// `params.neurons` first-layer neurons reading `inputs` (2q) values, their weights w_ji
+    /// drawn uniformly in [0, `weight_init_max`], their directions w_j those of eq. (7).
     pub fn new(inputs: usize, params: &ActuatorParams, rng: &mut impl Rng) -> Self {
         let neurons = params.neurons;
         Self {
@@ -335,14 +339,19 @@ impl ActuatorNetwork {
             direction_weights(params.neurons, params.max_turn_deg, params.output_weights);
     }
 
+    /// y_j of every first-layer neuron: eq. (6) of the last reasoning, or h(j, v) on a contact
+    /// iteration.
     pub fn activation(&self) -> &[f64] {
         &self.activation
     }
 
+    /// The fixed direction w_j of each first-layer neuron (eq. 7), degrees, counter-clockwise
+    /// positive.
     pub fn directions(&self) -> &[f64] {
         &self.directions
     }
 
+    /// w_ji of first-layer neuron `neuron` (0-based): AR's q inputs, then RR's q.
     pub fn weights_of(&self, neuron: usize) -> &[f64] {
         &self.weights[neuron * self.inputs..(neuron + 1) * self.inputs]
     }
@@ -360,6 +369,7 @@ impl ActuatorNetwork {
         (self.mean_weight(), above / n)
     }
 
+    /// r, the number of first-layer neurons.
     pub fn neurons(&self) -> usize {
         self.neurons
     }

@@ -20,6 +20,8 @@ pub fn ramp(s: f64, alpha: f64, beta: f64) -> f64 {
     }
 }
 
+/// The Attraction (AR) or the Repulsion (RR) repertoire: q neurons, neuron k fed by PI column k
+/// through a unit weight and by CI column k through learnable weights (eqs. 5, 13).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AssociationRepertoire {
     columns: usize,
@@ -35,6 +37,8 @@ pub struct AssociationRepertoire {
 }
 
 impl AssociationRepertoire {
+    /// `columns` neurons, each with `neurons_per_column` weights from its CI column, drawn
+    /// uniformly in [0, `weight_init_max`].
     pub fn new(
         columns: usize,
         neurons_per_column: usize,
@@ -94,14 +98,17 @@ impl AssociationRepertoire {
         }
     }
 
+    /// y_k of each neuron in the last reasoning (eq. 5), in [0, 1].
     pub fn outputs(&self) -> &[f64] {
         &self.output
     }
 
+    /// s_k = y_PI^k + w_k[c_k] of each neuron in the last reasoning.
     pub fn sums(&self) -> &[f64] {
         &self.sum
     }
 
+    /// w_k: the weights of neuron `column` from each neuron of CI column `column` (eq. 13).
     pub fn colour_weights(&self, column: usize) -> &[f64] {
         &self.colour_weights
             [column * self.neurons_per_column..(column + 1) * self.neurons_per_column]

@@ -14,6 +14,8 @@ use crate::wiring::uniform_weights;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+/// The CI repertoire's weights, acceptances and learning rates, and the winners of the last
+/// reasoning.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ColourIdentifier {
     columns: usize,
@@ -163,15 +165,18 @@ impl ColourIdentifier {
         &self.winner
     }
 
+    /// m_j of every neuron of column `column`: the distance within which it may learn (eq. 11).
     pub fn acceptances(&self, column: usize) -> &[f64] {
         &self.acceptance[column * self.neurons..(column + 1) * self.neurons]
     }
 
+    /// w_j of neuron `neuron` of column `column`: one value per colour sensor it reads.
     pub fn weights_of(&self, column: usize, neuron: usize) -> &[f64] {
         self.weights
             .neuron(column * self.neurons + neuron, self.inputs)
     }
 
+    /// l, the number of neurons per column.
     pub fn neurons(&self) -> usize {
         self.neurons
     }

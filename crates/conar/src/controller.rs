@@ -26,12 +26,21 @@ use sinar_proto::{Command, Contact, ContactKind, Controller, SensorFrame};
 /// Why a controller could not be built or could not use a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ConarError {
+    /// [`ConarParams::validate`] refused the parameters; its message.
     #[error("invalid parameters: {0}")]
     Params(String),
+    /// The frame has not as many distance and colour readings as the controller has sensors.
     #[error("frame has {got} sensors but the controller was built for {expected}")]
-    SensorCount { expected: usize, got: usize },
+    SensorCount {
+        /// The controller's `sensors`.
+        expected: usize,
+        /// The frame's shorter list of readings (distances or colours).
+        got: usize,
+    },
+    /// The frame is otherwise malformed (a contact sensor out of range); what is wrong.
     #[error("frame is malformed: {0}")]
     Frame(String),
+    /// A parameter change would alter the network's shape; the parameter's path.
     #[error("parameter `{0}` fixes the network's shape and cannot change after construction")]
     Structural(&'static str),
 }
@@ -40,9 +49,13 @@ pub enum ConarError {
 /// real time (so that it outputs null (zero))"). Learning continues inside a silenced repertoire.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct OutputSwitches {
+    /// PI's outputs reach AR and RR.
     pub proximity: bool,
+    /// CI's outputs reach AR and RR.
     pub color: bool,
+    /// AR's outputs reach the actuator.
     pub attraction: bool,
+    /// RR's outputs reach the actuator.
     pub repulsion: bool,
 }
 
@@ -63,18 +76,28 @@ pub enum LearningEvent {
     /// A contact at `sensor` taught column `column`; `pi_neuron`/`ci_neuron` are the neurons
     /// that learned (None when the repertoire did not learn), `reflex_deg` the turn it fired.
     Contact {
+        /// The frame's iteration.
         iteration: u64,
+        /// Whether the contact was attractive (AR learned) or repulsive (RR learned).
         kind: ContactKind,
+        /// The contact sensor that detected it.
         sensor: usize,
+        /// The column the contact taught.
         column: usize,
+        /// The PI neuron that learned, if any.
         pi_neuron: Option<usize>,
+        /// The CI neuron that learned, if any.
         ci_neuron: Option<usize>,
+        /// The reflex's direction adjustment, degrees, counter-clockwise positive.
         reflex_deg: f64,
     },
     /// A monotony punished `punished_columns` RR neurons (and their PI columns).
     Monotony {
+        /// The frame's iteration.
         iteration: u64,
+        /// Number of RR neurons punished.
         punished_columns: usize,
+        /// λ(n+1), grown after the monotony.
         lambda_after: f64,
     },
 }
@@ -807,10 +830,12 @@ impl Conar {
         Ok(())
     }
 
+    /// The parameters in force.
     pub fn params(&self) -> &ConarParams {
         &self.params
     }
 
+    /// Which repertoires' outputs are on.
     pub fn switches(&self) -> OutputSwitches {
         self.switches
     }
@@ -820,18 +845,22 @@ impl Conar {
         self.switches = switches;
     }
 
+    /// The Proximity Identifier repertoire (PI).
     pub fn proximity(&self) -> &ProximityIdentifier {
         &self.pi
     }
 
+    /// The Colour Identifier repertoire (CI).
     pub fn colour(&self) -> &ColourIdentifier {
         &self.ci
     }
 
+    /// The Attraction repertoire (AR).
     pub fn attraction(&self) -> &AssociationRepertoire {
         &self.ar
     }
 
+    /// The Repulsion repertoire (RR).
     pub fn repulsion(&self) -> &AssociationRepertoire {
         &self.rr
     }
@@ -841,14 +870,17 @@ impl Conar {
         &self.rr_activity
     }
 
+    /// The actuator network (eqs. 6, 7).
     pub fn actuator(&self) -> &ActuatorNetwork {
         &self.actuator
     }
 
+    /// Which distance sensors each PI column reads.
     pub fn pi_wiring(&self) -> &ColumnWiring {
         &self.pi_wiring
     }
 
+    /// Which colour sensors each CI column reads.
     pub fn ci_wiring(&self) -> &ColumnWiring {
         &self.ci_wiring
     }
@@ -863,6 +895,7 @@ impl Conar {
         self.pi_acceptance_and_dispersion().0
     }
 
+    /// The PI Reasoning Control Repertoire's state (ch. 5.2).
     pub fn reasoning_control(&self) -> &ReasoningControl {
         &self.control
     }
@@ -872,6 +905,7 @@ impl Conar {
         self.rr_beta
     }
 
+    /// The monotony detector: λ(n) and the iterations since the last contact (ch. 4.2).
     pub fn monotony(&self) -> &MonotonyDetector {
         &self.monotony
     }
@@ -886,10 +920,12 @@ impl Conar {
         self.memory.as_ref()
     }
 
+    /// The last learning event (contact or monotony), if any.
     pub fn last_event(&self) -> Option<LearningEvent> {
         self.last_event
     }
 
+    /// The running counts of the controller's mechanisms.
     pub fn diagnostics(&self) -> &Diagnostics {
         &self.diagnostics
     }

@@ -15,14 +15,19 @@ use serde::{Deserialize, Serialize};
 /// Running counts; saved with the controller's state (`controller.json`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Diagnostics {
+    /// Iterations the controller has stepped.
     pub iterations: u64,
+    /// Repulsive contacts a contact sensor detected.
     pub repulsive_contacts: u64,
+    /// Attractive contacts a contact sensor detected.
     pub attractive_contacts: u64,
+    /// Contacts behind the robot, which no contact sensor detects (either kind).
     pub rear_contacts: u64,
     /// Contact iterations that fired the reflex alone: the continuation of a run of contacts
     /// under `contact.learning = "first_iteration"`.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub contacts_without_learning: u64,
+    /// Monotonies detected (ch. 4.2), by the timer λ or by the declarative memory.
     pub monotonies: u64,
     /// Iterations in which at least one RR neuron output more than κ.
     pub rr_active_iterations: u64,
@@ -75,11 +80,13 @@ pub struct ExtensionCounts {
     /// Recognitions where the recall settled on a pattern other than the one the frame overlaps
     /// most.
     pub memory_recall_moved: u64,
-    /// Monotonies the memory detected, and those the timer λ detected.
+    /// Monotonies the declarative memory detected.
     pub monotonies_by_memory: u64,
+    /// Monotonies the timer λ detected while the memory was on.
     pub monotonies_by_timer: u64,
-    /// Individuals of the evolved control evaluated, and generations completed.
+    /// Individuals of the evolved control evaluated.
     pub evaluations: u64,
+    /// Generations of the evolved control completed.
     pub generations: u64,
 }
 
@@ -163,8 +170,11 @@ pub struct LearningCounts {
 /// How one learning event of PI or CI went.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LearningOutcome {
+    /// A neuron that had learned before moved towards the pattern.
     Refined,
+    /// A neuron learned for the first time (PI: it became proud).
     Recruited,
+    /// PI only: every neuron was proud and none within O, so the nearest was refined.
     FullColumn,
 }
 
@@ -224,6 +234,7 @@ impl PiActivity {
 /// One sample of the actuator's weights.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SaturationSample {
+    /// The iteration after which the weights were sampled.
     pub iteration: u64,
     /// Mean of every w_ji of the first layer.
     pub mean_weight: f64,
@@ -236,7 +247,9 @@ pub struct SaturationSample {
 /// between half and all of `capacity` samples, evenly spaced, with no allocation.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SaturationSeries {
+    /// Iterations between samples; doubles each time the series is thinned.
     pub interval: u64,
+    /// The samples held, oldest first.
     pub samples: Vec<SaturationSample>,
 }
 

@@ -47,6 +47,7 @@ fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {
 /// The individual whose genes are in force and what it has caused so far.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
+    /// Index in the population of the individual in force.
     pub individual: usize,
     /// Iterations observed so far.
     pub iterations: u32,
@@ -57,10 +58,13 @@ pub struct Evaluation {
 /// What a finished generation achieved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerationRecord {
+    /// The generation's number, counted from 0.
     pub generation: u64,
     /// The controller's iteration when the generation ended.
     pub iteration: u64,
+    /// The largest fitness of the generation's individuals.
     pub best_fitness: f64,
+    /// The mean fitness of the generation's individuals.
     pub mean_fitness: f64,
 }
 
@@ -71,14 +75,17 @@ pub struct EvolvedControl {
     pub acceptance: Vec<f64>,
     /// ϕ_k(n) of each column.
     pub dispersion: Vec<f64>,
+    /// The individuals of the current generation.
     pub population: Vec<Chromosome>,
     /// The fitness of each individual of this generation, once evaluated.
     pub fitness: Vec<Option<f64>>,
+    /// The individual being evaluated, if one is in force.
     pub evaluation: Option<Evaluation>,
     /// Generations completed.
     pub generation: u64,
     /// The best individual of the last completed generation, and its fitness.
     pub best: Option<(Chromosome, f64)>,
+    /// One record per completed generation, oldest first.
     pub history: Vec<GenerationRecord>,
     rng: ChaCha8Rng,
 }

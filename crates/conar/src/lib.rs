@@ -27,6 +27,7 @@
 // `actuator`, exp and tanh for AVX2 and FMA in `elementary`); each says so where it is
 // allowed. Without the extensions, portable code gives the same bits.
 #![deny(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod actuator;
 pub mod association;

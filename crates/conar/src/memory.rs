@@ -38,12 +38,19 @@ pub struct StoredPattern {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Look {
     /// Nothing stored was near enough: the pattern was stored as `id`.
-    Stored { id: u64 },
+    Stored {
+        /// The new pattern's number.
+        id: u64,
+    },
     /// The recall settled nearest to pattern `id`, which the frame overlaps by `overlap`;
     /// `revisit` when the robot arrived there from elsewhere long after storing it.
     Recognised {
+        /// The number of the pattern the recall settled nearest to.
         id: u64,
+        /// The frame's overlap (1/N) Σ ξ_i s_i with that pattern, in [−1, 1].
         overlap: f64,
+        /// The robot arrived at the pattern from elsewhere, at least `min_age` iterations
+        /// after it was stored.
         revisit: bool,
     },
 }
@@ -51,9 +58,11 @@ pub enum Look {
 /// The memory's patterns and its count of revisits since the last contact.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DeclarativeMemory {
+    /// The patterns stored, oldest first, at most `capacity`.
     pub patterns: Vec<StoredPattern>,
     /// Revisits since the last contact or monotony.
     pub revisits: u32,
+    /// What the last look found, if the memory has looked.
     pub last_look: Option<Look>,
     next_id: u64,
     /// Scratch: the frame's pattern, the recall's state and the overlaps m_μ.
@@ -91,8 +100,11 @@ struct Scratch {
 /// What a look counts, for the diagnostics.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LookCounts {
+    /// The frame was stored as a new pattern.
     pub stored: bool,
+    /// The frame's recall recognised a stored pattern.
     pub recognised: bool,
+    /// The recognition was a revisit.
     pub revisit: bool,
     /// The recall settled on a pattern other than the one the frame itself overlaps most.
     pub recall_moved: bool,

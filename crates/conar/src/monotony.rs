@@ -13,6 +13,7 @@ pub struct MonotonyDetector {
 }
 
 impl MonotonyDetector {
+    /// λ(0) = `monotony.lambda_initial`, no iteration counted yet.
     pub fn new(params: &MonotonyParams) -> Self {
         Self {
             lambda: params.lambda_initial,
@@ -38,10 +39,12 @@ impl MonotonyDetector {
         true
     }
 
+    /// λ(n), iterations without contact that make a monotony.
     pub fn lambda(&self) -> f64 {
         self.lambda
     }
 
+    /// Iterations since the last contact or the last monotony.
     pub fn since_contact(&self) -> u64 {
         self.since_contact
     }

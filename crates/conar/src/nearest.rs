@@ -57,10 +57,10 @@ pub(crate) fn proud_or_free_columns(
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    use crate::per_column::PerColumn;
     use crate::nearest::scalar::{
         first_candidate_at, first_member, proud_or_free_reference, root_below, rounding_band,
     };
+    use crate::per_column::PerColumn;
     use std::arch::x86_64::{
         __m256d, _CMP_LE_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_cmp_pd, _mm256_cvtsd_f64,
         _mm256_min_pd, _mm256_movemask_pd, _mm256_permute_pd, _mm256_permute2f128_pd,

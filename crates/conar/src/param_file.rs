@@ -28,13 +28,22 @@ pub enum ParamError {
     /// overrides did not come from a text.
     #[error(transparent)]
     Field(LocatedError),
+    /// The parameters read are refused by [`ConarParams::validate`], or could not be merged.
     #[error("{source_name}: {message}")]
     Invalid {
+        /// The file or text the parameters came from.
         source_name: String,
+        /// What is wrong with them.
         message: String,
     },
+    /// The parameter file could not be read.
     #[error("{path}: {error}")]
-    Io { path: String, error: std::io::Error },
+    Io {
+        /// The parameter file.
+        path: String,
+        /// The error of the read.
+        error: std::io::Error,
+    },
 }
 
 impl ConarParams {

@@ -30,8 +30,10 @@ pub enum Variant {
 }
 
 impl Variant {
+    /// The three generations in the thesis's order.
     pub const ALL: [Variant; 3] = [Variant::Original, Variant::Punishment, Variant::Full];
 
+    /// The name in parameter files, scripts and command lines: `original`, `punishment`, `full`.
     pub fn name(self) -> &'static str {
         match self {
             Variant::Original => "original",
@@ -71,7 +73,9 @@ pub struct ConarParams {
     pub columns: usize,
     /// Neurons per PI/CI column, l (12).
     pub neurons_per_column: usize,
+    /// Which sensors each PI and CI column reads (ch. 3.3).
     pub wiring: WiringParams,
+    /// PI: Proximity Identifier repertoire (eqs. 1-3, 8-10 of ch. 3; 15-20 of ch. 4).
     pub proximity: ProximityParams,
     /// Also read as `color`, the thesis's spelling, which parameter files and saved states may
     /// use.
@@ -81,12 +85,19 @@ pub struct ConarParams {
     pub attraction: AssociationParams,
     /// RR: repulsion repertoire (eq. 5, 13, 21).
     pub repulsion: AssociationParams,
+    /// RR's degree of activity e_k (eq. 21, ch. 4.4).
     pub repulsion_activity: RepulsionActivityParams,
+    /// Actuator network (eqs. 6, 7, 14) and the innate activation h(j, v).
     pub actuator: ActuatorParams,
+    /// Innate reflexes on contact (ch. 3.5, 4.5).
     pub reflex: ReflexParams,
+    /// Which iterations of a contact fire its learning events.
     pub contact: ContactParams,
+    /// Monotony detection (ch. 4.2): the timer λ(n).
     pub monotony: MonotonyParams,
+    /// Learning by punishment (ch. 4.6): eqs. (22), (23) of ch. 4 and β(n) of RR.
     pub punishment: PunishmentParams,
+    /// PI Reasoning Control Repertoire (ch. 5.2): eqs. (22)-(25) of ch. 5.
     pub reasoning_control: ReasoningControlParams,
     /// The mechanisms the thesis proposes and does not build, each off by default.
     pub extensions: ExtensionParams,
@@ -150,6 +161,7 @@ pub enum ProximityModel {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ProximityParams {
+    /// The chapter 3 or the chapter 4 rules of reasoning and learning.
     pub model: ProximityModel,
     /// u_j(0), the initial activation potential (0.06).
     pub initial_potential: f64,
@@ -279,12 +291,16 @@ impl ModulatorForm {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
 pub enum LearningRate {
+    /// One rate η for every neuron and every event (ch. 3).
     Fixed {
+        /// η.
         rate: f64,
     },
     /// η_i(n) used once, then η_i ← decay · η_i.
     Decaying {
+        /// η_i(0), every neuron's first rate.
         initial: f64,
+        /// The factor applied to η_i after each of its learning events.
         decay: f64,
     },
 }
@@ -297,6 +313,8 @@ pub struct ColourParams {
     pub initial_acceptance: f64,
     /// Eq. (12): η = 0.4 in ch. 3; from ch. 4 "like in (19)" with η_j(0) = 0.9.
     pub learning_rate: LearningRate,
+    /// Initial weights are drawn uniformly from [min, max] ([0, 1]; the thesis says only
+    /// "random").
     pub weight_init: [f64; 2],
     /// Eq. (12)'s m_i = ||x(n) − w_i||: with the weights before or after that event's update.
     pub acceptance_distance: AcceptanceDistance,
@@ -371,7 +389,10 @@ pub enum InitialBeta {
     /// β(0) = β0: RR starts at its ordinary threshold.
     Beta0,
     /// β(0) = `value` until the first punishment; β0 afterwards.
-    Value { value: f64 },
+    Value {
+        /// β(0), e.g. 1.1 for §4.7's "φ(0) = 1.1".
+        value: f64,
+    },
 }
 
 /// Degree of activity of RR neurons, eq. (21) (ch. 4.4).
@@ -451,6 +472,7 @@ pub struct ActuatorParams {
     pub learning_rate: f64,
     /// The largest learned direction adjustment, degrees (15).
     pub max_turn_deg: f64,
+    /// How eq. (7)'s fixed directions w_j are read: symmetric about 0, or as printed.
     pub output_weights: OutputWeights,
     /// Which inputs eq. (14) strengthens on a contact.
     pub learning_inputs: ActuatorLearningInputs,
@@ -458,6 +480,7 @@ pub struct ActuatorParams {
     pub learning_outputs: ActuatorLearningOutputs,
     /// σ of h(j, v) as a fraction of r (σ = r/5).
     pub innate_sigma_fraction: f64,
+    /// Upper bound of the random initial weights w_ji ([0, 0.07], §3.6).
     pub weight_init_max: f64,
 }
 
@@ -501,6 +524,7 @@ impl Default for ReflexParams {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
+    /// Every iteration of a contact, or only its first, fires learning events.
     pub learning: ContactLearning,
 }
 
@@ -523,6 +547,7 @@ pub enum ContactLearning {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MonotonyParams {
+    /// Whether monotonies are detected (and punished); off in ch. 3.
     pub enabled: bool,
     /// λ(0) (2300; 8000 in the test phases of ch. 6.4, 6.5).
     pub lambda_initial: f64,
@@ -593,6 +618,8 @@ impl Default for PunishmentParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ReasoningControlParams {
+    /// Whether the control drives φ(n) and Θ(n); off before ch. 5, where PI uses the fixed
+    /// `proximity.dispersion` and `proximity.acceptance_reasoning`.
     pub enabled: bool,
     /// "For each three iterations in PI Repertoire, there is only one iteration" of the control.
     pub period: u32,
@@ -600,9 +627,11 @@ pub struct ReasoningControlParams {
     pub dispersion_low: f64,
     /// φ̂, the top limit of φ(n) (0.4); φ(0) = φ̂.
     pub dispersion_high: f64,
-    /// α1, α2, α3 (0.9, 0.03, 0.4).
+    /// α1 of eq. (22, ch. 5) (0.9): how fast φ(n) falls to φ̃ when ψ(n) > ψ̄.
     pub alpha1: f64,
+    /// α2 (0.03): how fast φ(n) returns to φ̂ when v(n) > v̄.
     pub alpha2: f64,
+    /// α3 (0.4): how fast φ(n) returns to φ̂ otherwise.
     pub alpha3: f64,
     /// Θ̃ (0.2).
     pub acceptance_low: f64,
@@ -668,6 +697,8 @@ impl ConarParams {
         Self::with_readings(variant, Readings::Printed)
     }
 
+    /// `variant` under the reading set `readings`: the printed values, with the readings
+    /// study's choices laid over them for [`Readings::Study`].
     pub fn with_readings(variant: Variant, readings: Readings) -> Self {
         let printed = match variant {
             Variant::Original => Self::printed_original(),
@@ -844,6 +875,7 @@ impl ConarParams {
 pub struct Bounded {
     /// The value's path in the parameter tree, e.g. `monotony.lambda_initial`.
     pub path: &'static str,
+    /// The value checked.
     pub value: f64,
     /// `[low, high]`, both included.
     pub range: [f64; 2],
@@ -852,6 +884,7 @@ pub struct Bounded {
 }
 
 impl Bounded {
+    /// Whether the value lies within the range.
     pub fn holds(&self) -> bool {
         self.range[0] <= self.value && self.value <= self.range[1]
     }

@@ -34,7 +34,6 @@ fn modulator_exponent(distance: f64, dispersion: f64) -> f64 {
     -(distance * distance) / dispersion
 }
 
-/// The PI repertoire's weights, inner parameters and the result of the last reasoning.
 /// (columns, neurons per column) of the distance kernel: the repertoire's own shape when a
 /// column's neurons share one input vector, and one "column" per neuron when each neuron reads
 /// a sensor group of its own.
@@ -46,6 +45,7 @@ pub(crate) fn kernel_shape(columns: usize, neurons: usize, own_inputs: bool) -> 
     }
 }
 
+/// The PI repertoire's weights, inner parameters and the result of the last reasoning.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ProximityIdentifier {
     columns: usize,
@@ -396,10 +396,12 @@ impl ProximityIdentifier {
         self.weights.neuron(cell, self.inputs)
     }
 
+    /// q, the number of columns.
     pub fn columns(&self) -> usize {
         self.columns
     }
 
+    /// l, the number of neurons per column.
     pub fn neurons(&self) -> usize {
         self.neurons
     }

@@ -17,6 +17,8 @@ pub enum ControlBranch {
 }
 
 impl ControlBranch {
+    /// The branch's position in [`crate::diagnostics::Diagnostics::control_branches`]: 0, 1, 2
+    /// in the order of the variants.
     pub fn index(self) -> usize {
         match self {
             ControlBranch::ManyActive => 0,
@@ -39,10 +41,15 @@ pub fn weakly_active(outputs: &[f64], y_b: f64) -> usize {
 /// ϕ(n) and Θ(n), and the counts that drove their last change.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReasoningControl {
+    /// ϕ(n), the dispersion of every PI neuron's modulator (eqs. 16, 22 of ch. 5).
     pub dispersion: f64,
+    /// Θ(n), the acceptance radius of every proud PI neuron (eqs. 17, 25 of ch. 5).
     pub acceptance: f64,
+    /// ψ(n) of the last control iteration (eq. 23, ch. 5).
     pub psi: usize,
+    /// v(n) of the last control iteration (eq. 24, ch. 5).
     pub v: usize,
+    /// The branch of eqs. (22) and (25) of ch. 5 that applied last, if the control has run.
     pub last_branch: Option<ControlBranch>,
 }
 

@@ -35,24 +35,44 @@ struct Saved {
 /// A state file that could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum StateError {
+    /// The text has no CONAR state header (`format` and `version`), or another format's.
     #[error("{source_name}: not a CONAR state file: {message}")]
     Format {
+        /// The file or text the state came from.
         source_name: String,
+        /// What is wrong with the header.
         message: String,
     },
+    /// The state file was written in a version this build does not read.
     #[error(
         "{source_name}: state file version {found} is not supported (this build reads version {STATE_VERSION})"
     )]
-    Version { source_name: String, found: u32 },
+    Version {
+        /// The file or text the state came from.
+        source_name: String,
+        /// The version the file gives.
+        found: u32,
+    },
+    /// The header is right but the controller's state is not valid JSON of a state.
     #[error("{source_name}:{line}:{column}: {message}")]
     Json {
+        /// The file or text the state came from.
         source_name: String,
+        /// The line of the error, from 1.
         line: usize,
+        /// The column of the error, from 1.
         column: usize,
+        /// The JSON reader's message.
         message: String,
     },
+    /// The state file could not be read or written.
     #[error("{path}: {error}")]
-    Io { path: String, error: std::io::Error },
+    Io {
+        /// The state file.
+        path: String,
+        /// The error of the read or the write.
+        error: std::io::Error,
+    },
 }
 
 impl Conar {
@@ -103,6 +123,7 @@ impl Conar {
         })
     }
 
+    /// Reads a state file written by [`Conar::save`].
     pub fn load(path: &Path) -> Result<Self, StateError> {
         let text = std::fs::read_to_string(path).map_err(|error| StateError::Io {
             path: path.display().to_string(),

@@ -98,6 +98,7 @@ impl ColumnWiring {
         self.groups_per_column
     }
 
+    /// q, the number of columns.
     pub fn columns(&self) -> usize {
         self.columns
     }

@@ -9,8 +9,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExtensionParams {
+    /// Symmetric learning (ch. 4.5, 7.2): contacts also teach the mirrored column.
     pub symmetric_learning: SymmetricLearningParams,
+    /// Monotony detected by a declarative memory (ch. 4.2) instead of, or beside, the timer λ.
     pub monotony_memory: MonotonyMemoryParams,
+    /// The evolved PI Reasoning Control (ch. 7.2): per-column Θ_k, ϕ_k from a genetic algorithm.
     pub evolved_control: EvolvedControlParams,
 }
 
@@ -33,6 +36,7 @@ impl ExtensionParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SymmetricLearningParams {
+    /// Whether symmetric learning is on (off by default: not in the thesis's controllers).
     pub enabled: bool,
     /// Which contacts are mirrored: ch. 4.5 says "each collision", ch. 7.2 "when a contact is
     /// detected".
@@ -86,6 +90,7 @@ pub enum MirroredPattern {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MonotonyMemoryParams {
+    /// Whether the declarative memory is on (off by default: not in the thesis's controllers).
     pub enabled: bool,
     /// Whether the timer λ (ch. 4.2) keeps running beside the memory (either fires a monotony).
     /// The thesis proposes the memory instead of the timer.
@@ -168,6 +173,7 @@ pub enum MemoryRule {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EvolvedControlParams {
+    /// Whether the evolved control is on (off by default: not in the thesis's controllers).
     pub enabled: bool,
     /// Individuals per generation.
     pub population: usize,
