@@ -7,6 +7,7 @@
 //! of polygon edges, of rays and of robots (docs/performance.md).
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 use conar::{Conar, ConarParams, Variant};
 use rand::{Rng, SeedableRng};
@@ -56,6 +57,7 @@ impl Budget {
 /// One environment's figures.
 #[derive(Clone, Debug, Serialize)]
 pub struct EnvFigures {
+    /// The environment's name (`simple`, `diverse` or `maze`).
     pub environment: String,
     /// Polygon edges in the world (objects and walls).
     pub edges: usize,
@@ -70,14 +72,20 @@ pub struct EnvFigures {
 /// Everything `sinar bench` measures.
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
+    /// The host name of the machine measured.
     pub machine: String,
+    /// The short commit measured, if `git` answered.
     pub commit: Option<String>,
+    /// Number of cores available to the process (every figure uses one thread).
     pub cores: usize,
+    /// Measured with [`Budget::smoke`]: a check that the command works, not a measurement.
     pub smoke: bool,
+    /// The figures of `simple`, `diverse` and `maze`, in that order.
     pub environments: Vec<EnvFigures>,
+    /// Iterations of the full run ([`Budget::full_run`]).
+    pub full_run_iterations: u64,
     /// Wall time of one `full` run in `diverse` of `full_run_iterations` iterations, seconds
     /// (the median of `repeats` runs).
-    pub full_run_iterations: u64,
     pub full_run_seconds: f64,
     /// Controller steps per second of `full` with each extension on (docs/model.md section
     /// 17), on the frames of `diverse`: `full`, then each extension, then all three.
@@ -431,7 +439,9 @@ pub fn many_obstacles_env(obstacles: usize) -> Environment {
 /// One point of a scaling curve.
 #[derive(Clone, Debug, Serialize)]
 pub struct ScalePoint {
+    /// The quantity varied: polygon edges, rays per robot or robots in the world.
     pub x: usize,
+    /// Cost of one robot's step at that `x`, nanoseconds.
     pub ns_per_robot_iteration: f64,
 }
 
@@ -439,8 +449,11 @@ pub struct ScalePoint {
 /// loop, `diverse`).
 #[derive(Clone, Debug, Serialize)]
 pub struct Scaling {
+    /// World-only steps against the number of polygon edges (rooms of octagons), ascending.
     pub edges: Vec<ScalePoint>,
+    /// World-only steps in `diverse` against the number of rays: 17, 67, 267.
     pub rays: Vec<ScalePoint>,
+    /// Whole-loop steps in `diverse` against the number of robots: 1, 10, 100.
     pub robots: Vec<ScalePoint>,
 }
 

@@ -10,6 +10,7 @@
 //! This crate has no dependency on either side, so both can evolve independently.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
@@ -21,7 +22,9 @@ pub const THESIS_SENSOR_COUNT: usize = 67;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactKind {
+    /// A target: the robot is to approach it.
     Attractive,
+    /// An obstacle, a wall or another robot: the robot is to avoid it.
     Repulsive,
 }
 
@@ -29,6 +32,7 @@ pub enum ContactKind {
 /// point of the contact detects it").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Contact {
+    /// Whether the touched object attracts or repels.
     pub kind: ContactKind,
     /// Index of the contact sensor nearest the contact's bearing, or `None` for a contact behind
     /// the robot (|bearing| > 90°), which no contact sensor detects: the sensors cover −90°..+90°
@@ -102,17 +106,27 @@ impl SensorFrame {
 /// Why a [`SensorFrame`] is not well formed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FrameError {
+    /// The frame has not as many colour readings as distance readings.
     LengthMismatch {
+        /// Number of distance readings.
         distances: usize,
+        /// Number of colour readings.
         colours: usize,
     },
+    /// A reading is NaN or outside [0, 1].
     OutOfRange {
+        /// The field that holds it: `"distances"` or `"colours"`.
         field: &'static str,
+        /// The sensor whose reading it is.
         index: usize,
+        /// The reading.
         value: f64,
     },
+    /// The contact names a sensor the frame does not have.
     ContactSensor {
+        /// The contact's sensor index.
         sensor: usize,
+        /// Number of sensors of the frame.
         sensors: usize,
     },
 }
@@ -276,8 +290,10 @@ pub enum Readings {
 }
 
 impl Readings {
+    /// Every reading set, the default first.
     pub const ALL: [Readings; 2] = [Readings::Study, Readings::Printed];
 
+    /// The set's name in parameter files, scripts and command lines: `study` or `printed`.
     pub fn name(self) -> &'static str {
         match self {
             Readings::Study => "study",

@@ -6,6 +6,7 @@
 //! [`Scene::save_png`] (atomic: a temporary file in the same directory, then a rename).
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 use sinar_world::{Environment, ObjectClass, Pose, Shape, World};
 use std::path::Path;
@@ -14,13 +15,24 @@ use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
 /// Why a picture could not be made or written.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
+    /// The room and margin at this scale give a picture with no pixels, or more than 16 384
+    /// pixels on a side.
     #[error("a {width} x {height} pixel picture is too large or empty")]
-    BadSize { width: u32, height: u32 },
+    BadSize {
+        /// The width asked for, in pixels (0 when not finite).
+        width: u32,
+        /// The height asked for, in pixels (0 when not finite).
+        height: u32,
+    },
+    /// The PNG encoder failed; the encoder's message.
     #[error("cannot encode the PNG: {0}")]
     Encode(String),
+    /// The PNG file could not be written.
     #[error("cannot write {path}: {source}")]
     Io {
+        /// The file being written.
         path: String,
+        /// The error of the write, the fsync or the rename.
         #[source]
         source: std::io::Error,
     },
