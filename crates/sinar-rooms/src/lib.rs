@@ -14,6 +14,7 @@
 //! from a fixed mix of the three, from which every draw, rejected or not, is taken in order.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 mod draw;
 mod error;

@@ -50,26 +50,51 @@ impl Rules {
 /// Why a room cannot be played.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Unplayable {
+    /// The robot's disc at a start pose is closer to something than `start_clearance`, or no
+    /// free cell of the reachability grid is near the first start.
     #[error("start {start:?} is {gap:.2} from {what}: it needs {need} of room")]
     StartBlocked {
+        /// The start pose's name.
         start: String,
+        /// The object or wall it is too close to.
         what: String,
+        /// The room between the disc and it, world units.
         gap: f64,
+        /// The room it needs, world units.
         need: f64,
     },
+    /// Two bodies are apart, but by less than `min_passage`: a trap or a way the disc cannot
+    /// take.
     #[error(
         "the gap between {a} and {b} is {gap:.2}: narrower than the passage minimum {min} but not closed"
     )]
     NarrowGap {
+        /// One body: an object's label.
         a: String,
+        /// The other body: an object's label or a wall.
         b: String,
+        /// The gap between them, world units.
         gap: f64,
+        /// The passage minimum, world units.
         min: f64,
     },
+    /// A start pose cannot be reached from the first one.
     #[error("start {other:?} cannot be reached from start {start:?}")]
-    StartsApart { start: String, other: String },
+    StartsApart {
+        /// The first start pose's name.
+        start: String,
+        /// The start pose's name that cannot be reached.
+        other: String,
+    },
+    /// A target cannot be touched from the first start pose.
     #[error("{target} cannot be reached by the robot from start {start:?}")]
-    Unreachable { target: String, start: String },
+    Unreachable {
+        /// The target's label.
+        target: String,
+        /// The first start pose's name.
+        start: String,
+    },
+    /// The environment has no start pose.
     #[error("the room has no start pose")]
     NoStart,
 }
@@ -77,8 +102,11 @@ pub enum Unplayable {
 /// One gap between two bodies of a room (an object and an object, or an object and a wall).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gap {
+    /// One body: an object's label (`object[i]` and its name, if any).
     pub a: String,
+    /// The other body: an object's label or `the NAME wall`.
     pub b: String,
+    /// Their distance, world units; 0 or less when they touch or overlap.
     pub gap: f64,
 }
 
@@ -89,6 +117,7 @@ pub struct Playability {
     pub gaps: Vec<Gap>,
     /// Reachable grid cells, out of all cells.
     pub reachable_cells: usize,
+    /// Cells of the reachability grid.
     pub cells: usize,
 }
 

@@ -6,6 +6,7 @@
 //! means the same run wherever it is run.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod metric;
 pub mod plan;

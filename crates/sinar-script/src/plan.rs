@@ -13,21 +13,38 @@ use std::path::Path;
 /// Why a script cannot be run.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
+    /// A phase's environment file could not be found.
     #[error(transparent)]
     Script(#[from] ScriptError),
+    /// A phase's environment file could not be loaded.
     #[error("{path}: {message}")]
-    Environment { path: String, message: String },
-    #[error("{script}: phase `{phase}`: controller parameters: {message}")]
-    Params {
-        script: String,
-        phase: String,
+    Environment {
+        /// The environment file.
+        path: String,
+        /// What is wrong with it.
         message: String,
     },
+    /// A phase's controller parameters are refused, or read another number of sensors than
+    /// the environment's robots have rays.
+    #[error("{script}: phase `{phase}`: controller parameters: {message}")]
+    Params {
+        /// The script file.
+        script: String,
+        /// The phase's name.
+        phase: String,
+        /// What is wrong with the parameters.
+        message: String,
+    },
+    /// A phase names a start pose its environment does not have.
     #[error("{script}: phase `{phase}`: start pose `{pose}` is not in {environment}")]
     NoSuchPose {
+        /// The script file.
         script: String,
+        /// The phase's name.
         phase: String,
+        /// The start pose's name.
         pose: String,
+        /// The environment file.
         environment: String,
     },
 }
@@ -95,10 +112,12 @@ impl ScriptPlan {
         })
     }
 
+    /// The script the plan was made from.
     pub fn script(&self) -> &Script {
         &self.script
     }
 
+    /// The environment of phase `phase`, loaded with the script's readings.
     pub fn environment(&self, phase: usize) -> &Environment {
         &self.environments[phase]
     }
@@ -114,6 +133,7 @@ impl ScriptPlan {
         self.script.controllers()
     }
 
+    /// The seeds of replicate `replicate`, derived from the script's seed.
     pub fn seeds(&self, replicate: usize) -> Seeds {
         Seeds::new(self.script.seed, replicate)
     }

@@ -33,9 +33,13 @@ pub enum Assign {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReferenceFigure {
+    /// The mean over the thesis's runs.
     pub mean: Option<f64>,
+    /// The standard deviation over the thesis's runs, as printed.
     pub sd: Option<f64>,
+    /// The largest value of any run.
     pub max: Option<f64>,
+    /// The smallest value of any run.
     pub min: Option<f64>,
     /// Per-run values where the thesis lists them (Tables 6.6 and 6.7).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -52,19 +56,29 @@ pub struct Reference {
     pub phase: Option<String>,
     /// Runs and iterations per run as the thesis states them.
     pub runs: Option<usize>,
+    /// Iterations per run as the thesis states them.
     pub iterations: Option<u64>,
+    /// Anything a reader of the comparison needs (e.g. "captures* are attractive contacts").
     pub notes: Option<String>,
     /// Claims made in the text, in the thesis's words, for the report's verdicts.
     #[serde(default)]
     pub claims: Vec<String>,
+    /// The figure for [`Metric::Collisions`].
     pub collisions: Option<ReferenceFigure>,
+    /// The figure for [`Metric::CollisionEpisodes`].
     pub collision_episodes: Option<ReferenceFigure>,
+    /// The figure for [`Metric::RearContacts`].
     pub rear_contacts: Option<ReferenceFigure>,
+    /// The figure for [`Metric::AttractiveContacts`].
     pub attractive_contacts: Option<ReferenceFigure>,
+    /// The figure for [`Metric::Captures`].
     pub captures: Option<ReferenceFigure>,
+    /// The figure for [`Metric::Monotonies`].
     pub monotonies: Option<ReferenceFigure>,
-    /// Share of runs whose collisions stabilised / whose captures continued (e.g. 0.85).
+    /// Share of runs whose collisions stabilised, in [0, 1] (e.g. 0.85 for ch. 5's "in 85% of
+    /// the cases").
     pub stabilised_share: Option<f64>,
+    /// Share of runs whose captures continued, in [0, 1].
     pub captures_continued_share: Option<f64>,
 }
 
@@ -85,11 +99,15 @@ impl Reference {
 /// One stage of a run: the same controllers, a new environment (ch. 6: train, then test).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Phase {
+    /// Unique within the script; names the phase's files (`controller-<name>.json`).
     pub name: String,
     /// As written in the script; see [`Script::resolve_environment`].
     pub environment: String,
+    /// Length of the phase, in [1, [`MAX_ITERATIONS`]].
     pub iterations: u64,
+    /// Names of start poses of the environment, at least as many as `robots`.
     pub start_poses: Vec<String>,
+    /// How the start poses go to replicates and robots.
     pub assign: Assign,
     /// Robots in one world. See [`Script::controllers`] for how robots map to controllers.
     pub robots: usize,
@@ -107,9 +125,14 @@ pub struct Script {
     pub source: PathBuf,
     /// The experiment's name: its output directory, so only letters, digits, `-`, `_`, `.`.
     pub name: String,
+    /// One line for people, printed at the top of `summary.md`.
     pub description: String,
+    /// The experiment seed, from which every random stream of every replicate is derived
+    /// ([`Script::seed_for`]).
     pub seed: u64,
+    /// Runs of the whole phase sequence, in [1, [`MAX_REPLICATES`]].
     pub replicates: usize,
+    /// The controller of ch. 3, 4 or 5 whose parameters the overrides start from.
     pub variant: Variant,
     /// The reading set (`readings`, default `study`): the controllers' base parameters and
     /// what the environment files leave out (the robot's range and noise, target removal).
@@ -120,7 +143,9 @@ pub struct Script {
     pub trajectory_stride: u64,
     /// How metrics are counted (`[metrics]`: `episode_gap`, `tail_fraction`).
     pub metrics: MetricConfig,
+    /// The phases, at least one, run in order by the same controllers.
     pub phases: Vec<Phase>,
+    /// The thesis's figures for the reports, if the script reproduces a table.
     pub reference: Option<Reference>,
     /// The factor [`Script::scaled`] applied to the iterations (1 for the script as written):
     /// recorded with each run, so that a resume can tell runs of another scale.
@@ -130,9 +155,12 @@ pub struct Script {
 /// Why a script could not be loaded or used.
 #[derive(Debug, thiserror::Error)]
 pub enum ScriptError {
+    /// The script file could not be read.
     #[error("{}: cannot read: {source}", file.display())]
     Io {
+        /// The script file.
         file: PathBuf,
+        /// The error of the read.
         #[source]
         source: std::io::Error,
     },

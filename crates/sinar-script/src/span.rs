@@ -6,8 +6,11 @@ use serde::{Deserialize, Serialize};
 /// The iterations `first..=last` of the run that make up one phase.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PhaseSpan {
+    /// The phase's name.
     pub name: String,
+    /// The phase's first iteration, counted run-wide from 1.
     pub first: u64,
+    /// The phase's last iteration (inclusive).
     pub last: u64,
 }
 
@@ -39,6 +42,7 @@ impl PhaseSpan {
         false
     }
 
+    /// Whether the run-wide `iteration` belongs to the phase.
     pub fn contains(&self, iteration: u64) -> bool {
         (self.first..=self.last).contains(&iteration)
     }
