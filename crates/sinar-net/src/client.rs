@@ -86,6 +86,7 @@ pub struct ClientConfig {
     pub name: String,
     /// Asked for in the hello; the server's welcome decides.
     pub encoding: Encoding,
+    /// Bound on one received message, bytes.
     pub max_message: usize,
     /// How long to wait for the connection and the welcome.
     pub handshake_timeout: Duration,
@@ -98,6 +99,7 @@ pub struct ClientConfig {
     /// connection before any answer, which is how a busy server's refusal may arrive): after
     /// 50 ms, then twice as long each time, at most a second apart. Zero: no retry.
     pub busy_retry: Duration,
+    /// Where the client's log lines go.
     pub log: Logger,
 }
 

@@ -72,7 +72,14 @@ pub enum CodecError {
     Timeout,
     /// A message longer than the limit. The reader skips it; the stream stays usable.
     #[error("message of {size} bytes or more exceeds the limit of {limit} bytes")]
-    TooLarge { size: usize, limit: usize },
+    TooLarge {
+        /// The message's size in bytes: the declared length, or a lower bound (the bytes
+        /// received of a line not yet ended).
+        size: usize,
+        /// The limit, bytes.
+        limit: usize,
+    },
+    /// Reading from the connection failed.
     #[error(transparent)]
     Io(#[from] io::Error),
 }
@@ -266,18 +273,26 @@ impl<R: Read> FrameReader<R> {
 /// Why a binary payload could not be decoded.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum BinaryError {
+    /// The payload has no tag byte.
     #[error("empty binary message")]
     Empty,
+    /// The tag is none of [`TAG_JSON`], [`TAG_FRAME`], [`TAG_COMMAND`]; the tag.
     #[error("unknown binary message tag {0}")]
     UnknownTag(u8),
+    /// The payload's length does not match its kind (or, for a frame, its ray count).
     #[error("binary {what} has {got} bytes, expected {expected}")]
     Length {
+        /// The kind of payload: `"frame"` or `"command"`.
         what: &'static str,
+        /// The payload's length, bytes.
         got: usize,
+        /// The length it should have, bytes.
         expected: usize,
     },
+    /// A frame's contact code is not 0 (none), 1 (attractive) or 2 (repulsive); the code.
     #[error("binary frame has an unknown contact code {0}")]
     Contact(u8),
+    /// A command's monotony flag is neither 0 nor 1; the byte.
     #[error("binary command has a monotony byte of {0} (0 or 1 expected)")]
     Monotony(u8),
 }

@@ -62,9 +62,11 @@ pub struct ServerConfig {
     pub hello_grace: Duration,
     /// Bound on one received message, bytes.
     pub max_message: usize,
+    /// What a controller's failure does to the run: its robot stops, or the run ends.
     pub on_disconnect: DisconnectPolicy,
     /// Grant `"encoding":"binary"` when asked (otherwise JSON is used).
     pub allow_binary: bool,
+    /// Where the server's log lines go.
     pub log: Logger,
 }
 
@@ -94,10 +96,13 @@ impl Default for ServerConfig {
 pub struct RunInfo {
     /// The rays' angles from the heading, ray 0 first; their count is the number of sensors.
     pub angles_deg: Vec<f64>,
+    /// Sensor range D, world units.
     pub range: f64,
+    /// Robot radius R, world units.
     pub radius: f64,
     /// The suggested controller seed of each robot; its length is the number of robots.
     pub seeds: Vec<u64>,
+    /// Lockstep iterations the server plans to run.
     pub iterations: u64,
 }
 

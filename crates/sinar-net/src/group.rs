@@ -52,10 +52,12 @@ impl RemoteGroup {
         }
     }
 
+    /// The remote controllers, in robot order.
     pub fn controllers(&self) -> &[RemoteController] {
         &self.controllers
     }
 
+    /// The remote controllers, in robot order, for control messages (save, report).
     pub fn controllers_mut(&mut self) -> &mut [RemoteController] {
         &mut self.controllers
     }

@@ -20,6 +20,7 @@
 //! [`group`]), so neither an async runtime nor a thread per controller would buy anything.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod client;
 pub mod codec;
@@ -54,9 +55,12 @@ pub fn silent_logger() -> Logger {
 /// Errors of the networked mode.
 #[derive(Debug, thiserror::Error)]
 pub enum NetError {
+    /// A socket operation failed.
     #[error("{context}: {source}")]
     Io {
+        /// What was being done (binding, connecting, writing to a peer, ...).
         context: String,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
@@ -66,8 +70,10 @@ pub enum NetError {
     /// The peer sent something the protocol does not allow here.
     #[error("protocol error: {0}")]
     Protocol(String),
+    /// A deadline passed while waiting for the peer; what was awaited.
     #[error("timed out: {0}")]
     Timeout(String),
+    /// The peer closed the connection before the exchange ended; when.
     #[error("connection closed: {0}")]
     Closed(String),
     /// The peer answered a request with an error message.
@@ -76,8 +82,11 @@ pub enum NetError {
     /// Fewer controllers connected than the run needs, within the accept timeout.
     #[error("only {connected} of {wanted} controllers connected within {waited_ms} ms")]
     NotEnoughControllers {
+        /// Controllers connected when the timeout expired.
         connected: usize,
+        /// Controllers the run needs.
         wanted: usize,
+        /// How long the server waited, milliseconds.
         waited_ms: u128,
     },
     /// The controller already failed (disconnected, timed out); its robot is stopped.

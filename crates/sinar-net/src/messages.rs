@@ -20,6 +20,7 @@ pub type Counters = serde_json::Map<String, serde_json::Value>;
 /// The client's first message.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Hello {
+    /// The protocol version the client speaks ([`PROTOCOL_VERSION`]).
     pub protocol: u32,
     /// A free-form name for logs (`"conar 0.1 variant=full"`).
     #[serde(default)]
@@ -32,6 +33,7 @@ pub struct Hello {
 /// The server's answer to an acceptable [`Hello`]: the robot assigned and its sensor layout.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Welcome {
+    /// The protocol version the server speaks ([`PROTOCOL_VERSION`]).
     pub protocol: u32,
     /// The robot this connection drives (0-based); also its column in `events.csv`.
     pub robot: usize,
@@ -58,7 +60,9 @@ pub struct Welcome {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PhaseEvent {
+    /// The episode or phase starts.
     Start,
+    /// The episode or phase has ended.
     End,
 }
 
@@ -66,35 +70,43 @@ pub enum PhaseEvent {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "lowercase")]
 pub enum ServerMessage {
+    /// The connection is accepted: the robot it drives and the run's sensor layout.
     Welcome(Welcome),
     /// The connection is not accepted (full, finished, wrong version, no valid hello); the
     /// server closes it after this message.
     Refused {
+        /// Why, for the client's user.
         reason: String,
     },
     /// Answer with a [`ClientMessage::Command`].
     Frame {
+        /// What the robot senses at the end of the iteration.
         frame: SensorFrame,
     },
     /// Save your state at `path` (a path on the controller's machine); answer
     /// [`ClientMessage::Saved`] or [`ClientMessage::Error`].
     Save {
+        /// The file the server asks for; the client decides where it writes.
         path: String,
     },
     /// Answer with [`ClientMessage::Counters`].
     Report,
     /// An episode or phase starts or ends; no answer.
     Phase {
+        /// The episode's or phase's name.
         name: String,
+        /// Whether it starts or ends.
         event: PhaseEvent,
     },
     /// The run is over; the server closes the connection after this message.
     Shutdown {
+        /// Why the run ended, for logs; may be empty.
         #[serde(default)]
         reason: String,
     },
     /// The server rejected the controller's last message.
     Error {
+        /// What was wrong with it.
         message: String,
     },
 }
@@ -103,8 +115,11 @@ pub enum ServerMessage {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "lowercase")]
 pub enum ClientMessage {
+    /// The client's first message: its protocol version and the encoding it wants.
     Hello(Hello),
+    /// The answer to a [`ServerMessage::Frame`].
     Command {
+        /// What the robot is to do next.
         command: Command,
         /// The iteration of the frame this command answers (optional): when present, the
         /// server rejects a command that answers another frame instead of taking it for the
@@ -112,14 +127,19 @@ pub enum ClientMessage {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         iteration: Option<u64>,
     },
+    /// The answer to a [`ServerMessage::Save`]: the state was written.
     Saved {
+        /// The local file written.
         path: String,
     },
+    /// The answer to a [`ServerMessage::Report`].
     Counters {
+        /// The controller's performance counters.
         counters: Counters,
     },
     /// The controller could not do what was asked (save) or rejected the last message.
     Error {
+        /// What went wrong.
         message: String,
     },
 }
@@ -140,8 +160,10 @@ impl ClientMessage {
 /// Why a message could not be decoded.
 #[derive(Debug, thiserror::Error)]
 pub enum DecodeError {
+    /// The text is not JSON of a message of this direction.
     #[error("malformed JSON message: {0}")]
     Json(#[from] serde_json::Error),
+    /// The binary payload is malformed.
     #[error(transparent)]
     Binary(#[from] BinaryError),
 }

@@ -46,12 +46,15 @@ impl std::fmt::Display for FaultKind {
 /// A controller's failure, reported by robot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fault {
+    /// The robot (0-based) whose controller failed.
     pub robot: usize,
     /// The first iteration computed without this controller's command: the one the command
     /// awaited would have driven (the last frame's iteration + 1), or, for a fault between
     /// frames (a control message), the one the next frame's command would have driven.
     pub iteration: u64,
+    /// How it failed.
     pub kind: FaultKind,
+    /// What happened, for logs.
     pub message: String,
 }
 
@@ -126,10 +129,12 @@ impl RemoteController {
         &self.client
     }
 
+    /// The controller's network address.
     pub fn peer(&self) -> SocketAddr {
         self.conn.peer
     }
 
+    /// The encoding agreed in the handshake.
     pub fn encoding(&self) -> Encoding {
         self.conn.encoding
     }

@@ -516,6 +516,7 @@ impl Handshake {
         hello_name(&self.hello)
     }
 
+    /// The client's network address.
     pub fn peer(&self) -> SocketAddr {
         self.conn.peer
     }
