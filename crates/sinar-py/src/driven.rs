@@ -19,7 +19,9 @@ pub const TEXT_SOURCE: &str = "<string>";
 /// carries its room with it, and does not need the file where it is unpickled).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EnvironmentSource {
+    /// The environment file's path, or [`TEXT_SOURCE`] for text given directly.
     pub name: String,
+    /// The environment file's TOML text.
     pub text: String,
 }
 
@@ -179,10 +181,12 @@ impl DrivenWorld {
         Ok(world)
     }
 
+    /// The session that steps the world with the commands given.
     pub fn session(&self) -> &Session<Given> {
         &self.session
     }
 
+    /// The environment the world was made from.
     pub fn environment(&self) -> &Environment {
         &self.env
     }

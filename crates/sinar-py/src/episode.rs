@@ -55,9 +55,11 @@ impl Rewards {
 /// How episodes are made and ended.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeConfig {
+    /// Robots in each episode's world.
     pub robots: usize,
     /// Steps after which an episode is truncated.
     pub max_steps: u64,
+    /// The reward of each event and of every step.
     pub rewards: Rewards,
     /// The start poses an episode's robots take, by name (the environment's when empty): each
     /// episode draws where in this list robot 0 starts; robot i takes the i-th pose after it.
@@ -250,18 +252,22 @@ impl Episode {
         write_observation(&self.session.world().frames()[robot], out);
     }
 
+    /// The session of the current episode.
     pub fn session(&self) -> &Session<Given> {
         &self.session
     }
 
+    /// How episodes are made and ended.
     pub fn config(&self) -> &Arc<EpisodeConfig> {
         &self.config
     }
 
+    /// The environment every episode starts from.
     pub fn environment(&self) -> &Arc<Environment> {
         &self.env
     }
 
+    /// Steps taken in the current episode.
     pub fn steps(&self) -> u64 {
         self.steps
     }
@@ -290,9 +296,13 @@ fn new_session(
 /// Where [`step_all`] writes, for episodes of one robot each: `observations` holds
 /// `episodes × observation_len` readings, the rest one entry per episode.
 pub struct StepOutputs<'a> {
+    /// Each episode's observation after its step (or its reset), episode after episode.
     pub observations: &'a mut [f32],
+    /// Each episode's reward for the step.
     pub rewards: &'a mut [f64],
+    /// Whether each episode ended in a terminal state: always false (the runs have no end).
     pub terminated: &'a mut [bool],
+    /// Whether each episode was cut at `max_steps`.
     pub truncated: &'a mut [bool],
 }
 

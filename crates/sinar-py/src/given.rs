@@ -10,12 +10,22 @@ use std::ops::ControlFlow;
 /// Why commands were refused; the world is left as it was.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CommandError {
+    /// Not one command per robot.
     #[error("expected {robots} commands (one per robot), got {given}")]
-    Count { robots: usize, given: usize },
+    Count {
+        /// Robots in the world.
+        robots: usize,
+        /// Commands given.
+        given: usize,
+    },
+    /// A command holds NaN or an infinity.
     #[error("command {robot}: {field} is {value}, not a finite number")]
     NotFinite {
+        /// The robot (0-based) whose command it is.
         robot: usize,
+        /// The field: `direction_deg` or `velocity_delta`.
         field: &'static str,
+        /// The value given.
         value: f64,
     },
 }

@@ -17,8 +17,11 @@ pub const TEXT_SOURCE: &str = "<string>";
 pub struct ScriptSpec {
     /// A script file, or TOML text when it holds a line break or an `=`.
     pub script: String,
+    /// `--replicates`: replicates in place of the script's, in [1, `MAX_REPLICATES`].
     pub replicates: Option<usize>,
+    /// `--iterations`: every phase's length, in [1, `MAX_ITERATIONS`].
     pub iterations: Option<u64>,
+    /// `--scale`: a positive factor on every phase's length.
     pub scale: Option<f64>,
 }
 
@@ -129,10 +132,15 @@ pub fn write_experiment(
 /// One row of the metrics table: a run's figures in one phase.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricRow {
+    /// The experiment's name.
     pub experiment: String,
+    /// The run's directory name (`run-007`).
     pub run: String,
+    /// The replicate's index, from 0.
     pub replicate: usize,
+    /// The experiment seed.
     pub seed: u64,
+    /// The phase's name.
     pub phase: String,
     /// The figures of `sinar sweep`'s `results.csv`, by name, in its order.
     pub values: Vec<(String, f64)>,
@@ -244,13 +252,21 @@ start_poses = ["centre"]
 /// `sinar sweep`'s options, as plain data (a Ray task receives them).
 #[derive(Clone, Debug)]
 pub struct SweepSpec {
+    /// The sweep file.
     pub sweep: PathBuf,
+    /// Outputs go to `out_dir/<sweep>/` (`-o`).
     pub out_dir: PathBuf,
+    /// Where environment files named by scripts are looked for after the script's own folder.
     pub environments_dir: PathBuf,
+    /// Replicates run at once (0: one per core).
     pub jobs: usize,
+    /// Keep the runs an earlier invocation finished, after checking their settings.
     pub resume: bool,
+    /// Draw each run's pictures.
     pub pictures: bool,
+    /// `--replicates`: replicates per condition in place of the sweep's, at least 1.
     pub replicates: Option<usize>,
+    /// `--scale`: a positive factor on every phase's length.
     pub scale: Option<f64>,
 }
 

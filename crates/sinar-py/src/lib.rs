@@ -7,6 +7,8 @@
 //! (feature `python`, built by maturin) wraps them in Python classes; without the feature the
 //! core builds and tests without Python.
 
+#![warn(missing_docs)]
+
 pub mod driven;
 pub mod episode;
 pub mod given;
