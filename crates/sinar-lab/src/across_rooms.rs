@@ -32,13 +32,17 @@ pub struct RoomOptions {
 
 /// The experiments of one generated room.
 pub struct RoomOutcome {
+    /// The room's index within each family, from 0.
     pub index: usize,
+    /// Every experiment run in that room, in the report's order.
     pub experiments: Vec<Reproduced>,
 }
 
 /// Every room's outcome and the files the rooms were written to.
 pub struct AcrossRooms {
+    /// How the rooms were drawn and run.
     pub options: RoomOptions,
+    /// Each room's outcome, by index.
     pub rooms: Vec<RoomOutcome>,
     /// Family name → its rooms' names, by index.
     pub families: BTreeMap<String, Vec<String>>,
@@ -227,15 +231,18 @@ pub fn run_across_rooms(
 
 /// A claim's standing across rooms.
 pub struct ClaimAcrossRooms {
+    /// The claim, in the thesis's words.
     pub claim: String,
-    /// Rooms in which it holds, and rooms in which it was checked.
+    /// Rooms in which it holds.
     pub holds: usize,
+    /// Rooms in which it was checked (it holds or fails there).
     pub checked: usize,
     /// The rooms in which it does not hold.
     pub failing: Vec<usize>,
 }
 
 impl ClaimAcrossRooms {
+    /// Share of the rooms checked in which the claim holds, in [0, 1] (0 when none was).
     pub fn share(&self) -> f64 {
         self.holds as f64 / self.checked.max(1) as f64
     }
@@ -279,21 +286,27 @@ pub fn claims_across_rooms(across: &AcrossRooms) -> Vec<ClaimAcrossRooms> {
 
 /// One metric of one table across rooms: each room's mean over its runs.
 pub struct MetricAcrossRooms {
+    /// The metric.
     pub metric: Metric,
+    /// Each room's mean over its runs, for the rooms that have one.
     pub per_room: Vec<f64>,
+    /// The thesis's mean, if its table gives one.
     pub thesis: Option<f64>,
 }
 
 impl MetricAcrossRooms {
+    /// The median of the rooms' means (`None` without rooms).
     pub fn median(&self) -> Option<f64> {
         quantile(&self.per_room, 0.5)
     }
+    /// The first and third quartiles of the rooms' means, linearly interpolated.
     pub fn quartiles(&self) -> Option<(f64, f64)> {
         Some((
             quantile(&self.per_room, 0.25)?,
             quantile(&self.per_room, 0.75)?,
         ))
     }
+    /// The mean of the rooms' means (`None` without rooms).
     pub fn mean(&self) -> Option<f64> {
         mean(&self.per_room)
     }
@@ -301,8 +314,11 @@ impl MetricAcrossRooms {
 
 /// A table of the thesis across rooms.
 pub struct TableAcrossRooms {
+    /// The experiment that reproduces it.
     pub experiment: String,
+    /// The table's number, e.g. `"4.1"`.
     pub table: String,
+    /// The table's metrics that the thesis gives a figure for.
     pub metrics: Vec<MetricAcrossRooms>,
 }
 

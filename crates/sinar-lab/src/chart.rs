@@ -19,10 +19,13 @@ pub const FONT: &str = "Hack, DejaVu Sans Mono, monospace";
 /// Blue for collisions, yellow for attractive contacts and red for monotonies, as in the
 /// thesis's learning graphic; the yellow is darkened so it reads on white.
 pub const COLLISIONS: RGBColor = RGBColor(20, 60, 220);
+/// Yellow for attractive contacts.
 pub const ATTRACTIVE: RGBColor = RGBColor(215, 165, 0);
+/// Red for monotonies.
 pub const MONOTONY: RGBColor = RGBColor(220, 20, 20);
 /// Grid lines and secondary marks.
 pub const GRID: RGBColor = RGBColor(225, 225, 225);
+/// Grey for secondary marks: the phase-start lines and their names.
 pub const MUTED: RGBColor = RGBColor(110, 110, 110);
 
 /// Registers [`FONT`] with plotters (once per process), also as plotters' default family

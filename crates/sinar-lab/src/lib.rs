@@ -8,6 +8,7 @@
 //! Everything here reads the `sinar_session::RunEvent`s a session reported: plain data.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod across_rooms;
 pub mod atomic;

@@ -20,16 +20,23 @@ pub const EVENTS_HEADER: &str = "iteration,robot,kind,x,y";
 /// Why `events.csv` could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum EventsError {
+    /// The file could not be read.
     #[error("{source_name}: {source}")]
     Io {
+        /// The file or stream read.
         source_name: String,
+        /// The error of the read.
         #[source]
         source: io::Error,
     },
+    /// A line is not the header or an event of `events.csv`.
     #[error("{source_name}:{line}: {message}")]
     Parse {
+        /// The file or stream read.
         source_name: String,
+        /// The line, from 1.
         line: usize,
+        /// What is wrong with it.
         message: String,
     },
 }
@@ -194,7 +201,9 @@ pub struct Counts {
     pub rear_contacts: u64,
     /// Touches of targets (Tables 5.1/5.2's "captures*").
     pub attractive_contacts: u64,
+    /// Targets removed after enough touches.
     pub captures: u64,
+    /// Monotonies the controllers detected.
     pub monotonies: u64,
     /// Collisions in the final `tail_fraction` of the phase.
     pub tail_collisions: u64,
@@ -229,14 +238,19 @@ impl Counts {
 /// Counts of one phase of one run: the total over its robots and each robot's own.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PhaseMetrics {
+    /// The phase's name.
     pub phase: String,
+    /// The phase's first iteration, counted run-wide from 1.
     pub first_iteration: u64,
+    /// The phase's last iteration (inclusive).
     pub last_iteration: u64,
     /// Summed over robots (Tables 6.6/6.7 report totals).
     pub total: Counts,
     /// Indexed by robot; robots without any event still get a (zero) entry up to `robots`.
     pub per_robot: Vec<Counts>,
+    /// No robot collided in the phase's final `tail_fraction`.
     pub collisions_stabilised: bool,
+    /// Some target was captured in the phase's final `tail_fraction`.
     pub captures_continued: bool,
     /// The controllers' run diagnostics over the phase, by name (in-process CONAR only; see
     /// `probe::phase_diagnostics` and docs/experiments.md).

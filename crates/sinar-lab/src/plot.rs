@@ -12,18 +12,33 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use sinar_session::{EventKind, RunEvent};
 
-/// Colours of the thesis's graphic, as RGB triples.
+/// Colours of the thesis's graphic, as RGB triples: the collisions' blue.
 pub const COLLISION_BLUE: (u8, u8, u8) = (COLLISIONS.0, COLLISIONS.1, COLLISIONS.2);
+/// The attractive contacts' yellow, darkened to read on white.
 pub const ATTRACTIVE_YELLOW: (u8, u8, u8) = (ATTRACTIVE.0, ATTRACTIVE.1, ATTRACTIVE.2);
+/// The monotonies' red.
 pub const MONOTONY_RED: (u8, u8, u8) = (MONOTONY.0, MONOTONY.1, MONOTONY.2);
 
 /// Why a plot could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
+    /// The picture is narrower than 300 pixels or its panels lower than 150.
     #[error("plot size {width}×{height} is not drawable")]
-    Size { width: u32, height: u32 },
+    Size {
+        /// The picture's width, pixels.
+        width: u32,
+        /// The picture's height, pixels: the title and every panel.
+        height: u32,
+    },
+    /// The last iteration shown is not after the first.
     #[error("iteration range {first}..={last} is empty")]
-    Range { first: u64, last: u64 },
+    Range {
+        /// The first iteration shown.
+        first: u64,
+        /// The last iteration shown.
+        last: u64,
+    },
+    /// The drawing library failed; its message.
     #[error("cannot draw the plot: {0}")]
     Draw(String),
 }
@@ -31,24 +46,30 @@ pub enum PlotError {
 /// One robot per panel, or every robot summed in one panel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Layout {
+    /// One panel per robot, robot 0 at the top.
     PerRobot,
+    /// One panel of every robot's events together.
     Combined,
 }
 
 /// What to draw and how big.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LearningPlotOptions {
+    /// The picture's title.
     pub title: String,
-    /// Iterations shown (the whole run, usually).
+    /// Iterations shown (the whole run, usually): the first.
     pub first_iteration: u64,
+    /// The last iteration shown.
     pub last_iteration: u64,
     /// Robots of the run; robots without events still get a panel in [`Layout::PerRobot`].
     pub robots: usize,
+    /// One panel per robot or one for all.
     pub layout: Layout,
     /// Phase starts to mark with a dashed grey line and the phase's name, e.g. the test phase.
     pub phase_starts: Vec<(u64, String)>,
     /// Image width and the height of each panel, in pixels.
     pub width: u32,
+    /// The height of each panel, in pixels.
     pub panel_height: u32,
 }
 
@@ -76,9 +97,13 @@ impl LearningPlotOptions {
 /// The accumulated curves of one panel: sorted iterations of each event.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct LearningSeries {
+    /// The panel's label (`robot 0`, `2 robots together`), or empty for a lone robot.
     pub label: String,
+    /// Iterations of collisions (repulsive and rear contacts), ascending.
     pub collisions: Vec<u64>,
+    /// Iterations of attractive contacts, ascending.
     pub attractive: Vec<u64>,
+    /// Iterations of monotonies, ascending.
     pub monotonies: Vec<u64>,
 }
 
@@ -199,11 +224,15 @@ pub fn learning_svg(
 /// Error of [`write_learning_png`] and [`write_learning_svg`].
 #[derive(Debug, thiserror::Error)]
 pub enum WritePlotError {
+    /// The graphic could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// The file could not be written.
     #[error("{path}: {source}")]
     Io {
+        /// The picture's file.
         path: String,
+        /// The error of the write.
         #[source]
         source: std::io::Error,
     },

@@ -19,7 +19,9 @@ pub struct DistanceHistogram {
 }
 
 impl DistanceHistogram {
+    /// Width of a bin, world units.
     pub const BIN: f64 = 2.0;
+    /// Distances from here on, world units, share the bin for farther ones.
     pub const FAR: f64 = 100.0;
     const BINS: usize = (Self::FAR / Self::BIN) as usize;
 
@@ -35,6 +37,7 @@ impl DistanceHistogram {
         self.counts[bin] += 1;
     }
 
+    /// Distances counted.
     pub fn total(&self) -> u64 {
         self.counts.iter().sum()
     }
@@ -131,8 +134,11 @@ pub fn nearest_in_view(brain: &Conar, ranges: &[f64], radius: f64, k: usize) -> 
 /// One controller's diagnostics over a phase: its counts at the phase's start and end, and the
 /// probe of its firings.
 pub struct PhaseRecord<'a> {
+    /// The controller's counts when the phase started.
     pub start: &'a Diagnostics,
+    /// The controller as the phase ended.
     pub end: &'a Conar,
+    /// What its firings looked at over the phase.
     pub probe: &'a FiringProbe,
 }
 

@@ -37,7 +37,9 @@ pub const EXPERIMENTS: [&str; 12] = [
 /// What to reproduce and where the report goes.
 #[derive(Clone, Debug)]
 pub struct ReproduceOptions {
+    /// How each experiment is run.
     pub run: RunOptions,
+    /// The folder of the experiment scripts (`experiments/`).
     pub experiments_dir: PathBuf,
     /// Multiplies every phase's iterations (1 = the thesis's lengths).
     pub scale: f64,

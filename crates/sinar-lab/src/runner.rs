@@ -51,25 +51,40 @@ pub struct RunOptions {
 /// What a finished experiment produced.
 #[derive(Debug)]
 pub struct ExperimentOutcome {
+    /// The experiment's summary over every replicate, as written to `summary.json`.
     pub summary: ExperimentSummary,
+    /// The experiment's output folder, `out_dir/<experiment>/`.
     pub dir: PathBuf,
     /// Runs taken from an earlier, interrupted invocation (`--resume`).
     pub resumed: usize,
+    /// Wall time of the whole invocation, seconds.
     pub wall_seconds: f64,
 }
 
+/// Why an experiment (or a batch of them) could not be run to the end.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
+    /// The script cannot be run: an environment, a start pose or parameters are wrong.
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A run, or a step of the batch around it, failed.
     #[error("run {run}: {message}")]
-    Run { run: String, message: String },
+    Run {
+        /// What failed: a run, an experiment or a room family.
+        run: String,
+        /// Why.
+        message: String,
+    },
+    /// An output file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The file.
         path: String,
+        /// The error of the read or the write.
         #[source]
         source: std::io::Error,
     },
+    /// [`STOP`] was set: the runs stopped between iterations; finished runs are intact.
     #[error("interrupted")]
     Interrupted,
     /// `--resume` found a finished run made with other settings.
@@ -655,10 +670,13 @@ pub struct WorldRun {
     pub phase: String,
     /// Recorded in `summary.json`.
     pub seed: u64,
+    /// Iterations to step the session.
     pub iterations: u64,
     /// Keep every k-th iteration in `trajectory.csv`.
     pub trajectory_stride: u64,
+    /// How the metrics are counted.
     pub metrics: sinar_script::MetricConfig,
+    /// The folder the run's files are written to.
     pub dir: PathBuf,
     /// Draw `final.png` and `learning.png`.
     pub pictures: bool,
@@ -669,6 +687,7 @@ pub struct WorldRun {
 /// What [`WorldRun::run`] produced.
 #[derive(Debug)]
 pub struct WorldRunOutcome {
+    /// The run's summary, as written to `summary.json`.
     pub summary: RunSummary,
     /// Iterations completed: fewer than asked when the controllers ended the run early.
     pub iterations: u64,

@@ -22,11 +22,15 @@ pub const SETTINGS_FILE: &str = "settings.json";
 pub struct RunSettings {
     /// The version of the program that made the run.
     pub version: String,
+    /// The experiment's name.
     pub experiment: String,
+    /// The replicate's index, from 0.
     pub replicate: usize,
     /// The experiment seed.
     pub seed: u64,
+    /// The controller the script runs.
     pub variant: Variant,
+    /// The reading set of the controllers and the worlds.
     pub readings: Readings,
     /// Iterations of each phase, in order: `(phase name, iterations)`.
     pub iterations: Vec<(String, u64)>,
@@ -89,6 +93,7 @@ impl RunSettings {
         }
     }
 
+    /// The settings as `settings.json` holds them: pretty JSON ending in a newline.
     pub fn to_json(&self) -> String {
         let mut text = serde_json::to_string_pretty(self).expect("settings serialise");
         text.push('\n');

@@ -93,16 +93,22 @@ pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
 /// Mean, sample sd, min, max and median of one metric over runs.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Describe {
+    /// Number of values.
     pub n: usize,
+    /// The mean (`None` without values).
     pub mean: Option<f64>,
-    /// Sample standard deviation (n − 1).
+    /// Sample standard deviation (n − 1); `None` with fewer than two values.
     pub sd: Option<f64>,
+    /// The smallest value.
     pub min: Option<f64>,
+    /// The largest value.
     pub max: Option<f64>,
+    /// The median, the mean of the middle two for an even n.
     pub median: Option<f64>,
 }
 
 impl Describe {
+    /// The description of `values`.
     pub fn of(values: &[f64]) -> Self {
         Self {
             n: values.len(),
@@ -161,6 +167,7 @@ pub struct MannWhitney {
     pub u_b: f64,
     /// Two-sided p-value.
     pub p_value: f64,
+    /// Whether the p-value is exact or the normal approximation.
     pub method: PValueMethod,
     /// Rank-biserial correlation `(u_a − u_b)/(n_a·n_b)` in [−1, 1]; positive when `a` tends to
     /// be larger.

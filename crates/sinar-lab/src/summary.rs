@@ -60,17 +60,25 @@ pub fn run_metric_values(run: &RunSummary, phase: &str) -> Vec<(String, f64)> {
 /// Why a summary file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum SummaryError {
+    /// The summary file could not be read.
     #[error("{path}: {source}")]
     Io {
+        /// The summary file.
         path: String,
+        /// The error of the read.
         #[source]
         source: std::io::Error,
     },
+    /// The file is not JSON of a summary.
     #[error("{path}:{line}:{column}: {message}")]
     Json {
+        /// The summary file.
         path: String,
+        /// The line of the error, from 1.
         line: usize,
+        /// The column of the error, from 1.
         column: usize,
+        /// The JSON reader's message.
         message: String,
     },
 }
@@ -98,16 +106,20 @@ fn to_pretty_json<T: Serialize>(value: &T) -> String {
 /// `<run>/summary.json`: one run's counts, phase by phase.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
+    /// The experiment's name.
     pub experiment: String,
     /// The run's directory name (`run-007`).
     pub run: String,
+    /// The replicate's index, from 0.
     pub replicate: usize,
     /// The experiment seed; each stream's seed is `derive_seed(seed, replicate, stream)`.
     pub seed: u64,
+    /// The counts of each phase, in the script's order.
     pub phases: Vec<PhaseMetrics>,
 }
 
 impl RunSummary {
+    /// The summary as `summary.json` holds it: pretty JSON.
     pub fn to_json(&self) -> String {
         to_pretty_json(self)
     }
@@ -117,6 +129,7 @@ impl RunSummary {
         write_atomic(path, self.to_json().as_bytes())
     }
 
+    /// Reads a run's `summary.json`.
     pub fn read(path: &Path) -> Result<Self, SummaryError> {
         read_json(path)
     }
@@ -125,11 +138,14 @@ impl RunSummary {
 /// How many of how many runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Share {
+    /// Runs that satisfy the condition.
     pub count: usize,
+    /// Runs checked.
     pub of: usize,
 }
 
 impl Share {
+    /// `count / of`, in [0, 1]; `None` when no run was checked.
     pub fn fraction(&self) -> Option<f64> {
         (self.of > 0).then(|| self.count as f64 / self.of as f64)
     }
@@ -142,6 +158,7 @@ pub struct MetricSummary {
     pub metric: String,
     /// Per run, in replicate order (kept so `compare` can test them).
     pub values: Vec<f64>,
+    /// Mean, sd, min, max and median of `values`.
     pub describe: Describe,
     /// The thesis's figure, on the reference phase only.
     pub reference: Option<ReferenceFigure>,
@@ -150,16 +167,23 @@ pub struct MetricSummary {
 /// All metrics of one phase over runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PhaseSummary {
+    /// The phase's name.
     pub phase: String,
+    /// The phase's first iteration, counted run-wide from 1.
     pub first_iteration: u64,
+    /// The phase's last iteration (inclusive).
     pub last_iteration: u64,
+    /// Runs that have the phase.
     pub runs: usize,
+    /// Every [`Metric`] over the phase's runs, in table order.
     pub metrics: Vec<MetricSummary>,
     /// Runs with no collision in the phase's final part.
     pub stabilised: Share,
     /// Runs with a capture in the phase's final part.
     pub captures_continued: Share,
+    /// The thesis's share of runs that stabilised, on the reference phase only.
     pub reference_stabilised_share: Option<f64>,
+    /// The thesis's share of runs whose captures continued, on the reference phase only.
     pub reference_captures_continued_share: Option<f64>,
     /// Whether the thesis's figures describe this phase.
     pub is_reference_phase: bool,
@@ -200,12 +224,19 @@ fn diagnostics_over_runs(runs: &[&PhaseMetrics]) -> Vec<MetricSummary> {
 /// An experiment's statistics over its runs (`summary.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExperimentSummary {
+    /// The experiment's name.
     pub experiment: String,
+    /// The script's description.
     pub description: String,
+    /// The controller's variant, by name.
     pub variant: String,
+    /// The experiment seed.
     pub seed: u64,
+    /// The runs' directory names, in replicate order.
     pub runs: Vec<String>,
+    /// Each phase's statistics, in the script's order.
     pub phases: Vec<PhaseSummary>,
+    /// The thesis's figures, if the script gives them.
     pub reference: Option<Reference>,
 }
 
@@ -529,6 +560,7 @@ impl ExperimentSummary {
         csv
     }
 
+    /// The summary as the experiment's `summary.json` holds it: pretty JSON.
     pub fn to_json(&self) -> String {
         to_pretty_json(self)
     }

@@ -10,8 +10,11 @@ use sinar_script::script::Script;
 
 /// One experiment's outcome in the report.
 pub struct Reproduced {
+    /// The experiment's name; [`PRINTED`] appended for its run under the printed readings.
     pub name: String,
+    /// The script as run (scaled, moved to another room, under other readings).
     pub script: Script,
+    /// What running it produced.
     pub outcome: ExperimentOutcome,
 }
 
@@ -65,8 +68,11 @@ fn total(r: &Reproduced, of: Metric) -> Option<f64> {
 
 /// A claim of the thesis, as a threshold on our runs, and whether the runs bear it out.
 pub struct Verdict {
+    /// The claim, with the threshold it is checked against.
     pub claim: String,
+    /// Whether the runs bear it out; `None` when an experiment it needs was not run.
     pub holds: Option<bool>,
+    /// The figures the verdict rests on, for the report.
     pub evidence: String,
 }
 

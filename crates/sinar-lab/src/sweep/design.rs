@@ -69,6 +69,7 @@ struct RawAxis {
 pub struct Substitute {
     /// As written in the sweep file (relative to it).
     pub written: String,
+    /// The file, resolved against the sweep file's folder.
     pub path: PathBuf,
 }
 
@@ -94,6 +95,7 @@ impl Settings {
         merged
     }
 
+    /// Whether the settings change nothing.
     pub fn is_empty(&self) -> bool {
         self.controller.is_empty() && self.environments.is_empty() && self.environment.is_empty()
     }
@@ -162,6 +164,8 @@ pub struct Condition {
     pub listed: Option<String>,
     /// (axis, level) for every axis, in axis order; empty for a listed condition alone.
     pub levels: Vec<(String, String)>,
+    /// What the condition changes in the scripts: its listed settings with its levels' laid
+    /// over them.
     pub settings: Settings,
     /// The parts of the sweep file it comes from, for errors found later.
     origin: Vec<Vec<Step>>,
@@ -172,19 +176,24 @@ pub struct Condition {
 pub struct SweepScript {
     /// As written in the sweep file (relative to it).
     pub written: String,
+    /// The file, resolved against the sweep file's folder.
     pub path: PathBuf,
     /// The file's text, which materialising edits.
     pub text: String,
+    /// The script as loaded, before any condition's changes.
     pub script: Script,
 }
 
 /// A checked sweep file, its conditions expanded.
 #[derive(Clone, Debug)]
 pub struct Sweep {
+    /// The sweep file.
     pub source: PathBuf,
     /// The sweep's name and output directory.
     pub name: String,
+    /// One line for people, printed at the top of the report.
     pub description: String,
+    /// The experiment scripts every condition runs, in the file's order.
     pub scripts: Vec<SweepScript>,
     /// Replicates of every script, if the sweep overrides them.
     pub replicates: Option<usize>,
@@ -192,6 +201,7 @@ pub struct Sweep {
     pub baseline: String,
     /// Axis names, in order (one `results.csv` column each).
     pub axes: Vec<String>,
+    /// Every condition of the expanded design, the baseline among them.
     pub conditions: Vec<Condition>,
     /// Whether `results.csv` has a `listed` column (listed conditions and axes both present).
     pub listed_column: bool,
@@ -774,12 +784,19 @@ fn first_names(conditions: &[Condition]) -> String {
 /// `design.json`: the expanded design as the reports and `sinar merge` read it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignRecord {
+    /// The sweep's name.
     pub sweep: String,
+    /// The sweep's description.
     pub description: String,
+    /// The baseline condition's name.
     pub baseline: String,
+    /// Axis names, in order.
     pub axes: Vec<String>,
+    /// Whether `results.csv` has a `listed` column.
     pub listed_column: bool,
+    /// The sweep's scripts, in order.
     pub scripts: Vec<ScriptRecord>,
+    /// The expanded design's conditions, in order.
     pub conditions: Vec<ConditionRecord>,
 }
 
@@ -795,7 +812,9 @@ pub struct ScriptRecord {
 /// A condition of the design.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConditionRecord {
+    /// The condition's directory name.
     pub name: String,
+    /// The listed condition it comes from, if any.
     pub listed: Option<String>,
     /// (axis, level), in axis order.
     pub levels: Vec<(String, String)>,
@@ -804,12 +823,14 @@ pub struct ConditionRecord {
 }
 
 impl DesignRecord {
+    /// The design as `design.json` holds it: pretty JSON ending in a newline.
     pub fn to_json(&self) -> String {
         let mut text = serde_json::to_string_pretty(self).expect("a design serialises");
         text.push('\n');
         text
     }
 
+    /// Reads a sweep's `design.json`.
     pub fn read(path: &Path) -> Result<Self, SweepError> {
         let text = std::fs::read_to_string(path).map_err(super::error::io_error(path))?;
         serde_json::from_str(&text).map_err(|e| {

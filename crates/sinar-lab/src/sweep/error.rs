@@ -8,16 +8,23 @@ pub enum SweepError {
     /// The sweep file says something wrong, at a place in it.
     #[error(transparent)]
     Invalid(#[from] toml_locate::LocatedError),
+    /// The sweep's base script could not be read or is wrong.
     #[error(transparent)]
     Script(#[from] sinar_script::script::ScriptError),
+    /// A replicate of one condition could not be run.
     #[error("{context}: {error}")]
     Run {
+        /// The sweep, the condition and the replicate.
         context: String,
+        /// Why the run failed.
         error: crate::runner::RunError,
     },
+    /// A file of the sweep could not be read or written.
     #[error("{}: {error}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The error of the read or the write.
         error: std::io::Error,
     },
     /// Output directories that do not fit together (a changed design, shards of other sweeps).

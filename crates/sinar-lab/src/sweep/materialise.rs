@@ -25,7 +25,9 @@ pub struct Lengths {
 /// One file of a materialised condition: its path relative to the sweep's directory, and text.
 #[derive(Clone, Debug, PartialEq)]
 pub struct File {
+    /// The file's path, relative to the sweep's directory.
     pub path: PathBuf,
+    /// The file's text.
     pub text: String,
 }
 

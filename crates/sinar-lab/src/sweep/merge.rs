@@ -19,10 +19,13 @@ use std::path::{Path, PathBuf};
 /// What a merge did, per sweep.
 #[derive(Debug)]
 pub struct MergeOutcome {
+    /// The sweep's name.
     pub sweep: String,
+    /// The joined sweep's directory, `out_dir/<sweep>/`.
     pub dir: PathBuf,
     /// Shard directories joined.
     pub shards: usize,
+    /// What the reports of the joined sweep found.
     pub report: ReportOutcome,
 }
 

@@ -18,9 +18,11 @@ pub fn file_name(script: &str) -> String {
 /// One panel: a metric's runs per condition.
 #[derive(Clone, Debug)]
 pub struct Panel {
+    /// The metric's name, the panel's title.
     pub metric: String,
     /// The thesis's mean, drawn as a red line.
     pub thesis: Option<f64>,
+    /// The boxes' colour.
     pub colour: RGBColor,
     /// (label, values), drawn top to bottom.
     pub boxes: Vec<(String, Vec<f64>)>,

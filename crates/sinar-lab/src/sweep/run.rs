@@ -19,7 +19,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 /// A slice of a sweep: the units whose index is `index` modulo `count` (0 ≤ index < count).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// Which slice, from 0.
     pub index: usize,
+    /// Slices the sweep is cut into, at least 1.
     pub count: usize,
 }
 
@@ -27,6 +29,7 @@ impl Shard {
     /// The whole sweep.
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
+    /// Whether unit `unit` (its index in [`units`]) belongs to this shard.
     pub fn contains(&self, unit: usize) -> bool {
         unit % self.count == self.index
     }
@@ -69,15 +72,20 @@ pub struct SweepOptions {
     pub quiet: bool,
     /// Each run's `final.png` and `learning.png` (the sweep's own plots are always drawn).
     pub pictures: bool,
+    /// What the command line changes in every script (`--replicates`, `--scale`).
     pub lengths: Lengths,
+    /// The slice of the design to run ([`Shard::ALL`] for all of it).
     pub shard: Shard,
 }
 
 /// One run of the design.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Unit {
+    /// The condition's index in the design.
     pub condition: usize,
+    /// The script's index in the sweep.
     pub script: usize,
+    /// The replicate, from 0.
     pub replicate: usize,
 }
 
@@ -99,6 +107,7 @@ pub fn units(replicates: &[Vec<usize>]) -> Vec<Unit> {
 /// What a sweep (or shard) did.
 #[derive(Debug)]
 pub struct SweepOutcome {
+    /// The sweep's output directory, `out_dir/<sweep>/`.
     pub dir: PathBuf,
     /// Units of the whole design.
     pub units: usize,
@@ -106,7 +115,9 @@ pub struct SweepOutcome {
     pub shard_units: usize,
     /// Of those, runs kept from an earlier invocation.
     pub resumed: usize,
+    /// What the reports found: the design's units and the runs finished.
     pub report: ReportOutcome,
+    /// Wall time of the invocation, seconds.
     pub wall_seconds: f64,
 }
 
