@@ -82,7 +82,7 @@ pub struct ExtensionCounts {
     pub memory_recall_moved: u64,
     /// Monotonies the declarative memory detected.
     pub monotonies_by_memory: u64,
-    /// Monotonies the timer λ detected while the memory was on.
+    /// Monotonies the timer λ detected.
     pub monotonies_by_timer: u64,
     /// Individuals of the evolved control evaluated.
     pub evaluations: u64,

@@ -41,9 +41,9 @@ pub fn weakly_active(outputs: &[f64], y_b: f64) -> usize {
 /// ϕ(n) and Θ(n), and the counts that drove their last change.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReasoningControl {
-    /// ϕ(n), the dispersion of every PI neuron's modulator (eqs. 16, 22 of ch. 5).
+    /// ϕ(n), the dispersion of every PI neuron's modulator (eq. 16; eq. 22 of ch. 5).
     pub dispersion: f64,
-    /// Θ(n), the acceptance radius of every proud PI neuron (eqs. 17, 25 of ch. 5).
+    /// Θ(n), the acceptance radius of every proud PI neuron (eq. 17; eq. 25 of ch. 5).
     pub acceptance: f64,
     /// ψ(n) of the last control iteration (eq. 23, ch. 5).
     pub psi: usize,

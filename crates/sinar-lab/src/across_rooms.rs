@@ -231,7 +231,7 @@ pub fn run_across_rooms(
 
 /// A claim's standing across rooms.
 pub struct ClaimAcrossRooms {
-    /// The claim, in the thesis's words.
+    /// The claim, as [`Verdict::claim`] words it.
     pub claim: String,
     /// Rooms in which it holds.
     pub holds: usize,

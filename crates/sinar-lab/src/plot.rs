@@ -46,7 +46,7 @@ pub enum PlotError {
 /// One robot per panel, or every robot summed in one panel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Layout {
-    /// One panel per robot, robot 0 at the top.
+    /// One panel per robot, in robot order.
     PerRobot,
     /// One panel of every robot's events together.
     Combined,
@@ -57,7 +57,7 @@ pub enum Layout {
 pub struct LearningPlotOptions {
     /// The picture's title.
     pub title: String,
-    /// Iterations shown (the whole run, usually): the first.
+    /// The first iteration shown (the whole run is shown, usually).
     pub first_iteration: u64,
     /// The last iteration shown.
     pub last_iteration: u64,

@@ -103,7 +103,7 @@ pub struct Phase {
     pub name: String,
     /// As written in the script; see [`Script::resolve_environment`].
     pub environment: String,
-    /// Length of the phase, in [1, [`MAX_ITERATIONS`]].
+    /// Length of the phase, 1 to [`MAX_ITERATIONS`].
     pub iterations: u64,
     /// Names of start poses of the environment, at least as many as `robots`.
     pub start_poses: Vec<String>,
@@ -130,7 +130,7 @@ pub struct Script {
     /// The experiment seed, from which every random stream of every replicate is derived
     /// ([`Script::seed_for`]).
     pub seed: u64,
-    /// Runs of the whole phase sequence, in [1, [`MAX_REPLICATES`]].
+    /// Runs of the whole phase sequence, 1 to [`MAX_REPLICATES`].
     pub replicates: usize,
     /// The controller of ch. 3, 4 or 5 whose parameters the overrides start from.
     pub variant: Variant,

@@ -8,13 +8,14 @@ pub enum SweepError {
     /// The sweep file says something wrong, at a place in it.
     #[error(transparent)]
     Invalid(#[from] toml_locate::LocatedError),
-    /// The sweep's base script could not be read or is wrong.
+    /// An experiment script of the sweep, or a condition's materialised copy of one, could not
+    /// be read or is wrong.
     #[error(transparent)]
     Script(#[from] sinar_script::script::ScriptError),
     /// A replicate of one condition could not be run.
     #[error("{context}: {error}")]
     Run {
-        /// The sweep, the condition and the replicate.
+        /// The sweep, the condition, the script and the run (`run-003`).
         context: String,
         /// Why the run failed.
         error: crate::runner::RunError,
