@@ -103,7 +103,7 @@ impl AssociationRepertoire {
         &self.output
     }
 
-    /// s_k = y_PI^k + w_k[c_k] of each neuron in the last reasoning.
+    /// s_k = y_PI^k + w_k\[c_k\] of each neuron in the last reasoning.
     pub fn sums(&self) -> &[f64] {
         &self.sum
     }

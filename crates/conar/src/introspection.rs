@@ -25,11 +25,11 @@ pub struct Introspection {
     pub pi_potentials: Vec<Vec<f64>>,
     /// Each CI column's winner c_k, the neuron that outputs 1 (eq. 4).
     pub ci_winners: Vec<usize>,
-    /// AR's inner products s_k = y_PI^k + w_k[c_k].
+    /// AR's inner products s_k = y_PI^k + w_k\[c_k\].
     pub ar_sums: Vec<f64>,
     /// AR's outputs y_k (eq. 5), in [0, 1].
     pub ar_outputs: Vec<f64>,
-    /// RR's inner products s_k = y_PI^k + w_k[c_k].
+    /// RR's inner products s_k = y_PI^k + w_k\[c_k\].
     pub rr_sums: Vec<f64>,
     /// RR's outputs y_k (eq. 5 with β(n)), in [0, 1].
     pub rr_outputs: Vec<f64>,
