@@ -8,16 +8,24 @@ pub enum SweepError {
     /// The sweep file says something wrong, at a place in it.
     #[error(transparent)]
     Invalid(#[from] toml_locate::LocatedError),
+    /// An experiment script of the sweep, or a condition's materialised copy of one, could not
+    /// be read or is wrong.
     #[error(transparent)]
     Script(#[from] sinar_script::script::ScriptError),
+    /// A replicate of one condition could not be run.
     #[error("{context}: {error}")]
     Run {
+        /// The sweep, the condition, the script and the run (`run-003`).
         context: String,
+        /// Why the run failed.
         error: crate::runner::RunError,
     },
+    /// A file of the sweep could not be read or written.
     #[error("{}: {error}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The error of the read or the write.
         error: std::io::Error,
     },
     /// Output directories that do not fit together (a changed design, shards of other sweeps).
