@@ -7,6 +7,8 @@
 //! crosses a file system), is flushed and fsynced, then renamed over the destination. The
 //! directory is fsynced too where the platform allows it, so the rename itself survives a crash.
 
+#![warn(missing_docs)]
+
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};

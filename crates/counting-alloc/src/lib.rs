@@ -5,6 +5,8 @@
 //! `#[global_allocator] static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;`
 //! and reads [`allocations`] before and after the loop.
 
+#![warn(missing_docs)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
