@@ -651,7 +651,17 @@ mod tests {
             .iter()
             .all(|&(x, y)| f(f64::from_bits(x)).to_bits() == y);
         if !reference {
-            eprintln!("skipped: the system libm is not glibc 2.36's FMA build");
+            // Machine-dependent, so a skip even in CI: the recorded bits above are checked on
+            // every machine, and only the wide comparison needs glibc 2.36's FMA build as the
+            // reference. Written to the stderr handle so that it shows under the harness's
+            // capture (`eprintln!` would be hidden in a passing test).
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr(),
+                "skipped: the wide comparison with the system libm: its exp or tanh does not \
+                 give the bits recorded from glibc 2.36's x86-64 FMA build (another libm, \
+                 another glibc, or a processor without FMA)"
+            );
         }
         reference
     }

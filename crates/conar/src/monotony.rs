@@ -94,6 +94,40 @@ mod tests {
         assert!((m.lambda() - 3312.0).abs() < 1e-9);
     }
 
+    /// The count of quiet iterations is what `since_contact` reports between monotonies, and a
+    /// λ set between phases is the one the next monotony waits for. λ = 3 (below the bounds
+    /// [2300, 8000]): ticks 1-3 count 1, 2, 3 ≤ λ; tick 4 counts 4 > 3, a monotony, and
+    /// λ ← 3 + 0.2·3 = 3.6, raised to the lower bound 2300.
+    #[test]
+    fn the_count_is_reported_and_a_set_lambda_is_waited_for() {
+        let params = MonotonyParams::default();
+        let mut m = MonotonyDetector::new(&params);
+        for n in 1..=5 {
+            assert!(!m.tick(&params));
+            assert_eq!(m.since_contact(), n);
+        }
+        m.contact();
+        assert_eq!(m.since_contact(), 0);
+        m.set_lambda(3.0);
+        assert_eq!(m.lambda(), 3.0);
+        for n in 1..=3 {
+            assert!(!m.tick(&params), "tick {n}");
+        }
+        assert!(m.tick(&params));
+        assert_eq!(m.lambda(), 2300.0);
+        assert_eq!(m.since_contact(), 0);
+    }
+
+    /// β at or below β0 is raised to β0 (β0 = 1.01): 1.01 stays 1.01, 0.5 becomes 1.01.
+    /// Just above it, the linear fall stops at β0: 1.011 − 0.002·1.01 = 1.00898 < β0 → 1.01.
+    #[test]
+    fn beta_never_falls_below_beta0() {
+        let params = PunishmentParams::default();
+        assert_eq!(recover_beta(1.01, 1.01, &params), 1.01);
+        assert_eq!(recover_beta(0.5, 1.01, &params), 1.01);
+        assert_eq!(recover_beta(1.011, 1.01, &params), 1.01);
+    }
+
     #[test]
     fn lambda_is_capped() {
         let params = MonotonyParams::default();

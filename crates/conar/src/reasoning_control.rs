@@ -144,6 +144,69 @@ mod tests {
         assert!((c.acceptance - (theta + 0.08 * (0.63 - theta))).abs() < 1e-15);
     }
 
+    /// ψ̄ = 0.55 l and v̄ = 0.93 l (ch. 5.3, printed "ȳ_a = 0.55 l; ȳ_b = 0.93 l"), l = 22:
+    /// ψ̄ = 12.1, v̄ = 20.46. Counts between the two thresholds tell them apart: with ψ̄ and v̄
+    /// swapped (ψ̄ = 20.46, v̄ = 12.1) each case below takes another branch.
+    ///   ψ = 15 (> 12.1), v = 0: many active. From ϕ(0) = 0.4, Θ(0) = 0.63:
+    ///     ϕ = 0.4 + 0.9·(0.007 − 0.4) = 0.4 − 0.3537 = 0.0463; Θ = Θ̃ = 0.2.
+    ///     (Swapped: 15 ≤ 20.46 and 0 ≤ 12.1, ordinary: ϕ = 0.4, Θ = 0.63.)
+    ///   then ψ = 0, v = 15 (≤ 20.46): ordinary.
+    ///     ϕ = 0.0463 + 0.4·(0.4 − 0.0463) = 0.0463 + 0.14148 = 0.18778; Θ = Θ̂ = 0.63.
+    ///     (Swapped: 15 > 12.1, few active: ϕ = 0.0463 + 0.03·0.3537 = 0.056911,
+    ///     Θ = 0.2 + 0.08·0.43 = 0.2344.)
+    ///   then ψ = 0, v = 21 (> 20.46): few active.
+    ///     ϕ = 0.18778 + 0.03·(0.4 − 0.18778) = 0.18778 + 0.0063666 = 0.1941466;
+    ///     Θ = 0.63 + 0.08·(0.63 − 0.63) = 0.63.
+    ///   then ψ = 12 (≤ 12.1), v = 10 (≤ 20.46): ordinary, Θ stays Θ̂ = 0.63 and
+    ///     ϕ = 0.1941466 + 0.4·(0.4 − 0.1941466) = 0.1941466 + 0.08234136 = 0.27648796.
+    #[test]
+    fn psi_bar_and_v_bar_are_0_55_and_0_93_of_the_columns() {
+        let params = ReasoningControlParams::default();
+        let mut c = ReasoningControl::new(&params);
+        let step = |c: &mut ReasoningControl, strong, weak, middling| {
+            let branch = c.update(&outputs(strong, weak, middling), &params);
+            (branch, c.psi, c.v, c.dispersion, c.acceptance)
+        };
+        let close = |got: f64, want: f64| (got - want).abs() < 1e-12;
+
+        let (branch, psi, v, phi, theta) = step(&mut c, 15, 0, 7);
+        assert_eq!((branch, psi, v), (ControlBranch::ManyActive, 15, 0));
+        assert!(close(phi, 0.0463) && close(theta, 0.2), "{phi} {theta}");
+
+        let (branch, psi, v, phi, theta) = step(&mut c, 0, 15, 7);
+        assert_eq!((branch, psi, v), (ControlBranch::Ordinary, 0, 15));
+        assert!(close(phi, 0.18778) && close(theta, 0.63), "{phi} {theta}");
+
+        let (branch, psi, v, phi, theta) = step(&mut c, 0, 21, 1);
+        assert_eq!((branch, psi, v), (ControlBranch::FewActive, 0, 21));
+        assert!(close(phi, 0.1941466) && close(theta, 0.63), "{phi} {theta}");
+
+        let (branch, psi, v, phi, theta) = step(&mut c, 12, 10, 0);
+        assert_eq!((branch, psi, v), (ControlBranch::Ordinary, 12, 10));
+        assert!(
+            close(phi, 0.27648796) && close(theta, 0.63),
+            "{phi} {theta}"
+        );
+    }
+
+    /// Eqs. (23)-(24) count strictly: a winner at exactly ȳ_a is not strongly active and one at
+    /// exactly ȳ_b is not weakly active. Outputs 0.3 (= ȳ_a), 0.1 (= ȳ_b), 0.5 and 0.05:
+    /// ψ = 1 (only 0.5 > 0.3), v = 1 (only 0.05 < 0.1).
+    #[test]
+    fn a_winner_at_a_threshold_is_not_counted() {
+        let y = [0.3, 0.1, 0.5, 0.05];
+        assert_eq!(strongly_active(&y, 0.3), 1);
+        assert_eq!(weakly_active(&y, 0.1), 1);
+    }
+
+    /// The branches' indices are the diagnostics' columns: [ψ > ψ̄, v > v̄, otherwise].
+    #[test]
+    fn branch_indices_are_the_order_of_eq_22() {
+        assert_eq!(ControlBranch::ManyActive.index(), 0);
+        assert_eq!(ControlBranch::FewActive.index(), 1);
+        assert_eq!(ControlBranch::Ordinary.index(), 2);
+    }
+
     #[test]
     fn otherwise_recover_quickly() {
         let params = ReasoningControlParams::default();

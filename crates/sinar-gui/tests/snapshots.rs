@@ -68,8 +68,11 @@ fn live_run_with_the_neural_views() {
 
 /// Says which adapter rendered the snapshots (run with `--nocapture`): with no GPU, Mesa's
 /// llvmpipe through wgpu's GL backend (EGL), or lavapipe if Mesa's Vulkan drivers are installed.
+/// And that this adapter draws the app: the image the harness renders has the window's size in
+/// physical pixels, and the light theme's panels and the world's objects in it (many colours,
+/// not one cleared background).
 #[test]
-fn the_adapter_is_reported() {
+fn the_adapter_is_reported_and_draws_the_window() {
     let state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         Default::default(),
@@ -79,7 +82,19 @@ fn the_adapter_is_reported() {
         "snapshot adapter: {} ({:?}, {:?}, driver {} {})",
         info.name, info.backend, info.device_type, info.driver, info.driver_info
     );
-    assert!(!info.name.is_empty());
+    let mut h = harness();
+    let image = h.render().expect("the adapter renders the window");
+    let points = h.ctx.content_rect().size();
+    let ppp = h.ctx.pixels_per_point();
+    assert_eq!(
+        (image.width(), image.height()),
+        (
+            (points.x * ppp).round() as u32,
+            (points.y * ppp).round() as u32
+        )
+    );
+    let colours: std::collections::HashSet<[u8; 4]> = image.pixels().map(|p| p.0).collect();
+    assert!(colours.len() > 16, "{} colours", colours.len());
 }
 
 /// A 1024 × 768 window in a run: the plots, their titles and axes clear of the world view.

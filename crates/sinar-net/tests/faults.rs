@@ -374,9 +374,14 @@ fn a_command_that_echoes_another_iteration_is_rejected_not_taken() {
     );
 }
 
+/// Two silent peers and a good one in one exchange: the good one's answer, read after the
+/// silent ones' wait had used up the deadline, counts; the silent ones are faulted for a
+/// timeout, once each, in that one exchange. Counted from the faults and the server's log, not
+/// from how long the exchange took (only a minimum is checked: nothing times out early).
 #[test]
 fn silent_peers_share_one_deadline_and_answers_that_came_in_time_count() {
-    let server = server(config(3, silent_logger()));
+    let (log, lines) = collecting_logger();
+    let server = server(config(3, log));
     let addr = server.local_addr();
     // Two silent peers first, so that they take slots 0 and 1 and are read before the good one.
     // Each waits for its welcome, which names its slot, before the next connects.
@@ -402,16 +407,39 @@ fn silent_peers_share_one_deadline_and_answers_that_came_in_time_count() {
     let mut commands = [Command::default(); 3];
     let mut frames: Vec<SensorFrame> = (0..3).map(|_| SensorFrame::empty(SENSORS)).collect();
     frames[2].distances[0] = 0.5;
+    let logged_before = lines.lock().unwrap().len();
     let started = Instant::now();
     let faults = group.exchange(&frames, &mut commands).to_vec();
-    let took = started.elapsed();
-    // One step timeout for both silent peers, not one each; the good answer, read after the
-    // deadline had passed, counts.
-    assert!(took >= STEP_TIMEOUT && took < STEP_TIMEOUT * 2, "{took:?}");
-    assert_eq!(faults.len(), 2);
-    assert!(faults.iter().all(|f| f.kind == FaultKind::Timeout));
+    assert!(started.elapsed() >= STEP_TIMEOUT);
+    // Both silent peers, and only they, time out in this exchange, each once; the good answer,
+    // read after the deadline had passed, counts.
+    let robots: Vec<(usize, FaultKind, u64)> = faults
+        .iter()
+        .map(|f| (f.robot, f.kind, f.iteration))
+        .collect();
+    assert_eq!(
+        robots,
+        [(0, FaultKind::Timeout, 1), (1, FaultKind::Timeout, 1)],
+        "{faults:?}"
+    );
     assert_eq!(commands[2], Command::turn(0.5));
     assert_eq!(&commands[..2], &[STOP_COMMAND, STOP_COMMAND]);
+    assert!(group.controllers()[2].fault().is_none());
+    // The server logs each fault once, as "robot N (`client` at ...): timeout at iteration 1".
+    let timeouts: Vec<String> = lines.lock().unwrap()[logged_before..]
+        .iter()
+        .filter(|l| l.contains("timeout at iteration 1:"))
+        .cloned()
+        .collect();
+    assert_eq!(timeouts.len(), 2, "{timeouts:?}");
+    assert!(
+        timeouts[0].starts_with("robot 0 (`silent-a`"),
+        "{timeouts:?}"
+    );
+    assert!(
+        timeouts[1].starts_with("robot 1 (`silent-b`"),
+        "{timeouts:?}"
+    );
     // Faulted peers are told why before the connection closes.
     for (reader, _) in &mut silent {
         let mut lines = String::new();

@@ -479,6 +479,22 @@ fn serve_gives_up_when_no_controller_comes() {
     assert!(started.elapsed() < Duration::from_secs(10));
 }
 
+/// Whether the tests run in CI (`CI` set, as CI services and `.ci/run` set it): there a
+/// missing tool is a failure, not a skip, so that a test cannot pass without checking anything.
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+/// Says that `what` is skipped and why, on the terminal even when the test harness captures
+/// the test's output (a write to the stderr handle, not `eprintln!`); in CI, fails instead.
+fn skip(what: &str, reason: &str) {
+    assert!(
+        !in_ci(),
+        "{what} cannot run: {reason} (CI is set: a skip would be a silent pass)"
+    );
+    let _ = writeln!(std::io::stderr(), "skipped: {what}: {reason}");
+}
+
 /// A Python 3 interpreter on PATH, if there is one.
 fn python3() -> Option<&'static str> {
     ["python3", "python"].into_iter().find(|p| {
@@ -495,7 +511,10 @@ fn python3() -> Option<&'static str> {
 #[test]
 fn the_python_example_completes_a_short_run() {
     let Some(python) = python3() else {
-        eprintln!("skipped: no Python 3 interpreter (python3) on PATH");
+        skip(
+            "the Python example's run",
+            "no Python 3 interpreter (python3) on PATH",
+        );
         return;
     };
     let dir = scratch("python");
@@ -1003,7 +1022,10 @@ fn connect_and_the_python_example_get_past_an_idle_connection_holding_the_only_p
     let python = python3();
     for client in ["sinar connect", "python"] {
         if client == "python" && python.is_none() {
-            eprintln!("skipped the Python client: no Python 3 interpreter (python3) on PATH");
+            skip(
+                "the Python client",
+                "no Python 3 interpreter (python3) on PATH",
+            );
             continue;
         }
         let dir = scratch(&format!("busy-{}", client.replace(' ', "-")));
