@@ -199,6 +199,31 @@ mod tests {
         assert_eq!(weakly_active(&y, 0.1), 1);
     }
 
+    /// Eqs. (22) and (25) compare strictly: ψ(n) > ψ̄ and v(n) > v̄. With the thesis's 0.55 l
+    /// and 0.93 l over l = 22 no count equals a threshold (12.1, 20.46), so fractions of one
+    /// half are set here: ψ̄ = v̄ = 0.5·22 = 11.
+    ///   ψ = 11, v = 0: 11 > 11 is false, and so is 0 > 11: ordinary (ϕ = 0.4 + 0.4·0 = 0.4,
+    ///   Θ = Θ̂ = 0.63); ψ = 12: many active.
+    ///   ψ = 0, v = 11: ordinary; v = 12: few active.
+    #[test]
+    fn the_branches_need_more_than_the_threshold() {
+        let params = ReasoningControlParams {
+            psi_bar_fraction: 0.5,
+            v_bar_fraction: 0.5,
+            ..ReasoningControlParams::default()
+        };
+        let mut c = ReasoningControl::new(&params);
+        let mut branch =
+            |strong, weak| c.classify(&outputs(strong, weak, 22 - strong - weak), &params);
+        assert_eq!(branch(11, 0), ControlBranch::Ordinary);
+        assert_eq!(branch(12, 0), ControlBranch::ManyActive);
+        assert_eq!(branch(0, 11), ControlBranch::Ordinary);
+        assert_eq!(branch(0, 12), ControlBranch::FewActive);
+        let mut c = ReasoningControl::new(&params);
+        c.update(&outputs(11, 0, 11), &params);
+        assert_eq!((c.dispersion, c.acceptance), (0.4, 0.63));
+    }
+
     /// The branches' indices are the diagnostics' columns: [ψ > ψ̄, v > v̄, otherwise].
     #[test]
     fn branch_indices_are_the_order_of_eq_22() {
