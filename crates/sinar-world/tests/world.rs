@@ -745,3 +745,46 @@ fn robots_are_placed_only_inside_the_room_and_clear_of_everything() {
     ));
     assert_eq!(w.robots()[0].pose, Pose::new(50.0, 50.0, 0.0));
 }
+
+/// The object a placement runs into is the one it overlaps most deeply, ties to the lower index,
+/// and touching (a gap of 0) counts. Two 8 × 16 rectangles, object 0 over x ∈ [46, 54] and
+/// object 1 over x ∈ [58, 66], both over y ∈ [42, 58]; a robot of radius 3 at y = 50:
+///   x = 56.5: gaps 2.5 − 3 = −0.5 to object 0 and 1.5 − 3 = −1.5 to object 1: object 1.
+///   x = 55.5: gaps 1.5 − 3 = −1.5 and 2.5 − 3 = −0.5: object 0.
+///   x = 56:   gaps 2 − 3 = −1 to both, a tie: object 0.
+///   x = 43:   a gap of 46 − 43 − 3 = 0 to object 0's left face: touching, so object 0.
+#[test]
+fn a_placement_names_the_deepest_overlap_and_touching_counts() {
+    use sinar_world::WorldError;
+    let room = env(r#"
+size = [150, 100]
+[robot]
+range = 50
+noise_sigma = 0
+[[start]]
+name = "a"
+x = 100
+y = 50
+[[object]]
+shape = "rectangle"
+centre = [50, 50]
+size = [8, 16]
+class = "repulsive"
+[[object]]
+shape = "rectangle"
+centre = [62, 50]
+size = [8, 16]
+class = "repulsive"
+"#);
+    let mut w = World::new(&room, &[Pose::new(100.0, 50.0, 0.0)], 0).unwrap();
+    for (x, object) in [(56.5, 1), (55.5, 0), (56.0, 0), (43.0, 0)] {
+        match w.set_robot_pose(0, Pose::new(x, 50.0, 0.0)) {
+            Err(WorldError::PoseOverlaps { what, .. }) => {
+                assert_eq!(what, ObjectRef::Object(object), "at x = {x}");
+            }
+            other => panic!("at x = {x}: {other:?}"),
+        }
+    }
+    // A gap of 46 − 42.9 − 3 = 0.1 is clear.
+    w.set_robot_pose(0, Pose::new(42.9, 50.0, 0.0)).unwrap();
+}
