@@ -788,3 +788,28 @@ class = "repulsive"
     // A gap of 46 − 42.9 − 3 = 0.1 is clear.
     w.set_robot_pose(0, Pose::new(42.9, 50.0, 0.0)).unwrap();
 }
+
+/// The same rule among robots (radius 3, so robots overlap below 6 apart): robots 1 and 2 at
+/// x = 20 and 31, y = 20; robot 0 put at
+///   x = 26:   6 − 6 = 0 from robot 1 (touching), 5 − 6 = −1 from robot 2: robot 2.
+///   x = 25.5: 5.5 − 6 = −0.5 from both, a tie: robot 1.
+///   x = 25:   −1 from robot 1, 0 from robot 2: robot 1.
+#[test]
+fn a_placement_names_the_deepest_robot_overlap() {
+    use sinar_world::WorldError;
+    let room = env(EMPTY_ROOM);
+    let poses = [
+        Pose::new(100.0, 50.0, 0.0),
+        Pose::new(20.0, 20.0, 0.0),
+        Pose::new(31.0, 20.0, 0.0),
+    ];
+    let mut w = World::new(&room, &poses, 0).unwrap();
+    for (x, robot) in [(26.0, 2), (25.5, 1), (25.0, 1)] {
+        match w.set_robot_pose(0, Pose::new(x, 20.0, 0.0)) {
+            Err(WorldError::PoseOverlaps { what, .. }) => {
+                assert_eq!(what, ObjectRef::Robot(robot), "at x = {x}");
+            }
+            other => panic!("at x = {x}: {other:?}"),
+        }
+    }
+}
