@@ -45,6 +45,7 @@ pub(crate) fn body_ref(index: usize, n_objects: usize) -> ObjectRef {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Presence {
+    /// In the world: seen by the rays and touchable.
     Present,
     /// Captured and gone until the round ends.
     Captured,
@@ -101,6 +102,7 @@ impl ObjectState {
         }
     }
 
+    /// The object's name from the environment file, if it has one (walls have none).
     pub fn name(&self) -> Option<&str> {
         self.name.as_deref()
     }
@@ -108,9 +110,11 @@ impl ObjectState {
     pub fn shape(&self) -> &Shape {
         &self.shape
     }
+    /// The shape's axis-aligned bounding box, in world coordinates.
     pub fn aabb(&self) -> Aabb {
         self.aabb
     }
+    /// Whether touching it punishes (an obstacle or a wall) or rewards (a target).
     pub fn class(&self) -> ObjectClass {
         self.class
     }
@@ -118,6 +122,7 @@ impl ObjectState {
     pub fn hue(&self) -> f64 {
         self.hue
     }
+    /// Whether the object is present, captured or waiting to reappear.
     pub fn presence(&self) -> Presence {
         self.presence
     }
@@ -129,6 +134,7 @@ impl ObjectState {
     pub fn touches(&self) -> u32 {
         self.touches
     }
+    /// Touches a capture takes (at least 1).
     pub fn touches_to_capture(&self) -> u32 {
         self.touches_to_capture
     }
@@ -146,7 +152,10 @@ impl ObjectState {
 /// A robot as it is now.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobotState {
+    /// Centre and heading (degrees counter-clockwise from +x).
     pub pose: Pose,
+    /// Current speed, in distance units per iteration (0 to `max_speed`).
     pub speed: f64,
+    /// Radius of the robot's disc, in distance units.
     pub radius: f64,
 }

@@ -9,13 +9,17 @@ use std::ops::{Add, Mul, Neg, Sub};
 /// A point or a vector in world coordinates (y up).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Vec2 {
+    /// x coordinate, in world distance units.
     pub x: f64,
+    /// y coordinate, in world distance units (y up).
     pub y: f64,
 }
 
 impl Vec2 {
+    /// The origin, and the zero vector.
     pub const ZERO: Vec2 = Vec2 { x: 0.0, y: 0.0 };
 
+    /// The vector (`x`, `y`).
     pub const fn new(x: f64, y: f64) -> Self {
         Self { x, y }
     }
@@ -26,6 +30,7 @@ impl Vec2 {
         Self { x: c, y: s }
     }
 
+    /// The dot product.
     pub fn dot(self, o: Vec2) -> f64 {
         self.x * o.x + self.y * o.y
     }
@@ -35,10 +40,12 @@ impl Vec2 {
         self.x * o.y - self.y * o.x
     }
 
+    /// The squared length.
     pub fn length_sq(self) -> f64 {
         self.dot(self)
     }
 
+    /// The Euclidean length.
     pub fn length(self) -> f64 {
         self.x.hypot(self.y)
     }
@@ -54,6 +61,7 @@ impl Vec2 {
         Vec2::new(self.x * c - self.y * s, self.x * s + self.y * c)
     }
 
+    /// Whether both coordinates are finite.
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }
@@ -90,7 +98,9 @@ impl Neg for Vec2 {
 /// An axis-aligned bounding box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
+    /// The lower-left corner (smallest x and y).
     pub min: Vec2,
+    /// The upper-right corner (largest x and y).
     pub max: Vec2,
 }
 
@@ -101,10 +111,12 @@ impl Aabb {
         max: Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
     };
 
+    /// The smallest box holding all `points` ([`Aabb::EMPTY`] for none).
     pub fn of_points(points: &[Vec2]) -> Aabb {
         points.iter().fold(Aabb::EMPTY, |b, &p| b.including(p))
     }
 
+    /// The smallest box holding this box and `p`.
     pub fn including(self, p: Vec2) -> Aabb {
         Aabb {
             min: Vec2::new(self.min.x.min(p.x), self.min.y.min(p.y)),
@@ -112,6 +124,7 @@ impl Aabb {
         }
     }
 
+    /// The smallest box holding both boxes.
     pub fn union(self, o: Aabb) -> Aabb {
         self.including(o.min).including(o.max)
     }

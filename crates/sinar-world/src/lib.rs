@@ -20,6 +20,7 @@
 //! [`World::scan_per_ray`]) that the tests compare the fast paths with.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod bodies;
 mod cells;

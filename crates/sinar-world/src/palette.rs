@@ -31,7 +31,9 @@ pub const ROBOT_HUE: f64 = 120.0;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Colour {
+    /// A hue in degrees, [0, 360).
     Hue(f64),
+    /// A name from [`PALETTE`] (case-insensitive).
     Named(String),
 }
 

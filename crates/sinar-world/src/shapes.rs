@@ -12,8 +12,18 @@ pub const CONTACT_EPS: f64 = 1e-9;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Shape {
-    Polygon { vertices: Vec<Vec2> },
-    Disc { centre: Vec2, radius: f64 },
+    /// A simple polygon (convex or not).
+    Polygon {
+        /// The vertices in world coordinates, counter-clockwise.
+        vertices: Vec<Vec2>,
+    },
+    /// An exact disc.
+    Disc {
+        /// Centre, in world coordinates.
+        centre: Vec2,
+        /// Radius, in distance units.
+        radius: f64,
+    },
 }
 
 impl Shape {
@@ -51,10 +61,12 @@ impl Shape {
         )
     }
 
+    /// A disc of `radius` centred on `centre`.
     pub fn disc(centre: Vec2, radius: f64) -> Shape {
         Shape::Disc { centre, radius }
     }
 
+    /// The shape's axis-aligned bounding box.
     pub fn aabb(&self) -> Aabb {
         match self {
             Shape::Polygon { vertices } => Aabb::of_points(vertices),

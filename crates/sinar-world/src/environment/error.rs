@@ -7,9 +7,12 @@ use toml_locate::{Indices, LocatedError, Locator};
 /// errors also the line, the column and the field.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EnvironmentError {
+    /// The file could not be read.
     #[error("{source_name}: cannot read the file: {message}")]
     Io {
+        /// The name the file goes by in messages (usually its path).
         source_name: String,
+        /// Why reading failed, as the I/O error says.
         message: String,
     },
     /// The file says something wrong, at a place in it (objects and starts count from 0 in

@@ -80,13 +80,18 @@ impl RobotParams {
 /// A named start pose.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StartPose {
+    /// The name a run picks the start by.
     pub name: String,
+    /// x of the robot's centre, in world distance units.
     pub x: f64,
+    /// y of the robot's centre, in world distance units (y up).
     pub y: f64,
+    /// Heading in degrees counter-clockwise from +x.
     pub heading_deg: f64,
 }
 
 impl StartPose {
+    /// The start as a [`Pose`].
     pub fn pose(&self) -> Pose {
         Pose {
             x: self.x,
@@ -100,7 +105,9 @@ impl StartPose {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ObjectClass {
+    /// An obstacle: touching it is a collision (ch. 3.2).
     Repulsive,
+    /// A target: touching it counts towards its capture (ch. 3.2).
     Attractive,
 }
 
@@ -124,24 +131,39 @@ fn yes() -> bool {
 #[serde(tag = "shape", rename_all = "lowercase")]
 pub enum ShapeDef {
     /// A simple polygon (convex or not), vertices in world coordinates in either winding.
-    Polygon { vertices: Vec<[f64; 2]> },
+    Polygon {
+        /// The vertices, [x, y] each, without repeating the first.
+        vertices: Vec<[f64; 2]>,
+    },
     /// A rectangle of `size` = [width, height] centred on `centre`, rotated counter-clockwise.
     Rectangle {
+        /// Centre, in world coordinates.
         centre: [f64; 2],
+        /// Width along x and height along y before rotating, in distance units.
         size: [f64; 2],
+        /// Counter-clockwise rotation about the centre, in degrees.
         #[serde(default, skip_serializing_if = "is_zero")]
         rotation_deg: f64,
     },
     /// A regular polygon inscribed in a circle of `radius`; at rotation 0 a vertex points to +x.
     Regular {
+        /// Centre, in world coordinates.
         centre: [f64; 2],
+        /// Radius of the circumscribed circle, in distance units.
         radius: f64,
+        /// Number of sides (and of vertices).
         sides: usize,
+        /// Counter-clockwise rotation about the centre, in degrees.
         #[serde(default, skip_serializing_if = "is_zero")]
         rotation_deg: f64,
     },
     /// An exact disc.
-    Disc { centre: [f64; 2], radius: f64 },
+    Disc {
+        /// Centre, in world coordinates.
+        centre: [f64; 2],
+        /// Radius, in distance units.
+        radius: f64,
+    },
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -191,16 +213,20 @@ impl ShapeDef {
 /// One object of an environment file, resolved and valid.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObjectDef {
+    /// An optional name for the object (messages and editors).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// The solid shape, as written in the file.
     #[serde(flatten)]
     pub shape: ShapeDef,
+    /// Obstacle or target.
     pub class: ObjectClass,
     /// Hue in degrees, [0, 360).
     pub colour: Colour,
     /// Touches needed to capture (attractive objects only; 1 for obstacles).
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub touches_to_capture: u32,
+    /// Linear motion, if the object moves (ch. 6.5).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motion: Option<Motion>,
 }
@@ -240,6 +266,8 @@ pub enum TargetRemoval {
 }
 
 impl TargetRemoval {
+    /// The removal a reading set prescribes: after the frame for the study's set, before it for
+    /// the printed one.
     pub fn for_readings(readings: Readings) -> Self {
         match readings {
             Readings::Study => Self::AfterFrame,
@@ -272,10 +300,12 @@ impl Environment {
         &self.source_name
     }
 
+    /// The environment's name.
     pub fn name(&self) -> &str {
         &self.name
     }
 
+    /// A free-text description of the environment.
     pub fn description(&self) -> &str {
         &self.description
     }
@@ -301,6 +331,7 @@ impl Environment {
         self.target_removal = removal;
     }
 
+    /// The objects in file order (walls are not among them).
     pub fn objects(&self) -> &[ObjectDef] {
         &self.objects
     }
@@ -310,6 +341,7 @@ impl Environment {
         &mut self.objects
     }
 
+    /// The parameters every robot of the environment shares.
     pub fn robot_params(&self) -> &RobotParams {
         &self.robot
     }
@@ -319,6 +351,7 @@ impl Environment {
         &mut self.robot
     }
 
+    /// The named start poses, in file order.
     pub fn start_poses(&self) -> &[StartPose] {
         &self.starts
     }

@@ -32,6 +32,7 @@ pub trait RayCast {
 pub struct RayHit {
     /// Distance from the ray's origin (the robot's centre) to the hit.
     pub distance: f64,
+    /// What the ray hit: an object, a wall or another robot.
     pub object: ObjectRef,
     /// Hue of what was hit, in degrees.
     pub hue: f64,

@@ -35,37 +35,62 @@ const GRID_CELL: f64 = 8.0;
 /// Why a world could not be built or edited.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum WorldError {
+    /// A robot's pose (at the start or in an edit) has a coordinate or heading that is not finite.
     #[error("robot {robot}: pose ({x}, {y}, {heading_deg}°) is not finite")]
     PoseNotFinite {
+        /// Index of the robot.
         robot: usize,
+        /// The x given.
         x: f64,
+        /// The y given.
         y: f64,
+        /// The heading given, in degrees.
         heading_deg: f64,
     },
+    /// A robot's pose would put its disc not wholly inside the room.
     #[error(
         "robot {robot}: at ({x}, {y}) its disc (radius {radius}) is not inside the {width}×{height} room"
     )]
     PoseOutsideRoom {
+        /// Index of the robot.
         robot: usize,
+        /// x of its centre.
         x: f64,
+        /// y of its centre.
         y: f64,
+        /// Radius of its disc.
         radius: f64,
+        /// The room's width.
         width: f64,
+        /// The room's height.
         height: f64,
     },
+    /// A robot's pose would make its disc overlap or touch an object, a wall or another robot.
     #[error("robot {robot}: at ({x}, {y}) its disc overlaps or touches {what}")]
     PoseOverlaps {
+        /// Index of the robot.
         robot: usize,
+        /// x of its centre.
         x: f64,
+        /// y of its centre.
         y: f64,
+        /// What it overlaps or touches.
         what: ObjectRef,
     },
+    /// No object has this index.
     #[error("there is no object {0}")]
     NoSuchObject(usize),
+    /// No robot has this index.
     #[error("there is no robot {0}")]
     NoSuchRobot(usize),
+    /// An edit would put an object where it overlaps a robot.
     #[error("object {object} cannot go there: it would overlap robot {robot}")]
-    ObjectOverlapsRobot { object: usize, robot: usize },
+    ObjectOverlapsRobot {
+        /// Index of the object.
+        object: usize,
+        /// Index of the robot.
+        robot: usize,
+    },
 }
 
 /// The simulation. See the crate documentation for the rules.
@@ -327,6 +352,7 @@ impl World {
         self.iteration
     }
 
+    /// The robots as they are now, by index.
     pub fn robots(&self) -> &[RobotState] {
         &self.robots
     }
@@ -351,6 +377,7 @@ impl World {
         &self.angles_deg
     }
 
+    /// The robot parameters of the environment the world was built from.
     pub fn robot_params(&self) -> &RobotParams {
         &self.params
     }
