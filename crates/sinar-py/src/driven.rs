@@ -55,14 +55,6 @@ pub fn load_environment(spec: &str) -> Result<(Environment, EnvironmentSource), 
     Ok((env, source))
 }
 
-/// The phase name `sinar serve` gives a run of environment file `source`: its stem.
-pub fn default_phase(source: &str) -> String {
-    Path::new(source)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
-}
-
 /// One world, its robots driven by commands given before each step. It keeps what it was made
 /// from and the commands since its last reset, which is its whole state: [`DrivenWorld::state`]
 /// and [`DrivenWorld::restore`] (the pickling of `sinar.World`) replay them, and the world is

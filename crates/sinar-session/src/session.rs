@@ -305,6 +305,16 @@ pub struct EnvironmentRun {
 }
 
 impl EnvironmentRun {
+    /// The phase name a run of the environment file `source` gets without a script: the file's
+    /// stem (`diverse` for `environments/diverse.toml`). It names the world's random stream, so
+    /// `sinar serve` and Python's worlds of one file draw the same world.
+    pub fn default_phase(source: &str) -> String {
+        std::path::Path::new(source)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    }
+
     /// `robots` robots at the poses named `names` (the environment's own, in order, when
     /// empty); `source` names the environment in errors.
     pub fn new(
@@ -388,6 +398,16 @@ heading_deg = 0
                 ..Command::default()
             }
         }
+    }
+
+    #[test]
+    fn a_run_without_a_script_is_named_by_its_file() {
+        assert_eq!(
+            EnvironmentRun::default_phase("environments/diverse.toml"),
+            "diverse"
+        );
+        assert_eq!(EnvironmentRun::default_phase("room"), "room");
+        assert_eq!(EnvironmentRun::default_phase(""), "");
     }
 
     #[test]

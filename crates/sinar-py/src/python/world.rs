@@ -3,12 +3,13 @@
 use super::brain::Conar;
 use super::errors::{sinar_error, value_error};
 use super::seam::{Command, Frame, contact_row};
-use crate::driven::{DrivenState, DrivenWorld, default_phase, load_environment};
+use crate::driven::{DrivenState, DrivenWorld, load_environment};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sinar_proto::{Command as ProtoCommand, SensorFrame};
+use sinar_session::EnvironmentRun;
 use sinar_session::RunEvent;
 use std::path::PathBuf;
 
@@ -115,7 +116,7 @@ impl World {
     ) -> PyResult<Self> {
         let spec = environment_spec(env)?;
         let (environment, source) = load_environment(&spec).map_err(sinar_error)?;
-        let phase = phase.unwrap_or_else(|| default_phase(&source.name));
+        let phase = phase.unwrap_or_else(|| EnvironmentRun::default_phase(&source.name));
         let driven = DrivenWorld::new(
             environment,
             &source,

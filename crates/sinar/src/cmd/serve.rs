@@ -199,12 +199,7 @@ pub fn run(args: Args) -> Result<()> {
     let env = super::load_environment(&args.env)?;
     let phase = match &args.phase {
         Some(p) => p.clone(),
-        None => args
-            .env
-            .file_stem()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .into_owned(),
+        None => EnvironmentRun::default_phase(&args.env.to_string_lossy()),
     };
     let source = args.env.display().to_string();
     let plan = EnvironmentRun::new(
