@@ -163,11 +163,6 @@ impl<'a> Locator<'a> {
         span
     }
 
-    /// `path` as people name the field: `condition[2].controller.repulsion`.
-    pub fn name(&self, path: &[Step]) -> String {
-        self.spell(path)
-    }
-
     fn document(&self) -> &Spanned<DeTable<'a>> {
         self.document
             .get_or_init(|| DeTable::parse_recoverable(self.text).0)
@@ -193,7 +188,7 @@ impl<'a> Locator<'a> {
             .or_else(|| self.key_before_on_line(offset))
             .or_else(|| self.header_before(offset));
         match field {
-            Some(field) => self.spell(&field.path),
+            Some(field) => self.name(&field.path),
             None => TOP_LEVEL.to_string(),
         }
     }
@@ -214,7 +209,7 @@ impl<'a> Locator<'a> {
             .filter(|f| f.value == span)
             .max_by_key(|f| f.path.len());
         match table {
-            Some(table) => format!("{}.{missing}", self.spell(&table.path)),
+            Some(table) => format!("{}.{missing}", self.name(&table.path)),
             None if span.is_empty() && span.start == 0 => missing.to_string(),
             None => match self.field_at(span.start).as_str() {
                 TOP_LEVEL => missing.to_string(),
@@ -312,7 +307,8 @@ impl<'a> Locator<'a> {
             .max_by_key(|f| (f.value.start, f.path.len()))
     }
 
-    fn spell(&self, path: &[Step]) -> String {
+    /// `path` as people name the field: `condition[2].controller.repulsion`.
+    pub fn name(&self, path: &[Step]) -> String {
         let base = match self.indices {
             Indices::FromZero => 0,
             Indices::FromOne => 1,

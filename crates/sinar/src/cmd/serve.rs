@@ -118,35 +118,32 @@ struct ServeRecord {
     robots: Vec<RobotRecord>,
 }
 
-/// How a robot's controller finished the run: `ok`, or how it failed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+/// How a robot's controller finished the run: `ok`, or the kind of its fault (`disconnected`,
+/// `timeout`, `protocol`, as the network crate names them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum RobotStatus {
     Ok,
-    Disconnected,
-    Timeout,
-    Protocol,
+    Faulted(FaultKind),
 }
 
 impl RobotStatus {
     fn of(fault: Option<&Fault>) -> RobotStatus {
-        match fault.map(|f| f.kind) {
-            None => RobotStatus::Ok,
-            Some(FaultKind::Disconnected) => RobotStatus::Disconnected,
-            Some(FaultKind::Timeout) => RobotStatus::Timeout,
-            Some(FaultKind::Protocol) => RobotStatus::Protocol,
-        }
+        fault.map_or(RobotStatus::Ok, |f| RobotStatus::Faulted(f.kind))
     }
 }
 
 impl std::fmt::Display for RobotStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            RobotStatus::Ok => "ok",
-            RobotStatus::Disconnected => "disconnected",
-            RobotStatus::Timeout => "timeout",
-            RobotStatus::Protocol => "protocol",
-        })
+        match self {
+            RobotStatus::Ok => f.write_str("ok"),
+            RobotStatus::Faulted(kind) => kind.fmt(f),
+        }
+    }
+}
+
+impl Serialize for RobotStatus {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
     }
 }
 
