@@ -154,12 +154,15 @@ def test_a_link_opens_its_room(site, browser):
     assert page.errors == [] and again.errors == [] and broken.errors == []
 
 
-FINGERPRINT_ITERATIONS = 1000
+# Long enough that the page and a desktop build with other elementary functions would part: the
+# desktop's default build (the C library's sin and cos) parts from the page at iteration 3,637.
+FINGERPRINT_ITERATIONS = 20_000
+BUILD_PORTABLE = "cargo build -p sinar-gui --example fingerprint --features portable-math"
 
 
 def native_fingerprint(environment, iterations):
-    """The desktop app's fingerprint of the same run, by the `fingerprint` example that
-    `cargo test --workspace` builds (or `cargo build -p sinar-gui --example fingerprint`)."""
+    """The fingerprint of the same run natively, by the `fingerprint` example built with the
+    page's elementary functions (`BUILD_PORTABLE`, which `.ci/run` runs)."""
     import subprocess
 
     for profile in ("debug", "release"):
@@ -169,11 +172,14 @@ def native_fingerprint(environment, iterations):
                 [str(exe), str(environment), str(iterations)],
                 cwd=ROOT, capture_output=True, text=True, check=True,
             )
-            return out.stdout.strip()
-    missing("no native fingerprint example: cargo build -p sinar-gui --example fingerprint")
+            fingerprint, math = out.stdout.split()
+            if math != "portable":
+                missing(f"{exe} computes with the platform's sin and cos, the page with libm's: {BUILD_PORTABLE}")
+            return fingerprint
+    missing(f"no native fingerprint example: {BUILD_PORTABLE}")
 
 
-def test_the_page_runs_bit_for_bit_as_the_desktop_app(site, browser):
+def test_the_page_runs_bit_for_bit_as_the_desktop_app_with_the_same_math(site, browser):
     native = native_fingerprint("environments/diverse.toml", FINGERPRINT_ITERATIONS)
     page = Page(browser, site)
     in_page = page.page.evaluate(
@@ -182,15 +188,3 @@ def test_the_page_runs_bit_for_bit_as_the_desktop_app(site, browser):
     assert len(native) == 16
     assert in_page == native
     assert page.errors == []
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason="the page's run and the desktop's part at iteration 3,637 of diverse "
-    "(docs/gui.md, 'In the browser'): cause not found yet",
-)
-def test_the_page_runs_bit_for_bit_as_the_desktop_app_past_4000_iterations(site, browser):
-    native = native_fingerprint("environments/diverse.toml", 4000)
-    page = Page(browser, site)
-    in_page = page.page.evaluate("() => window.sinar.sinar_fingerprint('environments/diverse.toml', 4000)")
-    assert in_page == native

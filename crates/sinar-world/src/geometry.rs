@@ -3,6 +3,7 @@
 //! Everything is exact floating-point arithmetic with no tolerance, except where a function says
 //! otherwise; the world decides what "touching" means (see [`crate::shapes::CONTACT_EPS`]).
 
+use crate::math;
 use serde::{Deserialize, Serialize};
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -26,7 +27,7 @@ impl Vec2 {
 
     /// The unit vector at `deg` degrees counter-clockwise from +x.
     pub fn from_angle_deg(deg: f64) -> Self {
-        let (s, c) = deg.to_radians().sin_cos();
+        let (s, c) = math::sin_cos(deg.to_radians());
         Self { x: c, y: s }
     }
 
@@ -47,17 +48,17 @@ impl Vec2 {
 
     /// The Euclidean length.
     pub fn length(self) -> f64 {
-        self.x.hypot(self.y)
+        math::hypot(self.x, self.y)
     }
 
     /// Angle of the vector in degrees, in (−180, 180].
     pub fn angle_deg(self) -> f64 {
-        self.y.atan2(self.x).to_degrees()
+        math::atan2(self.y, self.x).to_degrees()
     }
 
     /// This vector rotated counter-clockwise by `deg` degrees.
     pub fn rotated_deg(self, deg: f64) -> Vec2 {
-        let (s, c) = deg.to_radians().sin_cos();
+        let (s, c) = math::sin_cos(deg.to_radians());
         Vec2::new(self.x * c - self.y * s, self.x * s + self.y * c)
     }
 

@@ -10,11 +10,14 @@
 //! counts as overlapping: a robot's disc always ends an iteration at least `CONTACT_EPS` away
 //! from every object and robot.
 //!
-//! The modules, from the bottom up: plain geometry (`geometry`, `shapes`, `pose`, `palette`),
+//! The modules, from the bottom up: the elementary functions (`math`), plain geometry (`geometry`, `shapes`, `pose`, `palette`),
 //! the environment file (`environment`), the bodies' state (`bodies`, `events`), the spatial
 //! indices (`cells`, `grid`, `robot_cells`), sensing (`sensors`, `fan`), motion and contacts
 //! (`motion`), the target rules (`targets`), and the world that steps them all (`world`). Each
 //! module uses only modules below it; this root only declares and re-exports them.
+//!
+//! The feature `portable-math` computes the elementary functions with the `libm` crate instead
+//! of the system's C library ([`math`]), as the `wasm32` build always does.
 //!
 //! The feature `reference` builds the slow reference casts ([`World::cast_brute_force`],
 //! [`World::scan_per_ray`]) that the tests compare the fast paths with.
@@ -27,6 +30,7 @@ mod cells;
 pub mod environment;
 pub mod events;
 pub mod geometry;
+pub mod math;
 mod motion;
 mod noise;
 pub mod palette;

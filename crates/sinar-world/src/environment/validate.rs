@@ -12,6 +12,7 @@ use super::model::{
 };
 use super::raw::{RawFile, RawObject, RawRobot};
 use crate::geometry::{Vec2, polygon_double_area, polygon_self_intersection};
+use crate::math;
 use crate::palette::{Colour, PALETTE};
 use crate::shapes::{CONTACT_EPS, Shape};
 use sinar_proto::Readings;
@@ -548,7 +549,7 @@ fn object_def(
         None => None,
         Some(m) => {
             let v = m.get_ref().velocity;
-            if !(v[0].is_finite() && v[1].is_finite()) || v[0].hypot(v[1]) >= 3.0 {
+            if !(v[0].is_finite() && v[1].is_finite()) || math::hypot(v[0], v[1]) >= 3.0 {
                 return Err(source.err(
                     m.span(),
                     f("motion.velocity"),

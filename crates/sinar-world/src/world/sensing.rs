@@ -2,6 +2,7 @@
 //! tools on the same geometry.
 
 use super::*;
+use crate::math;
 
 impl World {
     /// The nearest hit along a ray from `origin` at `angle_deg` (absolute) within `max_range`
@@ -77,7 +78,7 @@ impl World {
             .robots
             .get(robot)
             .ok_or(WorldError::NoSuchRobot(robot))?;
-        let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
+        let (sin, cos) = math::sin_cos(r.pose.heading_deg.to_radians());
         Ok(Viewpoint {
             origin: r.pose.position(),
             sin,
@@ -133,7 +134,7 @@ impl World {
             let r = self.robots[i];
             let origin = r.pose.position();
             // One sin/cos per robot: the fan rotates its precomputed relative directions.
-            let (sin, cos) = r.pose.heading_deg.to_radians().sin_cos();
+            let (sin, cos) = math::sin_cos(r.pose.heading_deg.to_radians());
             let space = Space {
                 grid: &self.grid,
                 bodies: &self.bodies,
