@@ -157,7 +157,7 @@ def test_a_link_opens_its_room(site, browser):
 # Long enough that the page and a desktop build with other elementary functions would part: the
 # desktop's default build (the C library's sin and cos) parts from the page at iteration 3,637.
 FINGERPRINT_ITERATIONS = 20_000
-BUILD_PORTABLE = "cargo build -p sinar-gui --example fingerprint --features portable-math"
+BUILD_PORTABLE = "cargo build --profile test -p sinar-gui --example fingerprint --features portable-math"
 
 
 def native_fingerprint(environment, iterations):

@@ -62,6 +62,7 @@ impl SinarApp {
         {
             app.status.fail(e);
         }
+        #[cfg(not(target_arch = "wasm32"))]
         if let Some(addr) = &options.listen {
             app.run.remote.address = addr.clone();
             if let Err(e) = app.run.remote.listen(addr, &mut app.status) {
@@ -310,11 +311,15 @@ impl SinarApp {
 
     /// Answers remote controllers and steps the world ahead of the display; the iterations
     /// made.
+    #[cfg_attr(target_arch = "wasm32", allow(unused_variables))]
     fn step_world(&mut self, ctx: &egui::Context, dt: f64) -> u64 {
         let doc = &mut self.editor.doc;
-        let selected = &mut self.view.selected_robot;
-        self.run
-            .answer_remote_hellos(ctx, doc, selected, &mut self.status);
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let selected = &mut self.view.selected_robot;
+            self.run
+                .answer_remote_hellos(ctx, doc, selected, &mut self.status);
+        }
         let iterations = self.run.advance(dt);
         if iterations > 0 {
             self.run.after_iterations(doc, &mut self.status);
@@ -530,7 +535,8 @@ impl SinarApp {
                     canvas.paint_grid(editor.grid);
                 }
                 let radius = editor.robot_radius().max(3.0);
-                let waiting = &self.run.remote.waiting;
+                let run = &self.run;
+                let waiting = |i| run.remote_connection(i);
                 canvas.paint_document(&editor.doc, radius, view.selected_robot, waiting);
                 let problem = naming::document_problem(&editor.doc);
                 let problem_subjects = problem.map(|p| p.subjects).unwrap_or_default();

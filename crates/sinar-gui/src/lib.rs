@@ -44,7 +44,9 @@ pub mod naming;
 pub mod options;
 pub mod panels;
 pub mod recent;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod remote;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod remote_robots;
 pub mod robot_config;
 pub mod robot_run;

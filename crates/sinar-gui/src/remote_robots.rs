@@ -4,7 +4,9 @@
 //! A remote controller drives a robot of the running simulation (it is that robot's brain) or,
 //! while there is none, waits here for the next start with its robot's number.
 
+use crate::doc::Doc;
 use crate::remote::{Incoming, Listener, RemoteLink};
+use crate::run::{RunControl, default_seed};
 use crate::sim::{Brain, Sim};
 use crate::status::Status;
 use sinar_net::server::{Handshake, RunInfo};
@@ -216,4 +218,138 @@ fn drive_remotely(sim: &mut Sim, i: usize, link: Box<RemoteLink>) {
         driver.local = Some(c);
     }
     sim.restart_robot(i);
+}
+
+/// The run's remote robots: who drives each robot, the welcomes and the hand-overs.
+impl RunControl {
+    /// The remote controller of robot `i`, if it has one (running or waiting for the start).
+    pub fn remote_of(&self, i: usize) -> Option<&RemoteLink> {
+        self.remote.of(self.sim.as_ref(), i)
+    }
+
+    /// Answers the connections that arrived: a welcome and a robot (then selected), or a
+    /// refusal.
+    pub fn answer_remote_hellos(
+        &mut self,
+        ctx: &egui::Context,
+        doc: &Doc,
+        selected_robot: &mut usize,
+        status: &mut Status,
+    ) {
+        for incoming in self.remote.arrivals(ctx) {
+            let handshake = match incoming {
+                Incoming::Log(line) => {
+                    self.remote.push_log(line);
+                    continue;
+                }
+                Incoming::Hello(handshake) => handshake,
+            };
+            let decision = self
+                .free_robot(doc)
+                .and_then(|i| Ok((i, self.welcome_info(doc)?)));
+            match decision {
+                Ok((i, info)) => {
+                    if let Some(link) = self.remote.welcome(handshake, i, &info, status) {
+                        self.attach_remote(i, link);
+                        *selected_robot = i;
+                    }
+                }
+                Err(reason) => self.remote.refuse(handshake, reason),
+            }
+        }
+    }
+
+    /// The first robot without a connected remote controller.
+    fn free_robot(&self, doc: &Doc) -> Result<usize, String> {
+        let n = self.robot_count(doc);
+        (0..n)
+            .find(|&i| !self.remote_of(i).is_some_and(RemoteLink::is_connected))
+            .ok_or_else(|| {
+                if n == 0 {
+                    "full: this world has no robot yet".to_string()
+                } else {
+                    format!("full: all {n} robots of this world already have remote controllers")
+                }
+            })
+    }
+
+    /// What a welcome says: the world's sensor layout, a seed per robot.
+    fn welcome_info(&self, doc: &Doc) -> Result<RunInfo, String> {
+        let seeds = (0..self.robot_count(doc))
+            .map(|i| self.configs.get(i).map_or(default_seed(i), |c| c.seed))
+            .collect();
+        let limit = self.limit().unwrap_or(0);
+        Ok(match &self.sim {
+            Some(sim) => {
+                let p = sim.world().robot_params();
+                RunInfo {
+                    angles_deg: sim.world().sensor_angles_deg().to_vec(),
+                    range: p.range,
+                    radius: p.radius,
+                    seeds,
+                    iterations: sim.limit.unwrap_or(limit),
+                }
+            }
+            None => {
+                let env = doc
+                    .build()
+                    .map_err(|e| format!("the environment is not valid yet: {e}"))?;
+                let p = env.robot_params();
+                RunInfo {
+                    angles_deg: p.sensor_angles_deg(),
+                    range: p.range,
+                    radius: p.radius,
+                    seeds,
+                    iterations: limit,
+                }
+            }
+        })
+    }
+
+    /// Robot `i` is driven by `link` from now on (its local controller is set aside; a previous
+    /// remote controller is let go).
+    pub fn attach_remote(&mut self, i: usize, link: Box<RemoteLink>) {
+        self.remote.attach(self.sim.as_mut(), i, link);
+    }
+
+    /// Robot `i` goes back to its local CONAR controller (the one set aside when the remote
+    /// one took over, or a new one); its remote controller is let go with a shutdown.
+    pub fn drive_locally(&mut self, i: usize, status: &mut Status) {
+        let Some(sim) = &self.sim else {
+            if let Some(w) = self.remote.waiting.get_mut(i) {
+                *w = None;
+            }
+            return;
+        };
+        let Some(driver) = sim.drivers().get(i) else {
+            return;
+        };
+        let fresh = match driver.local {
+            Some(_) => None,
+            None => match self.local_controller(i, sim.world().robot_params().rays) {
+                Ok(c) => Some(Box::new(c)),
+                Err(e) => {
+                    status.fail(e);
+                    return;
+                }
+            },
+        };
+        let Some(sim) = &mut self.sim else { return };
+        let driver = &mut sim.drivers_mut()[i];
+        if let Some(c) = driver.local.take().or(fresh) {
+            driver.brain = Brain::Conar(c);
+            sim.restart_robot(i);
+            status.say(format!("robot {i}: driven by its local CONAR controller"));
+        }
+    }
+
+    /// Swaps the controllers of robots `a` and `b` (to give a remote controller another
+    /// robot); `b` is selected.
+    pub fn swap_drivers(&mut self, a: usize, b: usize, selected_robot: &mut usize) {
+        match &mut self.sim {
+            Some(sim) => sim.swap_drivers(a, b),
+            None => self.remote.swap_waiting(a, b),
+        }
+        *selected_robot = b;
+    }
 }

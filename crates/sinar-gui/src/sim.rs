@@ -8,6 +8,7 @@
 //! own: an iteration is made once every one of them has answered, and a frame in between waits
 //! for them only within its stepping budget.
 
+#[cfg(not(target_arch = "wasm32"))]
 use crate::remote::RemoteLink;
 use crate::robot_run::RobotRun;
 use conar::Conar;
@@ -24,6 +25,8 @@ pub enum Brain {
     /// The in-process neural controller.
     Conar(Box<Conar>),
     /// A controller in another process, over TCP (`sinar connect`, the Python example...).
+    /// Not in a page, which has no sockets.
+    #[cfg(not(target_arch = "wasm32"))]
     Remote(Box<RemoteLink>),
     /// Anything else that maps frames to commands.
     External {
@@ -47,6 +50,7 @@ impl Brain {
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn remote(&self) -> Option<&RemoteLink> {
         match self {
             Brain::Remote(r) => Some(r),
@@ -54,6 +58,7 @@ impl Brain {
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn remote_mut(&mut self) -> Option<&mut RemoteLink> {
         match self {
             Brain::Remote(r) => Some(r),
@@ -61,9 +66,19 @@ impl Brain {
         }
     }
 
+    /// A remote controller: `Some(whether it is connected)`; none for the others.
+    pub fn remote_connection(&self) -> Option<bool> {
+        match self {
+            #[cfg(not(target_arch = "wasm32"))]
+            Brain::Remote(r) => Some(r.is_connected()),
+            _ => None,
+        }
+    }
+
     pub fn label(&self) -> String {
         match self {
             Brain::Conar(c) => format!("CONAR ({})", c.params().variant),
+            #[cfg(not(target_arch = "wasm32"))]
             Brain::Remote(r) => format!(
                 "remote `{}` at {}{}",
                 r.client(),
@@ -107,6 +122,7 @@ pub struct Drivers(pub Vec<Driver>);
 impl Drivers {
     /// Sends every remote controller the frame it is to answer next (once per iteration), then
     /// waits for their commands until `deadline` at most. Whether all are back (or gone).
+    #[cfg(not(target_arch = "wasm32"))]
     fn fetch_remote_answers(&mut self, frames: &[SensorFrame], deadline: Instant) -> bool {
         for (driver, frame) in self.0.iter_mut().zip(frames) {
             if let Brain::Remote(link) = &mut driver.brain {
@@ -132,6 +148,7 @@ impl ControllerGroup for Drivers {
         for ((driver, frame), command) in self.0.iter_mut().zip(frames).zip(commands) {
             let mut c = match &mut driver.brain {
                 Brain::Conar(c) => c.step(frame),
+                #[cfg(not(target_arch = "wasm32"))]
                 Brain::Remote(r) => r.step(frame),
                 Brain::External { controller, .. } => controller.step(frame),
             };
@@ -355,7 +372,7 @@ impl Sim {
         };
         let delta = world.robot_params().speed - robot.speed;
         if let Some(driver) = self.drivers_mut().get_mut(slot) {
-            let departed = driver.brain.remote().is_some_and(|r| !r.is_connected());
+            let departed = driver.brain.remote_connection() == Some(false);
             driver.restart = (!departed).then_some(delta);
         }
     }
@@ -378,12 +395,21 @@ impl Sim {
     /// Whether every remote controller has answered the current frames, waiting for them
     /// until `deadline` at most (it asks those not asked yet).
     fn remote_answers_ready(&mut self, deadline: Instant) -> bool {
-        let (drivers, world) = self.session.controllers_and_world();
-        drivers.fetch_remote_answers(world.frames(), deadline)
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let (drivers, world) = self.session.controllers_and_world();
+            drivers.fetch_remote_answers(world.frames(), deadline)
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = deadline;
+            true
+        }
     }
 
     /// Takes what remote controllers sent since the last frame (counters, commands, faults)
     /// without waiting.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn poll_remotes(&mut self) {
         for driver in self.drivers_mut() {
             if let Brain::Remote(link) = &mut driver.brain {

@@ -5,6 +5,7 @@
 use crate::a11y::Named;
 use crate::field;
 use crate::panels::param_tree;
+#[cfg(not(target_arch = "wasm32"))]
 use crate::panels::remote_robots;
 use crate::robot_config::RobotConfig;
 use crate::run::RunControl;
@@ -14,6 +15,8 @@ use conar::{Conar, Variant};
 use egui::{Color32, Ui};
 
 /// The panel of the selected robot among `robots` (chosen in it).
+// In a page, where no robot is remote, `status` is only the remote panel's.
+#[cfg_attr(target_arch = "wasm32", allow(unused_variables))]
 pub fn show(
     ui: &mut Ui,
     run: &mut RunControl,
@@ -32,6 +35,7 @@ pub fn show(
         ui.label(format!("Driven by {}", b.label()));
     }
     let external = brain.is_some_and(|b| matches!(b, Brain::External { .. }));
+    #[cfg(not(target_arch = "wasm32"))]
     if run.remote_of(i).is_some() {
         remote_robots::robot_panel(ui, run, robots, i, selected_robot, status);
         return;

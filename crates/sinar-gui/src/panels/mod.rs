@@ -9,6 +9,7 @@ pub mod object_editor;
 pub mod param_tree;
 pub mod plots;
 pub mod prompt;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod remote_robots;
 pub mod robots;
 pub mod simbar;

@@ -10,7 +10,6 @@ use crate::editor::Editor;
 use crate::gesture::{Drag, Tool};
 use crate::layer::TrailLayer;
 use crate::panels::robots::TRAPPED;
-use crate::remote::RemoteLink;
 use crate::sim::{Brain, Sim};
 use crate::status::Subject;
 use crate::view::{self, ViewTransform};
@@ -138,8 +137,7 @@ impl Canvas {
             let selected = i == selected_robot;
             view::paint_robot(painter, t, p.x, p.y, p.heading_deg, rs.radius, selected);
             let mut row = 0;
-            if let Some(link) = sim.brain(i).and_then(Brain::remote) {
-                let connected = link.is_connected();
+            if let Some(connected) = sim.brain(i).and_then(Brain::remote_connection) {
                 view::paint_remote_label(painter, t, p.position(), rs.radius, connected);
                 row += 1;
             }
@@ -240,13 +238,14 @@ impl Canvas {
     }
 
     /// The document's objects and robots (`robot_radius` big), tagging the robots whose
-    /// remote controllers wait for the start.
+    /// remote controllers wait for the start (`waiting`: `Some(whether it is connected)` by
+    /// robot).
     pub fn paint_document(
         &self,
         doc: &Doc,
         robot_radius: f64,
         selected_robot: usize,
-        waiting: &[Option<Box<RemoteLink>>],
+        waiting: impl Fn(usize) -> Option<bool>,
     ) {
         let (painter, t) = (&self.painter, &self.transform);
         for o in &doc.objects {
@@ -256,9 +255,9 @@ impl Canvas {
         for (i, s) in doc.starts.iter().enumerate() {
             let selected = i == selected_robot;
             view::paint_robot(painter, t, s.x, s.y, s.heading_deg, robot_radius, selected);
-            if let Some(link) = waiting.get(i).and_then(|w| w.as_deref()) {
+            if let Some(connected) = waiting(i) {
                 let at = Vec2::new(s.x, s.y);
-                view::paint_remote_label(painter, t, at, robot_radius, link.is_connected());
+                view::paint_remote_label(painter, t, at, robot_radius, connected);
             }
         }
     }
