@@ -12,7 +12,8 @@ so the later ones run in the browser's optimised code) and three of the same run
 the `fingerprint` example (the release build when there is one: `cargo build --release -p
 sinar-gui --example fingerprint --features portable-math`).
 
-SINAR_WEB_SCREENSHOT=PATH saves the page at the end (docs/web.png). Needs Debian's chromium and Python's playwright (pip install playwright).
+SINAR_WEB_GL=mesa draws through Mesa instead of SwiftShader (in a window: run it under
+xvfb-run). SINAR_WEB_SCREENSHOT=PATH saves the page at the end (docs/web.png). Needs Debian's chromium and Python's playwright (pip install playwright).
 """
 
 import functools
@@ -35,12 +36,18 @@ ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "target" / "page"
 
 
+# How Chromium draws WebGL: SwiftShader, headless (the default), or, with SINAR_WEB_GL=mesa, a
+# window on the X display (run under xvfb-run) drawn through ANGLE's OpenGL back end, on Mesa's
+# llvmpipe as the desktop app is under Xvfb.
+GL = os.environ.get("SINAR_WEB_GL", "swiftshader")
+
+
 def browser_page(p, width, height, url):
-    browser = p.chromium.launch(
-        executable_path=shutil.which("chromium"),
-        headless=True,
-        args=["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"],
-    )
+    if GL == "mesa":
+        options = dict(headless=False, args=["--use-angle=gl", "--ignore-gpu-blocklist", "--enable-gpu"])
+    else:
+        options = dict(headless=True, args=["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"])
+    browser = p.chromium.launch(executable_path=shutil.which("chromium"), **options)
     page = browser.new_page(viewport={"width": width, "height": height})
     page.goto(url)
     page.wait_for_function("() => window.sinar && window.sinar.sinar_frames() > 0", timeout=60_000)
@@ -110,7 +117,7 @@ def main():
             page.screenshot(path=shot)
         browser.close()
     dt = (t1 - t0) / 1000.0
-    print(f"measure-web: diverse, {width}x{height} page, headless Chromium (SwiftShader WebGL), full speed, {dt:.1f} s after a 2 s warm-up")
+    print(f"measure-web: diverse, {width}x{height} page, Chromium ({'Mesa through ANGLE GL, on the X display' if GL == 'mesa' else 'headless, SwiftShader WebGL'}), full speed, {dt:.1f} s after a 2 s warm-up")
     print(f"redraws: {(f1 - f0) / dt:.1f}/s ({int(f1 - f0)} frames)")
     print(f"world: {int(i1)} iterations, {(i1 - i0) / dt:.0f}/s")
     print(f"load average: {load()}")
