@@ -15,6 +15,7 @@ use sinar_world::Vec2;
 pub const MARGIN: f64 = 6.0;
 /// The zoom range: from half the fitted size to 40 times it.
 pub const ZOOM_MIN: f32 = 0.5;
+/// The largest zoom: 40 times the fitted size.
 pub const ZOOM_MAX: f32 = 40.0;
 /// A wheel notch (50 points of scroll) zooms by this factor.
 const WHEEL_ZOOM_PER_POINT: f32 = 0.004;

@@ -10,21 +10,25 @@ use std::io;
 use std::path::Path;
 
 #[cfg(not(target_arch = "wasm32"))]
+/// The file's text.
 pub fn read_to_string(path: &Path) -> io::Result<String> {
     std::fs::read_to_string(path)
 }
 
 #[cfg(not(target_arch = "wasm32"))]
+/// Writes `bytes` to `path` atomically (beside it, then renamed).
 pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
     atomic_file::write_atomic(path, bytes)
 }
 
 #[cfg(not(target_arch = "wasm32"))]
+/// Whether `path` is a file.
 pub fn is_file(path: &Path) -> bool {
     path.is_file()
 }
 
 #[cfg(not(target_arch = "wasm32"))]
+/// Whether anything is at `path`.
 pub fn exists(path: &Path) -> bool {
     path.exists()
 }

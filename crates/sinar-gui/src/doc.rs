@@ -40,6 +40,7 @@ impl std::fmt::Display for BuildError {
 /// What is selected in the editor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
+    /// An object, by its index in the document.
     Object(usize),
     /// A start pose, i.e. a robot.
     Start(usize),
@@ -55,9 +56,13 @@ struct Snapshot {
 /// An environment under edit.
 pub struct Doc {
     base: Environment,
+    /// The objects, in the file's order.
     pub objects: Vec<ObjectDef>,
+    /// The robots' start poses.
     pub starts: Vec<StartPose>,
+    /// The room's width and height.
     pub size: [f64; 2],
+    /// The file the document was read from or last saved as; none for a new one.
     pub path: Option<PathBuf>,
     /// The text of the file the document was read from or last saved as.
     source: Option<String>,
@@ -80,6 +85,7 @@ heading_deg = 0
 "#;
 
 impl Doc {
+    /// The document of `env`, read from `path` (none for a new one), with an empty undo history.
     pub fn new(env: Environment, path: Option<PathBuf>) -> Self {
         let saved = Snapshot {
             objects: env.objects().to_vec(),
@@ -145,6 +151,7 @@ impl Doc {
         })
     }
 
+    /// The environment's name (its `name` field, or the name it was given when read).
     pub fn name(&self) -> &str {
         self.base.name()
     }
@@ -237,14 +244,17 @@ impl Doc {
         }
     }
 
+    /// Whether there is an edit to undo.
     pub fn can_undo(&self) -> bool {
         !self.undo.is_empty()
     }
 
+    /// Whether there is an undone edit to redo.
     pub fn can_redo(&self) -> bool {
         !self.redo.is_empty()
     }
 
+    /// Goes back to the state before the last edit.
     pub fn undo(&mut self) {
         if let Some(s) = self.undo.pop() {
             let now = self.snapshot();
@@ -253,6 +263,7 @@ impl Doc {
         }
     }
 
+    /// Makes the last undone edit again.
     pub fn redo(&mut self) {
         if let Some(s) = self.redo.pop() {
             let now = self.snapshot();
@@ -284,6 +295,7 @@ impl Doc {
             .expect("infinitely many names")
     }
 
+    /// Deletes the object or robot `sel` (an edit that can be undone).
     pub fn delete(&mut self, sel: Selection) {
         self.checkpoint();
         match sel {
@@ -301,6 +313,7 @@ impl Doc {
 /// Why a document is not a valid environment yet.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
+    /// What is wrong, in words.
     pub message: String,
     /// The object or robot at fault, where the problem is about one.
     pub at: Option<Selection>,
@@ -462,6 +475,7 @@ pub fn snap(x: f64, grid: f64) -> f64 {
     }
 }
 
+/// `p` on the nearest point of a grid `grid` units wide.
 pub fn snap_point(p: Vec2, grid: f64) -> Vec2 {
     Vec2::new(snap(p.x, grid), snap(p.y, grid))
 }

@@ -17,14 +17,19 @@ const CLOSE_REACH: f32 = 8.0;
 
 /// The document and everything about editing it.
 pub struct Editor {
+    /// The environment under edit.
     pub doc: Doc,
     /// The file box: where Open reads and Save writes.
     pub file_path: String,
+    /// What a click or drag in the world view does.
     pub tool: Tool,
     /// The class of the objects drawn next.
     pub insert_class: ObjectClass,
+    /// Whether points snap to the grid.
     pub snap: bool,
+    /// The grid's spacing, in world units.
     pub grid: f64,
+    /// The selected object or robot.
     pub selection: Option<Selection>,
     /// The polygon being drawn, point by point.
     pub polygon_points: Vec<Vec2>,
@@ -124,11 +129,13 @@ impl Editor {
         }
     }
 
+    /// Undoes the last edit (the selection is dropped: it may name what is gone).
     pub fn undo(&mut self) {
         self.doc.undo();
         self.selection = None;
     }
 
+    /// Redoes the last undone edit (the selection is dropped).
     pub fn redo(&mut self) {
         self.doc.redo();
         self.selection = None;

@@ -14,6 +14,7 @@ use toml_edit::{ArrayOfTables, DocumentMut, Item, TableLike};
 /// The text to write: `env` in the layout of `source` (the file's text as read), or in the
 /// defaults-free layout of a new file without one.
 pub struct Written {
+    /// The file's new text.
     pub text: String,
     /// False where the edited text would not read back as `env` and the canonical text was
     /// used instead.

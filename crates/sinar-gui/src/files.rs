@@ -30,12 +30,14 @@ pub enum FileRequest {
     SaveAsDialog,
     /// Save the running world, objects where they are now, as a new file.
     SaveLive,
+    /// Empty the recent-files list.
     ClearRecent,
 }
 
 /// An action that would drop the document or the run.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Guarded {
+    /// Open the environment at this path.
     Open(PathBuf),
     /// Back to the editor (the document stays; the run goes).
     Reset,
@@ -52,14 +54,22 @@ pub enum Prompt {
     /// iterations, the parameter drafts of the robots in `drafts`, not applied. `note`: why
     /// the last answer did not go through (a failed save).
     Discard {
+        /// The action asked for.
         action: Guarded,
+        /// The document has edits not saved.
         unsaved: bool,
+        /// The run's iterations, when a run would be lost.
         trained: Option<u64>,
+        /// The robots whose parameter drafts are not applied.
         drafts: Vec<usize>,
+        /// Why the last answer did not go through.
         note: Option<String>,
     },
     /// Save would write over `path`, which is not the document's file.
-    Overwrite { path: PathBuf },
+    Overwrite {
+        /// The file Save would write over.
+        path: PathBuf,
+    },
 }
 
 /// The user's answer to a [`Prompt`].
@@ -69,7 +79,9 @@ pub enum Answer {
     Save,
     /// Go on without saving.
     Discard,
+    /// Do nothing.
     Cancel,
+    /// Write over the file.
     Overwrite,
 }
 
@@ -78,7 +90,9 @@ pub enum Answer {
 pub enum Effect {
     /// Another document is open (its run and script dropped).
     Opened,
+    /// Back to the editor: the run was dropped.
     Reset,
+    /// The window closes.
     Close,
 }
 
@@ -92,8 +106,11 @@ pub fn no_dialog_message(why: &str) -> String {
 
 /// The files part of the app.
 pub struct Files {
+    /// The file dialogs: native ones, the page's, or none.
     pub dialogs: Box<dyn FileDialogs>,
+    /// The recently opened files.
     pub recent: RecentFiles,
+    /// The question the app waits on, if any.
     pub prompt: Option<Prompt>,
     /// The window may close without asking: the user said so, or the app closes itself after
     /// a set time (`--exit-after`, `--measure-fps`).

@@ -10,9 +10,11 @@ use sinar_world::{Pose, ShapeDef, Vec2};
 pub enum Tool {
     /// Select, move (drag the body), resize (square handle) and rotate (round handle).
     Select,
+    /// Drag a rectangle's corners.
     Rectangle,
     /// Click point by point; click the first point, double-click or press Enter to close.
     Polygon,
+    /// Drag from the centre to the rim.
     Disc,
     /// Place a robot (a start pose); drag to set its heading.
     Robot,
@@ -46,24 +48,40 @@ impl Tool {
 /// A drag in progress, with what it started from.
 #[derive(Clone, Debug)]
 pub enum Drag {
+    /// Moving a body.
     Move {
+        /// What moves.
         sel: Selection,
+        /// Where the drag started, in world units.
         press: Vec2,
+        /// The object's shape when the drag started.
         origin_shape: Option<ShapeDef>,
+        /// The robot's start pose when the drag started.
         origin_pose: Option<Pose>,
     },
+    /// Resizing an object by its handle.
     Resize {
+        /// The object's index.
         index: usize,
+        /// Where the drag started, in world units.
         press: Vec2,
+        /// Its shape when the drag started.
         origin: ShapeDef,
     },
+    /// Rotating a body by its round handle.
     Rotate {
+        /// What turns.
         sel: Selection,
+        /// Where the drag started, in world units.
         press: Vec2,
+        /// The object's shape when the drag started.
         origin_shape: Option<ShapeDef>,
+        /// The robot's start pose when the drag started.
         origin_pose: Option<Pose>,
     },
+    /// Drawing a new object with a shape tool.
     Create {
+        /// Where the drag started, in world units.
         press: Vec2,
     },
 }

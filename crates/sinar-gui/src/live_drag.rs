@@ -11,11 +11,19 @@ use sinar_world::{Pose, StartPose, Vec2, World, WorldError};
 pub enum LiveDrag {
     /// An object, moved by the pointer's motion since `from` (a move the world refuses, into a
     /// robot, leaves `from` where it was).
-    Object { index: usize, from: Vec2 },
+    Object {
+        /// The object's index.
+        index: usize,
+        /// Where the object was when the pointer last moved it, in world units.
+        from: Vec2,
+    },
     /// A robot, at its position when pressed plus the pointer's motion since `press`.
     Robot {
+        /// The robot's index.
         index: usize,
+        /// Where the pointer was pressed, in world units.
         press: Vec2,
+        /// The robot's position then.
         origin: Vec2,
     },
 }

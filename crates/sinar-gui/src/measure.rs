@@ -10,14 +10,20 @@ pub const MEASURE_WARMUP: f64 = 2.0;
 pub struct Measurement {
     /// How long to count, after the warm-up, in seconds.
     pub seconds: f64,
+    /// The intervals between frames, in seconds.
     pub intervals: Vec<f64>,
+    /// The app's own work in each frame, in seconds.
     pub work: Vec<f64>,
+    /// The world's stepping in each frame, in seconds.
     pub stepping: Vec<f64>,
+    /// The iterations made while counting.
     pub iterations: u64,
+    /// Whether the count is over.
     pub done: bool,
 }
 
 impl Measurement {
+    /// A measurement counting for `seconds` after the warm-up.
     pub fn new(seconds: f64) -> Self {
         Self {
             seconds,

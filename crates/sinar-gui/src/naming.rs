@@ -15,7 +15,9 @@ use toml_locate::LocatedError;
 /// A message and what it is about.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Message {
+    /// The message.
     pub text: String,
+    /// The objects and robots it is about (highlighted in the view).
     pub subjects: Vec<Subject>,
 }
 

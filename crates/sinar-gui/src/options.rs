@@ -5,7 +5,9 @@ use std::path::PathBuf;
 /// Options from the command line.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
+    /// The environment file to open.
     pub environment: Option<PathBuf>,
+    /// The experiment script to load.
     pub script: Option<PathBuf>,
     /// Start the simulation at once.
     pub run: bool,

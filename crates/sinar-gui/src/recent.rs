@@ -41,6 +41,7 @@ impl RecentFiles {
         Self { store, paths }
     }
 
+    /// The recent files, newest first.
     pub fn paths(&self) -> &[PathBuf] {
         &self.paths
     }
@@ -54,6 +55,7 @@ impl RecentFiles {
         self.keep()
     }
 
+    /// Empties the list and keeps it so.
     pub fn clear(&mut self) -> Result<(), String> {
         self.paths.clear();
         self.keep()

@@ -241,6 +241,7 @@ pub struct RemoteLink {
 }
 
 impl RemoteLink {
+    /// The link to a welcomed remote controller whose robots have `sensors` rays.
     pub fn new(controller: RemoteController, sensors: usize) -> Self {
         Self::with_waker(controller, sensors, Box::new(|| {}))
     }
@@ -284,10 +285,12 @@ impl RemoteLink {
         &self.client
     }
 
+    /// The controller's network address.
     pub fn peer(&self) -> SocketAddr {
         self.peer
     }
 
+    /// The frames' encoding the client asked for.
     pub fn encoding(&self) -> Encoding {
         self.encoding
     }
@@ -297,6 +300,7 @@ impl RemoteLink {
         self.fault.as_ref()
     }
 
+    /// Whether the controller is still there (no fault yet).
     pub fn is_connected(&self) -> bool {
         self.fault().is_none()
     }

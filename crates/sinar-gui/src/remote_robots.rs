@@ -18,6 +18,7 @@ const LOG_LINES: usize = 50;
 
 /// The listener, its log, and the controllers waiting for the next start.
 pub struct RemoteRobots {
+    /// The listener, while listening.
     pub listener: Option<Listener>,
     /// The address the *Listen* button binds.
     pub address: String,
@@ -39,6 +40,7 @@ impl Default for RemoteRobots {
 }
 
 impl RemoteRobots {
+    /// Adds `line` to the log, dropping the oldest past the log's length.
     pub fn push_log(&mut self, line: String) {
         if self.log.len() >= LOG_LINES {
             self.log.pop_front();
@@ -86,6 +88,7 @@ impl RemoteRobots {
         listener.poll()
     }
 
+    /// Sends `reason` to a client that cannot have a robot, and closes its connection.
     pub fn refuse(&self, handshake: Box<Handshake>, reason: String) {
         if let Some(listener) = &self.listener {
             listener.refuse(handshake, reason);

@@ -6,8 +6,11 @@ use std::path::PathBuf;
 
 /// A robot's controller set-up, used when the simulation is (re)built.
 pub struct RobotConfig {
+    /// The controller's parameters.
     pub params: ConarParams,
+    /// The controller's seed.
     pub seed: u64,
+    /// Which of the controller's outputs drive the robot.
     pub switches: OutputSwitches,
     /// A loaded controller state, used instead of a fresh controller.
     pub loaded: Option<Conar>,
@@ -24,6 +27,7 @@ fn as_draft(params: &ConarParams) -> serde_json::Value {
 }
 
 impl RobotConfig {
+    /// The set-up of `variant` with its parameters' defaults and `seed`.
     pub fn new(variant: Variant, seed: u64) -> Self {
         let params = ConarParams::for_variant(variant);
         Self {

@@ -10,7 +10,9 @@ use std::collections::VecDeque;
 /// A contact mark on the world (thesis: repulsive green circle, attractive red circle).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mark {
+    /// Where the contact was, in world coordinates.
     pub position: [f32; 2],
+    /// Whether the touched object repels (else it attracts).
     pub repulsive: bool,
     /// The iteration of the contact (a trail length limit drops the older ones).
     pub iteration: u64,
@@ -69,10 +71,15 @@ impl CollisionWindow {
 
 /// One robot of the live run, with its counters and histories.
 pub struct RobotRun {
+    /// Collisions so far (contacts with repulsive objects).
     pub collisions: u64,
+    /// Contacts of the robot's rear sensors.
     pub rear_contacts: u64,
+    /// Contacts with attractive objects.
     pub attractive: u64,
+    /// Targets captured.
     pub captures: u64,
+    /// Monotonies detected.
     pub monotonies: u64,
     /// Trajectory in world coordinates (a point every 1.5 units moved).
     pub trail: Vec<[f32; 2]>,
@@ -89,10 +96,13 @@ pub struct RobotRun {
     pub marks_pushed: u64,
     /// Learning evolution: accumulated repulsive and attractive contacts over iterations.
     pub evolution_repulsive: Vec<PlotPoint>,
+    /// The same for attractive contacts.
     pub evolution_attractive: Vec<PlotPoint>,
+    /// The iterations at which monotony was detected.
     pub monotony_iterations: Vec<f64>,
     /// PI winner outputs per column, newest last.
     pub winners: VecDeque<Vec<f64>>,
+    /// The command the robot was given last.
     pub last_command: Command,
     /// Collisions over the last iterations (the "trapped" flag).
     pub recent_collisions: CollisionWindow,

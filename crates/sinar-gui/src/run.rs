@@ -24,26 +24,31 @@ pub(crate) fn default_seed(i: usize) -> u64 {
 
 /// The simulation and everything it is built from.
 pub struct RunControl {
+    /// The live simulation; none while editing.
     pub sim: Option<Sim>,
     /// One per robot of the document (at least one).
     pub configs: Vec<RobotConfig>,
+    /// The loaded experiment script, if any.
     pub script: Option<ScriptRun>,
     /// The script file box.
     pub script_path: String,
     /// The remote controllers (a page has no sockets: docs/gui.md, "In the browser").
     #[cfg(not(target_arch = "wasm32"))]
     pub remote: RemoteRobots,
+    /// Run as fast as the machine goes (else at `speed_rate`).
     pub speed_max: bool,
     /// Iterations per second without `speed_max`.
     pub speed_rate: f64,
     /// The *stop at* box: the iteration the run finishes at.
     pub limit_text: String,
+    /// The world's seed for the next run.
     pub world_seed: u64,
     /// Where script phases look for their environments.
     environments_dir: PathBuf,
 }
 
 impl RunControl {
+    /// The run control of a new app, with the command line's script path.
     pub fn new(options: &Options) -> Self {
         Self {
             sim: None,
@@ -72,6 +77,7 @@ impl RunControl {
         }
     }
 
+    /// The run's iteration (0 while editing).
     pub fn iteration(&self) -> u64 {
         self.sim.as_ref().map_or(0, Sim::iteration)
     }
@@ -81,6 +87,7 @@ impl RunControl {
         self.sim.as_ref().map(|s| s.state)
     }
 
+    /// Whether the run is running (not paused, finished or absent).
     pub fn is_running(&self) -> bool {
         self.state() == Some(RunState::Running)
     }
@@ -190,6 +197,7 @@ impl RunControl {
         true
     }
 
+    /// Starts the run, building it first if there is none.
     pub fn start(&mut self, doc: &mut Doc, selected_robot: &mut usize, status: &mut Status) {
         if self.ensure_sim(doc, selected_robot, status) {
             self.apply_speed();
@@ -199,6 +207,7 @@ impl RunControl {
         }
     }
 
+    /// Pauses the run.
     pub fn pause(&mut self) {
         if let Some(s) = &mut self.sim {
             s.pause();
@@ -218,6 +227,7 @@ impl RunControl {
         }
     }
 
+    /// Finishes the run: it stays as it is until reset.
     pub fn finish(&mut self) {
         if let Some(s) = &mut self.sim {
             s.finish();
@@ -324,6 +334,7 @@ impl RunControl {
         }
     }
 
+    /// Unloads the experiment script, and drops its run.
     pub fn close_script(&mut self) {
         self.script = None;
         self.drop_sim();

@@ -16,7 +16,9 @@ use std::path::Path;
 
 /// A loaded script and where the live run is in it.
 pub struct ScriptRun {
+    /// The script.
     pub script: Script,
+    /// The phase shown (from 0).
     pub phase: usize,
     plan: ScriptPlan,
 }
@@ -35,6 +37,7 @@ impl ScriptRun {
         })
     }
 
+    /// The environment of `phase`.
     pub fn environment(&self, phase: usize) -> &Environment {
         self.plan.environment(phase)
     }

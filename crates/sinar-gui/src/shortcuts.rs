@@ -10,15 +10,21 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
 /// The Save button: the environment to the file box's path.
 pub const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+/// Start or pause the run.
 pub const START_PAUSE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Space);
 /// One iteration (the period key: `S` would sit next to the Ctrl+S of the file menus).
 pub const STEP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Period);
+/// Fit the room to the view.
 pub const FIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Home);
+/// Follow the selected robot, or stop.
 pub const FOLLOW: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F);
+/// Zoom in.
 pub const ZOOM_IN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Plus);
 /// `=` is the unshifted `+` of most keyboards.
 pub const ZOOM_IN_EQUALS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Equals);
+/// Zoom out.
 pub const ZOOM_OUT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Minus);
+/// Show or hide the trajectories and marks.
 pub const TRAILS: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::T);
 
 /// A key's zoom step.
@@ -27,14 +33,23 @@ pub const ZOOM_STEP: f32 = 1.25;
 /// What a key asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KeyAction {
+    /// File ▸ Open…
     Open,
+    /// Save.
     Save,
+    /// Start or pause the run.
     StartPause,
+    /// One iteration.
     Step,
+    /// Fit the room to the view.
     Fit,
+    /// Follow the selected robot, or stop.
     Follow,
+    /// Zoom in.
     ZoomIn,
+    /// Zoom out.
     ZoomOut,
+    /// Show or hide the trajectories and marks.
     Trails,
 }
 

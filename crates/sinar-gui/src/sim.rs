@@ -30,12 +30,15 @@ pub enum Brain {
     Remote(Box<RemoteLink>),
     /// Anything else that maps frames to commands.
     External {
+        /// What the panels call it.
         label: String,
+        /// The controller.
         controller: Box<dyn Controller>,
     },
 }
 
 impl Brain {
+    /// The CONAR controller, if this is one.
     pub fn conar(&self) -> Option<&Conar> {
         match self {
             Brain::Conar(c) => Some(c),
@@ -43,6 +46,7 @@ impl Brain {
         }
     }
 
+    /// The CONAR controller, if this is one, to change.
     pub fn conar_mut(&mut self) -> Option<&mut Conar> {
         match self {
             Brain::Conar(c) => Some(c),
@@ -51,6 +55,7 @@ impl Brain {
     }
 
     #[cfg(not(target_arch = "wasm32"))]
+    /// The remote controller, if this is one.
     pub fn remote(&self) -> Option<&RemoteLink> {
         match self {
             Brain::Remote(r) => Some(r),
@@ -59,6 +64,7 @@ impl Brain {
     }
 
     #[cfg(not(target_arch = "wasm32"))]
+    /// The remote controller, if this is one, to change.
     pub fn remote_mut(&mut self) -> Option<&mut RemoteLink> {
         match self {
             Brain::Remote(r) => Some(r),
@@ -75,6 +81,7 @@ impl Brain {
         }
     }
 
+    /// Who drives, in words (the controller panel's "Driven by").
     pub fn label(&self) -> String {
         match self {
             Brain::Conar(c) => format!("CONAR ({})", c.params().variant),
@@ -97,7 +104,9 @@ impl Brain {
 /// A robot's driver: the brain that drives it now, and the local controller set aside while a
 /// remote one does.
 pub struct Driver {
+    /// Who drives the robot now.
     pub brain: Brain,
+    /// The local controller set aside while a remote one drives.
     pub local: Option<Box<Conar>>,
     /// The velocity adjustment that replaces the brain's in its next command: it brings the
     /// robot back to the start speed after a new driver took over (a robot whose remote
@@ -106,6 +115,7 @@ pub struct Driver {
 }
 
 impl Driver {
+    /// A driver with `brain` and nothing set aside.
     pub fn new(brain: Brain) -> Self {
         Self {
             brain,
@@ -171,10 +181,13 @@ pub enum Speed {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Where the run is.
 pub enum RunState {
     /// Built, not started (or reset).
     Ready,
+    /// Stepping.
     Running,
+    /// Stopped for now; Start goes on.
     Paused,
     /// Finished: frozen until reset.
     Finished,
@@ -188,6 +201,7 @@ pub enum RunState {
 pub const FRAME_TARGET: Duration = Duration::from_millis(19);
 /// The stepping budget per frame at full speed is kept within these bounds.
 pub const BUDGET_MAX: Duration = Duration::from_millis(8);
+/// The stepping budget's lower bound (see [`BUDGET_MAX`]).
 pub const BUDGET_MIN: Duration = Duration::from_millis(1);
 
 static NEXT_SIM_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
@@ -195,8 +209,11 @@ static NEXT_SIM_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64:
 /// The live run.
 pub struct Sim {
     session: Session<Drivers>,
+    /// Every robot's counters and histories, by robot.
     pub robots: Vec<RobotRun>,
+    /// Where the run is.
     pub state: RunState,
+    /// How fast it steps.
     pub speed: Speed,
     /// Finish automatically at this iteration.
     pub limit: Option<u64>,
@@ -275,10 +292,12 @@ impl Sim {
         std::mem::take(self.session.controllers_mut())
     }
 
+    /// The session that steps the world and the drivers.
     pub fn session(&self) -> &Session<Drivers> {
         &self.session
     }
 
+    /// The world.
     pub fn world(&self) -> &World {
         self.session.world()
     }
@@ -288,10 +307,12 @@ impl Sim {
         self.session.world_mut()
     }
 
+    /// Every robot's driver, by robot.
     pub fn drivers(&self) -> &[Driver] {
         &self.session.controllers().0
     }
 
+    /// Every robot's driver, to change.
     pub fn drivers_mut(&mut self) -> &mut [Driver] {
         &mut self.session.controllers_mut().0
     }
@@ -301,10 +322,12 @@ impl Sim {
         self.drivers().get(i).map(|d| &d.brain)
     }
 
+    /// Who drives robot `i`, to change.
     pub fn brain_mut(&mut self, i: usize) -> Option<&mut Brain> {
         self.drivers_mut().get_mut(i).map(|d| &mut d.brain)
     }
 
+    /// The iterations made.
     pub fn iteration(&self) -> u64 {
         self.session.iteration()
     }
@@ -346,18 +369,21 @@ impl Sim {
         self.budget = Duration::from_secs_f64(smoothed).clamp(BUDGET_MIN, BUDGET_MAX);
     }
 
+    /// Runs (from ready or paused; a finished run stays finished).
     pub fn start(&mut self) {
         if self.state != RunState::Finished {
             self.state = RunState::Running;
         }
     }
 
+    /// Pauses a running run.
     pub fn pause(&mut self) {
         if self.state == RunState::Running {
             self.state = RunState::Paused;
         }
     }
 
+    /// Finishes the run: frozen until reset.
     pub fn finish(&mut self) {
         self.state = RunState::Finished;
         self.step_requested = false;

@@ -22,6 +22,7 @@ pub enum Subject {
 pub struct Status {
     /// The last thing done (a file saved, a controller connected, a robot stopped...).
     pub line: String,
+    /// The last error, shown in red until the next success or until dismissed.
     pub error: Option<String>,
     /// What the message shown is about.
     pub subjects: Vec<Subject>,
@@ -50,6 +51,7 @@ impl Status {
         self.say(line);
     }
 
+    /// Says `error` in red, about nothing in particular.
     pub fn fail(&mut self, error: String) {
         self.fail_about(error, Vec::new());
     }

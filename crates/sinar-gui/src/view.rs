@@ -41,6 +41,7 @@ impl ViewTransform {
         }
     }
 
+    /// A world point on the screen.
     pub fn to_screen(&self, p: Vec2) -> Pos2 {
         pos2(
             self.origin.x + p.x as f32 * self.scale,
@@ -48,6 +49,7 @@ impl ViewTransform {
         )
     }
 
+    /// A screen point in the world.
     pub fn to_world(&self, p: Pos2) -> Vec2 {
         Vec2::new(
             ((p.x - self.origin.x) / self.scale) as f64,
@@ -62,14 +64,21 @@ pub fn hue_colour(hue_deg: f64) -> Color32 {
     egui::ecolor::Hsva::new(h, 0.85, 0.95, 1.0).into()
 }
 
+/// The trajectories' colour.
 pub const TRAJECTORY: Color32 = Color32::BLACK;
+/// The robots' colour.
 pub const ROBOT: Color32 = Color32::from_rgb(20, 170, 40);
+/// Repulsive contact marks (the thesis's green circles).
 pub const REPULSIVE_MARK: Color32 = Color32::from_rgb(0, 160, 0);
+/// Attractive contact marks (the thesis's red circles).
 pub const ATTRACTIVE_MARK: Color32 = Color32::from_rgb(220, 0, 0);
+/// The blue of obstacles.
 pub const OBSTACLE_BLUE: Color32 = Color32::from_rgb(40, 60, 220);
 /// Learning-evolution colours: repulsive blue, attractive yellow, monotony red.
 pub const EVOLUTION_REPULSIVE: Color32 = Color32::from_rgb(30, 60, 230);
+/// Attractive contacts in the learning-evolution plot.
 pub const EVOLUTION_ATTRACTIVE: Color32 = Color32::from_rgb(225, 190, 0);
+/// Monotonies in the learning-evolution plot.
 pub const EVOLUTION_MONOTONY: Color32 = Color32::from_rgb(220, 0, 0);
 
 /// Fills `outer` except `inner` (up to four bands), so that the pixels under `inner` are not

@@ -10,7 +10,9 @@ use crate::view::ViewTransform;
 /// Which tab of the right panel is shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RightTab {
+    /// The selected robot's controller: parameters, counters, state files.
     Controller,
+    /// The selected robot's neural views.
     Neural,
 }
 
@@ -18,6 +20,7 @@ pub enum RightTab {
 pub struct ViewState {
     /// The robot whose controller, plots and rays are shown.
     pub selected_robot: usize,
+    /// Which tab of the right panel is shown.
     pub right_tab: RightTab,
     /// Draw the selected robot's rays.
     pub show_rays: bool,
@@ -33,6 +36,7 @@ pub struct ViewState {
     pub live_drag: Option<LiveDrag>,
     /// Zoom, pan and follow of the world view.
     pub camera: Camera,
+    /// How trajectories and marks are shown.
     pub trails: Trails,
     /// Which of the side and bottom panels are shown.
     pub panels: Panels,
@@ -43,7 +47,9 @@ pub struct ViewState {
 /// How the trajectories and contact marks are shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Trails {
+    /// Whether they are drawn.
     pub shown: bool,
+    /// How much of them is kept.
     pub length: TrailLength,
 }
 
@@ -71,6 +77,7 @@ pub enum TrailLength {
 
 /// Where [`TrailLength::Automatic`] stops keeping the whole run, and what it keeps then.
 pub const AUTOMATIC_FROM: u64 = 100_000;
+/// The iterations [`TrailLength::Automatic`] keeps past [`AUTOMATIC_FROM`].
 pub const AUTOMATIC_KEEP: u64 = 20_000;
 
 impl TrailLength {
@@ -98,8 +105,11 @@ pub const TRAIL_LENGTHS: [TrailLength; 6] = [
 /// is the user's choice (the View menu).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Panels {
+    /// The left panel (tools, objects, robots).
     pub left: Option<bool>,
+    /// The right panel (controller, neural views).
     pub right: Option<bool>,
+    /// The plots below the world view.
     pub plots: Option<bool>,
 }
 
@@ -108,7 +118,9 @@ pub struct Panels {
 pub const MIN_WORLD_VIEW: [f32; 2] = [400.0, 240.0];
 /// The panels' default sizes, and the two bars' height, in points.
 pub const LEFT_WIDTH: f32 = 250.0;
+/// The right panel's default width.
 pub const RIGHT_WIDTH: f32 = 330.0;
+/// The height of the two bars (the toolbar and the simulation bar).
 pub const BARS_HEIGHT: f32 = 80.0;
 
 impl Panels {

@@ -8,8 +8,11 @@ use egui::Ui;
 /// What the menu asks of the others.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ViewRequest {
+    /// Drop the trajectories and marks drawn so far.
     pub clear_trails: bool,
+    /// Fit the room to the view.
     pub fit: bool,
+    /// Follow the selected robot, or stop following it.
     pub toggle_follow: bool,
 }
 

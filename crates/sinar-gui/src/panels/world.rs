@@ -18,8 +18,11 @@ use sinar_world::Vec2;
 
 /// The world view's area this frame, fitted to a room.
 pub struct Canvas {
+    /// The view's response to the pointer.
     pub response: egui::Response,
+    /// The painter, clipped to the view.
     pub painter: egui::Painter,
+    /// World units to screen points, fitted to the room.
     pub transform: ViewTransform,
     /// The room's floor on screen.
     room: Rect,
@@ -83,6 +86,7 @@ impl Canvas {
         self.painter.rect_filled(self.room, 0.0, Color32::WHITE);
     }
 
+    /// The room's four walls.
     pub fn paint_walls(&self) {
         self.painter.rect_stroke(
             self.room.expand(self.wall / 2.0),
