@@ -1,7 +1,7 @@
 //! Attraction (AR) and Repulsion (RR) repertoires: one neuron per column.
 //!
 //! Neuron k sees PI column k through fixed unit weights and CI column k through learnable ones
-//! (ch. 3.5), so its inner product is s_k = y_PI^k + w_k[c_k], with c_k the CI winner.
+//! (ch. 3.5), so its inner product is s_k = y_PI^k + w_k\[c_k\], with c_k the CI winner.
 
 use crate::params::{AssociationParams, RepulsionActivityParams};
 use crate::wiring::uniform_weights;

@@ -17,7 +17,7 @@ pub fn exp(x: f64) -> f64 {
     one(x, Function::Exp)
 }
 
-/// [`exp`] of every value, in place (see [`in_place`]).
+/// [`exp`] of every value, in place (see `in_place`).
 pub fn exp_in_place(values: &mut [f64]) {
     in_place(values, Function::Exp);
 }
@@ -28,7 +28,7 @@ pub fn tanh(x: f64) -> f64 {
     one(x, Function::Tanh)
 }
 
-/// [`tanh`] of every value, in place (see [`in_place`]).
+/// [`tanh`] of every value, in place (see `in_place`).
 pub fn tanh_in_place(values: &mut [f64]) {
     in_place(values, Function::Tanh);
 }

@@ -20,7 +20,7 @@ pub use extensions::{
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Variant {
-    /// Ch. 3: the system of [28], classical conditioning only.
+    /// Ch. 3: the system of \[28\], classical conditioning only.
     Original,
     /// Ch. 4: proud neurons, monotony detection, learning by punishment, random reflexes.
     Punishment,
@@ -248,7 +248,7 @@ impl Default for ProximityParams {
 }
 
 /// The x^k of eqs. (1) and (15). "A distance sensor detects the distance between the robot and
-/// the closest object and emits values in the interval [0,1]" (ch. 3.1): the text does not say
+/// the closest object and emits values in the interval \[0,1\]" (ch. 3.1): the text does not say
 /// which end is near. The world
 /// emits the distance (0 touching, 1 at the range or beyond); the repertoire that reads it is a
 /// *Proximity* Identifier.

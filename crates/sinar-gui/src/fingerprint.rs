@@ -1,7 +1,7 @@
 //! The fingerprint of the app's own run of an environment: the run Start makes (the robots'
 //! default controllers and seeds), stepped a given number of iterations without drawing, and
 //! hashed ([`crate::sim::Sim::fingerprint`]). The page computes it in the browser
-//! (`sinar_fingerprint` in [`crate::web`]) and the `fingerprint` example natively, so that a
+//! (`sinar_fingerprint` in the `web` module) and the `fingerprint` example natively, so that a
 //! test can check that the page runs bit for bit as the desktop app does.
 
 use crate::{Options, SinarApp};

@@ -18,7 +18,7 @@
 //! cap is a subset of what is drawn and needs nothing, and a layout shift by whole pixels just
 //! moves the quad.
 //!
-//! The rasteriser is a few lines of its own ([`Canvas`]): line segments and rings with a
+//! The rasteriser is a few lines of its own (`Canvas`): line segments and rings with a
 //! one-pixel coverage ramp, the trajectory composited by "darken" (its joints and crossings do
 //! not pile up), written straight into egui's pixel type. A full redraw of 40,000 trail points
 //! and 5,000 marks takes milliseconds, where a general 2D library's per-span pipeline took half

@@ -19,8 +19,8 @@
 //! The feature `portable-math` computes the elementary functions with the `libm` crate instead
 //! of the system's C library ([`math`]), as the `wasm32` build always does.
 //!
-//! The feature `reference` builds the slow reference casts ([`World::cast_brute_force`],
-//! [`World::scan_per_ray`]) that the tests compare the fast paths with.
+//! The feature `reference` builds the slow reference casts (`World::cast_brute_force`,
+//! `World::scan_per_ray`) that the tests compare the fast paths with.
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

@@ -78,7 +78,7 @@ pub enum MirroredPattern {
 
 /// Monotony detected by a declarative memory (ch. 4.2: "The most suitable and natural way for
 /// detecting this situation is with a declarative memory system. This memory system (possibly
-/// composed of Hopfield neural networks [31]) should store visual patterns (e.g., distance and
+/// composed of Hopfield neural networks \[31\]) should store visual patterns (e.g., distance and
 /// color patterns) and then compare the current input pattern to the stored ones").
 ///
 /// Every `period` iterations without a contact the frame is coded as a pattern of ±1 units and

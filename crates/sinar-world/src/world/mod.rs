@@ -95,7 +95,7 @@ pub enum WorldError {
 
 /// The simulation. See the crate documentation for the rules.
 ///
-/// Cloning a world copies its state and starts the clone with empty [`Scratch`]: the clone steps
+/// Cloning a world copies its state and starts the clone with empty scratch buffers (`Scratch`): the clone steps
 /// exactly as the original would.
 #[derive(Clone, Debug)]
 pub struct World {
