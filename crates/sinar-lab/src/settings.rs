@@ -115,7 +115,7 @@ impl RunSettings {
     }
 
     /// The first setting in which `self` (a kept run's) differs from `now` (this invocation's),
-    /// said as "<setting>: <kept> in the kept run, <now> now".
+    /// said as "`<setting>: <kept> in the kept run, <now> now`".
     pub fn first_difference(&self, now: &RunSettings) -> Option<String> {
         let differs = |what: &str, kept: String, now: String| {
             (kept != now).then(|| format!("{what}: {kept} in the kept run, {now} now"))

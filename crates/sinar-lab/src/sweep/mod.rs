@@ -8,7 +8,7 @@
 //! condition starts from the same seeds and poses (a paired design).
 //!
 //! Modules by job: [`design`] parses and expands the sweep file, [`materialise`] writes the
-//! conditions' scripts and environments, [`run`] runs a sweep or a shard of it, [`merge`] joins
+//! conditions' scripts and environments, [`run`] runs a sweep or a shard of it, [`merge`](fn@merge) joins
 //! shards, [`report`] writes `results.csv` and `sweep.md`, [`plot`] the box plots; `error` holds their
 //! one error type.
 
