@@ -3,7 +3,7 @@
 //! it are event logs and the thesis's metrics ([`metrics`]), run diagnostics ([`probe`]),
 //! statistics ([`stats`]), summaries ([`summary`]), sweeps of conditions ([`sweep`]), the
 //! reproduction report ([`reproduce`]), atomic output files and the learning evolution graphic
-//! ([`plot`]).
+//! ([`learning_plot`]).
 //!
 //! Everything here reads the `sinar_session::RunEvent`s a session reported: plain data.
 
@@ -15,7 +15,7 @@ pub mod atomic;
 pub mod chart;
 pub mod error_text;
 pub mod metrics;
-pub mod plot;
+pub mod learning_plot;
 pub mod probe;
 pub mod progress;
 pub mod reproduce;

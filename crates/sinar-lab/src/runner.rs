@@ -12,7 +12,7 @@
 
 use crate::atomic::write_atomic;
 use crate::metrics::{TrajectoryWriter, run_metrics, write_events_file};
-use crate::plot::{LearningPlotOptions, write_learning_png};
+use crate::learning_plot::{LearningPlotOptions, write_learning_png};
 use crate::probe::{FiringProbe, PhaseRecord, phase_diagnostics};
 use crate::progress::{self, Counting};
 use crate::settings::{RunSettings, SETTINGS_FILE};
@@ -99,7 +99,7 @@ impl From<sinar_script::script::ScriptError> for RunError {
 }
 
 /// Everything a replicate needs, resolved and validated once before any run starts.
-struct Plan {
+struct PreparedScript {
     plan: ScriptPlan,
     dir: PathBuf,
     pictures: bool,
@@ -144,7 +144,7 @@ pub fn run_experiment(
 /// Checks everything a run of `script` needs (environments, start poses, controller parameters
 /// and sensor counts) without running it, so a batch of experiments can fail before the first.
 pub fn check_experiment(script: &Script, options: &RunOptions) -> Result<(), RunError> {
-    Plan::new(script, options).map(|_| ())
+    PreparedScript::new(script, options).map(|_| ())
 }
 
 /// The summary of replicate `replicate` of `script` if an earlier invocation finished it in
@@ -155,7 +155,7 @@ pub fn kept_run(
     options: &RunOptions,
     replicate: usize,
 ) -> Result<Option<RunSummary>, RunError> {
-    Plan::new(script, options)?.kept_run(replicate)
+    PreparedScript::new(script, options)?.kept_run(replicate)
 }
 
 /// Runs the listed replicates of `script` in parallel (each on one thread) into
@@ -167,7 +167,7 @@ pub fn run_replicates(
     options: &RunOptions,
     replicates: &[usize],
 ) -> Result<Vec<(RunSummary, bool)>, RunError> {
-    let plan = Plan::new(script, options)?;
+    let plan = PreparedScript::new(script, options)?;
     let kept: Vec<Option<RunSummary>> = replicates
         .iter()
         .map(|&replicate| {
@@ -212,7 +212,7 @@ pub fn run_replicates(
     results.into_iter().collect()
 }
 
-impl Plan {
+impl PreparedScript {
     fn new(script: &Script, options: &RunOptions) -> Result<Self, RunError> {
         let plan = ScriptPlan::new(script, &options.environments_dir)?;
         let environments = (0..script.phases.len())
