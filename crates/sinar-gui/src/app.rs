@@ -14,17 +14,17 @@ use crate::frames::{FrameClock, FrameWork};
 use crate::live_drag;
 use crate::naming;
 use crate::options::Options;
+use crate::paint::ViewTransform;
 #[cfg(not(target_arch = "wasm32"))]
 use crate::panels::remote_robots;
 use crate::panels::simbar::{self, RunCommand};
 use crate::panels::{
     controller, inspector, neural, plots, prompt, robots, toolbar, view_menu, world,
 };
-use crate::run::RunControl;
+use crate::run_control::RunControl;
 use crate::shortcuts::{self, KeyAction};
 use crate::sim::RunState;
 use crate::status::Status;
-use crate::view::ViewTransform;
 use crate::view_state::{RightTab, ViewState};
 use egui::{Color32, Pos2};
 use sinar_world::{StartPose, Vec2};

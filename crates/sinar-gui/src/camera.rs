@@ -7,7 +7,7 @@
 //! of the gesture. Following a robot recentres the view only when the robot leaves the view's
 //! middle part: a recentring redraws the layer, a robot moving about the middle does not.
 
-use crate::view::ViewTransform;
+use crate::paint::ViewTransform;
 use egui::{PointerButton, Pos2, Rect, Response, pos2};
 use sinar_world::Vec2;
 

@@ -3,8 +3,8 @@
 
 use crate::doc::{self, Doc, Selection};
 use crate::gesture::{self, Drag, Tool};
+use crate::paint::{self, ViewTransform};
 use crate::status::Status;
-use crate::view::{self, ViewTransform};
 use egui::{Color32, Key, Pos2, Stroke, StrokeKind};
 use sinar_world::{ObjectClass, ShapeDef, StartPose, Vec2};
 use std::path::{Path, PathBuf};
@@ -328,7 +328,7 @@ impl Editor {
                 ObjectClass::Attractive => Color32::from_rgba_unmultiplied(230, 200, 0, 120),
             };
             let outline = Stroke::new(1.0, Color32::BLACK);
-            view::paint_shape(painter, t, &shape.to_shape(), fill, outline);
+            paint::paint_shape(painter, t, &shape.to_shape(), fill, outline);
         }
     }
 
@@ -407,7 +407,7 @@ impl Editor {
         match self.selection {
             Some(Selection::Object(i)) if i < self.doc.objects.len() => {
                 let shape = &self.doc.objects[i].shape;
-                view::paint_shape(painter, t, &shape.to_shape(), Color32::TRANSPARENT, stroke);
+                paint::paint_shape(painter, t, &shape.to_shape(), Color32::TRANSPARENT, stroke);
                 let h = t.to_screen(doc::resize_handle(shape));
                 let square = egui::Rect::from_center_size(h, egui::vec2(8.0, 8.0));
                 painter.rect(square, 0.0, Color32::WHITE, stroke, StrokeKind::Middle);

@@ -11,7 +11,7 @@ use crate::dialogs::{FileDialogs, NoDialogs};
 use crate::doc::{self, Doc};
 use crate::editor::Editor;
 use crate::recent::RecentFiles;
-use crate::run::RunControl;
+use crate::run_control::RunControl;
 use crate::sim::{Brain, Sim};
 use crate::status::Status;
 use sinar_world::{Environment, Vec2};

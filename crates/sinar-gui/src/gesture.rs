@@ -2,7 +2,7 @@
 //! rotate the document's objects and robots.
 
 use crate::doc::{self, Doc, Selection};
-use crate::view::ViewTransform;
+use crate::paint::ViewTransform;
 use sinar_world::{Pose, ShapeDef, Vec2};
 
 /// What a click or drag in the world view does.

@@ -24,9 +24,9 @@
 //! and 5,000 marks takes milliseconds, where a general 2D library's per-span pipeline took half
 //! a second.
 
-use crate::robot_run::RobotRun;
+use crate::paint::{self, ViewTransform};
+use crate::robot_history::RobotHistory;
 use crate::sim::Sim;
-use crate::view::{self, ViewTransform};
 use egui::{Color32, ColorImage, Rect, TextureHandle, TextureOptions, pos2};
 use sinar_world::Vec2;
 
@@ -389,7 +389,7 @@ impl Pen {
     fn update(
         &self,
         canvas: &mut Canvas,
-        robot: &RobotRun,
+        robot: &RobotHistory,
         drawn: &mut Drawn,
         budget: &mut Budget,
         touched: &mut Touched,
@@ -406,7 +406,7 @@ impl Pen {
                 }
                 let next = self.at(p);
                 touched.segment(last, next, pad, canvas);
-                let cost = canvas.segment(last, next, self.half, rgb(view::TRAJECTORY));
+                let cost = canvas.segment(last, next, self.half, rgb(paint::TRAJECTORY));
                 budget.take(cost);
                 drawn.trail_points = k + 1;
                 last = next;
@@ -427,9 +427,9 @@ impl Pen {
             let c = self.at(m.position);
             touched.mark(c, r + pad, canvas);
             let colour = if m.repulsive {
-                view::REPULSIVE_MARK
+                paint::REPULSIVE_MARK
             } else {
-                view::ATTRACTIVE_MARK
+                paint::ATTRACTIVE_MARK
             };
             let cost = canvas.ring(c, r, self.half, rgb(colour));
             budget.take(cost);

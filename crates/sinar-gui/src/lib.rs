@@ -4,18 +4,18 @@
 //! * [`app::SinarApp`] holds the app's parts and lays out the frame; [`app::SinarApp::show`]
 //!   draws it into any `egui::Ui`, so the tests drive it headless with `egui_kittest`. The
 //!   parts: [`editor::Editor`] (the document [`doc::Doc`], the tools and their [`gesture`]s),
-//!   [`run::RunControl`] (the simulation, the robots' [`robot_config::RobotConfig`]s, the
+//!   [`run_control::RunControl`] (the simulation, the robots' [`robot_config::RobotConfig`]s, the
 //!   [`remote_robots::RemoteRobots`], the [`script`]), [`view_state::ViewState`] (what is
 //!   shown), [`status::Status`] and [`frames::FrameClock`].
 //! * [`panels`]: one module per panel, each handed the parts it shows.
 //! * [`sim::Sim`] steps a session (`sinar_session::Session`) on the UI thread within a
 //!   time budget per frame tied to a redraw target, so the display redraws at its own rate while
 //!   the world runs ahead; remote controllers answer on threads of their own and are waited for
-//!   only within that budget. [`robot_run::RobotRun`] keeps each robot's counters and histories.
+//!   only within that budget. [`robot_history::RobotHistory`] keeps each robot's counters and histories.
 //! * [`layer::TrailLayer`] keeps the trajectories and contact marks as one cached raster layer;
-//!   [`view`] paints shapes and robots.
+//!   [`paint`] paints shapes and robots.
 //! * Robots are driven through [`sim::Brain`]: a local [`conar::Conar`], a remote controller over
-//!   TCP ([`remote`]: the listener and [`remote::RemoteLink`], on `sinar_net`'s handshake), or
+//!   TCP ([`remote_link`]: the listener and [`remote_link::RemoteLink`], on `sinar_net`'s handshake), or
 //!   any `Box<dyn sinar_proto::Controller>`.
 //! * [`a11y`]: accessible names for widgets without a visible label of their own; [`field`]:
 //!   editable fields with ids from what they edit, so that they keep the keyboard.
@@ -42,20 +42,20 @@ pub mod live_drag;
 pub mod measure;
 pub mod naming;
 pub mod options;
+pub mod paint;
 pub mod panels;
 pub mod recent;
 #[cfg(not(target_arch = "wasm32"))]
-pub mod remote;
+pub mod remote_link;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod remote_robots;
 pub mod robot_config;
-pub mod robot_run;
-pub mod run;
+pub mod robot_history;
+pub mod run_control;
 pub mod script;
 pub mod shortcuts;
 pub mod sim;
 pub mod status;
-pub mod view;
 pub mod view_state;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

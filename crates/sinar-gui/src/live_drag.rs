@@ -1,9 +1,9 @@
 //! Ordinary mode (B.2): dragging the objects and robots of the running world with the mouse.
 
 use crate::naming::Names;
+use crate::paint::ViewTransform;
 use crate::sim::Sim;
 use crate::status::Status;
-use crate::view::ViewTransform;
 use sinar_world::{Pose, StartPose, Vec2, World, WorldError};
 
 /// A drag of the running world's object or robot.

@@ -5,8 +5,8 @@
 //! while there is none, waits here for the next start with its robot's number.
 
 use crate::doc::Doc;
-use crate::remote::{Incoming, Listener, RemoteLink};
-use crate::run::{RunControl, default_seed};
+use crate::remote_link::{Incoming, Listener, RemoteLink};
+use crate::run_control::{RunControl, default_seed};
 use crate::sim::{Brain, Sim};
 use crate::status::Status;
 use sinar_net::server::{Handshake, RunInfo};

@@ -3,14 +3,14 @@
 //! draw.
 //!
 //! Robots are driven through [`Brain`]: a local CONAR controller (with its neural views and
-//! parameter panel), a remote controller over TCP ([`crate::remote::RemoteLink`]), or any other
+//! parameter panel), a remote controller over TCP ([`crate::remote_link::RemoteLink`]), or any other
 //! [`Controller`] behind a `Box<dyn Controller>`. Remote controllers answer on threads of their
 //! own: an iteration is made once every one of them has answered, and a frame in between waits
 //! for them only within its stepping budget.
 
 #[cfg(not(target_arch = "wasm32"))]
-use crate::remote::RemoteLink;
-use crate::robot_run::RobotRun;
+use crate::remote_link::RemoteLink;
+use crate::robot_history::RobotHistory;
 use conar::Conar;
 use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
 use sinar_session::Session;
@@ -210,7 +210,7 @@ static NEXT_SIM_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64:
 pub struct Sim {
     session: Session<Drivers>,
     /// Every robot's counters and histories, by robot.
-    pub robots: Vec<RobotRun>,
+    pub robots: Vec<RobotHistory>,
     /// Where the run is.
     pub state: RunState,
     /// How fast it steps.
@@ -257,7 +257,7 @@ impl Sim {
         let n = session.robot_ids().len();
         Self {
             session: session.without_log(),
-            robots: (0..n).map(|_| RobotRun::default()).collect(),
+            robots: (0..n).map(|_| RobotHistory::default()).collect(),
             state: RunState::Ready,
             speed: Speed::Max,
             limit: None,
@@ -278,7 +278,7 @@ impl Sim {
     /// that stay (the trails and marks start anew).
     pub fn replace_session(&mut self, session: Session<Drivers>) {
         let n = session.robot_ids().len();
-        self.robots.resize_with(n, RobotRun::default);
+        self.robots.resize_with(n, RobotHistory::default);
         for r in &mut self.robots {
             r.clear_trail();
         }

@@ -5,7 +5,7 @@
 use crate::camera::Camera;
 use crate::layer::TrailLayer;
 use crate::live_drag::LiveDrag;
-use crate::view::ViewTransform;
+use crate::paint::ViewTransform;
 
 /// Which tab of the right panel is shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

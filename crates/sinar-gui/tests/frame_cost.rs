@@ -316,7 +316,7 @@ fn long_histories(app: &mut SinarApp) {
             robot.trail.push(p);
             robot.trail_iterations.push(k * 66);
             if k % 3 == 0 && robot.marks.len() < 20_000 {
-                robot.marks.push_back(sinar_gui::robot_run::Mark {
+                robot.marks.push_back(sinar_gui::robot_history::Mark {
                     position: p,
                     repulsive: random() < 0.7,
                     iteration: k * 66,

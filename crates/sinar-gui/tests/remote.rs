@@ -6,7 +6,7 @@
 use conar::{Conar, ConarParams, Variant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use sinar_gui::remote::{RemoteLink, STEP_TIMEOUT};
+use sinar_gui::remote_link::{RemoteLink, STEP_TIMEOUT};
 use sinar_gui::sim::RunState;
 use sinar_gui::{Options, SinarApp};
 use sinar_net::client::{Client, ClientConfig, Plain};

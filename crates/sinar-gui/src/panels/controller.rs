@@ -8,7 +8,7 @@ use crate::panels::param_tree;
 #[cfg(not(target_arch = "wasm32"))]
 use crate::panels::remote_robots;
 use crate::robot_config::RobotConfig;
-use crate::run::RunControl;
+use crate::run_control::RunControl;
 use crate::sim::Brain;
 use crate::status::Status;
 use conar::{Conar, Variant};

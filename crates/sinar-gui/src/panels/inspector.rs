@@ -5,7 +5,7 @@ use crate::doc::Selection;
 use crate::editor::Editor;
 use crate::field;
 use crate::panels::object_editor;
-use crate::run::RunControl;
+use crate::run_control::RunControl;
 use egui::{Color32, Ui};
 use std::path::PathBuf;
 

@@ -2,7 +2,7 @@
 //! AR, RR and actuator neurons, and the PI winners over time.
 
 use crate::a11y;
-use crate::robot_run::RobotRun;
+use crate::robot_history::RobotHistory;
 use crate::sim::Sim;
 use egui::{Color32, Sense, Stroke, Ui};
 use egui_plot::{Line, Plot, PlotPoints};
@@ -118,7 +118,7 @@ fn neuron_row(ui: &mut Ui, label: &str, outputs: &[f64], activity: Option<(&[f64
 }
 
 /// The winner output of each of the `q` PI columns over the last iterations, a line each.
-fn winners_plot(ui: &mut Ui, robot: &RobotRun, q: usize) {
+fn winners_plot(ui: &mut Ui, robot: &RobotHistory, q: usize) {
     let history = &robot.winners;
     let plot = Plot::new("winners")
         .height(220.0)

@@ -4,7 +4,7 @@
 
 use crate::a11y::{self, Named};
 use crate::field;
-use crate::view;
+use crate::paint;
 use egui::{Sense, Ui};
 use sinar_world::{Colour, Motion, ObjectClass, ObjectDef, ShapeDef};
 
@@ -73,7 +73,7 @@ fn colour(ui: &mut Ui, f: Fields, obj: &mut ObjectDef) {
         let (r, swatch) = ui.allocate_exact_size(egui::vec2(16.0, 16.0), Sense::hover());
         a11y::describe(&swatch, egui::Role::Image, "Colour swatch");
         ui.painter()
-            .rect_filled(r, 2.0, view::hue_colour(obj.hue()));
+            .rect_filled(r, 2.0, paint::hue_colour(obj.hue()));
     });
 }
 

@@ -3,9 +3,9 @@
 
 use crate::a11y;
 use crate::naming::count;
-use crate::robot_run::RobotRun;
+use crate::paint;
+use crate::robot_history::RobotHistory;
 use crate::sim::Sim;
-use crate::view;
 use egui::{Color32, Ui};
 use egui_plot::{Line, Plot, PlotPoint, PlotPoints, Points, VLine};
 
@@ -108,7 +108,7 @@ fn labelled_marks(input: egui_plot::GridInput, label_gap: f64) -> Vec<egui_plot:
 /// The learning evolution's title, its legend too: each count in its curve's colour, after a
 /// swatch of it. A legend inside the plot would cover the newest end of the curves, which
 /// rise towards the top right.
-fn evolution_title(ui: &mut Ui, run: &RobotRun, robot: usize) {
+fn evolution_title(ui: &mut Ui, run: &RobotHistory, robot: usize) {
     let collisions = count(
         run.collisions + run.rear_contacts,
         "collision",
@@ -125,11 +125,11 @@ fn evolution_title(ui: &mut Ui, run: &RobotRun, robot: usize) {
     };
     // Short, so that the three swatches fit a third of a 1400-point window; the rest on hover.
     add(&format!("Robot {robot}: "), text);
-    add("— ", view::EVOLUTION_REPULSIVE);
+    add("— ", paint::EVOLUTION_REPULSIVE);
     add(&format!("{collisions}, "), text);
-    add("— ", view::EVOLUTION_ATTRACTIVE);
+    add("— ", paint::EVOLUTION_ATTRACTIVE);
     add(&format!("{attractive}, "), text);
-    add("| ", view::EVOLUTION_MONOTONY);
+    add("| ", paint::EVOLUTION_MONOTONY);
     add(&monotonies, text);
     ui.add(egui::Label::new(job).truncate()).on_hover_text(format!(
         "Learning evolution of robot {robot}: {collisions}, {attractive}, {captures}, {monotonies}.\nBlue: repulsive contacts (collisions), accumulated; yellow: attractive contacts; red lines: monotonies."
@@ -210,7 +210,7 @@ pub fn show(ui: &mut Ui, sim: Option<&Sim>, robot: usize) {
 
 /// The learning evolution graphic: accumulated repulsive and attractive contacts up to
 /// iteration `it`, a line at each monotony.
-fn evolution(ui: &mut Ui, run: &RobotRun, robot: usize, it: f64, w: f32) {
+fn evolution(ui: &mut Ui, run: &RobotHistory, robot: usize, it: f64, w: f32) {
     evolution_title(ui, run, robot);
     let plot = Plot::new("evolution")
         .height(PLOT_HEIGHT - 20.0)
@@ -231,7 +231,7 @@ fn evolution(ui: &mut Ui, run: &RobotRun, robot: usize, it: f64, w: f32) {
             for &m in &run.monotony_iterations[skip..] {
                 plot.vline(
                     VLine::new("monotony", m)
-                        .color(view::EVOLUTION_MONOTONY)
+                        .color(paint::EVOLUTION_MONOTONY)
                         .width(1.0),
                 );
             }
@@ -239,12 +239,12 @@ fn evolution(ui: &mut Ui, run: &RobotRun, robot: usize, it: f64, w: f32) {
                 (
                     "repulsive",
                     &run.evolution_repulsive,
-                    view::EVOLUTION_REPULSIVE,
+                    paint::EVOLUTION_REPULSIVE,
                 ),
                 (
                     "attractive",
                     &run.evolution_attractive,
-                    view::EVOLUTION_ATTRACTIVE,
+                    paint::EVOLUTION_ATTRACTIVE,
                 ),
             ] {
                 plot.line(

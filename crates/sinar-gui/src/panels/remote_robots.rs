@@ -2,7 +2,7 @@
 //! driven remotely, the network log) and the controller panel of a remotely driven robot.
 
 use crate::a11y::Named;
-use crate::run::RunControl;
+use crate::run_control::RunControl;
 use crate::sim::Brain;
 use crate::status::Status;
 use egui::{Color32, Sense, Ui};

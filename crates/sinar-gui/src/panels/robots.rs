@@ -1,7 +1,7 @@
 //! The robots of the run, one line each: their counters and whether they are trapped. Shown
 //! in the left panel (a click selects the robot) and as the tooltip of the top bar's totals.
 
-use crate::robot_run::{RobotRun, TRAPPED_WINDOW};
+use crate::robot_history::{RobotHistory, TRAPPED_WINDOW};
 use crate::sim::Sim;
 use egui::{Color32, RichText, Ui};
 use sinar_world::StartPose;
@@ -71,7 +71,7 @@ pub fn table(ui: &mut Ui, sim: &Sim, names: &[StartPose], mut selected: Option<&
         });
 }
 
-fn row(ui: &mut Ui, r: &RobotRun) {
+fn row(ui: &mut Ui, r: &RobotHistory) {
     ui.label((r.collisions + r.rear_contacts).to_string());
     ui.label(r.captures.to_string());
     ui.label(r.monotonies.to_string());

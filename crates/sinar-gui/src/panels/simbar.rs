@@ -5,7 +5,7 @@ use crate::a11y::Named;
 use crate::naming::count;
 use crate::panels::plots::short_number;
 use crate::panels::robots;
-use crate::run::RunControl;
+use crate::run_control::RunControl;
 use crate::shortcuts::{self, tip};
 use crate::sim::RunState;
 use crate::status::Status;

@@ -9,10 +9,10 @@ use crate::doc::Doc;
 use crate::editor::Editor;
 use crate::gesture::{Drag, Tool};
 use crate::layer::TrailLayer;
+use crate::paint::{self, ViewTransform};
 use crate::panels::robots::TRAPPED;
 use crate::sim::{Brain, Sim};
 use crate::status::Subject;
-use crate::view::{self, ViewTransform};
 use egui::{Color32, Pos2, Rect, Sense, Stroke, StrokeKind, Ui};
 use sinar_world::Vec2;
 
@@ -58,7 +58,7 @@ impl Canvas {
             t.to_screen(Vec2::new(room_size[0], room_size[1])),
         );
         let wall = 4.0 * t.scale;
-        view::fill_around(
+        paint::fill_around(
             &painter,
             response.rect,
             room.expand(wall),
@@ -91,7 +91,7 @@ impl Canvas {
         self.painter.rect_stroke(
             self.room.expand(self.wall / 2.0),
             0.0,
-            Stroke::new(self.wall, view::OBSTACLE_BLUE),
+            Stroke::new(self.wall, paint::OBSTACLE_BLUE),
             StrokeKind::Middle,
         );
     }
@@ -125,12 +125,12 @@ impl Canvas {
     pub fn paint_run(&self, sim: &Sim, selected_robot: usize, rays: bool) {
         let (painter, t) = (&self.painter, &self.transform);
         for o in sim.world().objects() {
-            let fill = view::hue_colour(o.hue());
+            let fill = paint::hue_colour(o.hue());
             if o.is_present() {
-                view::paint_shape(painter, t, o.shape(), fill, outline());
+                paint::paint_shape(painter, t, o.shape(), fill, outline());
             } else {
                 let ghost = Stroke::new(1.0, fill);
-                view::paint_shape(painter, t, o.shape(), Color32::TRANSPARENT, ghost);
+                paint::paint_shape(painter, t, o.shape(), Color32::TRANSPARENT, ghost);
             }
         }
         for (i, rs) in sim.world().robots().iter().enumerate() {
@@ -139,14 +139,14 @@ impl Canvas {
             }
             let p = rs.pose;
             let selected = i == selected_robot;
-            view::paint_robot(painter, t, p.x, p.y, p.heading_deg, rs.radius, selected);
+            paint::paint_robot(painter, t, p.x, p.y, p.heading_deg, rs.radius, selected);
             let mut row = 0;
             if let Some(connected) = sim.brain(i).and_then(Brain::remote_connection) {
-                view::paint_remote_label(painter, t, p.position(), rs.radius, connected);
+                paint::paint_remote_label(painter, t, p.position(), rs.radius, connected);
                 row += 1;
             }
             if sim.robots.get(i).is_some_and(|r| r.is_trapped()) {
-                view::paint_tag(painter, t, p.position(), rs.radius, "trapped", TRAPPED, row);
+                paint::paint_tag(painter, t, p.position(), rs.radius, "trapped", TRAPPED, row);
             }
         }
     }
@@ -159,12 +159,12 @@ impl Canvas {
             match *s {
                 Subject::Object(i) => {
                     if let Some(o) = world.objects().get(i) {
-                        view::paint_problem_shape(painter, t, o.shape());
+                        paint::paint_problem_shape(painter, t, o.shape());
                     }
                 }
                 Subject::Robot(i) => {
                     if let Some(r) = world.robots().get(i) {
-                        view::paint_problem_robot(painter, t, r.pose.position(), r.radius);
+                        paint::paint_problem_robot(painter, t, r.pose.position(), r.radius);
                     }
                 }
             }
@@ -184,13 +184,13 @@ impl Canvas {
             match *s {
                 Subject::Object(i) => {
                     if let Some(o) = doc.objects.get(i) {
-                        view::paint_problem_shape(painter, t, &o.shape.to_shape());
+                        paint::paint_problem_shape(painter, t, &o.shape.to_shape());
                     }
                 }
                 Subject::Robot(i) => {
                     if let Some(s) = doc.starts.get(i) {
                         let at = Vec2::new(s.x, s.y);
-                        view::paint_problem_robot(painter, t, at, robot_radius);
+                        paint::paint_problem_robot(painter, t, at, robot_radius);
                     }
                 }
             }
@@ -253,15 +253,15 @@ impl Canvas {
     ) {
         let (painter, t) = (&self.painter, &self.transform);
         for o in &doc.objects {
-            let fill = view::hue_colour(o.hue());
-            view::paint_shape(painter, t, &o.shape.to_shape(), fill, outline());
+            let fill = paint::hue_colour(o.hue());
+            paint::paint_shape(painter, t, &o.shape.to_shape(), fill, outline());
         }
         for (i, s) in doc.starts.iter().enumerate() {
             let selected = i == selected_robot;
-            view::paint_robot(painter, t, s.x, s.y, s.heading_deg, robot_radius, selected);
+            paint::paint_robot(painter, t, s.x, s.y, s.heading_deg, robot_radius, selected);
             if let Some(connected) = waiting(i) {
                 let at = Vec2::new(s.x, s.y);
-                view::paint_remote_label(painter, t, at, robot_radius, connected);
+                paint::paint_remote_label(painter, t, at, robot_radius, connected);
             }
         }
     }

@@ -70,7 +70,7 @@ impl CollisionWindow {
 }
 
 /// One robot of the live run, with its counters and histories.
-pub struct RobotRun {
+pub struct RobotHistory {
     /// Collisions so far (contacts with repulsive objects).
     pub collisions: u64,
     /// Contacts of the robot's rear sensors.
@@ -110,7 +110,7 @@ pub struct RobotRun {
     collided: bool,
 }
 
-impl Default for RobotRun {
+impl Default for RobotHistory {
     fn default() -> Self {
         Self {
             collisions: 0,
@@ -135,7 +135,7 @@ impl Default for RobotRun {
     }
 }
 
-impl RobotRun {
+impl RobotHistory {
     /// Counts one of the session's events and marks contacts on the world.
     pub(crate) fn count(&mut self, kind: EventKind, iteration: u64, position: [f32; 2]) {
         let at = iteration as f64;
@@ -297,7 +297,7 @@ mod tests {
 
     #[test]
     fn a_trail_limit_keeps_the_last_iterations() {
-        let mut r = RobotRun::default();
+        let mut r = RobotHistory::default();
         for i in 0..1000u64 {
             r.follow([i as f32 * 2.0, 0.0], i);
             if i % 10 == 0 {

@@ -355,7 +355,7 @@ impl RunControl {
         #[cfg(not(target_arch = "wasm32"))]
         return self
             .remote_of(i)
-            .map(crate::remote::RemoteLink::is_connected);
+            .map(crate::remote_link::RemoteLink::is_connected);
         #[cfg(target_arch = "wasm32")]
         {
             let _ = i;
