@@ -33,39 +33,6 @@ pub fn exists(path: &Path) -> bool {
     path.exists()
 }
 
-/// The repository's environments, as `environments/NAME.toml`: the page's own files (built in
-/// natively too, where a test checks the list against the folder).
-pub const BUNDLED: &[(&str, &str)] = &[
-    (
-        "environments/corridor.toml",
-        include_str!("../../../environments/corridor.toml"),
-    ),
-    (
-        "environments/diverse-inner.toml",
-        include_str!("../../../environments/diverse-inner.toml"),
-    ),
-    (
-        "environments/diverse.toml",
-        include_str!("../../../environments/diverse.toml"),
-    ),
-    (
-        "environments/dynamic.toml",
-        include_str!("../../../environments/dynamic.toml"),
-    ),
-    (
-        "environments/maze.toml",
-        include_str!("../../../environments/maze.toml"),
-    ),
-    (
-        "environments/multi.toml",
-        include_str!("../../../environments/multi.toml"),
-    ),
-    (
-        "environments/simple.toml",
-        include_str!("../../../environments/simple.toml"),
-    ),
-];
-
 #[cfg(target_arch = "wasm32")]
 pub use page::*;
 
@@ -75,10 +42,11 @@ mod page {
     use std::collections::BTreeMap;
     use std::io;
     use std::path::{Path, PathBuf};
+    use wasm_bindgen::{JsCast, JsValue};
 
     thread_local! {
         static FILES: RefCell<BTreeMap<PathBuf, String>> = RefCell::new(
-            super::BUNDLED.iter().map(|(p, t)| (PathBuf::from(p), t.to_string())).collect()
+            crate::bundled::BUNDLED.iter().map(|(p, t)| (PathBuf::from(p), t.to_string())).collect()
         );
     }
 
@@ -100,7 +68,7 @@ mod page {
             || "environment.toml".into(),
             |n| n.to_string_lossy().into_owned(),
         );
-        crate::web::download(&name, &text).map_err(io::Error::other)?;
+        download(&name, &text).map_err(io::Error::other)?;
         insert(path, text);
         Ok(())
     }
@@ -112,27 +80,25 @@ mod page {
     pub fn exists(path: &Path) -> bool {
         is_file(path)
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::BUNDLED;
-
-    #[test]
-    fn every_environment_of_the_repository_is_bundled_as_it_is() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../environments");
-        let mut names: Vec<String> = std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.ends_with(".toml"))
-            .map(|n| format!("environments/{n}"))
-            .collect();
-        names.sort();
-        let bundled: Vec<&str> = BUNDLED.iter().map(|(p, _)| *p).collect();
-        assert_eq!(bundled, names);
-        for (path, text) in BUNDLED {
-            let on_disk = std::fs::read_to_string(format!("{dir}/../{path}")).unwrap();
-            assert_eq!(*text, on_disk, "{path}");
-        }
+    /// Hands `text` to the browser as a download named `name`.
+    fn download(name: &str, text: &str) -> Result<(), String> {
+        let js = |e: JsValue| format!("cannot download {name}: {e:?}");
+        let parts = js_sys::Array::of1(&JsValue::from_str(text));
+        let kind = web_sys::BlobPropertyBag::new();
+        kind.set_type("application/toml");
+        let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &kind).map_err(js)?;
+        let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+        let anchor: web_sys::HtmlAnchorElement = web_sys::window()
+            .and_then(|w| w.document())
+            .ok_or_else(|| format!("cannot download {name}: no document"))?
+            .create_element("a")
+            .map_err(js)?
+            .dyn_into()
+            .map_err(|_| format!("cannot download {name}: no anchor"))?;
+        anchor.set_href(&url);
+        anchor.set_download(name);
+        anchor.click();
+        web_sys::Url::revoke_object_url(&url).map_err(js)
     }
 }

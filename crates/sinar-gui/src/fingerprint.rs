@@ -4,7 +4,8 @@
 //! (`sinar_fingerprint` in the `web` module) and the `fingerprint` example natively, so that a
 //! test can check that the page runs bit for bit as the desktop app does.
 
-use crate::{Options, SinarApp};
+use crate::app::SinarApp;
+use crate::options::Options;
 use std::path::Path;
 
 /// The fingerprint, in hexadecimal, of the app's run of `environment` after `iterations`.

@@ -26,6 +26,7 @@
 
 pub mod a11y;
 pub mod app;
+pub mod bundled;
 pub mod camera;
 pub mod dialogs;
 pub mod disk;

@@ -7,18 +7,22 @@
 use crate::doc::Doc;
 use crate::options::Options;
 #[cfg(not(target_arch = "wasm32"))]
+use crate::remote_link::{Incoming, RemoteLink};
+#[cfg(not(target_arch = "wasm32"))]
 use crate::remote_robots::RemoteRobots;
 use crate::robot_config::RobotConfig;
 use crate::script::ScriptRun;
 use crate::sim::{Brain, RunState, Sim, Speed};
 use crate::status::Status;
 use conar::{Conar, Variant};
+#[cfg(not(target_arch = "wasm32"))]
+use sinar_net::server::RunInfo;
 use sinar_world::{Pose, StartPose};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// The seed of robot `i`'s first controller.
-pub(crate) fn default_seed(i: usize) -> u64 {
+fn default_seed(i: usize) -> u64 {
     1000 + i as u64
 }
 
@@ -160,7 +164,7 @@ impl RunControl {
     }
 
     /// The *stop at* box's iteration, if it holds one.
-    pub(crate) fn limit(&self) -> Option<u64> {
+    fn limit(&self) -> Option<u64> {
         self.limit_text.trim().parse().ok()
     }
 
@@ -173,7 +177,7 @@ impl RunControl {
     }
 
     /// Robot `i`'s local CONAR controller as its set-up says.
-    pub(crate) fn local_controller(&self, i: usize, rays: usize) -> Result<Conar, String> {
+    fn local_controller(&self, i: usize, rays: usize) -> Result<Conar, String> {
         self.configs
             .get(i)
             .ok_or_else(|| format!("robot {i} has no controller set-up"))?
@@ -353,13 +357,147 @@ impl RunControl {
     /// connected)`, or none. Never one in a page.
     pub fn remote_connection(&self, i: usize) -> Option<bool> {
         #[cfg(not(target_arch = "wasm32"))]
-        return self
-            .remote_of(i)
-            .map(crate::remote_link::RemoteLink::is_connected);
+        return self.remote_of(i).map(RemoteLink::is_connected);
         #[cfg(target_arch = "wasm32")]
         {
             let _ = i;
             None
         }
+    }
+}
+
+/// The run's remote robots: who drives each robot, the welcomes and the hand-overs (not in a
+/// page, which has no sockets).
+#[cfg(not(target_arch = "wasm32"))]
+impl RunControl {
+    /// The remote controller of robot `i`, if it has one (running or waiting for the start).
+    pub fn remote_of(&self, i: usize) -> Option<&RemoteLink> {
+        self.remote.of(self.sim.as_ref(), i)
+    }
+
+    /// Answers the connections that arrived: a welcome and a robot (then selected), or a
+    /// refusal.
+    pub fn answer_remote_hellos(
+        &mut self,
+        ctx: &egui::Context,
+        doc: &Doc,
+        selected_robot: &mut usize,
+        status: &mut Status,
+    ) {
+        for incoming in self.remote.arrivals(ctx) {
+            let handshake = match incoming {
+                Incoming::Log(line) => {
+                    self.remote.push_log(line);
+                    continue;
+                }
+                Incoming::Hello(handshake) => handshake,
+            };
+            let decision = self
+                .free_robot(doc)
+                .and_then(|i| Ok((i, self.welcome_info(doc)?)));
+            match decision {
+                Ok((i, info)) => {
+                    if let Some(link) = self.remote.welcome(handshake, i, &info, status) {
+                        self.attach_remote(i, link);
+                        *selected_robot = i;
+                    }
+                }
+                Err(reason) => self.remote.refuse(handshake, reason),
+            }
+        }
+    }
+
+    /// The first robot without a connected remote controller.
+    fn free_robot(&self, doc: &Doc) -> Result<usize, String> {
+        let n = self.robot_count(doc);
+        (0..n)
+            .find(|&i| !self.remote_of(i).is_some_and(RemoteLink::is_connected))
+            .ok_or_else(|| {
+                if n == 0 {
+                    "full: this world has no robot yet".to_string()
+                } else {
+                    format!("full: all {n} robots of this world already have remote controllers")
+                }
+            })
+    }
+
+    /// What a welcome says: the world's sensor layout, a seed per robot.
+    fn welcome_info(&self, doc: &Doc) -> Result<RunInfo, String> {
+        let seeds = (0..self.robot_count(doc))
+            .map(|i| self.configs.get(i).map_or(default_seed(i), |c| c.seed))
+            .collect();
+        let limit = self.limit().unwrap_or(0);
+        Ok(match &self.sim {
+            Some(sim) => {
+                let p = sim.world().robot_params();
+                RunInfo {
+                    angles_deg: sim.world().sensor_angles_deg().to_vec(),
+                    range: p.range,
+                    radius: p.radius,
+                    seeds,
+                    iterations: sim.limit.unwrap_or(limit),
+                }
+            }
+            None => {
+                let env = doc
+                    .build()
+                    .map_err(|e| format!("the environment is not valid yet: {e}"))?;
+                let p = env.robot_params();
+                RunInfo {
+                    angles_deg: p.sensor_angles_deg(),
+                    range: p.range,
+                    radius: p.radius,
+                    seeds,
+                    iterations: limit,
+                }
+            }
+        })
+    }
+
+    /// Robot `i` is driven by `link` from now on (its local controller is set aside; a previous
+    /// remote controller is let go).
+    pub fn attach_remote(&mut self, i: usize, link: Box<RemoteLink>) {
+        self.remote.attach(self.sim.as_mut(), i, link);
+    }
+
+    /// Robot `i` goes back to its local CONAR controller (the one set aside when the remote
+    /// one took over, or a new one); its remote controller is let go with a shutdown.
+    pub fn drive_locally(&mut self, i: usize, status: &mut Status) {
+        let Some(sim) = &self.sim else {
+            if let Some(w) = self.remote.waiting.get_mut(i) {
+                *w = None;
+            }
+            return;
+        };
+        let Some(driver) = sim.drivers().get(i) else {
+            return;
+        };
+        let fresh = match driver.local {
+            Some(_) => None,
+            None => match self.local_controller(i, sim.world().robot_params().rays) {
+                Ok(c) => Some(Box::new(c)),
+                Err(e) => {
+                    status.fail(e);
+                    return;
+                }
+            },
+        };
+        let Some(sim) = &mut self.sim else { return };
+        let driver = &mut sim.drivers_mut()[i];
+        if let Some(c) = driver.local.take().or(fresh) {
+            driver.brain = Brain::Conar(c);
+            sim.restart_robot(i);
+            status.say(format!("robot {i}: driven by its local CONAR controller"));
+        }
+    }
+
+    /// Swaps the controllers of robots `a` and `b` (to give a remote controller another
+    /// robot); `b` is selected.
+    pub fn swap_drivers(&mut self, a: usize, b: usize, selected_robot: &mut usize) {
+        match &mut self.sim {
+            Some(sim) => sim.swap_drivers(a, b),
+            None => self.remote.swap_waiting(a, b),
+        }
+        *selected_robot = b;
     }
 }

@@ -12,9 +12,10 @@
 //! that a test in a browser can read the app: the iteration, the frames drawn, the document's
 //! name and the status line.
 
+use crate::app::SinarApp;
 use crate::dialogs::FileDialogs;
 use crate::files::FileRequest;
-use crate::{Options, SinarApp};
+use crate::options::Options;
 use base64::Engine;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use std::cell::RefCell;
@@ -327,24 +328,4 @@ pub fn room_from_fragment(code: &str) -> Result<String, String> {
     let bytes = miniz_oxide::inflate::decompress_to_vec_with_limit(&deflated, FRAGMENT_LIMIT)
         .map_err(|e| format!("cannot inflate it: {e}"))?;
     String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string())
-}
-
-/// Hands `text` to the browser as a download named `name`.
-pub fn download(name: &str, text: &str) -> Result<(), String> {
-    let js = |e: JsValue| format!("cannot download {name}: {e:?}");
-    let parts = js_sys::Array::of1(&JsValue::from_str(text));
-    let kind = web_sys::BlobPropertyBag::new();
-    kind.set_type("application/toml");
-    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &kind).map_err(js)?;
-    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
-    let anchor: web_sys::HtmlAnchorElement = document()
-        .map_err(js)?
-        .create_element("a")
-        .map_err(js)?
-        .dyn_into()
-        .map_err(|_| format!("cannot download {name}: no anchor"))?;
-    anchor.set_href(&url);
-    anchor.set_download(name);
-    anchor.click();
-    web_sys::Url::revoke_object_url(&url).map_err(js)
 }

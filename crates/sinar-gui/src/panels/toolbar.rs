@@ -103,7 +103,7 @@ fn file_menu(ui: &mut Ui, live_run: bool, recent: &[PathBuf]) -> Option<FileRequ
         {
             ui.separator();
             ui.label("Bundled environments");
-            for (path, _) in crate::disk::BUNDLED {
+            for (path, _) in crate::bundled::BUNDLED {
                 let name = path.trim_start_matches("environments/");
                 if ui.button(name).clicked() {
                     ask(FileRequest::Open(PathBuf::from(path)));
