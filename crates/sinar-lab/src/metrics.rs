@@ -484,6 +484,21 @@ mod tests {
     }
 
     #[test]
+    fn events_of_robots_beyond_the_count_given_get_their_own_entries() {
+        use EventKind::*;
+        // `robots` is 1, but the events name robot 2: the phase has robots 0..=2, so three
+        // entries (2 + 1), robot 1's all zero. An event outside the span (iteration 101 of
+        // 1..=100) names robot 4 and is not counted, nor does it add robots.
+        let events = vec![ev(5, 2, Capture), ev(6, 0, Monotony), ev(101, 4, Capture)];
+        let m = PhaseMetrics::from_events(&events, &span(1, 100), 1, &MetricConfig::default());
+        assert_eq!(m.per_robot.len(), 3);
+        assert_eq!(m.per_robot[2].captures, 1);
+        assert_eq!(m.per_robot[1], Counts::default());
+        assert_eq!(m.per_robot[0].monotonies, 1);
+        assert_eq!(m.total.captures, 1);
+    }
+
+    #[test]
     fn events_csv_round_trips() {
         let events: Vec<RunEvent> = EventKind::ALL
             .iter()
