@@ -388,6 +388,20 @@ mod tests {
     }
 
     #[test]
+    fn deviations_are_taken_from_the_mean_so_a_large_offset_does_not_cancel() {
+        // 10⁹, 10⁹, 10⁹ + 1: deviations from the mean 10⁹ + 1/3 are −1/3, −1/3, 2/3, whose
+        // squares sum to 1/9 + 1/9 + 4/9 = 2/3: population sd √(2/9), sample sd √(1/3). The
+        // same sum as Σ(v² − m²) would lose all of it to rounding at this offset.
+        let v = [1e9, 1e9, 1e9 + 1.0];
+        assert!(close(
+            population_sd(&v).unwrap(),
+            (2.0f64 / 9.0).sqrt(),
+            1e-12
+        ));
+        assert!(close(sample_sd(&v).unwrap(), (1.0f64 / 3.0).sqrt(), 1e-12));
+    }
+
+    #[test]
     fn thesis_tables_use_the_sample_sd() {
         // Table 5.1 monotonies: n = 22, mean 0.36 (8 in all), sd 0.66, max 2, min 0.
         // Every split of 8 into k twos and 8 − 2k ones (k ≥ 1 so the max is 2):
@@ -426,6 +440,10 @@ mod tests {
         assert!(close(erfc(2.5), 0.0004069520174449589, 1e-15));
         assert!(close(erfc(2.999), 2.2230168599834058e-05, 1e-15));
         assert!(close(erfc(3.001) / 2.19516609177373e-05, 1.0, 1e-12));
+        // At 3 itself the continued fraction answers, with its relative accuracy: the series
+        // would give 1 − erf(3), whose absolute error of ~1e-16 is ~5e-12 of erfc(3).
+        assert!(close(erfc(3.0) / 2.2090496998585438e-05, 1.0, 1e-13));
+
         assert!(close(erfc(3.5) / 7.430983723414128e-07, 1.0, 1e-12));
         assert!(close(erfc(-1.0), 1.8427007929497148, 1e-15));
         assert!(close(normal_sf(1.959963984540054), 0.025, 1e-12));
