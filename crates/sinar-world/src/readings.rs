@@ -37,6 +37,18 @@ mod tests {
     }
 
     #[test]
+    fn the_edge_of_the_field_of_view_is_inclusive_and_one_ray_is_sensor_0() {
+        // The tolerance is part of the field: half + 1e-12 = 90 + 1e-12 is not beyond it, so
+        // a touch there is sensor (90 + 1e-12 + 90)/(180/66) = 66.0000…, rounded 66.
+        assert_eq!(sensor_for_bearing(90.0 + 1e-12, 67, 180.0), Some(66));
+        assert_eq!(sensor_for_bearing(-(90.0 + 1e-12), 67, 180.0), Some(0));
+        // One ray: every bearing inside the field (|b| ≤ 30/2 = 15) is sensor 0, none outside.
+        assert_eq!(sensor_for_bearing(10.0, 1, 30.0), Some(0));
+        assert_eq!(sensor_for_bearing(-15.0, 1, 30.0), Some(0));
+        assert_eq!(sensor_for_bearing(20.0, 1, 30.0), None);
+    }
+
+    #[test]
     fn readings_clamp() {
         assert_eq!(distance_reading(53.0, 0.0, 3.0, 50.0), 1.0);
         assert_eq!(distance_reading(28.0, 0.0, 3.0, 50.0), 0.5);

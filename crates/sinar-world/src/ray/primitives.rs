@@ -216,6 +216,34 @@ mod tests {
     }
 
     #[test]
+    fn a_crossing_exactly_at_the_slack_beyond_an_end_still_hits() {
+        // Ray along +x from the origin; a vertical edge a → a + (0, 2) at x = 5. Then
+        // denom = dir × e = 1·2 − 0·0 = 2 (no flip, d = 2), tn = ao × e = 5·2 − a.y·0 = 10,
+        // t = 10/2 = 5, and un = ao × dir = 5·0 − a.y·1 = −a.y: the crossing is at
+        // u = un/d = −a.y/2 along the edge. The bounds are un ≥ −SEGMENT_SLACK·2 and
+        // un ≤ (1 + SEGMENT_SLACK)·2 (doubling is exact), so a.y = 2·SEGMENT_SLACK
+        // (u = −SEGMENT_SLACK) and a.y = −2·(1 + SEGMENT_SLACK) (u = 1 + SEGMENT_SLACK) are the
+        // last crossings let through; d ≠ 1 tells the slack scaled by d from the slack alone.
+        let dir = v(1.0, 0.0);
+        let e = v(0.0, 2.0);
+        for a_y in [2.0 * SEGMENT_SLACK, -2.0 * (1.0 + SEGMENT_SLACK)] {
+            let a = v(5.0, a_y);
+            assert_eq!(ray_edge(v(0.0, 0.0), dir, a, e), Some(5.0), "a.y = {a_y}");
+            assert_eq!(
+                EdgeFromOrigin::new(v(0.0, 0.0), a, e).hit(dir),
+                (true, 5.0),
+                "a.y = {a_y}"
+            );
+        }
+        // Twice the slack beyond either end (u = −2·SEGMENT_SLACK, 1 + 2·SEGMENT_SLACK) misses.
+        for a_y in [4.0 * SEGMENT_SLACK, -2.0 * (1.0 + 2.0 * SEGMENT_SLACK)] {
+            let a = v(5.0, a_y);
+            assert_eq!(ray_edge(v(0.0, 0.0), dir, a, e), None, "a.y = {a_y}");
+            assert!(!EdgeFromOrigin::new(v(0.0, 0.0), a, e).hit(dir).0);
+        }
+    }
+
+    #[test]
     fn ray_grazing_an_endpoint_hits_it() {
         let t = ray_segment(v(0.0, 0.0), v(1.0, 0.0), v(4.0, 0.0), v(4.0, 3.0));
         assert_eq!(t, Some(4.0));
