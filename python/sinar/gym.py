@@ -16,6 +16,7 @@ parallel.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, fields
 from typing import Any
 
 import gymnasium as gym
@@ -76,32 +77,56 @@ def _as_actions(actions: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
     return np.ascontiguousarray(a.reshape(-1, shape[-1]))
 
 
-def _episode_options(
-    render_mode: str | None,
-    *,
-    max_steps: int | None,
-    rewards: dict[str, float] | None,
-    speed: bool,
-    max_turn_deg: float,
-    max_velocity_delta: float,
-    start_poses: list[str] | None,
-) -> dict[str, Any]:
-    """Refuses a render mode other than ``"human"`` and ``"rgb_array"``, and gives the keyword
-    arguments of the Rust episodes (one world, a vector of worlds, or several robots in one) for
-    the options the three environments share (``max_steps=None``: no limit of their own)."""
-    check_render_mode(render_mode)
-    if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(max_steps, int)):
-        raise ValueError(f"max_steps must be a whole number or None, not {max_steps!r}")
-    if max_steps is not None and max_steps < 1:
-        raise ValueError(f"max_steps must be at least 1, not {max_steps}")
-    return {
-        "seed": 0,
-        "max_steps": _NO_LIMIT if max_steps is None else max_steps,
-        "rewards": rewards,
-        "start_poses": start_poses,
-        "max_turn_deg": max_turn_deg,
-        "max_velocity_delta": max_velocity_delta if speed else 0.0,
-    }
+@dataclass(frozen=True, kw_only=True)
+class _EpisodeOptions:
+    """The keyword arguments :class:`SinarEnv`, :class:`SinarVectorEnv` and
+    :class:`sinar.pettingzoo.SinarParallelEnv` share, with their defaults (each environment's
+    ``max_steps`` is its own: the three limits mean different things)."""
+
+    render_mode: str | None = None
+    rewards: dict[str, float] | None = None
+    speed: bool = False
+    max_turn_deg: float = 15.0
+    max_velocity_delta: float = 0.1
+    start_poses: list[str] | None = None
+    render_scale: float = 3.0
+
+    @classmethod
+    def of(cls, owner: type, options: dict[str, Any]) -> _EpisodeOptions:
+        """The options given to ``owner``'s constructor; an unknown keyword raises the
+        TypeError the constructor itself would, and so does a render mode other than
+        ``"human"`` and ``"rgb_array"``."""
+        known = {f.name for f in fields(cls)}
+        for name in options:
+            if name not in known:
+                raise TypeError(
+                    f"{owner.__name__}.__init__() got an unexpected keyword argument {name!r}"
+                )
+        made = cls(**options)
+        check_render_mode(made.render_mode)
+        return made
+
+    def core(self, max_steps: int | None) -> dict[str, Any]:
+        """The keyword arguments of the Rust episodes (one world, a vector of worlds, or
+        several robots in one); ``max_steps=None``: no limit of their own."""
+        if max_steps is not None and (
+            isinstance(max_steps, bool) or not isinstance(max_steps, int)
+        ):
+            raise ValueError(f"max_steps must be a whole number or None, not {max_steps!r}")
+        if max_steps is not None and max_steps < 1:
+            raise ValueError(f"max_steps must be at least 1, not {max_steps}")
+        return {
+            "seed": 0,
+            "max_steps": _NO_LIMIT if max_steps is None else max_steps,
+            "rewards": self.rewards,
+            "start_poses": self.start_poses,
+            "max_turn_deg": self.max_turn_deg,
+            "max_velocity_delta": self.max_velocity_delta if self.speed else 0.0,
+        }
+
+    def action_space(self) -> spaces.Box:
+        """One robot's action space under these options."""
+        return action_space(self.max_turn_deg, self.speed, self.max_velocity_delta)
 
 
 class _Lifecycle:
@@ -159,35 +184,16 @@ class SinarEnv(_OneWorld, gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
 
     def __init__(
-        self,
-        environment: str = "simple",
-        *,
-        render_mode: str | None = None,
-        max_steps: int | None = None,
-        rewards: dict[str, float] | None = None,
-        speed: bool = False,
-        max_turn_deg: float = 15.0,
-        max_velocity_delta: float = 0.1,
-        start_poses: list[str] | None = None,
-        render_scale: float = 3.0,
+        self, environment: str = "simple", *, max_steps: int | None = None, **options: Any
     ):
-        options = _episode_options(
-            render_mode,
-            max_steps=max_steps,
-            rewards=rewards,
-            speed=speed,
-            max_turn_deg=max_turn_deg,
-            max_velocity_delta=max_velocity_delta,
-            start_poses=start_poses,
-        )
-        self.render_mode = render_mode
-        self.render_scale = render_scale
-        self._width = 2 if speed else 1
-        self._core = _sinar.Episode(environment_path(environment), robots=1, **options)
+        o = _EpisodeOptions.of(type(self), options)
+        self.render_mode = o.render_mode
+        self.render_scale = o.render_scale
+        self._core = _sinar.Episode(environment_path(environment), robots=1, **o.core(max_steps))
         self.observation_space = observation_space(self._core.observation_len // 3)
-        self.action_space = action_space(max_turn_deg, speed, max_velocity_delta)
+        self.action_space = o.action_space()
         self._seeded = False
-        self._window = Window(self.metadata["render_fps"]) if render_mode == "human" else None
+        self._window = Window(self.metadata["render_fps"]) if o.render_mode == "human" else None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         self._check("reset")
@@ -231,17 +237,11 @@ class SinarVectorEnv(_Lifecycle, VectorEnv):
         num_envs: int = 64,
         environment: str = "simple",
         *,
-        render_mode: str | None = None,
         max_episode_steps: int | None = None,
         max_steps: int | None = None,
-        rewards: dict[str, float] | None = None,
-        speed: bool = False,
-        max_turn_deg: float = 15.0,
-        max_velocity_delta: float = 0.1,
-        start_poses: list[str] | None = None,
-        render_scale: float = 3.0,
+        **options: Any,
     ):
-        if render_mode == "human":
+        if options.get("render_mode") == "human":
             raise ValueError(
                 "render_mode='human' is for one environment; a vector environment renders "
                 "'rgb_array' (one picture per sub-environment)"
@@ -253,22 +253,17 @@ class SinarVectorEnv(_Lifecycle, VectorEnv):
                 f"max_episode_steps={max_steps} instead"
             )
         limit = max_episode_steps if max_episode_steps is not None else max_steps
-        options = _episode_options(
-            render_mode,
-            max_steps=MAX_EPISODE_STEPS if limit is None else limit,
-            rewards=rewards,
-            speed=speed,
-            max_turn_deg=max_turn_deg,
-            max_velocity_delta=max_velocity_delta,
-            start_poses=start_poses,
-        )
+        o = _EpisodeOptions.of(type(self), options)
         self.num_envs = num_envs
-        self.render_mode = render_mode
-        self.render_scale = render_scale
-        self._width = 2 if speed else 1
-        self._core = _sinar.VecEpisodes(environment_path(environment), num_envs, **options)
+        self.render_mode = o.render_mode
+        self.render_scale = o.render_scale
+        self._core = _sinar.VecEpisodes(
+            environment_path(environment),
+            num_envs,
+            **o.core(MAX_EPISODE_STEPS if limit is None else limit),
+        )
         self.single_observation_space = observation_space(self._core.observation_len // 3)
-        self.single_action_space = action_space(max_turn_deg, speed, max_velocity_delta)
+        self.single_action_space = o.action_space()
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._seeded = False

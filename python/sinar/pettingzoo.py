@@ -21,13 +21,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 
 from sinar import _sinar, environment_path
 from sinar._window import Window
-from sinar.gym import (
-    _as_actions,
-    _episode_options,
-    _OneWorld,
-    action_space,
-    observation_space,
-)
+from sinar.gym import _as_actions, _EpisodeOptions, _OneWorld, observation_space
 
 __all__ = ["SinarParallelEnv", "env", "max_robots", "parallel_env"]
 
@@ -58,34 +52,21 @@ class SinarParallelEnv(_OneWorld, ParallelEnv):
         environment: str = "multi",
         robots: int = 2,
         *,
-        render_mode: str | None = None,
         max_steps: int | None = 1000,
-        rewards: dict[str, float] | None = None,
-        speed: bool = False,
-        max_turn_deg: float = 15.0,
-        max_velocity_delta: float = 0.1,
-        start_poses: list[str] | None = None,
-        render_scale: float = 3.0,
+        **options: Any,
     ):
-        options = _episode_options(
-            render_mode,
-            max_steps=max_steps,
-            rewards=rewards,
-            speed=speed,
-            max_turn_deg=max_turn_deg,
-            max_velocity_delta=max_velocity_delta,
-            start_poses=start_poses,
+        o = _EpisodeOptions.of(type(self), options)
+        self.render_mode = o.render_mode
+        self.render_scale = o.render_scale
+        self._core = _sinar.Episode(
+            environment_path(environment), robots=robots, **o.core(max_steps)
         )
-        self.render_mode = render_mode
-        self.render_scale = render_scale
-        self._width = 2 if speed else 1
-        self._core = _sinar.Episode(environment_path(environment), robots=robots, **options)
         self.possible_agents = [f"robot_{i}" for i in range(robots)]
         self.agents: list[str] = []
         self._observation_space = observation_space(self._core.observation_len // 3)
-        self._action_space = action_space(max_turn_deg, speed, max_velocity_delta)
+        self._action_space = o.action_space()
         self._rng = np.random.default_rng()
-        self._window = Window(self.metadata["render_fps"]) if render_mode == "human" else None
+        self._window = Window(self.metadata["render_fps"]) if o.render_mode == "human" else None
 
     @functools.lru_cache(maxsize=None)  # noqa: B019  (one space per agent, for ever)
     def observation_space(self, agent: str):

@@ -41,7 +41,67 @@ impl Default for Rewards {
     }
 }
 
+/// A key of the Python environments' `rewards` dict: which of [`Rewards`]' values it sets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RewardKey {
+    /// [`Rewards::capture`].
+    Capture,
+    /// [`Rewards::collision`].
+    Collision,
+    /// [`Rewards::attractive`].
+    Attractive,
+    /// [`Rewards::step`].
+    Step,
+}
+
+impl RewardKey {
+    /// Every key, in the order an unknown key's error lists them.
+    pub const ALL: [RewardKey; 4] = [
+        RewardKey::Capture,
+        RewardKey::Collision,
+        RewardKey::Attractive,
+        RewardKey::Step,
+    ];
+
+    /// The key as the dict spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            RewardKey::Capture => "capture",
+            RewardKey::Collision => "collision",
+            RewardKey::Attractive => "attractive",
+            RewardKey::Step => "step",
+        }
+    }
+}
+
+impl std::str::FromStr for RewardKey {
+    type Err = String;
+
+    /// The key named `name`; an unknown name's error lists the known ones.
+    fn from_str(name: &str) -> Result<Self, String> {
+        if let Some(key) = Self::ALL.into_iter().find(|k| k.name() == name) {
+            return Ok(key);
+        }
+        let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
+        let (last, rest) = names.split_last().expect("there are keys");
+        Err(format!(
+            "unknown reward `{name}` (expected {} or {last})",
+            rest.join(", ")
+        ))
+    }
+}
+
 impl Rewards {
+    /// The value `key` sets.
+    pub fn value_mut(&mut self, key: RewardKey) -> &mut f64 {
+        match key {
+            RewardKey::Capture => &mut self.capture,
+            RewardKey::Collision => &mut self.collision,
+            RewardKey::Attractive => &mut self.attractive,
+            RewardKey::Step => &mut self.step,
+        }
+    }
+
     fn of(&self, kind: EventKind) -> f64 {
         match kind {
             EventKind::Capture => self.capture,
@@ -390,6 +450,28 @@ heading_deg = 0
 
     fn room() -> Arc<Environment> {
         Arc::new(Environment::from_toml_str(ROOM, "room.toml").unwrap())
+    }
+
+    #[test]
+    fn reward_keys_parse_and_an_unknown_one_names_the_known() {
+        let mut rewards = Rewards::default();
+        for key in RewardKey::ALL {
+            assert_eq!(key.name().parse::<RewardKey>(), Ok(key));
+            *rewards.value_mut(key) = 5.0;
+        }
+        assert_eq!(
+            rewards,
+            Rewards {
+                capture: 5.0,
+                collision: 5.0,
+                attractive: 5.0,
+                step: 5.0
+            }
+        );
+        assert_eq!(
+            "bonus".parse::<RewardKey>(),
+            Err("unknown reward `bonus` (expected capture, collision, attractive or step)".into())
+        );
     }
 
     #[test]

@@ -5,7 +5,7 @@
 use super::errors::{sinar_error, value_error};
 use super::world::{environment_spec, rgb_array};
 use crate::driven::{EnvironmentSource, load_environment};
-use crate::episode::{self, Action, EpisodeConfig, EpisodeState, Rewards, StepOutputs};
+use crate::episode::{self, Action, EpisodeConfig, EpisodeState, RewardKey, Rewards, StepOutputs};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -88,17 +88,8 @@ fn rewards_from(rewards: Option<&Bound<'_, PyDict>>) -> PyResult<Rewards> {
                 "reward `{key}` is {value}, not a finite number"
             )));
         }
-        match key.as_str() {
-            "capture" => r.capture = value,
-            "collision" => r.collision = value,
-            "attractive" => r.attractive = value,
-            "step" => r.step = value,
-            other => {
-                return Err(value_error(format!(
-                    "unknown reward `{other}` (expected capture, collision, attractive or step)"
-                )));
-            }
-        }
+        let key: RewardKey = key.parse().map_err(value_error)?;
+        *r.value_mut(key) = value;
     }
     Ok(r)
 }
