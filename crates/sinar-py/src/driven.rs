@@ -3,7 +3,7 @@
 //! ([`EnvironmentRun`]), so a Python loop of CONAR controllers seeded with
 //! [`DrivenWorld::controller_seeds`] runs what `sinar serve` runs.
 
-use crate::given::{CommandError, Given};
+use crate::given::{CommandError, Given, Order};
 use serde::{Deserialize, Serialize};
 use sinar_proto::Command;
 use sinar_session::RunEvent;
@@ -134,11 +134,30 @@ impl DrivenWorld {
     /// One iteration with `commands`, one per robot; refused commands change nothing.
     pub fn step(&mut self, commands: &[Command]) -> Result<&[RunEvent], CommandError> {
         self.session.controllers_mut().set(commands)?;
-        self.commands.extend_from_slice(commands);
-        Ok(self
-            .session
-            .step()
-            .expect("given commands never end the run"))
+        self.advance()
+    }
+
+    /// One iteration with `orders`, one per robot: the session asks the controllers among them
+    /// for their robots' commands, as it asks its own. Refused orders change nothing; a
+    /// controller's failure leaves the world as it was (the controllers asked before it have
+    /// answered).
+    pub fn step_orders(&mut self, orders: Vec<Order>) -> Result<&[RunEvent], CommandError> {
+        self.session.controllers_mut().set_orders(orders)?;
+        self.advance()
+    }
+
+    /// The session's step with the orders set, its commands kept for the replay: the asked
+    /// controllers' answers too, so that a restored world needs no controller.
+    fn advance(&mut self) -> Result<&[RunEvent], CommandError> {
+        if self.session.step().is_err() {
+            return Err(self
+                .session
+                .controllers_mut()
+                .take_failure()
+                .expect("only an asked controller's failure ends a driven run"));
+        }
+        self.commands.extend_from_slice(self.session.commands());
+        Ok(self.session.events())
     }
 
     /// The whole state, for [`DrivenWorld::restore`].

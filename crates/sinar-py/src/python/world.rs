@@ -4,6 +4,7 @@ use super::brain::Conar;
 use super::errors::{sinar_error, value_error};
 use super::seam::{Command, Frame, contact_row};
 use crate::driven::{DrivenState, DrivenWorld, load_environment};
+use crate::given::{Asked, Order};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
@@ -26,15 +27,26 @@ pub(super) fn environment_spec(env: &Bound<'_, PyAny>) -> PyResult<String> {
         .map_err(|_| value_error("env must be a path or the TOML text of an environment"))
 }
 
-/// What one item of `World.step`'s commands asks for.
-enum Order<'py> {
-    Given(ProtoCommand),
-    Brain(Bound<'py, Conar>),
+/// A `sinar.Conar` passed to `World.step`, asked by the session for its robot's command.
+struct AskedConar(Py<Conar>);
+
+impl Asked for AskedConar {
+    fn answer(&mut self, frame: &SensorFrame) -> Result<ProtoCommand, String> {
+        Python::attach(|py| {
+            let mut brain = self
+                .0
+                .bind(py)
+                .try_borrow_mut()
+                .map_err(|e| e.to_string())?;
+            brain.answer(frame)
+        })
+    }
 }
 
-fn order<'py>(item: &Bound<'py, PyAny>, robot: usize) -> PyResult<Order<'py>> {
+/// What one item of `World.step`'s commands asks for.
+fn order(item: &Bound<'_, PyAny>, robot: usize) -> PyResult<Order> {
     if let Ok(brain) = item.cast::<Conar>() {
-        return Ok(Order::Brain(brain.clone()));
+        return Ok(Order::Asked(Box::new(AskedConar(brain.clone().unbind()))));
     }
     if let Ok(command) = item.cast::<Command>() {
         return Ok(Order::Given(command.get().inner));
@@ -63,6 +75,18 @@ fn order<'py>(item: &Bound<'py, PyAny>, robot: usize) -> PyResult<Order<'py>> {
          (direction, velocity), got {}",
         item.get_type().name()?
     )))
+}
+
+/// Refuses a controller given for two robots (or in use elsewhere), as borrowing every one at
+/// once does, before anything moves: the session asks them one after another, and would
+/// otherwise step such a controller twice in one iteration.
+fn each_controller_once(items: &[Bound<'_, PyAny>]) -> PyResult<()> {
+    let _held = items
+        .iter()
+        .filter_map(|item| item.cast::<Conar>().ok())
+        .map(|brain| brain.try_borrow_mut())
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(())
 }
 
 pub(super) fn events_list<'py>(
@@ -144,43 +168,19 @@ impl World {
         py: Python<'py>,
         commands: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyList>> {
-        let robots = self.driven.session().world().robots().len();
-        let orders: Vec<Order<'py>> = commands
+        let items: Vec<Bound<'py, PyAny>> = commands
             .try_iter()
             .map_err(|_| value_error("commands must be a sequence, one per robot"))?
-            .enumerate()
-            .map(|(i, item)| order(&item?, i))
             .collect::<PyResult<_>>()?;
-        if orders.len() != robots {
-            return Err(value_error(format!(
-                "expected {robots} commands (one per robot), got {}",
-                orders.len()
-            )));
-        }
-        let mut given: Vec<ProtoCommand> = orders
+        let orders: Vec<Order> = items
             .iter()
-            .map(|o| match o {
-                Order::Given(c) => *c,
-                Order::Brain(_) => ProtoCommand::default(),
-            })
-            .collect();
-        crate::given::check(&given, robots).map_err(|e| value_error(e.to_string()))?;
-        let mut brains = Vec::new();
-        for (slot, o) in orders.iter().enumerate() {
-            if let Order::Brain(b) = o {
-                brains.push((slot, b.try_borrow_mut()?));
-            }
-        }
-        let frames = self.driven.session().world().frames();
-        for (slot, brain) in &mut brains {
-            given[*slot] = brain
-                .answer(&frames[*slot])
-                .map_err(|e| value_error(format!("controller of robot {slot}: {e}")))?;
-        }
-        drop(brains);
+            .enumerate()
+            .map(|(i, item)| order(item, i))
+            .collect::<PyResult<_>>()?;
+        each_controller_once(&items)?;
         let events = self
             .driven
-            .step(&given)
+            .step_orders(orders)
             .map_err(|e| value_error(e.to_string()))?;
         events_list(py, events)
     }
