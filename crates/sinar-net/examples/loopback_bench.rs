@@ -6,13 +6,15 @@
 //!
 //! For each encoding it measures iterations per second of the protocol alone (the same 67-ray
 //! frame sent again and again) and of a real lockstep run (the world of
-//! `environments/simple.toml` stepped after every answer), next to the world alone in-process.
-//! The controller is a trivial one, so the figures are the transport's cost.
+//! `environments/simple.toml` stepped after every answer, through the session every front end
+//! steps), next to the same session with the controller in-process. The controller is a
+//! trivial one, so the figures are the transport's cost.
 
 use sinar_net::client::{Client, ClientConfig, Plain};
-use sinar_net::server::{RunInfo, Server, ServerConfig};
+use sinar_net::server::{RemoteController, RemoteGroup, RunInfo, Server, ServerConfig};
 use sinar_net::{Encoding, silent_logger};
-use sinar_proto::{Command, Constant, Controller, SensorFrame};
+use sinar_proto::{Command, Constant, Controller, ControllerGroup, SensorFrame};
+use sinar_session::Session;
 use sinar_world::{Environment, World};
 use std::time::{Duration, Instant};
 
@@ -55,26 +57,45 @@ fn bench(encoding: Encoding, iterations: u64, with_world: bool) -> f64 {
             .expect("session")
     });
     let mut controllers = server.wait_for_controllers().expect("a controller");
-    let remote = &mut controllers[0];
-    let fixed: SensorFrame = world.observe()[0].clone();
-    let started = Instant::now();
-    for _ in 0..iterations {
-        if with_world {
-            let command = remote.step(&world.frames()[0]);
-            world.step(&[command.motors()]);
-        } else {
-            remote.step(&fixed);
+    let rate = if with_world {
+        let group = RemoteGroup::new(controllers);
+        let mut session = Session::with_world(world, group)
+            .expect("a session")
+            .without_log();
+        let rate = iterations_per_second(&mut session, iterations);
+        finish(&mut session.controllers_mut().controllers_mut()[0]);
+        rate
+    } else {
+        let fixed: SensorFrame = world.observe()[0].clone();
+        let started = Instant::now();
+        for _ in 0..iterations {
+            controllers[0].step(&fixed);
         }
-    }
-    let rate = iterations as f64 / started.elapsed().as_secs_f64();
+        let rate = iterations as f64 / started.elapsed().as_secs_f64();
+        finish(&mut controllers[0]);
+        rate
+    };
+    client.join().expect("client thread");
+    rate
+}
+
+/// Checks that the controller lasted the whole run, and ends its session.
+fn finish(remote: &mut RemoteController) {
     assert!(
         remote.fault().is_none(),
         "the controller failed: {:?}",
         remote.fault()
     );
     remote.shutdown("bench done");
-    client.join().expect("client thread");
-    rate
+}
+
+/// Iterations per second of `iterations` steps of `session`.
+fn iterations_per_second<C: ControllerGroup>(session: &mut Session<C>, iterations: u64) -> f64 {
+    let started = Instant::now();
+    for _ in 0..iterations {
+        session.step().expect("the controller stays");
+    }
+    iterations as f64 / started.elapsed().as_secs_f64()
 }
 
 fn main() {
@@ -82,17 +103,13 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(200_000);
-    let mut w = world();
-    w.observe();
-    let mut brain = Constant(Command::turn(0.5));
-    let started = Instant::now();
-    for _ in 0..iterations {
-        let command = brain.step(&w.frames()[0]);
-        w.step(&[command.motors()]);
-    }
-    let alone = iterations as f64 / started.elapsed().as_secs_f64();
+    let in_process = vec![Constant(Command::turn(0.5))];
+    let mut session = Session::with_world(world(), in_process)
+        .expect("a session")
+        .without_log();
+    let alone = iterations_per_second(&mut session, iterations);
     println!("{iterations} lockstep iterations, one controller over loopback (TCP_NODELAY)");
-    println!("  world alone, in-process:      {alone:>10.0} it/s");
+    println!("  controller in-process:        {alone:>10.0} it/s");
     for encoding in [Encoding::Json, Encoding::Binary] {
         let protocol = bench(encoding, iterations, false);
         let full = bench(encoding, iterations, true);
