@@ -10,6 +10,8 @@
 //!   [`sinar_proto::ControllerGroup`], stepping them concurrently, so the session that
 //!   steps in-process brains steps remote ones unchanged. [`server::Handshake`] is the same
 //!   handshake in two steps, for simulators that assign robots themselves (the desktop app).
+//! - [`record`]: the end of a run: the controllers' last messages
+//!   ([`group::RemoteGroup::end_run`]) and the run's record of them (`serve.json`).
 //! - [`client`]: the controller's side. [`client::Client`] wraps any [`sinar_proto::Controller`]
 //!   and answers the server's frames and control messages; it writes only where its user said
 //!   ([`client::SaveTarget`]).
@@ -29,6 +31,7 @@ mod conn;
 pub mod group;
 pub mod log_limit;
 pub mod messages;
+pub mod record;
 mod remote;
 pub mod server;
 

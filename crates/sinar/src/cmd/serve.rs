@@ -5,15 +5,14 @@
 //! (who drove which robot, faults, counters).
 
 use anyhow::{Context, Result, anyhow, bail, ensure};
-use serde::Serialize;
 use sinar_lab::progress::{self, Counting};
 use sinar_lab::runner::WorldRun;
-use sinar_net::server::{
-    DisconnectPolicy, Fault, FaultKind, RemoteGroup, RunInfo, Server, ServerConfig,
-};
-use sinar_net::{Counters, Encoding, NetError, PhaseEvent, stderr_logger};
+use sinar_net::record::{RunEnd, RunRecord};
+use sinar_net::server::{DisconnectPolicy, RemoteGroup, RunInfo, Server, ServerConfig};
+use sinar_net::{PhaseEvent, stderr_logger};
 use sinar_script::MetricConfig;
 use sinar_session::{EnvironmentRun, Session};
+use sinar_world::{Environment, World};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -105,81 +104,63 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// `serve.json`: the networked run's own record.
-#[derive(Serialize)]
-struct ServeRecord {
-    environment: String,
-    seed: u64,
-    phase: String,
-    iterations_requested: u64,
-    iterations_run: u64,
-    ended_early: bool,
-    wall_seconds: f64,
-    robots: Vec<RobotRecord>,
-}
-
-/// How a robot's controller finished the run: `ok`, or the kind of its fault (`disconnected`,
-/// `timeout`, `protocol`, as the network crate names them).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum RobotStatus {
-    Ok,
-    Faulted(FaultKind),
-}
-
-impl RobotStatus {
-    fn of(fault: Option<&Fault>) -> RobotStatus {
-        fault.map_or(RobotStatus::Ok, |f| RobotStatus::Faulted(f.kind))
-    }
-}
-
-impl std::fmt::Display for RobotStatus {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RobotStatus::Ok => f.write_str("ok"),
-            RobotStatus::Faulted(kind) => kind.fmt(f),
-        }
-    }
-}
-
-impl Serialize for RobotStatus {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_str(self)
-    }
-}
-
-#[derive(Serialize)]
-struct RobotRecord {
-    robot: usize,
-    client: String,
-    peer: String,
-    encoding: Encoding,
-    status: RobotStatus,
-    /// The first iteration computed without this controller (`iterations_run + 1` for a fault
-    /// after the last iteration, while the control messages were exchanged).
-    fault_iteration: Option<u64>,
-    fault: Option<String>,
-    /// Where the server asked the controller to save its state (a path on the controller's
-    /// machine).
-    save_requested: Option<String>,
-    /// Where the controller says it saved it: its claim, unchecked (the file is on its
-    /// machine), without control characters and at most [`MAX_CLAIM`] characters.
-    saved_by_client: Option<String>,
-    counters: Option<Counters>,
-}
-
-/// The longest client claim `serve.json` keeps, in characters.
-const MAX_CLAIM: usize = 4096;
-
-/// A client's text as `serve.json` keeps it: control characters dropped, at most
-/// [`MAX_CLAIM`] characters.
-fn claim(text: &str) -> String {
-    text.chars()
-        .filter(|c| !c.is_control())
-        .take(MAX_CLAIM)
-        .collect()
-}
-
 pub fn run(args: Args) -> Result<()> {
+    check_args(&args)?;
+    let env = super::load_environment(&args.env)?;
+    let phase = match &args.phase {
+        Some(p) => p.clone(),
+        None => EnvironmentRun::default_phase(&args.env.to_string_lossy()),
+    };
+    let (world, info) = plan_world(&args, &env, &phase)?;
+    let server = Server::bind(args.bind.as_str(), server_config(&args), info)
+        .with_context(|| format!("binding {}", args.bind))?;
+    // Always printed (also with --quiet): scripts and tests read the port from it.
+    eprintln!(
+        "sinar serve: listening on {}; waiting up to {} s for {} controller(s)",
+        server.local_addr(),
+        args.accept_timeout_ms / 1000,
+        args.robots
+    );
+    let group = RemoteGroup::new(server.wait_for_controllers()?);
+    let started = Instant::now();
+    let (iterations_run, group) = run_session(&args, &env, &phase, world, group)?;
+    let record = end_run(&args, group, phase, iterations_run, started)?;
+    server.finish();
+    write_record(&args.out, &record)?;
+    report(&args, &record)
+}
+
+/// The controllers' last messages (phase end, save, report, shutdown), and the run's record.
+fn end_run(
+    args: &Args,
+    mut group: RemoteGroup,
+    phase: String,
+    iterations_run: u64,
+    started: Instant,
+) -> Result<RunRecord> {
+    let end = RunEnd {
+        phase: phase.clone(),
+        iterations_requested: args.iterations,
+        iterations_run,
+        save_dir: (!args.no_save)
+            .then(|| std::path::absolute(&args.out))
+            .transpose()?,
+    };
+    let robots = group.end_run(&end, &stderr_logger("sinar serve: "));
+    Ok(RunRecord {
+        environment: args.env.display().to_string(),
+        seed: args.seed,
+        phase,
+        iterations_requested: args.iterations,
+        iterations_run,
+        ended_early: iterations_run < args.iterations,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        robots,
+    })
+}
+
+/// Refuses arguments no run can take, before anything is bound or read.
+fn check_args(args: &Args) -> Result<()> {
     ensure!(args.robots >= 1, "--robots must be at least 1");
     ensure!(args.iterations >= 1, "--iterations must be at least 1");
     ensure!(
@@ -193,23 +174,24 @@ pub fn run(args: Args) -> Result<()> {
         args.trajectory_stride >= 1,
         "--trajectory-stride must be at least 1"
     );
-    let env = super::load_environment(&args.env)?;
-    let phase = match &args.phase {
-        Some(p) => p.clone(),
-        None => EnvironmentRun::default_phase(&args.env.to_string_lossy()),
-    };
+    Ok(())
+}
+
+/// The world of the run, seeded as `sinar run` seeds replicate 0, and what the controllers'
+/// welcomes tell them of it.
+fn plan_world(args: &Args, env: &Environment, phase: &str) -> Result<(World, RunInfo)> {
     let source = args.env.display().to_string();
     let plan = EnvironmentRun::new(
-        &env,
+        env,
         &source,
-        &phase,
+        phase,
         args.seed,
         &args.start_poses,
         args.robots,
     )
     .map_err(|e| anyhow!(e))?;
-    let world = plan.world(&env).with_context(|| source.clone())?;
-    let params = world.robot_params().clone();
+    let world = plan.world(env).with_context(|| source.clone())?;
+    let params = world.robot_params();
     let info = RunInfo {
         angles_deg: world.sensor_angles_deg().to_vec(),
         range: params.range,
@@ -217,11 +199,16 @@ pub fn run(args: Args) -> Result<()> {
         seeds: plan.controller_seeds(),
         iterations: args.iterations,
     };
-    let config = ServerConfig {
+    Ok((world, info))
+}
+
+fn server_config(args: &Args) -> ServerConfig {
+    ServerConfig {
         robots: args.robots,
         accept_timeout: Duration::from_millis(args.accept_timeout_ms),
         handshake_timeout: Duration::from_millis(args.handshake_timeout_ms),
         step_timeout: Duration::from_millis(args.timeout_ms),
+        // Saves and reports may take longer than one answer: at least 30 s.
         control_timeout: Duration::from_millis(args.timeout_ms.max(30_000)),
         write_timeout: Duration::from_millis(args.write_timeout_ms),
         max_rejected: args.max_rejected,
@@ -235,19 +222,20 @@ pub fn run(args: Args) -> Result<()> {
         },
         allow_binary: !args.json_only,
         log: stderr_logger("sinar serve: "),
-    };
-    let server = Server::bind(args.bind.as_str(), config, info)
-        .with_context(|| format!("binding {}", args.bind))?;
-    // Always printed (also with --quiet): scripts and tests read the port from it.
-    eprintln!(
-        "sinar serve: listening on {}; waiting up to {} s for {} controller(s)",
-        server.local_addr(),
-        args.accept_timeout_ms / 1000,
-        args.robots
-    );
-    let mut group = RemoteGroup::new(server.wait_for_controllers()?);
-    let started = Instant::now();
-    group.phase_all(&phase, PhaseEvent::Start);
+    }
+}
+
+/// Runs the world in lockstep with the controllers, writing `sinar run`'s per-run outputs;
+/// returns the iterations made and the controllers for their last messages. When the run
+/// fails, the controllers are told why before the error returns.
+fn run_session(
+    args: &Args,
+    env: &Environment,
+    phase: &str,
+    world: World,
+    mut group: RemoteGroup,
+) -> Result<(u64, RemoteGroup)> {
+    group.phase_all(phase, PhaseEvent::Start);
     let bar = progress::bar(
         "serve",
         args.iterations * args.robots as u64,
@@ -256,8 +244,8 @@ pub fn run(args: Args) -> Result<()> {
     );
     let spec = WorldRun {
         experiment: "serve".into(),
-        run: phase.clone(),
-        phase: phase.clone(),
+        run: phase.to_string(),
+        phase: phase.to_string(),
         seed: args.seed,
         iterations: args.iterations,
         trajectory_stride: args.trajectory_stride,
@@ -270,131 +258,43 @@ pub fn run(args: Args) -> Result<()> {
     let outcome = spec.run(&mut session, &bar);
     bar.finish_and_clear();
     let (_, mut group) = session.into_parts();
-    let outcome = match outcome {
-        Ok(outcome) => outcome,
+    match outcome {
+        Ok(outcome) => Ok((outcome.iterations, group)),
         Err(e) => {
             group.shutdown_all(|_| format!("the server failed: {e}"));
-            return Err(e).context("running the networked simulation");
+            Err(e).context("running the networked simulation")
         }
-    };
-    let ended_early = outcome.iterations < args.iterations;
-    let robots = end_sessions(&mut group, &args, &phase, outcome.iterations)?;
-    server.finish();
-    let record = ServeRecord {
-        environment: args.env.display().to_string(),
-        seed: args.seed,
-        phase,
-        iterations_requested: args.iterations,
-        iterations_run: outcome.iterations,
-        ended_early,
-        wall_seconds: started.elapsed().as_secs_f64(),
-        robots,
-    };
-    let record_path = args.out.join("serve.json");
-    let text = serde_json::to_string_pretty(&record)? + "\n";
+    }
+}
+
+fn write_record(out: &std::path::Path, record: &RunRecord) -> Result<()> {
+    let record_path = out.join("serve.json");
+    let text = serde_json::to_string_pretty(record)? + "\n";
     sinar_lab::atomic::write_atomic(&record_path, text.as_bytes())
-        .with_context(|| format!("writing {}", record_path.display()))?;
-    let rate = outcome.iterations as f64 / record.wall_seconds.max(1e-9);
+        .with_context(|| format!("writing {}", record_path.display()))
+}
+
+/// The run's rate and faults on stderr; an error when the run ended early.
+fn report(args: &Args, record: &RunRecord) -> Result<()> {
+    let iterations = record.iterations_run;
+    let rate = iterations as f64 / record.wall_seconds.max(1e-9);
     if !args.quiet {
         eprintln!(
-            "sinar serve: {} iterations in {:.1} s ({rate:.0} it/s); outputs in {}",
-            outcome.iterations,
+            "sinar serve: {iterations} iterations in {:.1} s ({rate:.0} it/s); outputs in {}",
             record.wall_seconds,
             args.out.display()
         );
     }
-    let faults: Vec<String> = record
-        .robots
-        .iter()
-        .filter_map(|r| {
-            r.fault
-                .as_ref()
-                .map(|f| format!("robot {} ({}): {f}", r.robot, r.status))
-        })
-        .collect();
-    for f in &faults {
+    for f in record.faults() {
         eprintln!("sinar serve: fault: {f}");
     }
-    if ended_early {
+    if record.ended_early {
         bail!(
-            "the run ended early, after {} of {} iterations (outputs in {} describe those)",
-            outcome.iterations,
+            "the run ended early, after {iterations} of {} iterations (outputs in {} describe \
+             those)",
             args.iterations,
             args.out.display()
         );
     }
     Ok(())
-}
-
-/// The control messages after the run, to every controller at once (one control timeout in
-/// all, not one per robot): phase end, save (unless `--no-save`), report, then shutdown with the
-/// run's outcome. Returns each robot's record.
-fn end_sessions(
-    group: &mut RemoteGroup,
-    args: &Args,
-    phase: &str,
-    iterations_run: u64,
-) -> Result<Vec<RobotRecord>> {
-    group.phase_all(phase, PhaseEvent::End);
-    let requested: Vec<Option<String>>;
-    let saves: Vec<Option<String>> = if args.no_save {
-        requested = vec![None; args.robots];
-        vec![None; args.robots]
-    } else {
-        let dir = std::path::absolute(&args.out)?;
-        let path = |robot| {
-            dir.join(format!("controller-{robot}.json"))
-                .display()
-                .to_string()
-        };
-        requested = (0..args.robots).map(|robot| Some(path(robot))).collect();
-        let saved = group.save_all(path).into_iter().enumerate();
-        saved
-            .map(|(robot, saved)| match saved {
-                Ok(p) => Some(claim(&p)),
-                Err(NetError::Stopped(_)) => None,
-                Err(e) => {
-                    eprintln!("sinar serve: robot {robot}: state not saved: {e}");
-                    None
-                }
-            })
-            .collect()
-    };
-    let counters = group.report_all();
-    let reason = if iterations_run < args.iterations {
-        let faulted: Vec<String> = group
-            .controllers()
-            .iter()
-            .filter_map(|c| c.fault())
-            .map(|f| format!("robot {}: {}", f.robot, f.kind))
-            .collect();
-        format!(
-            "the run ended early, after {iterations_run} of {} iterations ({})",
-            args.iterations,
-            faulted.join(", ")
-        )
-    } else {
-        format!("run complete after {iterations_run} iterations")
-    };
-    group.shutdown_all(|_| reason.clone());
-    let controllers = group.controllers().iter();
-    let records = controllers
-        .zip(saves.into_iter().zip(requested))
-        .zip(counters)
-        .map(|((c, (saved, save_requested)), counters)| {
-            let fault = c.fault();
-            RobotRecord {
-                robot: c.robot(),
-                client: c.client().to_string(),
-                peer: c.peer().to_string(),
-                encoding: c.encoding(),
-                status: RobotStatus::of(fault),
-                fault_iteration: fault.map(|f| f.iteration),
-                fault: fault.map(|f| f.message.clone()),
-                save_requested,
-                saved_by_client: saved,
-                counters: counters.ok(),
-            }
-        });
-    Ok(records.collect())
 }
