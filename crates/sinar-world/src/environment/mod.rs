@@ -8,6 +8,7 @@
 pub mod bounds;
 mod error;
 mod model;
+mod object;
 mod raw;
 mod read;
 mod validate;
