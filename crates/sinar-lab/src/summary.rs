@@ -343,6 +343,24 @@ impl ExperimentSummary {
     /// `summary.md`: one table per phase; the reference phase has the thesis's columns.
     pub fn to_markdown(&self) -> String {
         let mut md = String::new();
+        self.markdown_heading(&mut md);
+        for phase in &self.phases {
+            phase.markdown_table(&mut md);
+            phase.markdown_diagnostics(&mut md);
+        }
+        if let Some(r) = &self.reference {
+            reference_markdown(r, &mut md);
+        }
+        md.push_str(
+            "Collisions count iterations with a repulsive or rear contact; an episode joins contacts \
+             less than the episode gap apart; \"stabilised\" means no collision, \"continuing\" at least \
+             one capture, in the final part of the phase (docs/experiments.md).\n",
+        );
+        md
+    }
+
+    /// The title, the description, the run's settings and the thesis table it is set beside.
+    fn markdown_heading(&self, md: &mut String) {
         let _ = writeln!(md, "# {}\n", self.experiment);
         if !self.description.is_empty() {
             let _ = writeln!(md, "{}\n", self.description);
@@ -364,133 +382,6 @@ impl ExperimentSummary {
             }
             let _ = writeln!(md, "{line}.\n");
         }
-        for phase in &self.phases {
-            let _ = writeln!(
-                md,
-                "## Phase `{}` (iterations {}–{}){}\n",
-                phase.phase,
-                phase.first_iteration,
-                phase.last_iteration,
-                if phase.is_reference_phase {
-                    ", beside the thesis"
-                } else {
-                    ""
-                }
-            );
-            if phase.is_reference_phase {
-                md.push_str("| metric | mean | sd | max | min | median | thesis mean | thesis sd | thesis max | thesis min |\n");
-                md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-            } else {
-                md.push_str("| metric | mean | sd | max | min | median |\n");
-                md.push_str("|---|---:|---:|---:|---:|---:|\n");
-            }
-            for m in &phase.metrics {
-                let d = &m.describe;
-                let _ = write!(
-                    md,
-                    "| {} | {} | {} | {} | {} | {} |",
-                    m.metric.replace('_', " "),
-                    fmt_stat(d.mean),
-                    fmt_stat(d.sd),
-                    fmt_count(d.max),
-                    fmt_count(d.min),
-                    fmt_count(d.median)
-                );
-                if phase.is_reference_phase {
-                    let r = m
-                        .reference
-                        .as_ref()
-                        .map(resolved_figure)
-                        .unwrap_or_default();
-                    let _ = write!(
-                        md,
-                        " {} | {} | {} | {} |",
-                        fmt_stat(r.mean),
-                        fmt_stat(r.sd),
-                        fmt_count(r.max),
-                        fmt_count(r.min)
-                    );
-                }
-                md.push('\n');
-            }
-            for (label, share, reference) in [
-                (
-                    "runs with collisions stabilised",
-                    phase.stabilised,
-                    phase.reference_stabilised_share,
-                ),
-                (
-                    "runs with captures continuing",
-                    phase.captures_continued,
-                    phase.reference_captures_continued_share,
-                ),
-            ] {
-                let _ = write!(md, "| {label} | {} | | | | |", fmt_share(share));
-                if phase.is_reference_phase {
-                    let _ = write!(
-                        md,
-                        " {} | | | |",
-                        reference.map_or("—".to_string(), fmt_percent)
-                    );
-                }
-                md.push('\n');
-            }
-            md.push('\n');
-            if !phase.diagnostics.is_empty() {
-                md.push_str(
-                    "Controller diagnostics over the phase (docs/experiments.md, \"Run diagnostics\"):\n\n",
-                );
-                md.push_str("| diagnostic | mean | median | min | max |\n");
-                md.push_str("|---|---:|---:|---:|---:|\n");
-                for m in &phase.diagnostics {
-                    let d = &m.describe;
-                    let _ = writeln!(
-                        md,
-                        "| {} | {} | {} | {} | {} |",
-                        m.metric.replace('_', " "),
-                        fmt_figure(d.mean),
-                        fmt_figure(d.median),
-                        fmt_figure(d.min),
-                        fmt_figure(d.max)
-                    );
-                }
-                md.push('\n');
-            }
-        }
-        if let Some(r) = &self.reference {
-            let listed: Vec<String> = Metric::ALL
-                .into_iter()
-                .filter_map(|m| r.figure(m).filter(|f| !f.values.is_empty()).map(|f| (m, f)))
-                .map(|(m, f)| {
-                    let values: Vec<String> =
-                        f.values.iter().map(|v| fmt_count(Some(*v))).collect();
-                    format!("{} {}", m.label(), values.join(", "))
-                })
-                .collect();
-            if !listed.is_empty() {
-                let _ = writeln!(
-                    md,
-                    "The thesis's per-run values (its statistics above are computed from them): {}.\n",
-                    listed.join("; ")
-                );
-            }
-            if let Some(notes) = &r.notes {
-                let _ = writeln!(md, "Notes: {notes}\n");
-            }
-            if !r.claims.is_empty() {
-                md.push_str("Claims of the thesis for this table:\n\n");
-                for claim in &r.claims {
-                    let _ = writeln!(md, "- {claim}");
-                }
-                md.push('\n');
-            }
-        }
-        md.push_str(
-            "Collisions count iterations with a repulsive or rear contact; an episode joins contacts \
-             less than the episode gap apart; \"stabilised\" means no collision, \"continuing\" at least \
-             one capture, in the final part of the phase (docs/experiments.md).\n",
-        );
-        md
     }
 
     /// `summary.csv`: one row per phase and metric, shares as metrics `stabilised_share` and
@@ -653,6 +544,142 @@ pub fn resolved_figure(figure: &ReferenceFigure) -> ReferenceFigure {
         max: figure.max.or_else(|| stats::max(v)),
         min: figure.min.or_else(|| stats::min(v)),
         values: v.clone(),
+    }
+}
+
+impl PhaseSummary {
+    /// The phase's table: a row per metric, then the two shares; the thesis's columns beside
+    /// them in the reference phase.
+    fn markdown_table(&self, md: &mut String) {
+        let _ = writeln!(
+            md,
+            "## Phase `{}` (iterations {}–{}){}\n",
+            self.phase,
+            self.first_iteration,
+            self.last_iteration,
+            if self.is_reference_phase {
+                ", beside the thesis"
+            } else {
+                ""
+            }
+        );
+        if self.is_reference_phase {
+            md.push_str("| metric | mean | sd | max | min | median | thesis mean | thesis sd | thesis max | thesis min |\n");
+            md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+        } else {
+            md.push_str("| metric | mean | sd | max | min | median |\n");
+            md.push_str("|---|---:|---:|---:|---:|---:|\n");
+        }
+        for m in &self.metrics {
+            self.markdown_metric_row(m, md);
+        }
+        for (label, share, reference) in [
+            (
+                "runs with collisions stabilised",
+                self.stabilised,
+                self.reference_stabilised_share,
+            ),
+            (
+                "runs with captures continuing",
+                self.captures_continued,
+                self.reference_captures_continued_share,
+            ),
+        ] {
+            let _ = write!(md, "| {label} | {} | | | | |", fmt_share(share));
+            if self.is_reference_phase {
+                let _ = write!(
+                    md,
+                    " {} | | | |",
+                    reference.map_or("—".to_string(), fmt_percent)
+                );
+            }
+            md.push('\n');
+        }
+        md.push('\n');
+    }
+
+    fn markdown_metric_row(&self, m: &MetricSummary, md: &mut String) {
+        let d = &m.describe;
+        let _ = write!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            m.metric.replace('_', " "),
+            fmt_stat(d.mean),
+            fmt_stat(d.sd),
+            fmt_count(d.max),
+            fmt_count(d.min),
+            fmt_count(d.median)
+        );
+        if self.is_reference_phase {
+            let r = m
+                .reference
+                .as_ref()
+                .map(resolved_figure)
+                .unwrap_or_default();
+            let _ = write!(
+                md,
+                " {} | {} | {} | {} |",
+                fmt_stat(r.mean),
+                fmt_stat(r.sd),
+                fmt_count(r.max),
+                fmt_count(r.min)
+            );
+        }
+        md.push('\n');
+    }
+
+    /// The controller's diagnostics over the phase, when the runs recorded any.
+    fn markdown_diagnostics(&self, md: &mut String) {
+        if self.diagnostics.is_empty() {
+            return;
+        }
+        md.push_str(
+            "Controller diagnostics over the phase (docs/experiments.md, \"Run diagnostics\"):\n\n",
+        );
+        md.push_str("| diagnostic | mean | median | min | max |\n");
+        md.push_str("|---|---:|---:|---:|---:|\n");
+        for m in &self.diagnostics {
+            let d = &m.describe;
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} |",
+                m.metric.replace('_', " "),
+                fmt_figure(d.mean),
+                fmt_figure(d.median),
+                fmt_figure(d.min),
+                fmt_figure(d.max)
+            );
+        }
+        md.push('\n');
+    }
+}
+
+/// What the thesis says beside its table: its per-run values, notes and claims.
+fn reference_markdown(r: &Reference, md: &mut String) {
+    let listed: Vec<String> = Metric::ALL
+        .into_iter()
+        .filter_map(|m| r.figure(m).filter(|f| !f.values.is_empty()).map(|f| (m, f)))
+        .map(|(m, f)| {
+            let values: Vec<String> = f.values.iter().map(|v| fmt_count(Some(*v))).collect();
+            format!("{} {}", m.label(), values.join(", "))
+        })
+        .collect();
+    if !listed.is_empty() {
+        let _ = writeln!(
+            md,
+            "The thesis's per-run values (its statistics above are computed from them): {}.\n",
+            listed.join("; ")
+        );
+    }
+    if let Some(notes) = &r.notes {
+        let _ = writeln!(md, "Notes: {notes}\n");
+    }
+    if !r.claims.is_empty() {
+        md.push_str("Claims of the thesis for this table:\n\n");
+        for claim in &r.claims {
+            let _ = writeln!(md, "- {claim}");
+        }
+        md.push('\n');
     }
 }
 

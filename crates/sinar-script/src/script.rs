@@ -244,7 +244,6 @@ impl Script {
         // `[[phase]]` blocks count from 1, as a person counts them.
         let locator = Locator::new(text, Indices::FromOne).in_file(&file);
         let raw: RawScript = toml::from_str(text).map_err(|e| locator.toml_error(&e))?;
-
         let name = raw.name.get_ref().clone();
         if !is_safe_name(&name) {
             return Err(locator.error_at(
@@ -263,126 +262,9 @@ impl Script {
             Some(stride) => bounded(&locator, stride, "trajectory_stride", MAX_ITERATIONS)?,
             None => DEFAULT_TRAJECTORY_STRIDE,
         };
-        let metrics = raw.metrics;
-        let bad_metric = if metrics.episode_gap == 0 {
-            Some(("episode_gap", "must be at least 1"))
-        } else if !(0.0..=1.0).contains(&metrics.tail_fraction) {
-            Some(("tail_fraction", "must be within 0..=1"))
-        } else {
-            None
-        };
-        if let Some((key, message)) = bad_metric {
-            // MetricConfig is plain data shared with the runner, without spans of its own.
-            let span = locator.key_span(&["metrics", key]).unwrap_or(0..0);
-            return Err(locator.error_at(span, format!("metrics.{key}"), message));
-        }
-        if raw.phases.is_empty() {
-            return Err(locator.error_at(0..0, "phase", "a script needs at least one [[phase]]"));
-        }
-
-        let mut phases: Vec<Phase> = Vec::new();
-        for (index, phase) in raw.phases.into_iter().enumerate() {
-            let field = |f: &str| format!("phase[{}].{f}", index + 1);
-            let phase_name = phase.name.get_ref().clone();
-            if !is_safe_name(&phase_name) {
-                return Err(locator.error_at(
-                    phase.name.span(),
-                    field("name"),
-                    format!(
-                        "`{phase_name}` must be letters, digits, `-`, `_` or `.` (it names files)"
-                    ),
-                ));
-            }
-            if phases.iter().any(|p| p.name == phase_name) {
-                return Err(locator.error_at(
-                    phase.name.span(),
-                    field("name"),
-                    format!("phase name `{phase_name}` is used twice"),
-                ));
-            }
-            if phase.environment.get_ref().trim().is_empty() {
-                return Err(locator.error_at(
-                    phase.environment.span(),
-                    field("environment"),
-                    "must not be empty",
-                ));
-            }
-            let iterations = bounded(
-                &locator,
-                &phase.iterations,
-                &field("iterations"),
-                MAX_ITERATIONS,
-            )?;
-            let robots = match &phase.robots {
-                Some(r) => positive(&locator, r, &field("robots"))? as usize,
-                None => 1,
-            };
-            let poses = phase.start_poses.get_ref();
-            if poses.is_empty() {
-                return Err(locator.error_at(
-                    phase.start_poses.span(),
-                    field("start_poses"),
-                    "list at least one start pose of the environment",
-                ));
-            }
-            if poses.len() < robots {
-                return Err(locator.error_at(
-                    phase.start_poses.span(),
-                    field("start_poses"),
-                    format!(
-                        "{robots} robots share this world but only {} start poses are listed",
-                        poses.len()
-                    ),
-                ));
-            }
-            phases.push(Phase {
-                name: phase_name,
-                environment: phase.environment.get_ref().clone(),
-                iterations,
-                start_poses: poses.clone(),
-                assign: phase.assign,
-                robots,
-                controller: phase.controller,
-                environment_line: locator.line_column(phase.environment.span().start).0,
-            });
-        }
-
-        // Robots per world must be 1 or the run's controller count (see `controllers`).
-        let controllers = phases.iter().map(|p| p.robots).max().unwrap_or(1);
-        if let Some((index, phase)) = phases
-            .iter()
-            .enumerate()
-            .find(|(_, p)| p.robots != 1 && p.robots != controllers)
-        {
-            let span = locator.element_span("phase", index).unwrap_or(0..0);
-            return Err(locator.error_at(
-                span,
-                format!("phase[{}].robots", index + 1),
-                format!(
-                    "{} robots: every phase must have 1 robot or the run's largest count ({controllers})",
-                    phase.robots
-                ),
-            ));
-        }
-
-        let reference = match raw.reference {
-            Some(spanned) => {
-                let span = spanned.span();
-                let reference = spanned.into_inner();
-                if let Some(phase) = &reference.phase
-                    && !phases.iter().any(|p| &p.name == phase)
-                {
-                    return Err(locator.error_at(
-                        span,
-                        "reference.phase",
-                        format!("no phase is named `{phase}`"),
-                    ));
-                }
-                Some(reference)
-            }
-            None => None,
-        };
-
+        check_metrics(&locator, &raw.metrics)?;
+        let phases = read_phases(&locator, raw.phases)?;
+        let reference = read_reference(&locator, raw.reference, &phases)?;
         Ok(Script {
             source: source.to_path_buf(),
             name,
@@ -393,7 +275,7 @@ impl Script {
             readings: raw.readings,
             controller: raw.controller,
             trajectory_stride,
-            metrics,
+            metrics: raw.metrics,
             phases,
             reference,
             scale: 1.0,
@@ -528,6 +410,153 @@ impl Script {
             })
             .map_err(ScriptError::from)
     }
+}
+
+/// Refuses metric settings no summary can use: an episode gap of 0, a tail fraction outside
+/// [0, 1].
+fn check_metrics(locator: &Locator, metrics: &MetricConfig) -> Result<(), ScriptError> {
+    let bad_metric = if metrics.episode_gap == 0 {
+        Some(("episode_gap", "must be at least 1"))
+    } else if !(0.0..=1.0).contains(&metrics.tail_fraction) {
+        Some(("tail_fraction", "must be within 0..=1"))
+    } else {
+        None
+    };
+    let Some((key, message)) = bad_metric else {
+        return Ok(());
+    };
+    // MetricConfig is plain data shared with the runner, without spans of its own.
+    let span = locator.key_span(&["metrics", key]).unwrap_or(0..0);
+    Err(locator.error_at(span, format!("metrics.{key}"), message))
+}
+
+/// The `[[phase]]` blocks, at least one, each named once, and robots per world that the run's
+/// controllers can fill.
+fn read_phases(locator: &Locator, raw: Vec<RawPhase>) -> Result<Vec<Phase>, ScriptError> {
+    if raw.is_empty() {
+        return Err(locator.error_at(0..0, "phase", "a script needs at least one [[phase]]"));
+    }
+    let mut phases: Vec<Phase> = Vec::with_capacity(raw.len());
+    for (index, phase) in raw.into_iter().enumerate() {
+        let phase = read_phase(locator, index, phase, &phases)?;
+        phases.push(phase);
+    }
+    check_robots(locator, &phases)?;
+    Ok(phases)
+}
+
+/// Phase block `index` (from 0), checked, its name not among the `earlier` phases'.
+fn read_phase(
+    locator: &Locator,
+    index: usize,
+    phase: RawPhase,
+    earlier: &[Phase],
+) -> Result<Phase, ScriptError> {
+    let field = |f: &str| format!("phase[{}].{f}", index + 1);
+    let phase_name = phase.name.get_ref().clone();
+    if !is_safe_name(&phase_name) {
+        return Err(locator.error_at(
+            phase.name.span(),
+            field("name"),
+            format!("`{phase_name}` must be letters, digits, `-`, `_` or `.` (it names files)"),
+        ));
+    }
+    if earlier.iter().any(|p| p.name == phase_name) {
+        return Err(locator.error_at(
+            phase.name.span(),
+            field("name"),
+            format!("phase name `{phase_name}` is used twice"),
+        ));
+    }
+    if phase.environment.get_ref().trim().is_empty() {
+        return Err(locator.error_at(
+            phase.environment.span(),
+            field("environment"),
+            "must not be empty",
+        ));
+    }
+    let iterations = bounded(
+        locator,
+        &phase.iterations,
+        &field("iterations"),
+        MAX_ITERATIONS,
+    )?;
+    let robots = match &phase.robots {
+        Some(r) => positive(locator, r, &field("robots"))? as usize,
+        None => 1,
+    };
+    let poses = phase.start_poses.get_ref();
+    if poses.is_empty() {
+        return Err(locator.error_at(
+            phase.start_poses.span(),
+            field("start_poses"),
+            "list at least one start pose of the environment",
+        ));
+    }
+    if poses.len() < robots {
+        return Err(locator.error_at(
+            phase.start_poses.span(),
+            field("start_poses"),
+            format!(
+                "{robots} robots share this world but only {} start poses are listed",
+                poses.len()
+            ),
+        ));
+    }
+    Ok(Phase {
+        name: phase_name,
+        environment: phase.environment.get_ref().clone(),
+        iterations,
+        start_poses: poses.clone(),
+        assign: phase.assign,
+        robots,
+        controller: phase.controller,
+        environment_line: locator.line_column(phase.environment.span().start).0,
+    })
+}
+
+/// Robots per world must be 1 or the run's controller count (see [`Script::controllers`]).
+fn check_robots(locator: &Locator, phases: &[Phase]) -> Result<(), ScriptError> {
+    let controllers = phases.iter().map(|p| p.robots).max().unwrap_or(1);
+    let Some((index, phase)) = phases
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.robots != 1 && p.robots != controllers)
+    else {
+        return Ok(());
+    };
+    let span = locator.element_span("phase", index).unwrap_or(0..0);
+    Err(locator.error_at(
+        span,
+        format!("phase[{}].robots", index + 1),
+        format!(
+            "{} robots: every phase must have 1 robot or the run's largest count ({controllers})",
+            phase.robots
+        ),
+    ))
+}
+
+/// The thesis reference, whose phase, when it names one, must be one of the script's.
+fn read_reference(
+    locator: &Locator,
+    raw: Option<Spanned<Reference>>,
+    phases: &[Phase],
+) -> Result<Option<Reference>, ScriptError> {
+    let Some(spanned) = raw else {
+        return Ok(None);
+    };
+    let span = spanned.span();
+    let reference = spanned.into_inner();
+    if let Some(phase) = &reference.phase
+        && !phases.iter().any(|p| &p.name == phase)
+    {
+        return Err(locator.error_at(
+            span,
+            "reference.phase",
+            format!("no phase is named `{phase}`"),
+        ));
+    }
+    Ok(Some(reference))
 }
 
 /// A count in [1, `max`].
