@@ -1,6 +1,7 @@
-//! Commands decided outside the session: by Python code, or by a CONAR controller that Python
-//! asked for its robot's frame. The session still runs the iteration (the controllers' answers,
-//! the world's step, the events' kinds), so Python steps the same loop as `sinar run`.
+//! Commands decided outside the session: by Python code, or by a controller handed over for one
+//! iteration ([`Asked`], a `sinar.Conar` given to `World.step`), which the session asks for its
+//! robot's command as it asks its own. The session runs the iteration (the controllers'
+//! answers, the world's step, the events' kinds), so Python steps the same loop as `sinar run`.
 
 use sinar_proto::{Command, ControllerGroup, SensorFrame};
 use sinar_session::Session;

@@ -2,8 +2,9 @@
 //!
 //! The format is documented in `docs/environments.md`. Reading happens in two stages: serde reads
 //! the text into "raw" structures that keep each field's byte span (`toml::Spanned`, `raw.rs`),
-//! then validation (`validate.rs`) checks the meaning (shapes, ranges, overlaps) and reports the
-//! span of the field at fault, located by `toml-locate`. Nothing here panics on bad input.
+//! then validation (`validate.rs`, and `object.rs` for each object) checks the meaning (shapes,
+//! ranges, overlaps) and reports the span of the field at fault, located by `toml-locate`.
+//! Nothing here panics on bad input.
 
 pub mod bounds;
 mod error;
