@@ -3,6 +3,8 @@
 //! The world's state and what reads it are here; what changes it is split by what changes
 //! together: `stepping` (an iteration's motion, contacts and captures), `sensing` (the frames,
 //! and the ray queries of the tools) and `editing` (an editor's moves of objects and robots).
+//! `place` checks where a robot may stand (for building and for editing alike), `error` says
+//! why a world could not be built or edited.
 
 use crate::bodies::{ObjectRef, ObjectState, Presence, RobotState, body_ref};
 use crate::environment::{Environment, ObjectClass, RobotParams, TargetRemoval, disc_inside_room};
@@ -20,78 +22,21 @@ use crate::readings::{distance_reading, sensor_for_bearing};
 use crate::robot_cells::{self, RobotCells};
 use crate::shapes::{CONTACT_EPS, Shape};
 use crate::targets;
-use editing::Place;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sinar_proto::{Contact, ContactKind, MotorCommand, SensorFrame};
 
 mod editing;
+mod error;
+mod place;
 mod sensing;
 mod stepping;
 
+pub use error::WorldError;
+use place::Place;
+
 /// Grid cell size in world units: a few robot diameters.
 const GRID_CELL: f64 = 8.0;
-
-/// Why a world could not be built or edited.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum WorldError {
-    /// A robot's pose (at the start or in an edit) has a coordinate or heading that is not finite.
-    #[error("robot {robot}: pose ({x}, {y}, {heading_deg}°) is not finite")]
-    PoseNotFinite {
-        /// Index of the robot.
-        robot: usize,
-        /// The x given.
-        x: f64,
-        /// The y given.
-        y: f64,
-        /// The heading given, in degrees.
-        heading_deg: f64,
-    },
-    /// A robot's pose would put its disc not wholly inside the room.
-    #[error(
-        "robot {robot}: at ({x}, {y}) its disc (radius {radius}) is not inside the {width}×{height} room"
-    )]
-    PoseOutsideRoom {
-        /// Index of the robot.
-        robot: usize,
-        /// x of its centre.
-        x: f64,
-        /// y of its centre.
-        y: f64,
-        /// Radius of its disc.
-        radius: f64,
-        /// The room's width.
-        width: f64,
-        /// The room's height.
-        height: f64,
-    },
-    /// A robot's pose would make its disc overlap or touch an object, a wall or another robot.
-    #[error("robot {robot}: at ({x}, {y}) its disc overlaps or touches {what}")]
-    PoseOverlaps {
-        /// Index of the robot.
-        robot: usize,
-        /// x of its centre.
-        x: f64,
-        /// y of its centre.
-        y: f64,
-        /// What it overlaps or touches.
-        what: ObjectRef,
-    },
-    /// No object has this index.
-    #[error("there is no object {0}")]
-    NoSuchObject(usize),
-    /// No robot has this index.
-    #[error("there is no robot {0}")]
-    NoSuchRobot(usize),
-    /// An edit would put an object where it overlaps a robot.
-    #[error("object {object} cannot go there: it would overlap robot {robot}")]
-    ObjectOverlapsRobot {
-        /// Index of the object.
-        object: usize,
-        /// Index of the robot.
-        robot: usize,
-    },
-}
 
 /// The simulation. See the crate documentation for the rules.
 ///
