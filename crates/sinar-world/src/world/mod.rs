@@ -7,7 +7,7 @@
 //! why a world could not be built or edited.
 
 use crate::bodies::{ObjectRef, ObjectState, Presence, RobotState, body_ref};
-use crate::environment::{Environment, ObjectClass, RobotParams, TargetRemoval, disc_inside_room};
+use crate::environment::{Environment, ObjectClass, RobotParams, TargetRemoval};
 use crate::events::{Event, EventKind};
 use crate::geometry::{Vec2, normalize_deg};
 use crate::motion::{Blocker, deepest_overlap};
