@@ -11,8 +11,8 @@
 //! with the same settings, and otherwise refuses before running anything.
 
 use crate::atomic::write_atomic;
-use crate::metrics::{TrajectoryWriter, run_metrics, write_events_file};
 use crate::learning_plot::{LearningPlotOptions, write_learning_png};
+use crate::metrics::{TrajectoryWriter, run_metrics, write_events_file};
 use crate::probe::{FiringProbe, PhaseRecord, phase_diagnostics};
 use crate::progress::{self, Counting};
 use crate::settings::{RunSettings, SETTINGS_FILE};
