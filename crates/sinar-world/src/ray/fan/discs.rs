@@ -1,6 +1,7 @@
 //! Which rays of a fan can meet a disc (a robot, a disc body): its arc of pseudo-angles.
 
-use super::*;
+use super::pseudo_angle::pseudo_angle;
+use crate::geometry::Vec2;
 
 /// What [`RayFan::disc_ranges`] decides a disc's rays from, computed without a branch (so that a
 /// loop of these, [`RayFan::robot_arcs`], runs on vector registers).
@@ -13,10 +14,11 @@ pub(super) struct DiscArc {
 }
 
 impl DiscArc {
+    /// The arc of a disc of `radius` at robot-frame offset `pr`, `d_sq` its squared distance
+    /// (computed in the world frame, as the exact tests do).
     #[inline(always)]
-    pub(super) fn new(from: &Viewpoint, p: Vec2, radius: f64) -> DiscArc {
-        let d_sq = p.length_sq();
-        let (lo, hi) = disc_pseudo_angles(from.in_robot_frame(p), d_sq, radius);
+    pub(super) fn new(pr: Vec2, d_sq: f64, radius: f64) -> DiscArc {
+        let (lo, hi) = disc_pseudo_angles(pr, d_sq, radius);
         DiscArc {
             near: d_sq <= 2.25 * radius * radius,
             lo,

@@ -38,16 +38,6 @@ const WRAP_CLEARANCE_DEG: f64 = 1.0;
 /// over, and is still far below the spacing of rays (0.047 for 67 over 180°).
 const ARC_SLACK: f64 = 1e-7;
 
-/// A monotone stand-in for the angle of `p` (robot frame, +x ahead) in (−180°, 180°], without
-/// trigonometry: (−2, 2], 0 ahead, ±1 abeam, 2 straight behind (the "diamond angle").
-#[inline]
-fn pseudo_angle(p: Vec2) -> f64 {
-    let q = p.y / (p.x.abs() + p.y.abs());
-    // Selects, not jumps: which quadrant an edge's ends lie in is data.
-    let behind = if p.y >= 0.0 { 2.0 - q } else { -2.0 - q };
-    if p.x >= 0.0 { q } else { behind }
-}
-
 /// The rays of one robot, relative to its heading, with the lookup tables of their angles.
 #[derive(Clone, Debug)]
 pub(crate) struct RayFan {
@@ -458,7 +448,7 @@ impl RayFan {
     /// straight behind, where the pseudo-angle wraps: there from the tangent segment.
     #[inline]
     fn disc_ranges(&self, from: &Viewpoint, p: Vec2, radius: f64) -> [Range<usize>; 2] {
-        let arc = DiscArc::new(from, p, radius);
+        let arc = DiscArc::new(from.in_robot_frame(p), p.length_sq(), radius);
         if arc.near {
             return [0..self.rel.len(), 0..0];
         }
@@ -558,7 +548,8 @@ impl RayFan {
             .zip(&mut arcs.hi[..m])
             .zip(&mut arcs.special[..m]);
         for (i, ((lo, hi), special)) in out.enumerate() {
-            let arc = DiscArc::new(from, Vec2::new(x[i], y[i]), radius[i]);
+            let p = Vec2::new(x[i], y[i]);
+            let arc = DiscArc::new(from.in_robot_frame(p), p.length_sq(), radius[i]);
             (*lo, *hi) = (arc.lo, arc.hi);
             *special = mask(arc.near | arc.wraps());
         }
@@ -657,9 +648,47 @@ fn keep_without_branch(
 
 mod discs;
 mod near_edges;
+mod pseudo_angle;
 #[cfg(test)]
 mod tests;
 
 use discs::*;
 pub(crate) use near_edges::NearEdges;
 use near_edges::*;
+use pseudo_angle::pseudo_angle;
+
+/// Fills `near` with the static edges (present or not: presence changes) within `reach` of
+/// `centre`, from the grid's gathering cells, each once, in index order.
+fn gather_near_edges(
+    space: &Space<'_>,
+    centre: Vec2,
+    reach: f64,
+    scratch: &mut FanScratch,
+    near: &mut NearEdges,
+) {
+    let edges = space.grid.edge_count();
+    if scratch.seen.len() != edges || scratch.epoch == u32::MAX {
+        scratch.seen.clear();
+        scratch.seen.resize(edges, 0);
+        scratch.epoch = 0;
+    }
+    scratch.epoch += 1;
+    let epoch = scratch.epoch;
+    near.edges.clear();
+    // Room for every edge at once: the list never grows during a run.
+    near.edges.reserve(edges);
+    let margin = Vec2::new(reach, reach);
+    space
+        .grid
+        .for_edges_in(centre - margin, centre + margin, |i, edge, e| {
+            if scratch.seen[i] != epoch {
+                scratch.seen[i] = epoch;
+                if within(edge.a - centre, e, reach) {
+                    near.edges.push(i as u32);
+                }
+            }
+        });
+    near.edges.sort_unstable();
+    near.centre = centre;
+    near.generation = space.grid.generation();
+}

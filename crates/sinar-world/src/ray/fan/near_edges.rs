@@ -1,6 +1,6 @@
 //! The static edges near one robot, gathered from the grid and kept while it moves little.
 
-use super::*;
+use crate::geometry::Vec2;
 
 /// The static edges near one robot: gathered from the grid's cells when the robot has moved more
 /// than a margin from where they were last gathered (or the grid changed), and reused until
@@ -30,40 +30,4 @@ pub(super) fn within(a: Vec2, e: Vec2, reach: f64) -> bool {
         0.0
     };
     (a + e * s).length_sq() <= reach * reach
-}
-
-/// Fills `near` with the static edges (present or not: presence changes) within `reach` of
-/// `centre`, from the grid's gathering cells, each once, in index order.
-pub(super) fn gather_near_edges(
-    space: &Space<'_>,
-    centre: Vec2,
-    reach: f64,
-    scratch: &mut FanScratch,
-    near: &mut NearEdges,
-) {
-    let edges = space.grid.edge_count();
-    if scratch.seen.len() != edges || scratch.epoch == u32::MAX {
-        scratch.seen.clear();
-        scratch.seen.resize(edges, 0);
-        scratch.epoch = 0;
-    }
-    scratch.epoch += 1;
-    let epoch = scratch.epoch;
-    near.edges.clear();
-    // Room for every edge at once: the list never grows during a run.
-    near.edges.reserve(edges);
-    let margin = Vec2::new(reach, reach);
-    space
-        .grid
-        .for_edges_in(centre - margin, centre + margin, |i, edge, e| {
-            if scratch.seen[i] != epoch {
-                scratch.seen[i] = epoch;
-                if within(edge.a - centre, e, reach) {
-                    near.edges.push(i as u32);
-                }
-            }
-        });
-    near.edges.sort_unstable();
-    near.centre = centre;
-    near.generation = space.grid.generation();
 }
