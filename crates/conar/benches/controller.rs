@@ -2,7 +2,7 @@
 //! now and then, with divan.
 
 use conar::{Conar, ConarParams, Variant};
-use sinar_proto::{Contact, ContactKind, Controller, SensorFrame};
+use sensorimotor::{Contact, ContactKind, Controller, SensorFrame};
 
 fn main() {
     divan::main();

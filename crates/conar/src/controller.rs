@@ -20,8 +20,8 @@ use crate::reasoning_control::{ReasoningControl, strongly_active, weakly_active}
 use crate::wiring::ColumnWiring;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use sensorimotor::{Command, Contact, ContactKind, Controller, SensorFrame};
 use serde::{Deserialize, Serialize};
-use sinar_proto::{Command, Contact, ContactKind, Controller, SensorFrame};
 
 /// Why a controller could not be built or could not use a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]

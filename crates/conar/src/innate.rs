@@ -4,7 +4,7 @@
 //! repulsive contact gives a strong turn away, a lateral one a weak turn, and the other way round
 //! for attractive contacts.
 
-use sinar_proto::ContactKind;
+use sensorimotor::ContactKind;
 
 /// The most activated actuator neuron v for a contact at sensor `sensor` of `sensors` (ch. 3.5):
 /// attractive: v = s_i·r/m; repulsive: v = s_i·r/m + r/2 if s_i/m < 1/2, else s_i·r/m − r/2.

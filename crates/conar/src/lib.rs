@@ -13,7 +13,7 @@
 //!
 //! ```
 //! use conar::{Conar, ConarParams};
-//! use sinar_proto::{Controller, SensorFrame};
+//! use sensorimotor::{Controller, SensorFrame};
 //! let mut brain = Conar::new(ConarParams::full(), 42).unwrap();
 //! let command = brain.step(&SensorFrame::empty(67));
 //! assert_eq!(command.direction_deg, 0.0); // an untrained network goes straight

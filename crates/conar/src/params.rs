@@ -7,8 +7,8 @@
 //! file names a variant and a reading set and overrides any field; see
 //! [`ConarParams::from_toml_str`].
 
+pub use sensorimotor::Readings;
 use serde::{Deserialize, Serialize};
-pub use sinar_proto::Readings;
 
 mod extensions;
 pub use extensions::{
@@ -735,7 +735,7 @@ impl ConarParams {
         Self {
             variant: Variant::Original,
             readings: Readings::Printed,
-            sensors: sinar_proto::THESIS_SENSOR_COUNT,
+            sensors: sensorimotor::THESIS_SENSOR_COUNT,
             columns: 25,
             neurons_per_column: 12,
             wiring: WiringParams::default(),

@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use conar::{Conar, ConarParams, LearningEvent, Readings, Variant};
-use sinar_proto::{ContactKind, Controller};
+use sensorimotor::{ContactKind, Controller};
 
 /// Left side of the robot: sensors above the middle (sensor 0 is on the right).
 const LEFT: std::ops::Range<usize> = 46..62;
@@ -83,7 +83,7 @@ fn left_contacts_teach_a_right_turn(readings: Readings) {
         }
     }
     // Nothing in view: nothing to avoid.
-    let command = brain.step(&sinar_proto::SensorFrame::empty(SENSORS));
+    let command = brain.step(&sensorimotor::SensorFrame::empty(SENSORS));
     assert!(
         command.direction_deg.abs() < 1e-9,
         "{}",

@@ -8,7 +8,7 @@ use common::*;
 use conar::{Conar, ConarParams};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sinar_proto::{ContactKind, Controller, SensorFrame};
+use sensorimotor::{ContactKind, Controller, SensorFrame};
 
 fn symmetric() -> ConarParams {
     let mut p = ConarParams::full();

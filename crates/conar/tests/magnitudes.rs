@@ -10,7 +10,7 @@ mod common;
 
 use common::*;
 use conar::{Conar, ConarParams, Variant};
-use sinar_proto::{ContactKind, Controller, SensorFrame};
+use sensorimotor::{ContactKind, Controller, SensorFrame};
 
 /// Every sensor sees one object at `distance` with `colour`.
 fn everywhere(distance: f64, colour: f64) -> SensorFrame {

@@ -8,7 +8,7 @@ static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 #[test]
 fn step_does_not_allocate() {
     use conar::{Conar, ConarParams, Variant};
-    use sinar_proto::Controller;
+    use sensorimotor::Controller;
     for variant in Variant::ALL {
         let mut frames = common::RandomFrames::new(4);
         let prepared: Vec<_> = (0..20_000).map(|_| frames.next_frame()).collect();

@@ -7,7 +7,7 @@ use conar::params::{
     ActuatorLearningInputs, ActuatorLearningOutputs, BetaRecovery, InitialBeta, SensorGroups,
 };
 use conar::{Conar, ConarParams, StateError, Variant};
-use sinar_proto::Controller;
+use sensorimotor::Controller;
 
 /// Every variant, and the full variant under each reading switch that adds state or changes
 /// how the network is built.
@@ -194,7 +194,7 @@ fn bad_state_files_are_refused_with_a_reason() {
 #[test]
 fn frames_of_the_wrong_shape_are_errors_not_panics() {
     let mut brain = Conar::new(ConarParams::full(), 1).unwrap();
-    let short = sinar_proto::SensorFrame::empty(10);
+    let short = sensorimotor::SensorFrame::empty(10);
     assert!(matches!(
         brain.try_step(&short),
         Err(conar::ConarError::SensorCount {
@@ -202,10 +202,10 @@ fn frames_of_the_wrong_shape_are_errors_not_panics() {
             got: 10
         })
     ));
-    assert_eq!(brain.step(&short), sinar_proto::Command::default());
-    let mut bad = sinar_proto::SensorFrame::empty(67);
-    bad.contact = Some(sinar_proto::Contact {
-        kind: sinar_proto::ContactKind::Repulsive,
+    assert_eq!(brain.step(&short), sensorimotor::Command::default());
+    let mut bad = sensorimotor::SensorFrame::empty(67);
+    bad.contact = Some(sensorimotor::Contact {
+        kind: sensorimotor::ContactKind::Repulsive,
         sensor: Some(67),
     });
     assert!(matches!(

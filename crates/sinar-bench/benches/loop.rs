@@ -37,7 +37,7 @@ fn controller_step(bencher: divan::Bencher, variant: &str) {
     let mut i = 0;
     bencher.bench_local(|| {
         i += 1;
-        sinar_proto::Controller::step(&mut brain, &frames[i % frames.len()])
+        sensorimotor::Controller::step(&mut brain, &frames[i % frames.len()])
     });
 }
 

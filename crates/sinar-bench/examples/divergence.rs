@@ -15,8 +15,8 @@
 //! (`valgrind --tool=callgrind`).
 
 use conar::{Conar, ConarParams, Variant};
+use sensorimotor::{Controller, SensorFrame};
 use sinar_bench::{load_env, loop_setup, run_loop};
-use sinar_proto::{Controller, SensorFrame};
 use std::path::PathBuf;
 use std::time::Instant;
 

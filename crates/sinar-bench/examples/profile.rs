@@ -2,8 +2,8 @@
 //! without timing noise): `profile [loop|world|controller] [iterations] [robots] [variant]` in
 //! `diverse` (the variant of the `controller` workload; `full` by default).
 
+use sensorimotor::Controller;
 use sinar_bench::{load_env, loop_setup, run_loop, turning_pattern};
-use sinar_proto::Controller;
 use std::path::PathBuf;
 
 fn main() {

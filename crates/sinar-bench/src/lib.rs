@@ -12,8 +12,8 @@
 use conar::{Conar, ConarParams, Variant};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use sensorimotor::{Controller, MotorCommand, SensorFrame};
 use serde::Serialize;
-use sinar_proto::{Controller, MotorCommand, SensorFrame};
 use sinar_session::Session;
 use sinar_world::{Environment, Pose, World};
 use std::path::Path;

@@ -16,7 +16,7 @@
 //!   [`paint`] paints shapes and robots.
 //! * Robots are driven through [`sim::Brain`]: a local [`conar::Conar`], a remote controller over
 //!   TCP ([`remote_link`]: the listener and [`remote_link::RemoteLink`], on `sinar_net`'s handshake), or
-//!   any `Box<dyn sinar_proto::Controller>`.
+//!   any `Box<dyn sensorimotor::Controller>`.
 //! * [`a11y`]: accessible names for widgets without a visible label of their own; [`field`]:
 //!   editable fields with ids from what they edit, so that they keep the keyboard.
 //!

@@ -15,11 +15,11 @@
 //! controller that disconnects or times out leaves its robot stopped; the app goes on and says
 //! so.
 
+use sensorimotor::{Command, Controller, SensorFrame};
 use sinar_net::server::{
     DisconnectPolicy, Fault, FaultKind, Handshake, RemoteController, STOP_COMMAND, ServerConfig,
 };
 use sinar_net::{Counters, Encoding, Logger};
-use sinar_proto::{Command, Controller, SensorFrame};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};

@@ -3,7 +3,7 @@
 
 use conar::Conar;
 use egui_plot::PlotPoint;
-use sinar_proto::Command;
+use sensorimotor::Command;
 use sinar_session::EventKind;
 use std::collections::VecDeque;
 

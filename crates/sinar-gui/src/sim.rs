@@ -12,7 +12,7 @@
 use crate::remote_link::RemoteLink;
 use crate::robot_history::RobotHistory;
 use conar::Conar;
-use sinar_proto::{Command, Controller, ControllerGroup, SensorFrame};
+use sensorimotor::{Command, Controller, ControllerGroup, SensorFrame};
 use sinar_session::Session;
 use sinar_world::{Environment, Pose, World};
 use std::hash::{DefaultHasher, Hasher};

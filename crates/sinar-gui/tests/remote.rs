@@ -6,13 +6,13 @@
 use conar::{Conar, ConarParams, Variant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use sensorimotor::{Command, Constant, Controller, SensorFrame};
 use sinar_gui::remote_link::{RemoteLink, STEP_TIMEOUT};
 use sinar_gui::sim::RunState;
 use sinar_gui::{Options, SinarApp};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{RunInfo, Server, ServerConfig};
 use sinar_net::{NetError, silent_logger};
-use sinar_proto::{Command, Constant, Controller, SensorFrame};
 use std::process::Stdio;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};

@@ -5,6 +5,7 @@
 use egui::{Event, Key, Modifiers, PointerButton, Pos2, Rect, pos2, vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use sensorimotor::{Command, Controller, SensorFrame};
 use sinar_gui::camera::Camera;
 use sinar_gui::doc::Doc;
 use sinar_gui::paint::ViewTransform;
@@ -14,7 +15,6 @@ use sinar_gui::sim::{Brain, Sim};
 use sinar_gui::status::{LINE_SECONDS, Subject};
 use sinar_gui::view_state::{TRAIL_LENGTHS, TrailLength};
 use sinar_gui::{Options, SinarApp};
-use sinar_proto::{Command, Controller, SensorFrame};
 use sinar_world::{Environment, Pose, Vec2};
 
 mod common;

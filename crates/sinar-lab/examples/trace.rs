@@ -11,8 +11,8 @@
 //! ```
 
 use conar::Conar;
+use sensorimotor::ContactKind;
 use sinar_lab::probe::nearest_in_view;
-use sinar_proto::ContactKind;
 use sinar_script::plan::ScriptPlan;
 use sinar_script::script::Script;
 use std::io::Write;

@@ -20,7 +20,7 @@ use crate::summary::{ExperimentSummary, RunSummary};
 use conar::{Conar, Diagnostics};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
-use sinar_proto::ControllerGroup;
+use sensorimotor::ControllerGroup;
 use sinar_render::{ContactMark, RenderOptions, Scene};
 use sinar_script::plan::{PlanError, ScriptPlan};
 use sinar_script::script::Script;

@@ -10,7 +10,7 @@
 //! default reading set changed.
 
 use conar::{Conar, ConarParams, Readings, Variant};
-use sinar_proto::{Command, SensorFrame};
+use sensorimotor::{Command, SensorFrame};
 use sinar_session::Session;
 use sinar_world::{Environment, Event, EventKind, ObjectRef, Pose};
 use std::path::PathBuf;

@@ -247,7 +247,7 @@ fn usable(text: &str) -> Result<(), TestCaseError> {
     let mut world = sinar_world::World::new(&env, &[pose], 1)
         .map_err(|e| TestCaseError::fail(format!("a valid environment makes no world: {e}")))?;
     for _ in 0..5 {
-        world.step(&[sinar_proto::MotorCommand::turn(5.0)]);
+        world.step(&[sensorimotor::MotorCommand::turn(5.0)]);
     }
     sinar_render::Scene::for_world(&world, sinar_render::RenderOptions::default())
         .map_err(|e| TestCaseError::fail(format!("a valid environment cannot be drawn: {e}")))?;

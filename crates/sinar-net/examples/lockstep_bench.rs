@@ -20,10 +20,10 @@
 //! the group exchange overlaps and one round trip after another adds up.
 
 use conar::{Conar, ConarParams, Variant};
+use sensorimotor::{Command, Controller, ControllerGroup};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{RemoteGroup, RunInfo, Server, ServerConfig};
 use sinar_net::{Encoding, silent_logger};
-use sinar_proto::{Command, Controller, ControllerGroup};
 use sinar_session::Session;
 use sinar_world::{Environment, World};
 use std::time::{Duration, Instant};
@@ -51,7 +51,7 @@ struct Distant {
 }
 
 impl Controller for Distant {
-    fn step(&mut self, frame: &sinar_proto::SensorFrame) -> Command {
+    fn step(&mut self, frame: &sensorimotor::SensorFrame) -> Command {
         let command = self.conar.step(frame);
         if !self.latency.is_zero() {
             std::thread::sleep(self.latency);

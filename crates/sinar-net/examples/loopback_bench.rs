@@ -10,10 +10,10 @@
 //! steps), next to the same session with the controller in-process. The controller is a
 //! trivial one, so the figures are the transport's cost.
 
+use sensorimotor::{Command, Constant, Controller, ControllerGroup, SensorFrame};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{RemoteController, RemoteGroup, RunInfo, Server, ServerConfig};
 use sinar_net::{Encoding, silent_logger};
-use sinar_proto::{Command, Constant, Controller, ControllerGroup, SensorFrame};
 use sinar_session::Session;
 use sinar_world::{Environment, World};
 use std::time::{Duration, Instant};

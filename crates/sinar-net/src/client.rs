@@ -13,7 +13,7 @@ use crate::messages::{
     decode_server, encode_client, encode_command, excerpt,
 };
 use crate::{Logger, NetError, stderr_logger};
-use sinar_proto::{Command, ContactKind, Controller, SensorFrame};
+use sensorimotor::{Command, ContactKind, Controller, SensorFrame};
 use std::net::{TcpStream, ToSocketAddrs};
 use std::path::{Component, Path, PathBuf};
 use std::time::{Duration, Instant};

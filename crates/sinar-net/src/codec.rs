@@ -11,8 +11,8 @@
 //! us allocate without end, keeps partial input across read timeouts (so a timeout never loses
 //! or corrupts bytes), and never panics on any input.
 
+use sensorimotor::{Command, Contact, ContactKind, SensorFrame};
 use serde::{Deserialize, Serialize};
-use sinar_proto::{Command, Contact, ContactKind, SensorFrame};
 use std::io::{self, Read};
 
 /// How messages are framed after the handshake. The handshake itself is always JSON lines.

@@ -3,7 +3,7 @@
 
 use crate::codec::DEFAULT_MAX_FRAME;
 use crate::{Logger, stderr_logger};
-use sinar_proto::Command;
+use sensorimotor::Command;
 use std::time::Duration;
 
 /// What happens when a controller disconnects, stops answering, stops reading, or sends too

@@ -31,7 +31,7 @@ use crate::NetError;
 use crate::config::{DisconnectPolicy, STOP_COMMAND};
 use crate::messages::{Counters, PhaseEvent, ServerMessage};
 use crate::remote::{Fault, RemoteController};
-use sinar_proto::{Command, ControllerGroup, SensorFrame};
+use sensorimotor::{Command, ControllerGroup, SensorFrame};
 use std::ops::ControlFlow;
 use std::time::Instant;
 

@@ -6,13 +6,13 @@
 //! - [`server`]: the simulator's side. [`server::Server`] accepts controllers (bounded wait,
 //!   capped connections, refusing extra, late or malformed ones) and hands out one
 //!   [`server::RemoteController`] per robot. A remote controller implements
-//!   [`sinar_proto::Controller`]; [`group::RemoteGroup`] holds all of a run's and implements
-//!   [`sinar_proto::ControllerGroup`], stepping them concurrently, so the session that
+//!   [`sensorimotor::Controller`]; [`group::RemoteGroup`] holds all of a run's and implements
+//!   [`sensorimotor::ControllerGroup`], stepping them concurrently, so the session that
 //!   steps in-process brains steps remote ones unchanged. [`server::Handshake`] is the same
 //!   handshake in two steps, for simulators that assign robots themselves (the desktop app).
 //! - [`record`]: the end of a run: the controllers' last messages
 //!   ([`group::RemoteGroup::end_run`]) and the run's record of them (`serve.json`).
-//! - [`client`]: the controller's side. [`client::Client`] wraps any [`sinar_proto::Controller`]
+//! - [`client`]: the controller's side. [`client::Client`] wraps any [`sensorimotor::Controller`]
 //!   and answers the server's frames and control messages; it writes only where its user said
 //!   ([`client::SaveTarget`]).
 //!

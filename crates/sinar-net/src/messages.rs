@@ -8,8 +8,8 @@ use crate::codec::{
     BinaryError, Encoding, TAG_COMMAND, TAG_FRAME, TAG_JSON, decode_binary_command,
     decode_binary_frame_into, encode_binary_command, encode_binary_frame, encode_binary_json,
 };
+use sensorimotor::{Command, SensorFrame};
 use serde::{Deserialize, Serialize};
-use sinar_proto::{Command, SensorFrame};
 
 /// The protocol version this crate speaks. A peer announcing another version is refused.
 pub const PROTOCOL_VERSION: u32 = 1;
@@ -323,7 +323,7 @@ pub fn excerpt(payload: &[u8]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sinar_proto::{Contact, ContactKind};
+    use sensorimotor::{Contact, ContactKind};
 
     fn sample_frame() -> SensorFrame {
         let mut frame = SensorFrame::empty(5);

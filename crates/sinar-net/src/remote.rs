@@ -15,7 +15,7 @@ use crate::messages::{
     ClientMessage, Counters, PhaseEvent, ServerMessage, decode_client, encode_frame, encode_server,
     excerpt,
 };
-use sinar_proto::{Command, Controller, SensorFrame};
+use sensorimotor::{Command, Controller, SensorFrame};
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

@@ -1,5 +1,5 @@
 //! The simulator's side: accept controllers, then drive each robot's one through a
-//! [`RemoteController`], which implements [`sinar_proto::Controller`], or all of them at once
+//! [`RemoteController`], which implements [`sensorimotor::Controller`], or all of them at once
 //! through a [`RemoteGroup`].
 //!
 //! Connections are accepted on a background thread for the server's whole life: until the run

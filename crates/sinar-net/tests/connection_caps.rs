@@ -3,10 +3,10 @@
 //! beyond the caps are refused at once (or dropped for newer ones). (A test binary of its own, so that no other test's threads or
 //! sockets are counted.)
 
+use sensorimotor::{Command, Constant, SensorFrame};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{RemoteGroup, RunInfo, Server, ServerConfig};
 use sinar_net::{Logger, NetError, silent_logger};
-use sinar_proto::{Command, Constant, SensorFrame};
 use std::io::Read;
 use std::net::TcpStream;
 use std::sync::{Arc, Mutex};

@@ -4,11 +4,11 @@
 //! configured deadlines. Every wait is bounded, and the deadlines are small so that each test
 //! takes a second or two.
 
+use sensorimotor::{Command, Controller, SensorFrame};
 use sinar_net::client::{Client, ClientConfig};
 use sinar_net::log_limit::BURST;
 use sinar_net::server::{FaultKind, RemoteGroup, RunInfo, STOP_COMMAND, Server, ServerConfig};
 use sinar_net::{Encoding, Logger, NetError, silent_logger};
-use sinar_proto::{Command, Controller, SensorFrame};
 use std::io::{BufRead, BufReader, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::sync::{Arc, Mutex};
@@ -515,8 +515,8 @@ fn quitter(addr: SocketAddr, name: &str, frames: usize) -> JoinHandle<()> {
 
 #[test]
 fn a_group_ends_its_session_under_end_run_and_under_stop_robot_once_no_controller_is_left() {
+    use sensorimotor::ControllerGroup;
     use sinar_net::server::DisconnectPolicy;
-    use sinar_proto::ControllerGroup;
     for policy in [DisconnectPolicy::StopRobot, DisconnectPolicy::EndRun] {
         let server = server(ServerConfig {
             on_disconnect: policy,

@@ -1,10 +1,10 @@
 //! `server::Handshake`: the server's handshake in two steps, answered by the caller (as the
 //! desktop app does, which picks the robot itself), over real loopback sockets.
 
+use sensorimotor::{Command, Constant, Controller, SensorFrame};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{Handshake, RunInfo, ServerConfig};
 use sinar_net::{Encoding, NetError, silent_logger};
-use sinar_proto::{Command, Constant, Controller, SensorFrame};
 use std::net::TcpListener;
 use std::time::Duration;
 

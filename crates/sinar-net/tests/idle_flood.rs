@@ -2,10 +2,10 @@
 //! connections are still held, long before any of them could time out. (A test binary of its
 //! own: it opens a thousand sockets.)
 
+use sensorimotor::{Command, Constant};
 use sinar_net::client::{Client, ClientConfig, Plain};
 use sinar_net::server::{RunInfo, Server, ServerConfig};
 use sinar_net::{NetError, silent_logger};
-use sinar_proto::{Command, Constant};
 use std::io::Read;
 use std::net::TcpStream;
 use std::time::{Duration, Instant};

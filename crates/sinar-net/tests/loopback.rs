@@ -2,12 +2,12 @@
 //! control messages, and the faults of a single peer (disconnect, silence, garbage, oversized
 //! messages, a wrong version, a full or finished server). Every wait is bounded.
 
+use sensorimotor::{Command, Constant, Controller, SensorFrame};
 use sinar_net::client::{Client, ClientConfig, NetController, Plain, SaveTarget};
 use sinar_net::server::{
     DisconnectPolicy, FaultKind, RemoteController, RunInfo, STOP_COMMAND, Server, ServerConfig,
 };
 use sinar_net::{Counters, Encoding, NetError, PhaseEvent, silent_logger};
-use sinar_proto::{Command, Constant, Controller, SensorFrame};
 use std::io::{BufRead, BufReader, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::sync::atomic::Ordering;

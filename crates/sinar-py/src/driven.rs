@@ -4,8 +4,8 @@
 //! [`DrivenWorld::controller_seeds`] runs what `sinar serve` runs.
 
 use crate::given::{CommandError, Given, Order};
+use sensorimotor::Command;
 use serde::{Deserialize, Serialize};
-use sinar_proto::Command;
 use sinar_session::RunEvent;
 use sinar_session::{EnvironmentRun, Session};
 use sinar_world::Environment;

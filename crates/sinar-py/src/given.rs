@@ -3,7 +3,7 @@
 //! robot's command as it asks its own. The session runs the iteration (the controllers'
 //! answers, the world's step, the events' kinds), so Python steps the same loop as `sinar run`.
 
-use sinar_proto::{Command, ControllerGroup, SensorFrame};
+use sensorimotor::{Command, ControllerGroup, SensorFrame};
 use sinar_session::Session;
 use sinar_world::World;
 use std::ops::ControlFlow;

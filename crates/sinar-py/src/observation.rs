@@ -2,7 +2,7 @@
 //! environments: the distance readings, the colour readings, then the contact sensors (ch. 3.2:
 //! as many of each as there are rays).
 
-use sinar_proto::{Contact, ContactKind, SensorFrame};
+use sensorimotor::{Contact, ContactKind, SensorFrame};
 
 /// Readings per ray in an observation: distance, colour, contact.
 pub const CHANNELS: usize = 3;

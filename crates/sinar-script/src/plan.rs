@@ -5,7 +5,7 @@
 
 use crate::script::{Script, ScriptError};
 use conar::{Conar, ConarError, ConarParams};
-use sinar_proto::ControllerGroup;
+use sensorimotor::ControllerGroup;
 use sinar_session::{Seeds, Session, SessionError};
 use sinar_world::{Environment, Pose, World, WorldError};
 use std::path::Path;

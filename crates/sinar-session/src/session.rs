@@ -12,7 +12,7 @@
 
 use crate::events::{EventKind, RunEvent};
 use crate::seeds::derive_seed;
-use sinar_proto::{Command, ControllerGroup, MotorCommand};
+use sensorimotor::{Command, ControllerGroup, MotorCommand};
 use sinar_world::{Environment, EventKind as WorldEventKind, Pose, World, WorldError};
 
 /// Why a session could not be built.
@@ -366,7 +366,7 @@ impl EnvironmentRun {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sinar_proto::{Constant, Controller, SensorFrame};
+    use sensorimotor::{Constant, Controller, SensorFrame};
 
     const ROOM: &str = r#"
 size = [60, 40]

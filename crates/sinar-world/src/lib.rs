@@ -54,6 +54,6 @@ pub use geometry::Vec2;
 pub use palette::Colour;
 pub use pose::Pose;
 pub use ray::{RayCast, RayHit, RayReport};
+pub use sensorimotor::{Command, Contact, ContactKind, MotorCommand, SensorFrame};
 pub use shapes::{CONTACT_EPS, Shape};
-pub use sinar_proto::{Command, Contact, ContactKind, MotorCommand, SensorFrame};
 pub use world::{World, WorldError};

@@ -351,7 +351,7 @@ fn the_documented_example_is_valid() {
 
 #[test]
 fn what_a_file_leaves_out_follows_the_reading_set_and_what_it_says_wins() {
-    use sinar_proto::Readings;
+    use sensorimotor::Readings;
     use sinar_world::TargetRemoval;
     let bare = "size = [50, 50]\n[[start]]\nname = \"a\"\nx = 25\ny = 25\n";
     let study = Environment::from_toml_str(bare, "bare.toml").unwrap();

@@ -743,13 +743,13 @@ struct Held {
     answered: Arc<AtomicU64>,
 }
 
-impl sinar_proto::Controller for Held {
-    fn step(&mut self, frame: &sinar_proto::SensorFrame) -> sinar_proto::Command {
+impl sensorimotor::Controller for Held {
+    fn step(&mut self, frame: &sensorimotor::SensorFrame) -> sensorimotor::Command {
         if frame.iteration == self.hold_at {
             let _ = self.release.recv_timeout(DEADLINE);
         }
         self.answered.fetch_add(1, Ordering::SeqCst);
-        sinar_proto::Command::turn(1.0)
+        sensorimotor::Command::turn(1.0)
     }
 }
 

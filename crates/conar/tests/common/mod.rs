@@ -3,7 +3,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sinar_proto::{Contact, ContactKind, SensorFrame};
+use sensorimotor::{Contact, ContactKind, SensorFrame};
 
 pub const SENSORS: usize = 67;
 pub const BLUE: f64 = 240.0 / 360.0;

@@ -207,7 +207,7 @@ mod tests {
     use conar::ConarParams;
     use egui_kittest::Harness;
     use egui_kittest::kittest::Queryable;
-    use sinar_proto::{Contact, ContactKind, Controller, SensorFrame};
+    use sensorimotor::{Contact, ContactKind, Controller, SensorFrame};
 
     /// A controller with every extension on, after frames that store patterns and make
     /// contacts.

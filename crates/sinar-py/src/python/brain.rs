@@ -5,7 +5,7 @@ use super::seam::{Command, frame_from};
 use conar::{ConarParams, Variant};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sinar_proto::{Command as ProtoCommand, SensorFrame};
+use sensorimotor::{Command as ProtoCommand, SensorFrame};
 use std::path::PathBuf;
 
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _sinar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SinarError", m.py().get_type::<errors::SinarError>())?;
-    m.add("SENSORS", sinar_proto::THESIS_SENSOR_COUNT)?;
+    m.add("SENSORS", sensorimotor::THESIS_SENSOR_COUNT)?;
     m.add("CHANNELS", crate::observation::CHANNELS)?;
     seam::register(m)?;
     world::register(m)?;

@@ -4,7 +4,7 @@ use super::errors::value_error;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sinar_proto::{Command as ProtoCommand, Contact, ContactKind, SensorFrame};
+use sensorimotor::{Command as ProtoCommand, Contact, ContactKind, SensorFrame};
 
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Frame>()?;

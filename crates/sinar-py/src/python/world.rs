@@ -9,7 +9,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sinar_proto::{Command as ProtoCommand, SensorFrame};
+use sensorimotor::{Command as ProtoCommand, SensorFrame};
 use sinar_session::EnvironmentRun;
 use sinar_session::RunEvent;
 use std::path::PathBuf;

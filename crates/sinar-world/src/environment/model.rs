@@ -5,8 +5,8 @@ use crate::geometry::Vec2;
 use crate::palette::{Colour, OBSTACLE_HUE, TARGET_HUE};
 use crate::pose::Pose;
 use crate::shapes::Shape;
+use sensorimotor::Readings;
 use serde::{Deserialize, Serialize};
-use sinar_proto::Readings;
 
 /// Thickness of the four wall rectangles placed just outside the room.
 pub const WALL_THICKNESS: f64 = 10.0;

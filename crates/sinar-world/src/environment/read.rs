@@ -4,7 +4,7 @@ use super::error::{EnvironmentError, Source};
 use super::model::Environment;
 use super::raw::RawFile;
 use super::validate::{Placement, validate};
-use sinar_proto::Readings;
+use sensorimotor::Readings;
 use std::path::Path;
 
 impl Environment {

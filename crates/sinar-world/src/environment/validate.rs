@@ -14,7 +14,7 @@ use super::object::{object_def, pair};
 use super::raw::{RawFile, RawObject, RawRobot, RawStart};
 use crate::geometry::Vec2;
 use crate::shapes::{CONTACT_EPS, Shape};
-use sinar_proto::Readings;
+use sensorimotor::Readings;
 use std::path::Path;
 use toml::Spanned;
 

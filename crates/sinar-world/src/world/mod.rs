@@ -24,7 +24,7 @@ use crate::shapes::{CONTACT_EPS, Shape};
 use crate::targets;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use sinar_proto::{Contact, ContactKind, MotorCommand, SensorFrame};
+use sensorimotor::{Contact, ContactKind, MotorCommand, SensorFrame};
 
 mod editing;
 mod error;

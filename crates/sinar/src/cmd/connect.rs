@@ -5,9 +5,9 @@
 
 use anyhow::{Context, Result, ensure};
 use conar::{Conar, ConarParams, Variant};
+use sensorimotor::{Command, Controller, SensorFrame};
 use sinar_net::client::{Client, ClientConfig, NetController, SaveTarget};
 use sinar_net::{Counters, Encoding, stderr_logger};
-use sinar_proto::{Command, Controller, SensorFrame};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
