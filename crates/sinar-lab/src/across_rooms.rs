@@ -374,7 +374,7 @@ pub fn write_box_plots(
     bundled: &[&Reproduced],
     folder: &Path,
 ) -> Result<Vec<(String, String)>, RunError> {
-    use crate::sweep::plot::{ATTRACTIVE, COLLISIONS, Panel, box_plots_png};
+    use sinar_analysis::box_plot::{ATTRACTIVE, COLLISIONS, Panel, box_plots_png};
     let mut written = Vec::new();
     for t in tables_across_rooms(across) {
         let runs_of = |metric: Metric| {

@@ -745,7 +745,7 @@ fn check_names(
 ) -> Result<(), SweepError> {
     let plots: Vec<String> = scripts
         .iter()
-        .map(|s| super::plot::file_name(&s.script.name))
+        .map(|s| sinar_analysis::box_plot::file_name(&s.script.name))
         .collect();
     for (i, c) in conditions.iter().enumerate() {
         let clash = if conditions[..i].iter().any(|e| e.name == c.name) {

@@ -9,14 +9,13 @@
 //!
 //! Modules by job: [`design`] parses and expands the sweep file, [`materialise`] writes the
 //! conditions' scripts and environments, [`run`] runs a sweep or a shard of it, [`merge`](fn@merge) joins
-//! shards, [`report`] writes `results.csv` and `sweep.md`, [`plot`] the box plots; `error` holds their
-//! one error type.
+//! shards, [`report`] writes `results.csv` and `sweep.md` and draws the box plots
+//! (`sinar_analysis::box_plot`); `error` holds their one error type.
 
 pub mod design;
 mod error;
 pub mod materialise;
 pub mod merge;
-pub mod plot;
 pub mod report;
 pub mod run;
 

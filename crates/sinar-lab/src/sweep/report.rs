@@ -9,10 +9,10 @@
 use super::design::{ConditionRecord, DesignRecord};
 use super::error::{SweepError, io_error};
 use super::materialise::script_path;
-use super::plot::{self, ATTRACTIVE, COLLISIONS, Panel};
 use crate::atomic::write_atomic;
 use crate::stats::{format_p, mann_whitney, quantile};
 use crate::summary::{ExperimentSummary, RunSummary, resolved_figure, run_metric_values};
+use sinar_analysis::box_plot::{self as plot, ATTRACTIVE, COLLISIONS, Panel};
 use sinar_script::Metric;
 use sinar_script::script::{Reference, Script};
 use std::fmt::Write as _;

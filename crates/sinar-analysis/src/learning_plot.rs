@@ -257,7 +257,7 @@ pub fn write_learning_svg(
 }
 
 fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), WritePlotError> {
-    crate::atomic::write_atomic(path, bytes).map_err(|source| WritePlotError::Io {
+    atomic_file::write_atomic(path, bytes).map_err(|source| WritePlotError::Io {
         path: path.display().to_string(),
         source,
     })
@@ -715,7 +715,7 @@ mod tests {
         )
         .unwrap();
 
-        let dir = crate::atomic::tests::scratch_dir("plot-file");
+        let dir = crate::test_dir::scratch_dir("plot-file");
         write_learning_png(&dir.join("learning.png"), &events, &options).unwrap();
         assert_eq!(std::fs::read(dir.join("learning.png")).unwrap(), png);
         write_learning_svg(&dir.join("learning.svg"), &events, &options).unwrap();

@@ -125,7 +125,7 @@ pub fn read_events_csv<R: BufRead>(
 
 /// Writes `events.csv` at `path` atomically.
 pub fn write_events_file(path: &std::path::Path, events: &[RunEvent]) -> io::Result<()> {
-    let mut file = crate::atomic::AtomicFile::create(path)?;
+    let mut file = atomic_file::AtomicFile::create(path)?;
     write_events_csv(&mut file, events)?;
     file.commit()
 }
@@ -183,7 +183,7 @@ impl<W: Write> TrajectoryWriter<W> {
         Ok(())
     }
 
-    /// Flushes and hands back the writer (e.g. an [`crate::atomic::AtomicFile`] to commit).
+    /// Flushes and hands back the writer (e.g. an [`atomic_file::AtomicFile`] to commit).
     pub fn finish(mut self) -> io::Result<W> {
         self.out.flush()?;
         Ok(self.out)
@@ -536,7 +536,7 @@ mod tests {
 
     #[test]
     fn event_files_round_trip_atomically() {
-        let dir = crate::atomic::tests::scratch_dir("events-file");
+        let dir = crate::test_dir::scratch_dir("events-file");
         let path = dir.join("run-000/events.csv");
         let events = vec![ev(3, 0, EventKind::Rear), ev(4, 1, EventKind::Monotony)];
         write_events_file(&path, &events).unwrap();
@@ -548,7 +548,7 @@ mod tests {
         // A trajectory streamed into an atomic file appears only on commit.
         let traj = dir.join("run-000/trajectory.csv");
         let mut writer =
-            TrajectoryWriter::new(crate::atomic::AtomicFile::create(&traj).unwrap(), 2).unwrap();
+            TrajectoryWriter::new(atomic_file::AtomicFile::create(&traj).unwrap(), 2).unwrap();
         writer.record(2, 0, 1.0, 1.0, 0.0).unwrap();
         let file = writer.finish().unwrap();
         assert!(!traj.exists());

@@ -2,9 +2,9 @@
 //! runs beside the thesis's figures (`summary.md`, `summary.csv`, `summary.json`), and the
 //! comparison of two experiments (`sinar compare`).
 
-use crate::atomic::write_atomic;
 use crate::metrics::{Counts, PhaseMetrics};
 use crate::stats::{self, Describe, format_p};
+use atomic_file::write_atomic;
 use serde::{Deserialize, Serialize};
 use sinar_script::Metric;
 use sinar_script::script::{Reference, ReferenceFigure, Script};
@@ -868,7 +868,7 @@ min = 15
 
     #[test]
     fn files_round_trip() {
-        let dir = crate::atomic::tests::scratch_dir("summary-files");
+        let dir = crate::test_dir::scratch_dir("summary-files");
         let s = summary();
         s.write_all(&dir).unwrap();
         assert_eq!(ExperimentSummary::read(&dir).unwrap(), s);
