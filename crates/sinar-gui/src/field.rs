@@ -31,6 +31,34 @@ pub fn add_enabled(
     keyed(ui, key, |ui| ui.add_enabled(enabled, widget)).named(name)
 }
 
+/// [`add_enabled`] in a bar that wraps (`Ui::horizontal_wrapped`): a scope starts where the
+/// row's cursor is and so never wraps before its widget, so the row is ended here when the
+/// widget, as wide as it was last frame, does not fit in what is left of it.
+pub fn add_wrapping(
+    ui: &mut Ui,
+    enabled: bool,
+    key: impl AsIdSalt,
+    name: &str,
+    widget: impl Widget,
+) -> Response {
+    let width_id = Id::unique(("field width", &key));
+    let last_width: Option<f32> = ui.data(|d| d.get_temp(width_id));
+    let row_started = ui.cursor().left() > ui.max_rect().left();
+    if let Some(width) = last_width
+        && ui.layout().main_wrap()
+        && row_started
+        && ui.available_size_before_wrap().x < width
+    {
+        ui.end_row();
+    }
+    let scope = UiBuilder::new().scope_id(Id::unique(("field", key)));
+    let scoped = ui.scope_builder(scope, |ui| ui.add_enabled(enabled, widget));
+    // The whole scope: a slider's number box and label are beside the slider.
+    let width = scoped.response.rect.width();
+    ui.data_mut(|d| d.insert_temp(width_id, width));
+    scoped.inner.named(name)
+}
+
 /// [`add`] keyed by the name: for fields of which the window has only one.
 pub fn add_named(ui: &mut Ui, name: &str, widget: impl Widget) -> Response {
     add(ui, name, name, widget)

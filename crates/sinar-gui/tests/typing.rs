@@ -180,3 +180,40 @@ fn no_app_key_acts_while_a_text_box_has_the_keyboard() {
     assert!(app.run.sim.is_none(), "no run started or stepped");
     assert!(app.view.trails.shown && app.view.camera.is_fitted());
 }
+
+/// The number box of the iteration-rate slider: the slider's own, beside it on its row.
+fn click_rate_box(h: &mut Harness<'_, SinarApp>) {
+    let slider = h.get_by_label("Iterations per second").rect();
+    let rate_box = h
+        .query_all_by_role(egui::accesskit::Role::SpinButton)
+        .filter(|n| n.rect().left() >= slider.right() && n.rect().center().y < slider.bottom())
+        .filter(|n| n.rect().center().y > slider.top())
+        .min_by(|a, b| a.rect().left().total_cmp(&b.rect().left()))
+        .expect("the slider's number box");
+    rate_box.click();
+    settle(h);
+}
+
+#[test]
+fn a_value_typed_into_the_grid_size_or_the_iteration_rate_stays_whole() {
+    let mut h = common::harness(common::diverse());
+    settle(&mut h);
+    click_field(&mut h, "Grid size");
+    // The period steps the run, if the field lost the keyboard.
+    type_keys(&mut h, "2.5");
+    h.key_press(Key::Enter);
+    settle(&mut h);
+    assert_eq!(h.state().editor.grid, 2.5, "the grid size typed");
+
+    h.get_by_label("Max speed").click();
+    settle(&mut h);
+    assert!(!h.state().run.speed_max, "the rate is the slider's");
+    click_rate_box(&mut h);
+    type_keys(&mut h, "12.5");
+    h.key_press(Key::Enter);
+    settle(&mut h);
+    let app = h.state();
+    assert_eq!(app.run.speed_rate, 12.5, "the iteration rate typed");
+    assert!(app.run.sim.is_none(), "no key started or stepped the run");
+    assert!(app.view.trails.shown && app.view.camera.is_fitted());
+}

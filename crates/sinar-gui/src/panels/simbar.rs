@@ -2,6 +2,7 @@
 //! line under it.
 
 use crate::a11y::Named;
+use crate::field;
 use crate::naming::count;
 use crate::panels::plots::short_number;
 use crate::panels::robots;
@@ -71,13 +72,11 @@ pub fn pace(ui: &mut Ui, run: &mut RunControl) {
     ui.checkbox(&mut run.speed_max, "Max speed");
     // A short slider: the bar stays on one or two rows in a small window.
     ui.spacing_mut().slider_width = 90.0;
-    ui.add_enabled(
-        !run.speed_max,
-        egui::Slider::new(&mut run.speed_rate, 0.5..=20000.0)
-            .logarithmic(true)
-            .text("it/s"),
-    )
-    .named("Iterations per second");
+    let rate = egui::Slider::new(&mut run.speed_rate, 0.5..=20000.0)
+        .logarithmic(true)
+        .text("it/s");
+    let name = "Iterations per second";
+    field::add_wrapping(ui, !run.speed_max, name, name, rate);
     ui.label("stop at");
     let r = ui
         .add(

@@ -3,6 +3,7 @@
 
 use crate::a11y::Named;
 use crate::editor::Editor;
+use crate::field;
 use crate::files::FileRequest;
 use crate::gesture::Tool;
 use crate::shortcuts;
@@ -38,13 +39,11 @@ pub fn show(
         tool_buttons(ui, editor, editing);
         ui.separator();
         ui.checkbox(&mut editor.snap, "Snap");
-        ui.add(
-            egui::DragValue::new(&mut editor.grid)
-                .range(0.5..=50.0)
-                .speed(0.5)
-                .suffix(" grid"),
-        )
-        .named("Grid size");
+        let grid = egui::DragValue::new(&mut editor.grid)
+            .range(0.5..=50.0)
+            .speed(0.5)
+            .suffix(" grid");
+        field::add_wrapping(ui, true, "Grid size", "Grid size", grid);
         end(ui);
     });
     outcome
