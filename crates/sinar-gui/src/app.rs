@@ -265,9 +265,25 @@ impl SinarApp {
         }
     }
 
+    /// The trails as `--frame-stats` reports them: the length kept, the run's iteration, the
+    /// trail points and contact marks held.
+    pub fn trails_summary(&self) -> String {
+        let length = view_menu::trail_length_label(self.view.trails.length);
+        let Some(sim) = &self.run.sim else {
+            return format!("{length}; no run");
+        };
+        let points: usize = sim.robots.iter().map(|r| r.trail.len()).sum();
+        let marks: usize = sim.robots.iter().map(|r| r.marks.len()).sum();
+        format!(
+            "{length}; at iteration {}: {points} trail points, {marks} contact marks",
+            sim.iteration()
+        )
+    }
+
     /// Builds the whole UI into `ui` (the eframe app and the tests call this).
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let dt = self.frames.begin();
+        let zoom_before = self.view.camera.zoom;
         let now = ui.input(|i| i.time);
         self.status.tick(now);
         // While the prompt waits, the keys are its own (Escape cancels it) and reach nothing else.
@@ -303,9 +319,13 @@ impl SinarApp {
         let frame = FrameWork {
             iterations,
             running: running && running_now,
+            view_moving: self.view.camera.zoom != zoom_before || self.view.layer.is_redrawing(),
             stepping,
         };
         self.frames.end(ui.ctx(), frame, self.editor.doc.name());
+        if let Some(progress) = self.frames.take_progress() {
+            eprintln!("frame stats: {progress}; trails: {}", self.trails_summary());
+        }
     }
 
     /// Answers remote controllers and steps the world ahead of the display; the iterations
@@ -565,6 +585,6 @@ impl eframe::App for SinarApp {
     }
 
     fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
-        self.frames.print_on_exit();
+        self.frames.print_on_exit(&self.trails_summary());
     }
 }

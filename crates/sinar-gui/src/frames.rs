@@ -12,6 +12,9 @@ use web_time::Instant;
 /// Frames kept for the redraw rate shown.
 const RECENT: usize = 120;
 
+/// `--frame-stats` says each time the run passes a multiple of this many iterations.
+const PROGRESS_EVERY: u64 = 250_000;
+
 /// Frame timing, to check that the view stays smooth.
 #[derive(Default)]
 pub struct FrameStats {
@@ -24,6 +27,17 @@ pub struct FrameStats {
     pub running_intervals: Vec<f64>,
     pub running_work: Vec<f64>,
     pub iterations_running: u64,
+    /// Frames of the view moving (`FrameWork::view_moving`): each one's time from its start
+    /// to the next frame's, and its work, seconds (for `--frame-stats`).
+    pub moving_frames: Vec<f64>,
+    pub moving_work: Vec<f64>,
+    /// When each of them began, seconds since the app started.
+    pub moving_at: Vec<f64>,
+    /// The work and start of the last frame, if the view was moving in it: its time is known
+    /// when the next one begins.
+    moving_pending: Option<(f64, f64)>,
+    /// Moving frames already told (`unreported_moving`).
+    moving_reported: usize,
 }
 
 impl FrameStats {
@@ -43,6 +57,43 @@ impl FrameStats {
             self.iterations_running,
         )
     }
+
+    /// The frames in which the view moved, one by one: none, or a line of their times.
+    pub fn moving_summary(&self) -> Option<String> {
+        summarise_moving(&self.moving_frames, &self.moving_work, &self.moving_at)
+    }
+
+    /// [`Self::moving_summary`] of the frames not told yet by this.
+    fn unreported_moving(&mut self) -> Option<String> {
+        let from = self.moving_reported;
+        self.moving_reported = self.moving_frames.len();
+        summarise_moving(
+            &self.moving_frames[from..],
+            &self.moving_work[from..],
+            &self.moving_at[from..],
+        )
+    }
+}
+
+/// `frames` (each one's time, start to next start) and their `work`, in milliseconds: the
+/// count, the median and the slowest, then every frame with the second it began `at`.
+pub fn summarise_moving(frames: &[f64], work: &[f64], at: &[f64]) -> Option<String> {
+    if frames.is_empty() {
+        return None;
+    }
+    let ms = |v: &[f64], q: f64| percentile(v, q) * 1000.0;
+    let each: Vec<String> = (frames.iter().zip(at))
+        .map(|(t, at)| format!("{:.1}@{at:.1}s", t * 1e3))
+        .collect();
+    Some(format!(
+        "{} frames: frame time median {:.1} ms, max {:.1} ms; app work median {:.1} ms, max {:.1} ms; each (ms@start): {}",
+        frames.len(),
+        ms(frames, 0.5),
+        ms(frames, 1.0),
+        ms(work, 0.5),
+        ms(work, 1.0),
+        each.join(" "),
+    ))
 }
 
 pub fn summarise(intervals: &[f64], work: &[f64], iterations: u64) -> String {
@@ -72,6 +123,9 @@ pub struct FrameWork {
     pub iterations: u64,
     /// Whether the world ran all through the frame.
     pub running: bool,
+    /// Whether the view moved: the zoom changed, or the trail layer is being drawn anew at the
+    /// view's new scale (the frames a wheel notch costs).
+    pub view_moving: bool,
     /// Of the frame's work, the time spent stepping the world.
     pub stepping: Duration,
 }
@@ -89,6 +143,8 @@ pub struct FrameClock {
     screenshot: Option<PathBuf>,
     screenshot_requested: bool,
     print_stats_on_exit: bool,
+    /// `--frame-stats`: the run has just passed another `PROGRESS_EVERY` iterations.
+    progress: Option<String>,
 }
 
 impl FrameClock {
@@ -104,6 +160,7 @@ impl FrameClock {
             screenshot: options.screenshot.clone(),
             screenshot_requested: false,
             print_stats_on_exit: options.frame_stats,
+            progress: None,
         }
     }
 
@@ -121,6 +178,11 @@ impl FrameClock {
             self.stats.intervals.pop_front();
         }
         self.stats.intervals.push_back(dt);
+        if let Some((work, at)) = self.stats.moving_pending.take() {
+            self.stats.moving_frames.push(dt);
+            self.stats.moving_work.push(work);
+            self.stats.moving_at.push(at);
+        }
         self.interval = dt;
         dt
     }
@@ -135,10 +197,34 @@ impl FrameClock {
         if frame.running {
             self.stats.running_intervals.push(self.interval);
             self.stats.running_work.push(work);
+            let before = self.stats.iterations_running;
             self.stats.iterations_running += frame.iterations;
+            let passed = self.stats.iterations_running / PROGRESS_EVERY;
+            if self.print_stats_on_exit && passed > before / PROGRESS_EVERY {
+                let t = self.started_at.elapsed().as_secs_f64();
+                self.progress = Some(format!(
+                    "{} iterations run at {t:.1} s",
+                    passed * PROGRESS_EVERY
+                ));
+            }
+        }
+        if frame.view_moving {
+            let at = (self.frame_started - self.started_at).as_secs_f64();
+            self.stats.moving_pending = Some((work, at));
+        } else if self.print_stats_on_exit {
+            // A gesture's frames as soon as it ends, for a script that then closes the app.
+            if let Some(gesture) = self.stats.unreported_moving() {
+                eprintln!("frame stats: the view moved, {gesture}");
+            }
         }
         self.measure(ctx, &frame, work, environment);
         self.exit_when_due(ctx);
+    }
+
+    /// `--frame-stats`: "2000000 iterations run at 95.1 s", once each time the run passes
+    /// another 250,000 (for a script waiting for a long run, `scripts/measure_zoom.sh`).
+    pub fn take_progress(&mut self) -> Option<String> {
+        self.progress.take()
     }
 
     /// The app's work in the last frame, milliseconds.
@@ -188,9 +274,13 @@ impl FrameClock {
     }
 
     /// `--frame-stats`: what the frames were like, printed when the window closes.
-    pub fn print_on_exit(&self) {
+    pub fn print_on_exit(&self, trails: &str) {
         if self.print_stats_on_exit {
             eprintln!("frame stats: {}", self.stats.summary());
+            eprintln!("trails: {trails}");
+            if let Some(moving) = self.stats.moving_summary() {
+                eprintln!("zoom frames (zoom changed, or the trail layer redrawn): {moving}");
+            }
             eprintln!(
                 "last {} frames: {:.1} redraws/s",
                 self.stats.intervals.len(),
@@ -222,4 +312,52 @@ pub fn save_png(image: &egui::ColorImage, path: &Path) -> Result<(), String> {
     let pixmap = tiny_skia::Pixmap::from_vec(data, size).ok_or("bad screenshot size")?;
     let png = pixmap.encode_png().map_err(|e| e.to_string())?;
     std::fs::write(path, png).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn work(view_moving: bool) -> FrameWork {
+        FrameWork {
+            iterations: 0,
+            running: true,
+            view_moving,
+            stepping: Duration::ZERO,
+        }
+    }
+
+    #[test]
+    fn a_frame_of_the_view_moving_is_timed_to_the_next_frames_start() {
+        let ctx = egui::Context::default();
+        let mut clock = FrameClock::new(&Options::default());
+        for moving in [false, true, true, false, true] {
+            clock.begin();
+            clock.end(&ctx, work(moving), "test");
+        }
+        // The last moving frame's time is known only when another frame begins.
+        assert_eq!(clock.stats.moving_frames.len(), 2);
+        clock.begin();
+        assert_eq!(clock.stats.moving_frames.len(), 3);
+        assert_eq!(clock.stats.moving_work.len(), 3);
+        assert!(
+            clock
+                .stats
+                .unreported_moving()
+                .unwrap()
+                .starts_with("3 frames")
+        );
+        assert_eq!(clock.stats.unreported_moving(), None, "told once");
+    }
+
+    #[test]
+    fn the_zoom_frames_are_listed_one_by_one() {
+        assert_eq!(summarise_moving(&[], &[], &[]), None);
+        let frames = [0.020, 0.030, 0.061];
+        let line = summarise_moving(&frames, &[0.002, 0.004, 0.009], &[95.0, 95.02, 95.4]);
+        assert_eq!(
+            line.unwrap(),
+            "3 frames: frame time median 30.0 ms, max 61.0 ms; app work median 4.0 ms, max 9.0 ms; each (ms@start): 20.0@95.0s 30.0@95.0s 61.0@95.4s"
+        );
+    }
 }
