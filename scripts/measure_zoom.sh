@@ -3,7 +3,8 @@
 # window under Xvfb (Mesa's llvmpipe, software OpenGL), trails kept for the whole run (View →
 # "whole run, however long", clicked with xdotool), the run started with Space at full speed;
 # once it has run ITERATIONS iterations, NOTCHES wheel notches over the world view, 0.4 s apart.
-# Prints the load, and `--frame-stats`'s lines: the run's progress and trails, each wheel notch's frames (the zoom frame and
+# With PERF=FILE, `perf record` samples the app from the first notch for 5 s into FILE.
+# Prints the load, and `--frame-stats`'s lines: the run's progress and trails, each gesture's frames (the zoom frame and
 # those that redraw the trail layer at the new scale), each one's time from its start to the
 # next frame's start, and the trails it drew.
 #
@@ -83,14 +84,23 @@ fi
 grep 'iterations run' "$work/log" | tail -n 1
 echo "load average at the zoom: $(cut -d' ' -f1-3 /proc/loadavg)"
 moved_before="$(grep -c 'the view moved' "$work/log" || true)"
+perf_pid=""
+if [ -n "${PERF:-}" ]; then
+    perf record -F 499 -g -p "$app_pid" -o "$PERF" -- sleep 5 2>/dev/null &
+    perf_pid=$!
+fi
 for _ in $(seq "$notches"); do
     xdotool click 4
     sleep 0.4
 done
 sleep 3
+[ -n "$perf_pid" ] && wait "$perf_pid"
 kill -TERM "$app_pid"
 wait "$app_pid" 2>/dev/null || true
 app_pid=""
 # The lines of the gestures before the zoom (a fit at the start) are not the zoom's.
-grep 'the view moved' "$work/log" | tail -n +"$((moved_before + 1))"
+if ! grep 'the view moved' "$work/log" | tail -n +"$((moved_before + 1))" | grep .; then
+    echo "the app told no frames of the zoom" >&2
+    exit 1
+fi
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -16,7 +16,76 @@ def test_passes_parallel_api_test():
     parallel_api_test(SinarParallelEnv(robots=3, max_steps=200), num_cycles=300)
 
 
-def test_robots_share_the_world_and_episodes_repeat_by_seed():
+# Two robots face to face in an empty room, 50 apart: each is in the other's sensors.
+FACE_TO_FACE = """
+name = "face to face"
+size = [150, 100]
+
+[[start]]
+name = "west"
+x = 50
+y = 50
+heading_deg = 0
+
+[[start]]
+name = "east"
+x = 100
+y = 50
+heading_deg = 180
+"""
+
+# What the colour sensors read of another robot (its hue, green, over 360) and of a wall.
+ROBOT_COLOUR, WALL_COLOUR = 120 / 360, 240 / 360
+
+
+def _colours(observation):
+    return observation[sinar.SENSORS : 2 * sinar.SENSORS]
+
+
+def test_robots_share_one_world(tmp_path):
+    """The agents are robots of one world: each sees the other's body, one robot's turns change
+    what the other senses (while the other's own path stays the same), and every agent's pose
+    comes from that one world's state."""
+    room = tmp_path / "face-to-face.toml"
+    room.write_text(FACE_TO_FACE)
+
+    # At the start the east robot sees the west one ahead of it (green among the walls' blue);
+    # alone at the same start pose, it sees only walls.
+    together, _ = SinarParallelEnv(str(room), robots=2).reset(seed=1)
+    alone, _ = SinarParallelEnv(str(room), robots=1, start_poses=["east"]).reset(seed=1)
+    assert np.isclose(_colours(together["robot_1"]), ROBOT_COLOUR).any()
+    assert np.isclose(_colours(together["robot_0"]), ROBOT_COLOUR).any()
+    assert not np.isclose(_colours(alone["robot_0"]), ROBOT_COLOUR).any()
+    assert np.isclose(_colours(alone["robot_0"]), WALL_COLOUR).any()
+
+    def run(west_turn_deg: float, steps: int = 12):
+        """The east robot goes straight; the west one turns by `west_turn_deg` a step."""
+        env = SinarParallelEnv(str(room), robots=2, max_steps=100)
+        env.reset(seed=1)
+        east_readings, east_poses, poses = [], [], []
+        for _ in range(steps):
+            actions = {
+                "robot_0": np.array([west_turn_deg], np.float32),
+                "robot_1": np.zeros(1, np.float32),
+            }
+            obs, *_ = env.step(actions)
+            east_readings.append(obs["robot_1"])
+            world_poses = np.array(env._core.poses)
+            poses.append(world_poses)
+            east_poses.append(world_poses[1])
+        return np.array(east_readings), np.array(east_poses), np.array(poses)
+
+    straight, turning = run(0.0), run(15.0)
+    # One world's state holds both robots' poses, and the west robot's turns moved it there.
+    assert straight[2].shape == (12, 2, 3)
+    assert not np.allclose(straight[2][:, 0], turning[2][:, 0])
+    # The east robot's own path does not depend on the west one's action...
+    np.testing.assert_array_equal(straight[1], turning[1])
+    # ...but what it senses does: the west robot's body moved out of its view.
+    assert not np.array_equal(straight[0], turning[0])
+
+
+def test_episodes_repeat_by_seed():
     def run(seed):
         env = SinarParallelEnv(robots=4, max_steps=100)
         obs, _ = env.reset(seed=seed)
@@ -31,6 +100,7 @@ def test_robots_share_the_world_and_episodes_repeat_by_seed():
     a, b = run(3), run(3)
     np.testing.assert_array_equal(a, b)
     assert a.shape == (101, 4, 3 * sinar.SENSORS)
+    assert not np.array_equal(a, run(4)), "another seed, another episode"
 
 
 def test_missing_or_bad_actions_raise():

@@ -12,6 +12,9 @@ use web_time::Instant;
 /// Frames kept for the redraw rate shown.
 const RECENT: usize = 120;
 
+/// `--frame-stats` tells a gesture's frames at its end, or after this many of them.
+const MOVING_TOLD: usize = 30;
+
 /// `--frame-stats` says each time the run passes a multiple of this many iterations.
 const PROGRESS_EVERY: u64 = 250_000;
 
@@ -211,11 +214,15 @@ impl FrameClock {
         if frame.view_moving {
             let at = (self.frame_started - self.started_at).as_secs_f64();
             self.stats.moving_pending = Some((work, at));
-        } else if self.print_stats_on_exit {
-            // A gesture's frames as soon as it ends, for a script that then closes the app.
-            if let Some(gesture) = self.stats.unreported_moving() {
-                eprintln!("frame stats: the view moved, {gesture}");
-            }
+        }
+        // A gesture's frames as soon as it ends (or every `MOVING_TOLD` frames of a long one),
+        // for a script that then closes the app.
+        let unreported = self.stats.moving_frames.len() - self.stats.moving_reported;
+        if self.print_stats_on_exit
+            && (!frame.view_moving || unreported >= MOVING_TOLD)
+            && let Some(gesture) = self.stats.unreported_moving()
+        {
+            eprintln!("frame stats: the view moved, {gesture}");
         }
         self.measure(ctx, &frame, work, environment);
         self.exit_when_due(ctx);
