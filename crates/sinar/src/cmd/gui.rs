@@ -15,7 +15,8 @@ pub struct Args {
     /// Close the window after this many seconds (screenshots, measurements).
     #[arg(long)]
     pub exit_after: Option<f64>,
-    /// Print frame-time statistics of the running simulation on exit.
+    /// Print frame-time statistics: while running, a line every 250,000 iterations and the
+    /// frames of each zoom; on exit, a summary of the running frames.
     #[arg(long)]
     pub frame_stats: bool,
     /// With --exit-after: save a screenshot of the window (PNG) just before closing.
