@@ -32,15 +32,22 @@ use std::time::Duration;
 
 /// The whole app.
 pub struct SinarApp {
+    /// The document and its editing.
     pub editor: Editor,
+    /// The simulation, the robots' set-ups and who drives them.
     pub run: RunControl,
+    /// Opening and saving, the prompts, the recent files.
     pub files: Files,
+    /// What is shown: selection, camera, trails, panels.
     pub view: ViewState,
+    /// The status line.
     pub status: Status,
+    /// Frame times and the timed exit.
     pub frames: FrameClock,
 }
 
 impl SinarApp {
+    /// The app as the command line's `options` ask (a file opened, a script loaded, the run started...).
     pub fn new(options: Options) -> Self {
         let frames = FrameClock::new(&options);
         let mut status = Status::default();

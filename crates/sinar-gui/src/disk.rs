@@ -55,6 +55,7 @@ mod page {
         FILES.with(|f| f.borrow_mut().insert(path.to_path_buf(), text));
     }
 
+    /// The text of a file the page keeps.
     pub fn read_to_string(path: &Path) -> io::Result<String> {
         FILES
             .with(|f| f.borrow().get(path).cloned())
@@ -73,10 +74,12 @@ mod page {
         Ok(())
     }
 
+    /// Whether the page keeps a file at `path`.
     pub fn is_file(path: &Path) -> bool {
         FILES.with(|f| f.borrow().contains_key(path))
     }
 
+    /// Whether anything is at `path`: the page keeps files only.
     pub fn exists(path: &Path) -> bool {
         is_file(path)
     }

@@ -28,11 +28,14 @@ pub struct FrameStats {
     pub work: VecDeque<f64>,
     /// All intervals while the simulation was running (for `--frame-stats`).
     pub running_intervals: Vec<f64>,
+    /// The work of each of those frames, seconds.
     pub running_work: Vec<f64>,
+    /// The iterations made while running.
     pub iterations_running: u64,
     /// Frames of the view moving (`FrameWork::view_moving`): each one's time from its start
     /// to the next frame's, and its work, seconds (for `--frame-stats`).
     pub moving_frames: Vec<f64>,
+    /// The work of each of those frames, seconds.
     pub moving_work: Vec<f64>,
     /// When each of them began, seconds since the app started.
     pub moving_at: Vec<f64>,
@@ -44,6 +47,7 @@ pub struct FrameStats {
 }
 
 impl FrameStats {
+    /// Redraws per second over the kept intervals.
     pub fn fps(&self) -> f64 {
         let n = self.intervals.len();
         if n == 0 {
@@ -99,6 +103,8 @@ pub fn summarise_moving(frames: &[f64], work: &[f64], at: &[f64]) -> Option<Stri
     ))
 }
 
+/// The `--frame-stats` line of the frames while running: redraws per second, the intervals'
+/// and the work's percentiles, and the world's iterations per second.
 pub fn summarise(intervals: &[f64], work: &[f64], iterations: u64) -> String {
     if intervals.is_empty() {
         return "no frames while running".into();
@@ -135,6 +141,7 @@ pub struct FrameWork {
 
 /// Times the frames, and closes the window when the command line said so.
 pub struct FrameClock {
+    /// The frames' times.
     pub stats: FrameStats,
     /// `--measure-fps` in progress.
     pub measurement: Option<Measurement>,
@@ -151,6 +158,7 @@ pub struct FrameClock {
 }
 
 impl FrameClock {
+    /// The clock of a new app, with the command line's exit, screenshot and statistics options.
     pub fn new(options: &Options) -> Self {
         let now = Instant::now();
         Self {

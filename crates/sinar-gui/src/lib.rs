@@ -23,6 +23,7 @@
 //! `sinar gui [ENV]` opens it; see `docs/gui.md`.
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod a11y;
 pub mod app;

@@ -17,9 +17,13 @@ use std::time::Duration;
 /// What a button of the bar asks of the run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RunCommand {
+    /// Start or resume the run.
     Start,
+    /// Pause it.
     Pause,
+    /// One iteration.
     Step,
+    /// Finish it: frozen until reset.
     Finish,
     /// Back to the editor.
     Reset,
