@@ -7,6 +7,7 @@ use crate::chart::{
     ATTRACTIVE, Area, COLLISIONS, FONT, GRID, MONOTONY, MUTED, drawing_error, render_png,
     render_svg,
 };
+use plotters::coord::types::RangedCoordu64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -291,29 +292,53 @@ const LABEL: u32 = 15;
 const TICK: u32 = 13;
 const LEGEND: u32 = 14;
 
+/// The panel's chart: iterations across, accumulated events up.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordu64, RangedCoordu64>>;
+
+/// One panel: its header (label and legend), the axes, the monotonies and phase starts, then the
+/// two curves over them.
 fn draw_panel<DB: DrawingBackend>(
     area: &Area<DB>,
     series: &LearningSeries,
     options: &LearningPlotOptions,
 ) -> Result<(), String> {
-    let highest = series.collisions.len().max(series.attractive.len()).max(1) as f64;
-    // A round top, so the highest grid line is labelled and the curves never touch the frame.
-    let y_max = nice_ticks(0.0, highest, 5)
-        .last()
-        .copied()
-        .unwrap_or(1.0)
-        .max(highest) as u64;
+    let y_max = y_axis_top(series);
     // The axis starts one before the first iteration, so a run from iteration 1 starts at 0.
     let (first, last) = (
         options.first_iteration.saturating_sub(1),
         options.last_iteration,
     );
+    let plot = draw_header(area, series)?;
+    let mut chart = draw_axes(&plot, first, last, y_max)?;
+    draw_monotonies(&mut chart, series, y_max)?;
+    draw_phase_starts(&mut chart, &plot, options, first, last, y_max)?;
+    draw_curves(&mut chart, series, first, last)
+}
 
-    // A header above the plotting area holds the panel's label and the legend, so the legend
-    // never hides a curve (the collision curve rises steeply in the top-left corner, where
-    // legends usually go).
+/// The y axis's top: a round number, so the highest grid line is labelled and the curves never
+/// touch the frame.
+fn y_axis_top(series: &LearningSeries) -> u64 {
+    let highest = series.collisions.len().max(series.attractive.len()).max(1) as f64;
+    nice_ticks(0.0, highest, 5)
+        .last()
+        .copied()
+        .unwrap_or(1.0)
+        .max(highest) as u64
+}
+
+/// The plot's text at `size` pixels, in black.
+fn legend_font(size: u32) -> TextStyle<'static> {
+    (FONT, size).into_font().color(&BLACK)
+}
+
+/// Draws the header above the plotting area, the panel's label and the legend, so that the
+/// legend never hides a curve (the collision curve rises steeply in the top-left corner, where
+/// legends usually go); returns the plotting area below it.
+fn draw_header<DB: DrawingBackend>(
+    area: &Area<DB>,
+    series: &LearningSeries,
+) -> Result<Area<DB>, String> {
     let legend = legend_entries(series);
-    let legend_font = |size: u32| (FONT, size).into_font().color(&BLACK);
     let (width, _) = area.dim_in_pixel();
     let label_width = if series.label.is_empty() {
         0
@@ -350,17 +375,26 @@ fn draw_panel<DB: DrawingBackend>(
             20 + (ROW_HEIGHT * row as u32) as i32,
         )?;
     }
+    Ok(plot)
+}
 
-    let y_label_width = text_width(&plot, &format_count(y_max as f64), &legend_font(TICK));
+/// The axes, their labels and the grid, over iterations `first..last` and counts `0..y_max`.
+fn draw_axes<'a, DB: DrawingBackend>(
+    plot: &'a Area<DB>,
+    first: u64,
+    last: u64,
+    y_max: u64,
+) -> Result<Chart<'a, DB>, String> {
+    let y_label_width = text_width(plot, &format_count(y_max as f64), &legend_font(TICK));
     // The long description where the axis is tall enough for it.
     let (_, plot_height) = plot.dim_in_pixel();
-    let y_desc = if text_width(&plot, "accumulated events", &legend_font(LABEL)) + 80 <= plot_height
+    let y_desc = if text_width(plot, "accumulated events", &legend_font(LABEL)) + 80 <= plot_height
     {
         "accumulated events"
     } else {
         "events"
     };
-    let mut chart = ChartBuilder::on(&plot)
+    let mut chart = ChartBuilder::on(plot)
         .margin_top(8)
         .margin_right(MARGIN)
         .margin_left(10)
@@ -384,8 +418,15 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_style(BLACK.stroke_width(1))
         .draw()
         .map_err(drawing_error)?;
+    Ok(chart)
+}
 
-    // Monotonies, then phase starts with their names, under the curves.
+/// A red vertical line at each monotony, under the curves.
+fn draw_monotonies<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    series: &LearningSeries,
+    y_max: u64,
+) -> Result<(), String> {
     chart
         .draw_series(
             series
@@ -394,6 +435,18 @@ fn draw_panel<DB: DrawingBackend>(
                 .map(|&m| PathElement::new([(m, 0), (m, y_max)], MONOTONY.stroke_width(1))),
         )
         .map_err(drawing_error)?;
+    Ok(())
+}
+
+/// A dashed line and the phase's name at each phase start within the axis, under the curves.
+fn draw_phase_starts<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    plot: &Area<DB>,
+    options: &LearningPlotOptions,
+    first: u64,
+    last: u64,
+    y_max: u64,
+) -> Result<(), String> {
     for (iteration, name) in &options.phase_starts {
         if *iteration > first && *iteration <= last {
             chart
@@ -408,7 +461,7 @@ fn draw_panel<DB: DrawingBackend>(
                 .color(&MUTED)
                 .pos(Pos::new(HPos::Left, VPos::Top));
             // On white, so a monotony line next to the phase start cannot cross its name out.
-            let width = text_width(&plot, name, &label) as i32;
+            let width = text_width(plot, name, &label) as i32;
             chart
                 .draw_series([EmptyElement::at((*iteration, y_max))
                     + Rectangle::new([(3, 1), (width + 9, TICK as i32 + 6)], WHITE.filled())
@@ -416,6 +469,16 @@ fn draw_panel<DB: DrawingBackend>(
                 .map_err(drawing_error)?;
         }
     }
+    Ok(())
+}
+
+/// The accumulated attractive contacts (yellow), then collisions (blue) on top, as staircases.
+fn draw_curves<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    series: &LearningSeries,
+    first: u64,
+    last: u64,
+) -> Result<(), String> {
     for (iterations, colour) in [
         (&series.attractive, ATTRACTIVE),
         (&series.collisions, COLLISIONS),
