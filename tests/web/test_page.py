@@ -137,6 +137,21 @@ def test_the_page_draws_runs_and_opens_files(site, browser, tmp_path):
     assert page.errors == []
 
 
+def test_save_hands_the_file_to_the_browser_as_a_download(site, browser):
+    page = Page(browser, site)
+    page.page.set_input_files("#sinar-open", str(ENVIRONMENTS / "simple.toml"))
+    page.wait("window.sinar.sinar_document() === 'simple'")
+    page.page.mouse.click(700, 450)
+    with page.page.expect_download(timeout=60_000) as saved:
+        page.page.keyboard.press("Control+S")
+    download = saved.value
+    assert download.suggested_filename == "simple.toml"
+    text = Path(download.path()).read_text()
+    # The environment as opened: the same room and objects, read back by the same reader.
+    assert text == (ENVIRONMENTS / "simple.toml").read_text()
+    assert page.errors == []
+
+
 def test_a_link_opens_its_room(site, browser):
     page = Page(browser, site + "#env=maze")
     assert page.call("sinar_document") == "maze"
