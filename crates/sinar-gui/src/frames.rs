@@ -206,8 +206,11 @@ impl FrameClock {
         }
         self.stats.work.push_back(work);
         if frame.running {
-            self.stats.running_intervals.push(self.interval);
-            self.stats.running_work.push(work);
+            // Every frame's times only for `--frame-stats`: a day-long session keeps none.
+            if self.print_stats_on_exit {
+                self.stats.running_intervals.push(self.interval);
+                self.stats.running_work.push(work);
+            }
             let before = self.stats.iterations_running;
             self.stats.iterations_running += frame.iterations;
             let passed = self.stats.iterations_running / PROGRESS_EVERY;
@@ -219,7 +222,7 @@ impl FrameClock {
                 ));
             }
         }
-        if frame.view_moving {
+        if frame.view_moving && self.print_stats_on_exit {
             let at = (self.frame_started - self.started_at).as_secs_f64();
             self.stats.moving_pending = Some((work, at));
         }
@@ -342,11 +345,35 @@ mod tests {
         }
     }
 
+    fn frame_stats() -> Options {
+        Options {
+            frame_stats: true,
+            ..Options::default()
+        }
+    }
+
+    #[test]
+    fn without_frame_stats_no_frame_is_kept() {
+        let ctx = egui::Context::default();
+        let mut clock = FrameClock::new(&Options::default());
+        for moving in [false, true, true, false] {
+            clock.begin();
+            clock.end(&ctx, work(moving), "test");
+        }
+        clock.begin();
+        assert!(clock.stats.running_intervals.is_empty());
+        assert!(clock.stats.running_work.is_empty());
+        assert!(clock.stats.moving_frames.is_empty());
+        // The recent intervals behind the fps figure are kept all the same.
+        assert_eq!(clock.stats.intervals.len(), 5);
+    }
+
     #[test]
     fn a_frame_of_the_view_moving_is_timed_to_the_next_frames_start() {
         let ctx = egui::Context::default();
-        let mut clock = FrameClock::new(&Options::default());
-        for moving in [false, true, true, false, true] {
+        let mut clock = FrameClock::new(&frame_stats());
+        // One gesture of three frames, still going (a gesture that ends is told at once).
+        for moving in [false, true, true, true] {
             clock.begin();
             clock.end(&ctx, work(moving), "test");
         }
