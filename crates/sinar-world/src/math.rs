@@ -19,6 +19,7 @@
 
 #[cfg(not(any(feature = "portable-math", target_arch = "wasm32")))]
 mod imp {
+    pub const IMPLEMENTATION: &str = "platform";
     pub fn sin_cos(x: f64) -> (f64, f64) {
         x.sin_cos()
     }
@@ -38,6 +39,7 @@ mod imp {
 
 #[cfg(any(feature = "portable-math", target_arch = "wasm32"))]
 mod imp {
+    pub const IMPLEMENTATION: &str = "portable";
     pub fn sin_cos(x: f64) -> (f64, f64) {
         (libm::sin(x), libm::cos(x))
     }
@@ -57,11 +59,7 @@ mod imp {
 
 /// Which implementation this build uses: `"platform"` or `"portable"` (see the module's
 /// documentation). Written into fingerprints' reports so that two of them can be compared.
-pub const IMPLEMENTATION: &str = if cfg!(any(feature = "portable-math", target_arch = "wasm32")) {
-    "portable"
-} else {
-    "platform"
-};
+pub const IMPLEMENTATION: &str = imp::IMPLEMENTATION;
 
 /// (sin x, cos x), x in radians.
 #[inline]
