@@ -74,7 +74,7 @@ pub struct EnvFigures {
 pub struct Report {
     /// The host name of the machine measured.
     pub machine: String,
-    /// The short commit measured, if `git` answered.
+    /// The short commit the bench was built from, if `git` answered at the build.
     pub commit: Option<String>,
     /// Number of cores available to the process (every figure uses one thread).
     pub cores: usize,
@@ -273,18 +273,14 @@ pub fn load_env(dir: &Path, name: &str) -> Result<Environment, String> {
     Environment::load(&path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// The host name, the short commit (if `git` answers) and the number of cores.
+/// The host name, the short commit the bench was built from (if `git` answered at the build)
+/// and the number of cores.
 pub fn machine() -> (String, Option<String>, usize) {
     let name = std::fs::read_to_string("/proc/sys/kernel/hostname")
         .map(|s| s.trim().to_string())
         .or_else(|_| std::env::var("HOSTNAME"))
         .unwrap_or_else(|_| "unknown".into());
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let commit = option_env!("SINAR_BENCH_COMMIT").map(str::to_string);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     (name, commit, cores)
 }

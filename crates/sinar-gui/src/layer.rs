@@ -57,10 +57,12 @@ struct Drawn {
 /// An integer pixel rectangle, `[x0, y0, x1, y1)`.
 type PixelRect = [u32; 4];
 
-/// Pixels a frame may rasterise while the layer is drawn anew behind the one shown (about a
-/// 1400 × 900 view's worth, a few milliseconds): a zoom or a pan on a long run costs a frame
-/// no more than that, however many points the trails hold.
-pub const REDRAW_PIXELS_PER_FRAME: u64 = 1_500_000;
+/// Pixels a frame may rasterise while the layer is drawn anew behind the one shown: a zoom or
+/// a pan on a long run costs a frame no more than that, however many points the trails hold.
+/// A pixel looked at costs about 20 ns (a release build, one core of the 2-core development
+/// machine, measured with `--frame-stats` under a zoom), so this is about 10 ms a frame: with
+/// the display's share under llvmpipe, a frame of a zoom stays under 50 ms.
+pub const REDRAW_PIXELS_PER_FRAME: u64 = 500_000;
 
 /// A pixmap of the histories in one geometry, and how much of them is in it.
 struct Drawing {
@@ -485,6 +487,11 @@ impl Canvas {
     /// A segment of the trajectory, composited by darken: each channel keeps the smaller of
     /// what it was and the colour at this pixel's coverage over white.
     /// Returns the pixels looked at.
+    ///
+    /// Row by row, only the pixels near the segment are looked at (the row's stretch of the
+    /// capsule within `half + 0.5` of it, where the coverage can be positive, a pixel wider on
+    /// each side): a long diagonal segment, as a long run's thinned trail or a close zoom gives,
+    /// costs its length times its width, not the area of its bounding box.
     fn segment(&mut self, a: (f32, f32), b: (f32, f32), half: f32, colour: [u8; 3]) -> u64 {
         let Some([x0, x1, y0, y1]) = self.span(
             a.0.min(b.0),
@@ -497,10 +504,18 @@ impl Canvas {
         };
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let len2 = (dx * dx + dy * dy).max(1e-12);
+        let capsule = Capsule::new(a, b, half + 0.5);
         let w = self.width as usize;
+        let mut looked = 0;
         for y in y0..y1 {
             let py = y as f32 + 0.5;
-            for x in x0..x1 {
+            let Some([lo, hi]) = capsule.row(py) else {
+                continue;
+            };
+            // Pixel centres `x + 0.5` in `[lo, hi]`, a pixel of margin for rounding.
+            let from = ((lo - 1.5).floor().max(0.0) as usize).max(x0);
+            let to = ((hi + 0.5).ceil().max(0.0) as usize).min(x1);
+            for x in from..to {
                 let px = x as f32 + 0.5;
                 let t = (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0);
                 let (ex, ey) = (px - a.0 - t * dx, py - a.1 - t * dy);
@@ -517,8 +532,9 @@ impl Canvas {
                     p.b().min(mix(colour[2])),
                 );
             }
+            looked += to.saturating_sub(from) as u64;
         }
-        ((x1 - x0) * (y1 - y0)) as u64
+        looked
     }
 
     /// A contact mark: a ring of radius `r`, blended over what is there. Returns the pixels
@@ -555,6 +571,71 @@ impl Canvas {
     fn pixel(&self, x: u32, y: u32) -> Option<Color32> {
         (x < self.width && y < self.height).then(|| self.pixels[(y * self.width + x) as usize])
     }
+}
+
+/// The points within `radius` of the segment `a`-`b`: its two end discs and the band between
+/// them. It is convex, so a row meets it in one stretch.
+struct Capsule {
+    a: (f32, f32),
+    b: (f32, f32),
+    radius: f32,
+}
+
+impl Capsule {
+    fn new(a: (f32, f32), b: (f32, f32), radius: f32) -> Self {
+        Self { a, b, radius }
+    }
+
+    /// The stretch `[lo, hi]` of the row at height `y` within the capsule, if any: the union
+    /// of the row's stretches in the end discs and in the band (one stretch, by convexity).
+    fn row(&self, y: f32) -> Option<[f32; 2]> {
+        let pieces = [
+            self.disc_row(self.a, y),
+            self.disc_row(self.b, y),
+            self.band_row(y),
+        ];
+        pieces
+            .into_iter()
+            .flatten()
+            .reduce(|p, q| [p[0].min(q[0]), p[1].max(q[1])])
+    }
+
+    fn disc_row(&self, c: (f32, f32), y: f32) -> Option<[f32; 2]> {
+        let h2 = self.radius * self.radius - (y - c.1) * (y - c.1);
+        (h2 >= 0.0).then(|| {
+            let h = h2.sqrt();
+            [c.0 - h, c.0 + h]
+        })
+    }
+
+    /// The row's stretch in the band: between the lines through the ends perpendicular to the
+    /// segment, and within `radius` of its line. Each condition is linear in `x` along a row.
+    fn band_row(&self, y: f32) -> Option<[f32; 2]> {
+        let (dx, dy) = (self.b.0 - self.a.0, self.b.1 - self.a.1);
+        let len2 = dx * dx + dy * dy;
+        if len2 < 1e-12 {
+            return None;
+        }
+        let ry = y - self.a.1;
+        // 0 ≤ (x − a.x)·dx + ry·dy ≤ len²: the foot of the perpendicular on the segment.
+        let along = linear_range(dx, -ry * dy, len2 - ry * dy)?;
+        // |(x − a.x)·dy − ry·dx| ≤ radius·len: the distance from the segment's line.
+        let reach = self.radius * len2.sqrt();
+        let across = linear_range(dy, ry * dx - reach, ry * dx + reach)?;
+        let lo = along[0].max(across[0]);
+        let hi = along[1].min(across[1]);
+        (lo <= hi).then_some([self.a.0 + lo, self.a.0 + hi])
+    }
+}
+
+/// The `u` with `lo ≤ u·k ≤ hi`: an interval, every `u` (`k` = 0 and `lo ≤ 0 ≤ hi`), or none.
+fn linear_range(k: f32, lo: f32, hi: f32) -> Option<[f32; 2]> {
+    if k == 0.0 {
+        return (lo <= 0.0 && 0.0 <= hi).then_some([f32::NEG_INFINITY, f32::INFINITY]);
+    }
+    let (u0, u1) = (lo / k, hi / k);
+    let (u0, u1) = if k > 0.0 { (u0, u1) } else { (u1, u0) };
+    (u0 <= u1).then_some([u0, u1])
 }
 
 /// A bounding box being grown, in float pixels.
@@ -685,5 +766,95 @@ impl TrailLayer {
     /// The layer's size in pixels (0 × 0 before the first run is drawn).
     pub fn size(&self) -> [u32; 2] {
         self.shown.as_ref().map_or([0, 0], |d| d.geometry.size)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The segment as the coverage rule defines it, every pixel of its padded bounding box
+    /// looked at: what [`Canvas::segment`]'s rows must reproduce bit for bit.
+    fn segment_everywhere(
+        canvas: &mut Canvas,
+        a: (f32, f32),
+        b: (f32, f32),
+        half: f32,
+        colour: [u8; 3],
+    ) {
+        let Some([x0, x1, y0, y1]) = canvas.span(
+            a.0.min(b.0),
+            a.0.max(b.0),
+            a.1.min(b.1),
+            a.1.max(b.1),
+            half + 1.0,
+        ) else {
+            return;
+        };
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len2 = (dx * dx + dy * dy).max(1e-12);
+        let w = canvas.width as usize;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+                let t = (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0);
+                let (ex, ey) = (px - a.0 - t * dx, py - a.1 - t * dy);
+                let cover = (half + 0.5 - (ex * ex + ey * ey).sqrt()).min(1.0);
+                if cover > 0.0 {
+                    let p = &mut canvas.pixels[y * w + x];
+                    let mix = |c: u8| (255.0 - (255.0 - c as f32) * cover).round() as u8;
+                    *p = Color32::from_rgb(
+                        p.r().min(mix(colour[0])),
+                        p.g().min(mix(colour[1])),
+                        p.b().min(mix(colour[2])),
+                    );
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn a_segment_drawn_row_by_row_is_the_segment_everywhere(
+            ends in prop::array::uniform4(-60.0f32..180.0),
+            half in prop::sample::select(vec![0.5f32, 1.0, 1.5, 3.25]),
+            colour in prop::array::uniform3(0u8..=255),
+        ) {
+            let (a, b) = ((ends[0], ends[1]), (ends[2], ends[3]));
+            let (mut rows, mut everywhere) = (Canvas::new(120, 90), Canvas::new(120, 90));
+            rows.segment(a, b, half, colour);
+            segment_everywhere(&mut everywhere, a, b, half, colour);
+            prop_assert!(rows.pixels == everywhere.pixels);
+        }
+
+        #[test]
+        fn a_point_like_or_axis_parallel_segment_is_the_segment_everywhere(
+            x in -5.0f32..125.0,
+            y in -5.0f32..95.0,
+            length in prop::sample::select(vec![0.0f32, 1e-7, 0.3, 40.0]),
+            vertical in any::<bool>(),
+        ) {
+            let b = if vertical { (x, y + length) } else { (x + length, y) };
+            let (mut rows, mut everywhere) = (Canvas::new(120, 90), Canvas::new(120, 90));
+            rows.segment((x, y), b, 0.5, [10, 20, 30]);
+            segment_everywhere(&mut everywhere, (x, y), b, 0.5, [10, 20, 30]);
+            prop_assert!(rows.pixels == everywhere.pixels);
+        }
+    }
+
+    #[test]
+    fn a_long_diagonal_costs_its_length_times_its_width() {
+        // From (0, 0) to (1000, 1000): a bounding box of about 1,003² ≈ 1.0M pixels. Each row
+        // meets the one-pixel-wide line (half = 0.5, coverage within 1.0 of the line) over
+        // 2·√2 ≈ 2.8 pixels, plus the pixel of margin on each side: about 5 pixels a row.
+        let mut canvas = Canvas::new(1000, 1000);
+        let looked = canvas.segment((0.0, 0.0), (1000.0, 1000.0), 0.5, [0, 0, 0]);
+        assert!(
+            (3_000..=6_000).contains(&looked),
+            "{looked} pixels looked at"
+        );
+        assert_eq!(canvas.pixel(500, 500), Some(Color32::BLACK));
+        assert_eq!(canvas.pixel(520, 480), Some(Color32::WHITE));
     }
 }

@@ -292,7 +292,9 @@ fn learning_curves_are_thinned_for_drawing() {
 }
 
 /// Trails as 2,000,000 iterations leave them with the whole run kept: every robot's at its cap
-/// of 30,000 points (a walk about the room), and 20,000 contact marks.
+/// of 30,000 points (a walk about the room), and 20,000 contact marks. A point is kept every
+/// 1.5 units moved and the trail halved at its cap: at 0.28 units an iteration, 2,000,000
+/// iterations are 560,000 units, 373,000 points, so four halvings, a point every 24 units.
 fn long_histories(app: &mut SinarApp) {
     let sim = app.run.sim.as_mut().unwrap();
     let [w, h] = sim.world().size();
@@ -310,9 +312,18 @@ fn long_histories(app: &mut SinarApp) {
         robot.trail_iterations.clear();
         robot.marks.clear();
         for k in 0..30_000u64 {
+            // A meander that bounces off the walls, so that it covers the room evenly.
             heading += (random() - 0.5) * 0.8;
-            p[0] = (p[0] + 1.5 * heading.cos()).clamp(5.0, w as f32 - 5.0);
-            p[1] = (p[1] + 1.5 * heading.sin()).clamp(5.0, h as f32 - 5.0);
+            let (mut dx, mut dy) = (24.0 * heading.cos(), 24.0 * heading.sin());
+            if !(5.0..=w as f32 - 5.0).contains(&(p[0] + dx)) {
+                dx = -dx;
+                heading = std::f32::consts::PI - heading;
+            }
+            if !(5.0..=h as f32 - 5.0).contains(&(p[1] + dy)) {
+                dy = -dy;
+                heading = -heading;
+            }
+            p = [p[0] + dx, p[1] + dy];
             robot.trail.push(p);
             robot.trail_iterations.push(k * 66);
             if k % 3 == 0 && robot.marks.len() < 20_000 {
@@ -384,9 +395,13 @@ fn zooming_a_long_run_redraws_the_layer_a_budget_a_frame() {
         settled += 1;
     }
     assert!(most <= bound, "a frame rasterised {most} pixels");
+    // Sharp again within half a second at 60 redraws a second. A segment costs the pixels
+    // near it, not its bounding box: the long diagonals of a thinned trail seen this close
+    // (a 24-unit segment is about 1,000 pixels long at ×11) would otherwise take a third of
+    // the budget each, and the redraw some 150 frames.
     assert!(
-        !h.state().view.layer.is_redrawing(),
-        "refined within {settled} frames"
+        !h.state().view.layer.is_redrawing() && settled <= 30,
+        "refined {settled} frames after the wheel"
     );
     eprintln!(
         "zoom ×{:.1} on 2 × 30,000 trail points and 2 × 20,000 marks: at most {most} pixels rasterised a frame, refined {settled} frames after the wheel; the slowest frame's app work {:.1} ms",
