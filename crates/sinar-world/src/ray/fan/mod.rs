@@ -324,6 +324,11 @@ impl RayFan {
     /// The nearest hit of every ray cast `from` a robot: calls `out(k, hit)` for each ray in
     /// order. The same answers as [`Space::cast`] on each ray direction
     /// `(rel.x·cos − rel.y·sin, rel.x·sin + rel.y·cos)`.
+    ///
+    /// Inlined into its caller, so that `out` (called once a ray) is inlined in turn: a call a
+    /// ray costs the world's sensing about a tenth more instructions (cachegrind, `sinar bench
+    /// --smoke`).
+    #[inline(always)]
     pub fn cast(
         &self,
         space: &Space<'_>,
