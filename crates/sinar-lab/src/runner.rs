@@ -24,8 +24,8 @@ use sensorimotor::ControllerGroup;
 use sinar_render::{ContactMark, RenderOptions, Scene};
 use sinar_script::plan::{PlanError, ScriptPlan};
 use sinar_script::script::Script;
+use sinar_session::{ControllersEndedRun, Session};
 use sinar_session::{EventKind, RunEvent};
-use sinar_session::{RunEnded, Session};
 use sinar_world::{Pose, World};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -594,7 +594,7 @@ fn record_steps<C: ControllerGroup>(
     log.record_positions(session).map_err(io)?;
     for n in 1..=iterations {
         observer.before_step(session);
-        if let Err(RunEnded) = session.step() {
+        if let Err(ControllersEndedRun) = session.step() {
             return Ok(n - 1);
         }
         observer.after_step(session);

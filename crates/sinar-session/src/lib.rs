@@ -14,4 +14,4 @@ pub mod seeds;
 pub mod session;
 
 pub use events::{EventKind, RunEvent};
-pub use session::{EnvironmentRun, RunEnded, Seeds, Session, SessionError};
+pub use session::{ControllersEndedRun, EnvironmentRun, Seeds, Session, SessionError};

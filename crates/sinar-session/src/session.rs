@@ -43,7 +43,7 @@ pub enum SessionError {
 /// policy ends the run): [`Session::step`] did not make it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("the controllers ended the run")]
-pub struct RunEnded;
+pub struct ControllersEndedRun;
 
 /// One world and its robots' controllers, with the event log of the run so far.
 pub struct Session<C> {
@@ -125,13 +125,13 @@ impl<C: ControllerGroup> Session<C> {
     /// iteration's events come back (contacts and captures in the world's order, then the
     /// monotonies in robot order). When the controllers end the run, the iteration is not
     /// made.
-    pub fn step(&mut self) -> Result<&[RunEvent], RunEnded> {
+    pub fn step(&mut self) -> Result<&[RunEvent], ControllersEndedRun> {
         if self
             .controllers
             .answer_all(self.world.frames(), &mut self.commands)
             .is_break()
         {
-            return Err(RunEnded);
+            return Err(ControllersEndedRun);
         }
         for (motor, command) in self.motors.iter_mut().zip(&self.commands) {
             *motor = command.motors();
@@ -518,7 +518,7 @@ heading_deg = 0
         let env = room();
         let poses = [env.start_pose("west").unwrap()];
         let mut session = Session::new(&env, &poses, Quits, 1).unwrap();
-        assert_eq!(session.step().err(), Some(RunEnded));
+        assert_eq!(session.step().err(), Some(ControllersEndedRun));
         assert_eq!(session.world().iteration(), 0, "no iteration made");
     }
 
