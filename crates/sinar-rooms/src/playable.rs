@@ -165,15 +165,38 @@ pub fn gaps(env: &Environment) -> Vec<Gap> {
 
 /// Checks a room against the rules; see the module's documentation.
 pub fn check_playable(env: &Environment, rules: &Rules) -> Result<Playability, Unplayable> {
-    let r = env.robot_params().radius;
     let shapes: Vec<Shape> = env.objects().iter().map(|o| o.shape.to_shape()).collect();
-    let walls = env.wall_shapes();
-    let [w, h] = env.size();
+    check_starts(env, &shapes, rules)?;
+    let all_gaps = gaps(env);
+    check_passages(&all_gaps, rules)?;
+    let grid = FreeGrid::new(env, &shapes, rules.cell);
+    let first = &env.start_poses()[0];
+    let Some(seed) = grid.start_cell(first.x, first.y) else {
+        return Err(Unplayable::StartBlocked {
+            start: first.name.clone(),
+            what: "the reachability grid (no free cell near it)".into(),
+            gap: 0.0,
+            need: rules.start_clearance,
+        });
+    };
+    let (reached, count) = grid.flood_fill(seed);
+    check_starts_joined(env, &grid, &reached)?;
+    check_targets_reached(env, &shapes, &grid, &reached, rules)?;
+    Ok(Playability {
+        gaps: all_gaps,
+        reachable_cells: count,
+        cells: grid.nx * grid.ny,
+    })
+}
 
-    // Starts.
+/// Refuses a room without a start, or with the robot's disc at a start closer than the
+/// start clearance to an object or wall.
+fn check_starts(env: &Environment, shapes: &[Shape], rules: &Rules) -> Result<(), Unplayable> {
     if env.start_poses().is_empty() {
         return Err(Unplayable::NoStart);
     }
+    let r = env.robot_params().radius;
+    let walls = env.wall_shapes();
     for s in env.start_poses() {
         let c = Vec2::new(s.x, s.y);
         let bodies = shapes
@@ -198,135 +221,192 @@ pub fn check_playable(env: &Environment, rules: &Rules) -> Result<Playability, U
             }
         }
     }
+    Ok(())
+}
 
-    // Passages.
-    let all_gaps = gaps(env);
-    if let Some(g) = all_gaps
+/// Refuses the first gap, in file order, that is open but narrower than the passage minimum.
+fn check_passages(all_gaps: &[Gap], rules: &Rules) -> Result<(), Unplayable> {
+    let Some(g) = all_gaps
         .iter()
         .find(|g| g.gap > CONTACT_EPS && g.gap < rules.min_passage)
-    {
-        return Err(Unplayable::NarrowGap {
-            a: g.a.clone(),
-            b: g.b.clone(),
-            gap: g.gap,
-            min: rules.min_passage,
-        });
+    else {
+        return Ok(());
+    };
+    Err(Unplayable::NarrowGap {
+        a: g.a.clone(),
+        b: g.b.clone(),
+        gap: g.gap,
+        min: rules.min_passage,
+    })
+}
+
+/// The reachability grid: `nx × ny` cells of side `cell`, row by row, each free when the
+/// robot's disc at its centre keeps `need` (its radius and half a cell) from every object and
+/// wall.
+struct FreeGrid {
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    free: Vec<bool>,
+}
+
+impl FreeGrid {
+    /// The grid over `env`, with cells of side `cell` (at most one unit).
+    fn new(env: &Environment, shapes: &[Shape], cell: f64) -> FreeGrid {
+        let [w, h] = env.size();
+        let cell = cell.min(1.0);
+        let (nx, ny) = ((w / cell).ceil() as usize, (h / cell).ceil() as usize);
+        let mut grid = FreeGrid {
+            cell,
+            nx,
+            ny,
+            free: vec![true; nx * ny],
+        };
+        // Half a cell more than the radius: the straight move between two neighbouring free
+        // cells then keeps the whole disc clear.
+        let need = env.robot_params().radius + cell / 2.0;
+        if env.has_walls() {
+            grid.block_near_walls(w, h, need);
+        }
+        for sh in shapes {
+            grid.block_near(sh, need);
+        }
+        grid
     }
 
-    // Reachability.
-    let cell = rules.cell.min(1.0);
-    let nx = (w / cell).ceil() as usize;
-    let ny = (h / cell).ceil() as usize;
-    let need = r + cell / 2.0;
-    let centre = |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
-    let mut free = vec![true; nx * ny];
-    for j in 0..ny {
-        for i in 0..nx {
-            let p = centre(i, j);
-            if env.has_walls() && (p.x < need || p.y < need || p.x > w - need || p.y > h - need) {
-                free[j * nx + i] = false;
+    fn centre(&self, i: usize, j: usize) -> Vec2 {
+        Vec2::new((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell)
+    }
+
+    /// Cells whose centre is closer than `need` to a wall of a `w × h` room are not free.
+    fn block_near_walls(&mut self, w: f64, h: f64, need: f64) {
+        for j in 0..self.ny {
+            for i in 0..self.nx {
+                let p = self.centre(i, j);
+                if p.x < need || p.y < need || p.x > w - need || p.y > h - need {
+                    self.free[j * self.nx + i] = false;
+                }
             }
         }
     }
-    let cells_near = |sh: &Shape, margin: f64| {
+
+    /// Cells whose centre is closer than `need` to `sh` are not free.
+    fn block_near(&mut self, sh: &Shape, need: f64) {
+        let (i0, j0, i1, j1) = self.cells_near(sh, need);
+        for j in j0..j1 {
+            for i in i0..i1 {
+                if self.free[j * self.nx + i] && sh.signed_distance(self.centre(i, j)) < need {
+                    self.free[j * self.nx + i] = false;
+                }
+            }
+        }
+    }
+
+    /// The cells `i0..i1 × j0..j1` of `sh`'s bounding box grown by `margin`, within the grid.
+    fn cells_near(&self, sh: &Shape, margin: f64) -> (usize, usize, usize, usize) {
+        let (cell, nx, ny) = (self.cell, self.nx, self.ny);
         let b = sh.aabb();
         let i0 = ((b.min.x - margin) / cell).floor().max(0.0) as usize;
         let j0 = ((b.min.y - margin) / cell).floor().max(0.0) as usize;
         let i1 = (((b.max.x + margin) / cell).ceil().max(0.0) as usize).min(nx);
         let j1 = (((b.max.y + margin) / cell).ceil().max(0.0) as usize).min(ny);
         (i0.min(nx), j0.min(ny), i1, j1)
-    };
-    for sh in &shapes {
-        let (i0, j0, i1, j1) = cells_near(sh, need);
-        for j in j0..j1 {
-            for i in i0..i1 {
-                if free[j * nx + i] && sh.signed_distance(centre(i, j)) < need {
-                    free[j * nx + i] = false;
-                }
-            }
-        }
     }
-    let cell_of = |x: f64, y: f64| {
-        let i = ((x / cell).floor().max(0.0) as usize).min(nx - 1);
-        let j = ((y / cell).floor().max(0.0) as usize).min(ny - 1);
-        (i, j)
-    };
-    // The free cell nearest a start (a start with its clearance has one within a cell).
-    let start_cell = |x: f64, y: f64| -> Option<usize> {
-        let (ci, cj) = cell_of(x, y);
+
+    /// The free cell nearest a start at (x, y), within two cells of its own (a start with its
+    /// clearance has one within a cell).
+    fn start_cell(&self, x: f64, y: f64) -> Option<usize> {
+        let ci = ((x / self.cell).floor().max(0.0) as usize).min(self.nx - 1);
+        let cj = ((y / self.cell).floor().max(0.0) as usize).min(self.ny - 1);
         let mut best: Option<(f64, usize)> = None;
-        for j in cj.saturating_sub(2)..(cj + 3).min(ny) {
-            for i in ci.saturating_sub(2)..(ci + 3).min(nx) {
-                let d = (centre(i, j) - Vec2::new(x, y)).length_sq();
-                if free[j * nx + i] && best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, j * nx + i));
+        for j in cj.saturating_sub(2)..(cj + 3).min(self.ny) {
+            for i in ci.saturating_sub(2)..(ci + 3).min(self.nx) {
+                let d = (self.centre(i, j) - Vec2::new(x, y)).length_sq();
+                if self.free[j * self.nx + i] && best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, j * self.nx + i));
                 }
             }
         }
         best.map(|(_, k)| k)
-    };
-    let first = &env.start_poses()[0];
-    let Some(seed) = start_cell(first.x, first.y) else {
-        return Err(Unplayable::StartBlocked {
-            start: first.name.clone(),
-            what: "the reachability grid (no free cell near it)".into(),
-            gap: 0.0,
-            need: rules.start_clearance,
-        });
-    };
-    let mut reached = vec![false; nx * ny];
-    let mut stack = vec![seed];
-    reached[seed] = true;
-    let mut count = 0usize;
-    while let Some(k) = stack.pop() {
-        count += 1;
-        let (i, j) = (k % nx, k / nx);
-        let mut visit = |k2: usize| {
-            if free[k2] && !reached[k2] {
-                reached[k2] = true;
-                stack.push(k2);
-            }
-        };
-        if i > 0 {
-            visit(k - 1);
-        }
-        if i + 1 < nx {
-            visit(k + 1);
-        }
-        if j > 0 {
-            visit(k - nx);
-        }
-        if j + 1 < ny {
-            visit(k + nx);
-        }
     }
+
+    /// The free cells joined to `seed` through free neighbours (four-connected), and how many.
+    fn flood_fill(&self, seed: usize) -> (Vec<bool>, usize) {
+        let nx = self.nx;
+        let mut reached = vec![false; nx * self.ny];
+        let mut stack = vec![seed];
+        reached[seed] = true;
+        let mut count = 0usize;
+        while let Some(k) = stack.pop() {
+            count += 1;
+            let (i, j) = (k % nx, k / nx);
+            let mut visit = |k2: usize| {
+                if self.free[k2] && !reached[k2] {
+                    reached[k2] = true;
+                    stack.push(k2);
+                }
+            };
+            if i > 0 {
+                visit(k - 1);
+            }
+            if i + 1 < nx {
+                visit(k + 1);
+            }
+            if j > 0 {
+                visit(k - nx);
+            }
+            if j + 1 < self.ny {
+                visit(k + nx);
+            }
+        }
+        (reached, count)
+    }
+}
+
+/// Refuses a start that the robot cannot drive to from the first one.
+fn check_starts_joined(
+    env: &Environment,
+    grid: &FreeGrid,
+    reached: &[bool],
+) -> Result<(), Unplayable> {
+    let first = &env.start_poses()[0];
     for s in &env.start_poses()[1..] {
-        if !start_cell(s.x, s.y).is_some_and(|k| reached[k]) {
+        if !grid.start_cell(s.x, s.y).is_some_and(|k| reached[k]) {
             return Err(Unplayable::StartsApart {
                 start: first.name.clone(),
                 other: s.name.clone(),
             });
         }
     }
+    Ok(())
+}
+
+/// Refuses a target that the robot's disc comes within reach of from no reached cell.
+fn check_targets_reached(
+    env: &Environment,
+    shapes: &[Shape],
+    grid: &FreeGrid,
+    reached: &[bool],
+    rules: &Rules,
+) -> Result<(), Unplayable> {
+    let r = env.robot_params().radius;
+    let nx = grid.nx;
     for (t, o) in env.objects().iter().enumerate() {
         if o.class != ObjectClass::Attractive {
             continue;
         }
         let sh = &shapes[t];
-        let (i0, j0, i1, j1) = cells_near(sh, r + rules.reach + cell);
+        let (i0, j0, i1, j1) = grid.cells_near(sh, r + rules.reach + grid.cell);
         let touched = (j0..j1).any(|j| {
-            (i0..i1).any(|i| reached[j * nx + i] && sh.disc_gap(centre(i, j), r) <= rules.reach)
+            (i0..i1)
+                .any(|i| reached[j * nx + i] && sh.disc_gap(grid.centre(i, j), r) <= rules.reach)
         });
         if !touched {
             return Err(Unplayable::Unreachable {
                 target: object_label(env, t),
-                start: first.name.clone(),
+                start: env.start_poses()[0].name.clone(),
             });
         }
     }
-    Ok(Playability {
-        gaps: all_gaps,
-        reachable_cells: count,
-        cells: nx * ny,
-    })
+    Ok(())
 }
