@@ -7,6 +7,7 @@
 
 use crate::chart::{Area, FONT, GRID, drawing_error, render_png, render_svg};
 use crate::stats::quantile;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -96,48 +97,79 @@ impl BoxStats {
     }
 }
 
+/// The panel's chart: the metric's values across, one row per condition.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The conditions' labels' font.
+fn label_font() -> TextStyle<'static> {
+    (FONT, 13).into_font().color(&BLACK)
+}
+
+/// One panel: its axes, then per condition its label and box, then the thesis's mean over them.
 fn draw_panel<DB: DrawingBackend>(
     root: &Area<DB>,
     area: &Area<DB>,
     panel: &Panel,
 ) -> Result<(), String> {
-    let error = drawing_error;
-    let label_font = (FONT, 13).into_font().color(&BLACK);
-    let label_width = panel
+    let n = panel.boxes.len().max(1);
+    let mut chart = draw_axes(area, panel, n)?;
+    // Conditions top to bottom: the first at the top.
+    let row = |k: usize| (n - 1 - k) as f64;
+    for (k, (label, values)) in panel.boxes.iter().enumerate() {
+        draw_label(root, &chart, label, row(k))?;
+        if let Some(b) = BoxStats::of(values) {
+            draw_box(&mut chart, &b, row(k), panel.colour)?;
+        }
+    }
+    if let Some(mean) = panel.thesis {
+        draw_thesis_mean(&mut chart, mean, n)?;
+    }
+    Ok(())
+}
+
+/// The label column's width: the widest label, at least 40 pixels and at most half the panel.
+fn label_width<DB: DrawingBackend>(area: &Area<DB>, panel: &Panel) -> u32 {
+    panel
         .boxes
         .iter()
         .map(|(label, _)| {
-            area.estimate_text_size(label, &label_font)
+            area.estimate_text_size(label, &label_font())
                 .map_or(0, |s| s.0)
         })
         .max()
         .unwrap_or(0)
-        .clamp(40, area.dim_in_pixel().0 / 2);
+        .clamp(40, area.dim_in_pixel().0 / 2)
+}
+
+/// The caption, the value axis from 0 past the largest run and the thesis's mean, and its grid,
+/// over `n` rows; the rows' own labels are drawn beside them, not by the axis.
+fn draw_axes<'a, DB: DrawingBackend>(
+    area: &'a Area<DB>,
+    panel: &Panel,
+    n: usize,
+) -> Result<Chart<'a, DB>, String> {
     let largest = panel
         .boxes
         .iter()
         .flat_map(|(_, v)| v.iter().copied())
         .chain(panel.thesis)
         .fold(0.0f64, f64::max);
-    let n = panel.boxes.len().max(1);
+    let caption = format!(
+        "{}{}",
+        panel.metric,
+        if panel.thesis.is_some() {
+            " (red: the thesis's mean)"
+        } else {
+            ""
+        }
+    );
     let mut chart = ChartBuilder::on(area)
-        .caption(
-            format!(
-                "{}{}",
-                panel.metric,
-                if panel.thesis.is_some() {
-                    " (red: the thesis's mean)"
-                } else {
-                    ""
-                }
-            ),
-            (FONT, 17).into_font().color(&BLACK),
-        )
+        .caption(caption, (FONT, 17).into_font().color(&BLACK))
         .margin(12)
         .x_label_area_size(36)
-        .y_label_area_size(label_width + 14)
+        .y_label_area_size(label_width(area, panel) + 14)
         .build_cartesian_2d(0f64..(largest * 1.08).max(1.0), -0.5f64..(n as f64 - 0.5))
-        .map_err(error)?;
+        .map_err(drawing_error)?;
     chart
         .configure_mesh()
         .disable_y_mesh()
@@ -154,55 +186,72 @@ fn draw_panel<DB: DrawingBackend>(
         .bold_line_style(GRID)
         .light_line_style(TRANSPARENT)
         .draw()
-        .map_err(error)?;
-    // Conditions top to bottom: the first at the top.
-    let row = |k: usize| (n - 1 - k) as f64;
-    for (k, (label, values)) in panel.boxes.iter().enumerate() {
-        let (x, y) = chart.backend_coord(&(0.0, row(k)));
-        root.draw_text(
-            label,
-            &label_font.pos(Pos::new(HPos::Right, VPos::Center)),
-            (x - 8, y),
-        )
-        .map_err(error)?;
-        let Some(b) = BoxStats::of(values) else {
-            continue;
-        };
-        let y = row(k);
-        let stroke = panel.colour.stroke_width(1);
-        chart
-            .draw_series([
-                Rectangle::new(
-                    [(b.q1, y - 0.3), (b.q3, y + 0.3)],
-                    panel.colour.mix(0.3).filled(),
-                ),
-                Rectangle::new([(b.q1, y - 0.3), (b.q3, y + 0.3)], stroke),
-            ])
-            .map_err(error)?;
-        chart
-            .draw_series([
-                PathElement::new(vec![(b.low, y), (b.q1, y)], stroke),
-                PathElement::new(vec![(b.q3, y), (b.high, y)], stroke),
-                PathElement::new(vec![(b.low, y - 0.15), (b.low, y + 0.15)], stroke),
-                PathElement::new(vec![(b.high, y - 0.15), (b.high, y + 0.15)], stroke),
-                PathElement::new(
-                    vec![(b.median, y - 0.3), (b.median, y + 0.3)],
-                    BLACK.stroke_width(3),
-                ),
-            ])
-            .map_err(error)?;
-        chart
-            .draw_series(b.outliers.iter().map(|&v| Circle::new((v, y), 3, stroke)))
-            .map_err(error)?;
-    }
-    if let Some(mean) = panel.thesis {
-        chart
-            .draw_series([PathElement::new(
-                vec![(mean, -0.5), (mean, n as f64 - 0.5)],
-                RED.stroke_width(2),
-            )])
-            .map_err(error)?;
-    }
+        .map_err(drawing_error)?;
+    Ok(chart)
+}
+
+/// A condition's label, right-aligned left of the axis at row `y`: drawn on the whole picture,
+/// since it lies outside the plotting area.
+fn draw_label<DB: DrawingBackend>(
+    root: &Area<DB>,
+    chart: &Chart<'_, DB>,
+    label: &str,
+    y: f64,
+) -> Result<(), String> {
+    let (x, y) = chart.backend_coord(&(0.0, y));
+    root.draw_text(
+        label,
+        &label_font().pos(Pos::new(HPos::Right, VPos::Center)),
+        (x - 8, y),
+    )
+    .map_err(drawing_error)
+}
+
+/// One condition's box at row `y`: the quartiles' box, the whiskers, the median bar and the
+/// runs beyond the whiskers.
+fn draw_box<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    b: &BoxStats,
+    y: f64,
+    colour: RGBColor,
+) -> Result<(), String> {
+    let stroke = colour.stroke_width(1);
+    chart
+        .draw_series([
+            Rectangle::new([(b.q1, y - 0.3), (b.q3, y + 0.3)], colour.mix(0.3).filled()),
+            Rectangle::new([(b.q1, y - 0.3), (b.q3, y + 0.3)], stroke),
+        ])
+        .map_err(drawing_error)?;
+    chart
+        .draw_series([
+            PathElement::new(vec![(b.low, y), (b.q1, y)], stroke),
+            PathElement::new(vec![(b.q3, y), (b.high, y)], stroke),
+            PathElement::new(vec![(b.low, y - 0.15), (b.low, y + 0.15)], stroke),
+            PathElement::new(vec![(b.high, y - 0.15), (b.high, y + 0.15)], stroke),
+            PathElement::new(
+                vec![(b.median, y - 0.3), (b.median, y + 0.3)],
+                BLACK.stroke_width(3),
+            ),
+        ])
+        .map_err(drawing_error)?;
+    chart
+        .draw_series(b.outliers.iter().map(|&v| Circle::new((v, y), 3, stroke)))
+        .map_err(drawing_error)?;
+    Ok(())
+}
+
+/// The thesis's mean: a red line across all `n` rows.
+fn draw_thesis_mean<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    mean: f64,
+    n: usize,
+) -> Result<(), String> {
+    chart
+        .draw_series([PathElement::new(
+            vec![(mean, -0.5), (mean, n as f64 - 0.5)],
+            RED.stroke_width(2),
+        )])
+        .map_err(drawing_error)?;
     Ok(())
 }
 
