@@ -23,10 +23,11 @@ use rayon::prelude::*;
 use sensorimotor::ControllerGroup;
 use sinar_render::{ContactMark, RenderOptions, Scene};
 use sinar_script::plan::{PlanError, ScriptPlan};
-use sinar_script::script::Script;
+use sinar_script::script::{Phase, Script};
 use sinar_session::{EventKind, RunEvent};
 use sinar_session::{RunEnded, Session};
 use sinar_world::{Pose, World};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -316,125 +317,24 @@ impl PreparedScript {
 
     /// One replicate: all phases with the same controllers, then its files.
     fn run_replicate(&self, replicate: usize, bar: &ProgressBar) -> Result<RunSummary, RunError> {
-        let plan = &self.plan;
-        let script = plan.script();
-        let controllers = plan.controllers();
-        let run = Script::run_name(replicate);
-        let dir = self.dir.join(&run);
-        std::fs::create_dir_all(&dir).map_err(io_error(&dir))?;
-        let run_error = |message: String| RunError::Run {
-            run: format!("{}/{run}", script.name),
-            message,
-        };
-        let mut brains = (0..controllers)
-            .map(|i| plan.new_controller(0, replicate, i))
+        let run = ReplicateRun::new(self, replicate, bar)?;
+        let script = self.plan.script();
+        let mut brains = (0..self.plan.controllers())
+            .map(|i| self.plan.new_controller(0, replicate, i))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| run_error(e.to_string()))?;
+            .map_err(|e| run.error(e.to_string()))?;
         let mut log =
-            RunLog::new(script.trajectory_stride).map_err(|e| run_error(e.to_string()))?;
-        let spans = script.phase_spans();
+            RunLog::new(script.trajectory_stride).map_err(|e| run.error(e.to_string()))?;
         let mut diagnostics = Vec::with_capacity(script.phases.len());
         for (index, phase) in script.phases.iter().enumerate() {
-            for brain in &mut brains {
-                brain
-                    .set_params(plan.params(index).clone())
-                    .map_err(|e| run_error(e.to_string()))?;
-            }
-            let starts: Vec<Diagnostics> = brains.iter().map(|b| b.diagnostics().clone()).collect();
-            let mut probes = vec![FiringProbe::default(); controllers];
-            for group in plan.groups(index) {
-                let members: Vec<&mut Conar> = brains
-                    .iter_mut()
-                    .enumerate()
-                    .filter(|(i, _)| group.contains(i))
-                    .map(|(_, brain)| brain)
-                    .collect();
-                let mut session = plan
-                    .session(index, replicate, &group, members)
-                    .map_err(|e| run_error(format!("phase `{}`: {e}", phase.name)))?;
-                let marks_from = log.events.len();
-                let trail_from = log.trail_len();
-                let mut observer = Probes {
-                    probes: &mut probes,
-                    robots: &group,
-                };
-                drive(&mut session, phase.iterations, &mut log, bar, &mut observer)?;
-                if self.pictures {
-                    let suffix = if phase.robots == 1 && controllers > 1 {
-                        format!("{}-{}", phase.name, group[0])
-                    } else {
-                        phase.name.clone()
-                    };
-                    let mut pictures = vec![dir.join(format!("final-{suffix}.png"))];
-                    if index == script.reference_phase() && group[0] == 0 {
-                        pictures.push(dir.join("final.png"));
-                    }
-                    draw_final(
-                        session.world(),
-                        &log,
-                        marks_from,
-                        trail_from,
-                        &group,
-                        &pictures,
-                    )
-                    .map_err(run_error)?;
-                }
-            }
-            let records: Vec<PhaseRecord> = (0..controllers)
-                .map(|i| PhaseRecord {
-                    start: &starts[i],
-                    end: &brains[i],
-                    probe: &probes[i],
-                })
-                .collect();
-            diagnostics.push(phase_diagnostics(&records));
-            for (i, brain) in brains.iter().enumerate() {
-                let name = if controllers > 1 {
-                    format!("controller-{}-{i}.json", phase.name)
-                } else {
-                    format!("controller-{}.json", phase.name)
-                };
-                write_atomic(&dir.join(&name), brain.to_json().as_bytes())
-                    .map_err(io_error(&dir))?;
-            }
+            diagnostics.push(run.run_phase(index, phase, &mut brains, &mut log)?);
+            run.write_phase_controllers(phase, &brains)?;
         }
-        // controller.json: the state after the last phase (robot 0's when there are several).
-        write_atomic(&dir.join("controller.json"), brains[0].to_json().as_bytes())
-            .map_err(io_error(&dir))?;
-        log.events.sort_by_key(|e| (e.iteration, e.robot));
-        let events_path = dir.join("events.csv");
-        write_events_file(&events_path, &log.events).map_err(io_error(&events_path))?;
-        let trajectory_path = dir.join("trajectory.csv");
-        let trajectory = log
-            .trajectory
-            .finish()
-            .map_err(io_error(&trajectory_path))?;
-        write_atomic(&trajectory_path, &trajectory).map_err(io_error(&trajectory_path))?;
+        let events = run.write_records(&brains[0], log)?;
         if self.pictures {
-            self.draw_learning(&dir, &log.events)?;
+            self.draw_learning(&run.dir, &events)?;
         }
-        let summary = RunSummary {
-            experiment: script.name.clone(),
-            run: run.clone(),
-            replicate,
-            seed: plan.seeds(replicate).controller(0),
-            phases: run_metrics(&log.events, &spans, controllers, &script.metrics),
-        };
-        let mut summary = summary;
-        for (phase, figures) in summary.phases.iter_mut().zip(diagnostics) {
-            phase.diagnostics = figures;
-        }
-        let settings_path = dir.join(SETTINGS_FILE);
-        write_atomic(
-            &settings_path,
-            self.settings(replicate).to_json().as_bytes(),
-        )
-        .map_err(io_error(&settings_path))?;
-        let summary_path = dir.join("summary.json");
-        summary
-            .write(&summary_path)
-            .map_err(io_error(&summary_path))?;
-        Ok(summary)
+        run.write_summary(&events, diagnostics)
     }
 
     fn draw_learning(&self, dir: &Path, events: &[RunEvent]) -> Result<(), RunError> {
@@ -482,6 +382,207 @@ impl PreparedScript {
             }
         }
         Ok(())
+    }
+}
+
+/// One replicate being run: its folder `run-NNN`, and the progress bar its iterations count on.
+struct ReplicateRun<'a> {
+    prepared: &'a PreparedScript,
+    replicate: usize,
+    run: String,
+    dir: PathBuf,
+    bar: &'a ProgressBar,
+}
+
+impl<'a> ReplicateRun<'a> {
+    /// Replicate `replicate` of `prepared`, its folder created.
+    fn new(
+        prepared: &'a PreparedScript,
+        replicate: usize,
+        bar: &'a ProgressBar,
+    ) -> Result<Self, RunError> {
+        let run = Script::run_name(replicate);
+        let dir = prepared.dir.join(&run);
+        std::fs::create_dir_all(&dir).map_err(io_error(&dir))?;
+        Ok(Self {
+            prepared,
+            replicate,
+            run,
+            dir,
+            bar,
+        })
+    }
+
+    /// A failure of this run, named by the experiment and the run.
+    fn error(&self, message: String) -> RunError {
+        RunError::Run {
+            run: format!("{}/{}", self.prepared.plan.script().name, self.run),
+            message,
+        }
+    }
+
+    /// Phase `index`: the phase's parameters given to every controller, then each group of
+    /// robots that shares a world run in a session of its own, one group after the other.
+    /// Returns the phase's controller diagnostics, pooled over the robots.
+    fn run_phase(
+        &self,
+        index: usize,
+        phase: &Phase,
+        brains: &mut [Conar],
+        log: &mut RunLog,
+    ) -> Result<BTreeMap<String, f64>, RunError> {
+        let plan = &self.prepared.plan;
+        for brain in brains.iter_mut() {
+            brain
+                .set_params(plan.params(index).clone())
+                .map_err(|e| self.error(e.to_string()))?;
+        }
+        let starts: Vec<Diagnostics> = brains.iter().map(|b| b.diagnostics().clone()).collect();
+        let mut probes = vec![FiringProbe::default(); brains.len()];
+        for group in plan.groups(index) {
+            self.run_group(index, phase, &group, brains, &mut probes, log)?;
+        }
+        let records: Vec<PhaseRecord> = (0..brains.len())
+            .map(|i| PhaseRecord {
+                start: &starts[i],
+                end: &brains[i],
+                probe: &probes[i],
+            })
+            .collect();
+        Ok(phase_diagnostics(&records))
+    }
+
+    /// The robots of `group` in one world of phase `index` for the phase's iterations, their
+    /// firings watched by `probes`, their steps and events kept in `log`; then the picture of
+    /// that world as the phase ends.
+    fn run_group(
+        &self,
+        index: usize,
+        phase: &Phase,
+        group: &[usize],
+        brains: &mut [Conar],
+        probes: &mut [FiringProbe],
+        log: &mut RunLog,
+    ) -> Result<(), RunError> {
+        let members: Vec<&mut Conar> = brains
+            .iter_mut()
+            .enumerate()
+            .filter(|(i, _)| group.contains(i))
+            .map(|(_, brain)| brain)
+            .collect();
+        let mut session = self
+            .prepared
+            .plan
+            .session(index, self.replicate, group, members)
+            .map_err(|e| self.error(format!("phase `{}`: {e}", phase.name)))?;
+        let marks_from = log.events.len();
+        let trail_from = log.trail_len();
+        let mut observer = Probes {
+            probes,
+            robots: group,
+        };
+        drive(&mut session, phase.iterations, log, self.bar, &mut observer)?;
+        if self.prepared.pictures {
+            let pictures = self.final_pictures(index, phase, group);
+            draw_final(
+                session.world(),
+                log,
+                marks_from,
+                trail_from,
+                group,
+                &pictures,
+            )
+            .map_err(|e| self.error(e))?;
+        }
+        Ok(())
+    }
+
+    /// Where the picture of `group`'s world at the end of phase `index` goes: `final-PHASE.png`
+    /// (`final-PHASE-I.png` when each of several robots has a world of its own), and
+    /// `final.png` too for robot 0 in the reference phase.
+    fn final_pictures(&self, index: usize, phase: &Phase, group: &[usize]) -> Vec<PathBuf> {
+        let plan = &self.prepared.plan;
+        let suffix = if phase.robots == 1 && plan.controllers() > 1 {
+            format!("{}-{}", phase.name, group[0])
+        } else {
+            phase.name.clone()
+        };
+        let mut pictures = vec![self.dir.join(format!("final-{suffix}.png"))];
+        if index == plan.script().reference_phase() && group[0] == 0 {
+            pictures.push(self.dir.join("final.png"));
+        }
+        pictures
+    }
+
+    /// Each controller as `phase` ends: `controller-PHASE.json`, or `controller-PHASE-I.json`
+    /// for robot I when there are several.
+    fn write_phase_controllers(&self, phase: &Phase, brains: &[Conar]) -> Result<(), RunError> {
+        for (i, brain) in brains.iter().enumerate() {
+            let name = if brains.len() > 1 {
+                format!("controller-{}-{i}.json", phase.name)
+            } else {
+                format!("controller-{}.json", phase.name)
+            };
+            write_atomic(&self.dir.join(&name), brain.to_json().as_bytes())
+                .map_err(io_error(&self.dir))?;
+        }
+        Ok(())
+    }
+
+    /// `controller.json` (the `last` state, robot 0's when there are several), the events in
+    /// order of iteration and robot, and the trajectory; returns the events so ordered.
+    fn write_records(&self, last: &Conar, log: RunLog) -> Result<Vec<RunEvent>, RunError> {
+        write_atomic(&self.dir.join("controller.json"), last.to_json().as_bytes())
+            .map_err(io_error(&self.dir))?;
+        let RunLog {
+            mut events,
+            trajectory,
+            ..
+        } = log;
+        events.sort_by_key(|e| (e.iteration, e.robot));
+        let events_path = self.dir.join("events.csv");
+        write_events_file(&events_path, &events).map_err(io_error(&events_path))?;
+        let trajectory_path = self.dir.join("trajectory.csv");
+        let trajectory = trajectory.finish().map_err(io_error(&trajectory_path))?;
+        write_atomic(&trajectory_path, &trajectory).map_err(io_error(&trajectory_path))?;
+        Ok(events)
+    }
+
+    /// The run's metrics per phase, with the phases' controller `diagnostics`; writes
+    /// `settings.json`, then `summary.json`, last, as the mark of a finished run.
+    fn write_summary(
+        &self,
+        events: &[RunEvent],
+        diagnostics: Vec<BTreeMap<String, f64>>,
+    ) -> Result<RunSummary, RunError> {
+        let plan = &self.prepared.plan;
+        let script = plan.script();
+        let mut summary = RunSummary {
+            experiment: script.name.clone(),
+            run: self.run.clone(),
+            replicate: self.replicate,
+            seed: plan.seeds(self.replicate).controller(0),
+            phases: run_metrics(
+                events,
+                &script.phase_spans(),
+                plan.controllers(),
+                &script.metrics,
+            ),
+        };
+        for (phase, figures) in summary.phases.iter_mut().zip(diagnostics) {
+            phase.diagnostics = figures;
+        }
+        let settings_path = self.dir.join(SETTINGS_FILE);
+        write_atomic(
+            &settings_path,
+            self.prepared.settings(self.replicate).to_json().as_bytes(),
+        )
+        .map_err(io_error(&settings_path))?;
+        let summary_path = self.dir.join("summary.json");
+        summary
+            .write(&summary_path)
+            .map_err(io_error(&summary_path))?;
+        Ok(summary)
     }
 }
 

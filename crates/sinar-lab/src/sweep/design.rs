@@ -289,26 +289,9 @@ impl Sweep {
         let at = Locator::new(text, Indices::FromOne).in_file(&file);
         let raw: RawSweep = toml::from_str(text).map_err(|e| at.toml_error(&e))?;
         let dir = source.parent().unwrap_or(Path::new("."));
-        let name = raw.name.get_ref().clone();
-        if !is_safe(&name, "") {
-            return Err(at.error_at(
-                raw.name.span(),
-                "name",
-                format!("`{name}` must be letters, digits, `-`, `_` or `.` (it names the output directory)"),
-            ));
-        }
+        let name = read_name(&at, &raw.name)?;
         let scripts = load_scripts(&at, dir, &raw.scripts)?;
-        let replicates = match &raw.replicates {
-            Some(n) if *n.get_ref() < 1 => {
-                return Err(at.error_at(
-                    n.span(),
-                    "replicates",
-                    format!("must be at least 1, found {}", n.get_ref()),
-                ));
-            }
-            Some(n) => Some(*n.get_ref() as usize),
-            None => None,
-        };
+        let replicates = read_replicates(&at, raw.replicates.as_ref())?;
         let parts = Parts {
             at: &at,
             dir,
@@ -320,59 +303,10 @@ impl Sweep {
             .enumerate()
             .map(|(i, c)| parts.listed(i, c))
             .collect::<Result<Vec<_>, _>>()?;
-        let mut axes = Vec::new();
-        let mut factorial = vec![Condition {
-            name: String::new(),
-            listed: None,
-            levels: Vec::new(),
-            settings: Settings::default(),
-            origin: Vec::new(),
-        }];
-        for (a, axis) in raw.axes.into_iter().enumerate() {
-            let (axis_name, levels) = parts.axis(a, axis, &axes)?;
-            let axis_name_ref = &axis_name;
-            factorial = factorial
-                .iter()
-                .flat_map(|combination| {
-                    levels
-                        .iter()
-                        .map(move |l| combination.with(axis_name_ref, l))
-                })
-                .collect();
-            axes.push(axis_name);
-        }
-        let conditions = match (listed.is_empty(), axes.is_empty(), raw.combine) {
-            (true, true, _) => {
-                return Err(at.error_at(
-                    0..0,
-                    "condition",
-                    "a sweep needs at least one [[condition]] or [[axis]]",
-                ));
-            }
-            (false, true, _) => listed.clone(),
-            (true, false, _) => factorial,
-            (false, false, Combine::Append) => listed.iter().cloned().chain(factorial).collect(),
-            (false, false, Combine::Cross) => listed
-                .iter()
-                .flat_map(|l| factorial.iter().map(move |f| l.crossed_with(f)))
-                .collect(),
-        };
+        let (axes, factorial) = parts.factorial(raw.axes)?;
+        let conditions = combine_conditions(&at, &listed, &axes, factorial, raw.combine)?;
         check_names(&at, &conditions, &scripts)?;
-        let baseline = match &raw.baseline {
-            None => conditions[0].name.clone(),
-            Some(b) if conditions.iter().any(|c| &c.name == b.get_ref()) => b.get_ref().clone(),
-            Some(b) => {
-                return Err(at.error_at(
-                    b.span(),
-                    "baseline",
-                    format!(
-                        "no condition is named `{}` (the first are: {})",
-                        b.get_ref(),
-                        first_names(&conditions)
-                    ),
-                ));
-            }
-        };
+        let baseline = read_baseline(&at, raw.baseline.as_ref(), &conditions)?;
         Ok(Sweep {
             source: source.to_path_buf(),
             name,
@@ -570,6 +504,33 @@ impl Parts<'_> {
         }
     }
 
+    /// The `[[axis]]` blocks' names, and every combination of their levels, the first axis
+    /// varying slowest; one unnamed combination of no levels when there are no axes.
+    fn factorial(&self, raw: Vec<RawAxis>) -> Result<(Vec<String>, Vec<Condition>), SweepError> {
+        let mut axes = Vec::new();
+        let mut factorial = vec![Condition {
+            name: String::new(),
+            listed: None,
+            levels: Vec::new(),
+            settings: Settings::default(),
+            origin: Vec::new(),
+        }];
+        for (a, axis) in raw.into_iter().enumerate() {
+            let (axis_name, levels) = self.axis(a, axis, &axes)?;
+            let axis_name_ref = &axis_name;
+            factorial = factorial
+                .iter()
+                .flat_map(|combination| {
+                    levels
+                        .iter()
+                        .map(move |l| combination.with(axis_name_ref, l))
+                })
+                .collect();
+            axes.push(axis_name);
+        }
+        Ok((axes, factorial))
+    }
+
     fn axis(
         &self,
         index: usize,
@@ -688,6 +649,86 @@ impl Parts<'_> {
             settings,
             origin: origin.to_vec(),
         })
+    }
+}
+
+/// The sweep's name, refused unless it is safe as the output directory's name.
+fn read_name(at: &Locator, name: &Spanned<String>) -> Result<String, SweepError> {
+    let value = name.get_ref().clone();
+    if !is_safe(&value, "") {
+        return Err(at.error_at(
+            name.span(),
+            "name",
+            format!(
+                "`{value}` must be letters, digits, `-`, `_` or `.` (it names the output directory)"
+            ),
+        ));
+    }
+    Ok(value)
+}
+
+/// The replicates of every script when the sweep overrides them (at least 1); `None` leaves
+/// each script its own.
+fn read_replicates(
+    at: &Locator,
+    replicates: Option<&Spanned<i64>>,
+) -> Result<Option<usize>, SweepError> {
+    match replicates {
+        Some(n) if *n.get_ref() < 1 => Err(at.error_at(
+            n.span(),
+            "replicates",
+            format!("must be at least 1, found {}", n.get_ref()),
+        )),
+        Some(n) => Ok(Some(*n.get_ref() as usize)),
+        None => Ok(None),
+    }
+}
+
+/// The sweep's conditions: the `listed` ones, the `factorial` ones over `axes`, or both,
+/// appended or crossed as `combine` says; refused when there are none at all.
+fn combine_conditions(
+    at: &Locator,
+    listed: &[Condition],
+    axes: &[String],
+    factorial: Vec<Condition>,
+    combine: Combine,
+) -> Result<Vec<Condition>, SweepError> {
+    Ok(match (listed.is_empty(), axes.is_empty(), combine) {
+        (true, true, _) => {
+            return Err(at.error_at(
+                0..0,
+                "condition",
+                "a sweep needs at least one [[condition]] or [[axis]]",
+            ));
+        }
+        (false, true, _) => listed.to_vec(),
+        (true, false, _) => factorial,
+        (false, false, Combine::Append) => listed.iter().cloned().chain(factorial).collect(),
+        (false, false, Combine::Cross) => listed
+            .iter()
+            .flat_map(|l| factorial.iter().map(move |f| l.crossed_with(f)))
+            .collect(),
+    })
+}
+
+/// The condition the others are tested against: the one `baseline` names, or the first.
+fn read_baseline(
+    at: &Locator,
+    baseline: Option<&Spanned<String>>,
+    conditions: &[Condition],
+) -> Result<String, SweepError> {
+    match baseline {
+        None => Ok(conditions[0].name.clone()),
+        Some(b) if conditions.iter().any(|c| &c.name == b.get_ref()) => Ok(b.get_ref().clone()),
+        Some(b) => Err(at.error_at(
+            b.span(),
+            "baseline",
+            format!(
+                "no condition is named `{}` (the first are: {})",
+                b.get_ref(),
+                first_names(conditions)
+            ),
+        )),
     }
 }
 
