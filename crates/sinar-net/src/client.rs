@@ -352,73 +352,13 @@ impl Client {
         controller: &mut C,
     ) -> Result<Session, NetError> {
         let mut tally = Tally::default();
-        let sensors = self.welcome.sensors;
         loop {
-            self.conn.set_deadline(self.idle_timeout);
-            let encoding = self.conn.encoding;
-            let message = match self.conn.read() {
-                Ok(payload) => match decode_server(payload, encoding) {
-                    Ok(message) => message,
-                    Err(e) => {
-                        let message = format!("{e} in `{}`", excerpt(payload));
-                        self.log
-                            .line(&format!("bad message from the server: {message}"));
-                        self.send(&ClientMessage::Error { message })?;
-                        continue;
-                    }
-                },
-                Err(e @ CodecError::TooLarge { .. }) => {
-                    self.log.line(&format!("bad message from the server: {e}"));
-                    self.send(&ClientMessage::Error {
-                        message: e.to_string(),
-                    })?;
-                    continue;
-                }
-                Err(CodecError::Timeout) => {
-                    return Err(NetError::Timeout(format!(
-                        "no message from the server within {} ms",
-                        self.idle_timeout.unwrap_or_default().as_millis()
-                    )));
-                }
-                Err(e) => {
-                    let frames = match tally.frames {
-                        1 => "1 frame".to_string(),
-                        n => format!("{n} frames"),
-                    };
-                    return Err(NetError::Closed(format!(
-                        "the server closed the connection without a shutdown after {frames} ({e})"
-                    )));
-                }
+            let Some(message) = self.next_message(&tally)? else {
+                continue;
             };
             match message {
                 ServerMessage::Frame { frame } => {
-                    let started = Instant::now();
-                    let command = match frame.validate() {
-                        Ok(()) if frame.sensor_count() == sensors => controller.step(&frame),
-                        // A malformed frame is not fed to the controller, but still answered so
-                        // that the lockstep goes on: no turn, same speed.
-                        invalid => {
-                            let message = match invalid {
-                                Err(e) => {
-                                    format!("invalid frame for iteration {}: {e}", frame.iteration)
-                                }
-                                Ok(()) => format!(
-                                    "frame for iteration {} has {} sensors, the welcome said {sensors}",
-                                    frame.iteration,
-                                    frame.sensor_count()
-                                ),
-                            };
-                            self.log.line(&message);
-                            self.send(&ClientMessage::Error { message })?;
-                            Command::default()
-                        }
-                    };
-                    tally.record(&frame, &command, started.elapsed());
-                    let echo = Some(frame.iteration);
-                    encode_command(&command, echo, self.conn.encoding, &mut self.conn.out);
-                    self.conn
-                        .flush()
-                        .map_err(|e| NetError::Closed(e.to_string()))?;
+                    self.answer_frame(controller, &frame, &mut tally)?
                 }
                 ServerMessage::Save { path } => {
                     let reply = self.save(controller, &path);
@@ -445,6 +385,77 @@ impl Client {
                 }
             }
         }
+    }
+
+    /// The server's next message within the idle timeout; `None` for one that could not be
+    /// read (too large, undecodable), which is logged and answered with an error, the session
+    /// going on. A timeout or a closed connection ends the session.
+    fn next_message(&mut self, tally: &Tally) -> Result<Option<ServerMessage>, NetError> {
+        self.conn.set_deadline(self.idle_timeout);
+        let encoding = self.conn.encoding;
+        let unreadable = match self.conn.read() {
+            Ok(payload) => match decode_server(payload, encoding) {
+                Ok(message) => return Ok(Some(message)),
+                Err(e) => format!("{e} in `{}`", excerpt(payload)),
+            },
+            Err(e @ CodecError::TooLarge { .. }) => e.to_string(),
+            Err(CodecError::Timeout) => {
+                return Err(NetError::Timeout(format!(
+                    "no message from the server within {} ms",
+                    self.idle_timeout.unwrap_or_default().as_millis()
+                )));
+            }
+            Err(e) => {
+                let frames = match tally.frames {
+                    1 => "1 frame".to_string(),
+                    n => format!("{n} frames"),
+                };
+                return Err(NetError::Closed(format!(
+                    "the server closed the connection without a shutdown after {frames} ({e})"
+                )));
+            }
+        };
+        self.log
+            .line(&format!("bad message from the server: {unreadable}"));
+        self.send(&ClientMessage::Error {
+            message: unreadable,
+        })?;
+        Ok(None)
+    }
+
+    /// The controller's command for `frame`, sent back with the frame's iteration as its echo.
+    /// A malformed frame is not fed to the controller, but still answered so that the lockstep
+    /// goes on: no turn, same speed.
+    fn answer_frame<C: NetController + ?Sized>(
+        &mut self,
+        controller: &mut C,
+        frame: &SensorFrame,
+        tally: &mut Tally,
+    ) -> Result<(), NetError> {
+        let started = Instant::now();
+        let sensors = self.welcome.sensors;
+        let command = match frame.validate() {
+            Ok(()) if frame.sensor_count() == sensors => controller.step(frame),
+            invalid => {
+                let message = match invalid {
+                    Err(e) => format!("invalid frame for iteration {}: {e}", frame.iteration),
+                    Ok(()) => format!(
+                        "frame for iteration {} has {} sensors, the welcome said {sensors}",
+                        frame.iteration,
+                        frame.sensor_count()
+                    ),
+                };
+                self.log.line(&message);
+                self.send(&ClientMessage::Error { message })?;
+                Command::default()
+            }
+        };
+        tally.record(frame, &command, started.elapsed());
+        let echo = Some(frame.iteration);
+        encode_command(&command, echo, self.conn.encoding, &mut self.conn.out);
+        self.conn
+            .flush()
+            .map_err(|e| NetError::Closed(e.to_string()))
     }
 }
 
