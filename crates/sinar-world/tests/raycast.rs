@@ -204,6 +204,111 @@ vertices = [[70, 10], [90, 10], [90, 30], [85, 30], [85, 15], [75, 15], [75, 30]
     assert_eq!((h.distance, h.object), (10.0, ObjectRef::Wall(3)));
 }
 
+/// A room of 100 × 100 with nothing in it and the robots' `[robot]` settings `robot`, exact
+/// readings, radius 3 and range 50 (the rays reach 53 from a robot's centre).
+fn empty_room(robot: &str, objects: &str) -> Environment {
+    let text = format!(
+        "size = [100, 100]\n[robot]\nradius = 3\nrange = 50\nnoise_sigma = 0\n{robot}\n\
+         [[start]]\nname = \"a\"\nx = 50\ny = 50\n{objects}"
+    );
+    Environment::from_toml_str(&text, "room.toml").unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// Whether the fan's hits are the per-ray casts' to the bit.
+fn same_hits(w: &World, robot: usize) -> bool {
+    let (fan, reference) = (w.scan(robot).unwrap(), w.scan_per_ray(robot).unwrap());
+    fan.iter().zip(&reference).all(|(a, b)| match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => a.distance.to_bits() == b.distance.to_bits() && a.object == b.object,
+        _ => false,
+    })
+}
+
+/// A robot straight behind another whose rays cover 358°: its arc of directions passes the
+/// wrap of the pseudo-angle at 180°, and the rays on both sides of it see the robot.
+#[test]
+fn a_robot_straight_behind_is_seen_on_both_sides_of_the_wrap() {
+    let env = empty_room("rays = 359\nfov_deg = 358", "");
+    let poses = [Pose::new(50.0, 50.0, 0.0), Pose::new(43.0, 50.0, 0.0)];
+    let w = World::new(&env, &poses, 0).unwrap();
+    let hits = w.scan(0).unwrap();
+    // Ray k looks at −179° + k degrees. Robot 1's centre is 7 behind robot 0's; its disc of
+    // radius 3 subtends asin(3/7) = 25.4° on either side of straight behind: rays at ±155° to
+    // ±179° (0 to 24, and 334 to 358) meet it, those at ±154° (25 and 333) pass it.
+    for k in (0..25).chain(334..359) {
+        let h = hits[k].unwrap_or_else(|| panic!("ray {k} sees nothing"));
+        assert_eq!(h.object, ObjectRef::Robot(1), "ray {k}");
+    }
+    for k in [25, 333] {
+        assert_ne!(
+            hits[k].map(|h| h.object),
+            Some(ObjectRef::Robot(1)),
+            "ray {k}"
+        );
+    }
+    // At ±179°, 1° off the line of centres: 7·cos 1° − √(3² − (7·sin 1°)²)
+    // = 6.99893 − 2.99751 = 4.00142.
+    for k in [0, 358] {
+        let d = hits[k].unwrap().distance;
+        assert!((d - 4.00142).abs() < 1e-5, "ray {k} at {d}");
+    }
+    assert!(same_hits(&w, 0));
+}
+
+/// A wall 10⁻⁸ within the rays' reach (53) is seen: the edges the fan gathers are those within
+/// the reach, not within a little less.
+#[test]
+fn a_wall_just_within_reach_is_seen() {
+    let env = empty_room("", "");
+    // The right wall's face x = 100 lies 100 − 47.00000001 = 52.99999999 straight ahead.
+    let w = World::new(&env, &[Pose::new(47.000_000_01, 50.0, 0.0)], 0).unwrap();
+    let hits = w.scan(0).unwrap();
+    let ahead = hits[33].expect("the ray straight ahead sees the wall");
+    assert!((ahead.distance - 52.999_999_99).abs() < 1e-12, "{ahead:?}");
+    // The next ray, 180°/66 = 2.73° off, would meet the wall at 52.99999999 / cos 2.73° = 53.06:
+    // beyond reach.
+    assert!(hits[32].is_none() && hits[34].is_none());
+    assert!(same_hits(&w, 0));
+}
+
+/// A robot in the corner at the world's origin, within a gathering margin of it (0.1 of the
+/// reach, 5.3): its first cast gathers the edges near it all the same.
+#[test]
+fn a_robot_by_the_worlds_origin_sees_the_walls_on_its_first_cast() {
+    let env = empty_room("", "");
+    // At (3.5, 3.5), 4.95 from the origin, facing −x: straight ahead (ray 33) the left wall's
+    // face x = 0 is 3.5 away; to the left (ray 66, −90° in the world), the bottom wall's y = 0,
+    // also 3.5; to the right (ray 0, +y) the top wall is 96.5 away, beyond reach.
+    let w = World::new(&env, &[Pose::new(3.5, 3.5, 180.0)], 0).unwrap();
+    let hits = w.scan(0).unwrap();
+    let ahead = hits[33].expect("the left wall straight ahead");
+    assert_eq!(ahead.object, ObjectRef::Wall(3));
+    for k in [33, 66] {
+        let d = hits[k].unwrap().distance;
+        assert!((d - 3.5).abs() < 1e-12, "ray {k} at {d}");
+    }
+    assert!(hits[0].is_none());
+    assert!(same_hits(&w, 0));
+}
+
+/// Two bodies hit at exactly the same distance (two equal discs, one on the other): the lower
+/// index wins, in the grid's cast, the reference and the fan alike.
+#[test]
+fn of_two_bodies_hit_at_the_same_distance_the_first_wins() {
+    let disc = "[[object]]\nshape = \"disc\"\ncentre = [80, 50]\nradius = 5\n";
+    let env = empty_room("", &format!("{disc}{disc}"));
+    // From (50, 50) along +x, both discs' near point x = 75: 25 away.
+    let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
+    let o = Vec2::new(50.0, 50.0);
+    let first = (25.0, ObjectRef::Object(0));
+    let h = w.cast_ray(o, 0.0, 53.0, Some(0)).unwrap();
+    assert_eq!((h.distance, h.object), first);
+    let h = w.cast_brute_force(o, 0.0, 53.0, Some(0)).unwrap();
+    assert_eq!((h.distance, h.object), first);
+    let h = w.scan(0).unwrap()[33].unwrap();
+    assert_eq!((h.distance, h.object), first);
+}
+
 /// Step cost of one robot in `diverse` (release: `cargo test --release -p sinar-world --test
 /// raycast -- --ignored --nocapture`).
 #[test]

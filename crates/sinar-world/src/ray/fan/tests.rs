@@ -124,3 +124,52 @@ fn disc_ranges_hold_every_ray_that_meets_the_disc() {
         }
     }
 }
+
+/// An edge ahead gets the rays of its own arc, rounded out to the table's bins, and no more (a
+/// wider range would change no hit, but every ray in it costs an exact test).
+#[test]
+fn an_edge_ahead_gets_only_the_rays_of_its_arc() {
+    let fan = even_fan(180.0, 67);
+    // Ray k looks at −90° + k·180°/66 (2.727° apart), ray 33 straight ahead. The edge from
+    // (10, −1) to (10, 1) spans the pseudo-angles ∓1/11 = ∓0.0909 (y / (|x| + |y|)). Rays 31
+    // and 35 (∓5.45°) lie at ∓0.0872, inside it; rays 30 and 36 (∓8.18°) at ∓0.1257, outside.
+    // Widened by the slack and rounded out to bins of 4/1024, the arc runs from −0.09375 (the
+    // bottom of bin 488, as (2 − 0.0909)·256 = 488.7) to 0.09375 (the top of bin 535): still
+    // rays 31 to 35.
+    let (a, b) = (Vec2::new(10.0, -1.0), Vec2::new(10.0, 1.0));
+    assert_eq!(fan.rays_between(a, b), [31..36, 0..0]);
+    // Seen the other way round (clockwise), the same arc.
+    assert_eq!(fan.rays_between(b, a), [31..36, 0..0]);
+    // A disc's rays from the same bounds.
+    assert_eq!(fan.rays_within(-1.0 / 11.0, 1.0 / 11.0), 31..36);
+}
+
+/// An edge with an end straight behind, at the top of the pseudo-angles (2), gets every ray up
+/// to the last: the top of the arc falls in the table's last bin, not one past it.
+#[test]
+fn an_edge_from_straight_behind_gets_the_rays_up_to_the_last() {
+    let fan = even_fan(180.0, 67);
+    // Clockwise from (−1, 0), straight behind (2), to (1, 5), at 5/6 = 0.8333 (78.7°). The
+    // bottom falls in bin 725 ((2 + 0.8333)·256 = 725.3), which starts at 0.83203: ray 61
+    // (76.4°, at 0.8048) lies below it, ray 62 (79.1°, at 0.8384) above. The top, 2 plus the
+    // slack, would be bin 1024 ((2 + 2)·256): the last bin, 1023, ends at 2 and holds every ray.
+    let (a, b) = (Vec2::new(-1.0, 0.0), Vec2::new(1.0, 5.0));
+    assert_eq!(fan.rays_between(a, b), [62..67, 0..0]);
+}
+
+/// A disc's bounds around the direction where the pseudo-angle changes slowest (45°, half a
+/// unit per radian) are its half-angle shrunk by that rate, not grown: they hold the disc's
+/// tangent directions with little to spare.
+#[test]
+fn a_disc_at_45_degrees_gets_bounds_just_outside_its_tangents() {
+    // Radius 1, centre 10 away at 45° (pseudo-angle 0.5): tan α = 1/√99 = 0.10050 and
+    // |sin 2θ| = 1, so the half-width is 0.10050 / (1 + 1 − 2·0.10050) = 0.05587: the bounds
+    // are 0.44413 and 0.55587. The tangent directions, 45° ∓ asin(1/10) = 39.26° and 50.74°,
+    // lie at 0.44975 and 0.55025 (tan θ / (1 + tan θ)), 0.0056 inside either bound.
+    let p = Vec2::new(1.0, 1.0) * (10.0 / 2f64.sqrt());
+    let (lo, hi) = disc_pseudo_angles(p, 100.0, 1.0);
+    assert!(
+        (lo - 0.44413).abs() < 1e-5 && (hi - 0.55587).abs() < 1e-5,
+        "[{lo}, {hi}]"
+    );
+}
