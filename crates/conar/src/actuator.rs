@@ -433,6 +433,48 @@ mod tests {
         }
     }
 
+    /// The sparse reasoning takes only inputs and weights that are finite with the sign bit
+    /// clear, and steps aside (false) otherwise; the dense eq. (6) then keeps its own bits.
+    #[test]
+    fn the_sparse_reasoning_takes_only_clear_inputs() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams {
+            neurons: 3,
+            ..ActuatorParams::default()
+        };
+        let mut net = ActuatorNetwork::new(4, &params, &mut rng);
+        assert!(net.reason_sparse(&[0.0, 0.5], &[0.0, 1.0], 2.5));
+        assert!(!net.reason_sparse(&[-0.0, 0.5], &[0.0, 1.0], 2.5));
+        assert!(!net.reason_sparse(&[0.5, 0.5], &[0.5, f64::INFINITY], 2.5));
+        // Every input −0: each dense sum is −0 (w · −0 = −0 for w ≥ 0, from the fold's −0, and
+        // −0 + −0 = −0), so y_j = tanh(2.5 · −0) = −0. The sparse path skips every input
+        // (−0 == 0) and would give tanh(+0) = +0.
+        net.reason(&[-0.0, -0.0], &[-0.0, -0.0], 2.5);
+        for y in net.activation() {
+            assert_eq!(y.to_bits(), (-0.0f64).to_bits());
+        }
+    }
+
+    /// The saturation diagnostics: the mean of the r·2q weights, and the share strictly above
+    /// the threshold.
+    #[test]
+    fn the_weight_summary_is_the_mean_and_the_share_above_the_threshold() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams {
+            neurons: 2,
+            ..ActuatorParams::default()
+        };
+        let mut net = ActuatorNetwork::new(2, &params, &mut rng);
+        net.weights = vec![0.2, 0.4, 0.6, 0.8];
+        // (0.2 + 0.4 + 0.6 + 0.8) / 4 = 0.5; above 0.7: 0.8 only, 1 of 4; above 0.6: still 0.8
+        // only (0.6 is not above itself).
+        assert!((net.mean_weight() - 0.5).abs() < 1e-15);
+        let (mean, share) = net.weight_summary(0.7);
+        assert!((mean - 0.5).abs() < 1e-15);
+        assert_eq!(share, 0.25);
+        assert_eq!(net.weight_summary(0.6).1, 0.25);
+    }
+
     #[test]
     fn direction_weights_printed_and_symmetric() {
         let printed = direction_weights(30, 15.0, OutputWeights::Printed);

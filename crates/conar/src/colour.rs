@@ -205,6 +205,56 @@ mod tests {
         ci
     }
 
+    /// With a sensor group per neuron (`own_inputs`), column k's winner is still the nearest
+    /// of its l neurons, and it changes when the inputs do: neuron j reads input j here, the
+    /// weights 0.1, 0.5, 0.9 are nearest to 0.66 at neuron 1 (0.16 away) and to 0.8 at neuron 2
+    /// (0.1 away), in each of the two columns.
+    #[test]
+    fn a_column_of_own_inputs_finds_its_nearest_neuron() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ColourParams::default();
+        let mut ci = ColourIdentifier::new(2, 3, 1, true, &params, &mut rng);
+        for column in 0..2 {
+            ci.set_weights(column, 0, &[0.1]);
+            ci.set_weights(column, 1, &[0.5]);
+            ci.set_weights(column, 2, &[0.9]);
+        }
+        ci.reason(&[0.66; 6]);
+        assert_eq!(ci.winners(), &[1, 1]);
+        ci.reason(&[0.8, 0.8, 0.8, 0.66, 0.66, 0.66]);
+        assert_eq!(ci.winners(), &[2, 1]);
+        ci.reason(&[0.8; 6]);
+        assert_eq!(ci.winners(), &[2, 2]);
+    }
+
+    /// Eq. (11)'s set is the neurons strictly within their acceptance: ||x − w_k|| < m_k. At
+    /// x = 0.75, neuron 1 (w = 0.5) is 0.25 away, exactly its acceptance of 0.25 (both exact
+    /// in binary), so it is not in the set; the others' acceptances of 0.01 leave it empty.
+    #[test]
+    fn a_pattern_at_exactly_the_acceptance_is_not_admitted() {
+        let params = ColourParams::default();
+        let mut ci = ci(&params);
+        ci.acceptance = vec![0.01, 0.25, 0.01];
+        ci.reason(&[0.75]);
+        assert_eq!(ci.learn(0, &[0.75], &params), None);
+        ci.acceptance[1] = 0.25f64.next_up();
+        assert_eq!(ci.learn(0, &[0.75], &params), Some(1));
+    }
+
+    /// Neuron j of column k is cell k·l + j: with l = 3, neuron 0 of column 1 is cell 3, not
+    /// column 0's neuron 0.
+    #[test]
+    fn weights_are_read_per_column_and_neuron() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut ci = ColourIdentifier::new(2, 3, 1, false, &ColourParams::default(), &mut rng);
+        for (cell, w) in [0.1, 0.2, 0.3, 0.4, 0.5, 0.6].into_iter().enumerate() {
+            ci.set_weights(cell / 3, cell % 3, &[w]);
+        }
+        assert_eq!(ci.weights_of(0, 0), &[0.1]);
+        assert_eq!(ci.weights_of(1, 0), &[0.4]);
+        assert_eq!(ci.weights_of(1, 2), &[0.6]);
+    }
+
     #[test]
     fn the_nearest_neuron_outputs_one() {
         let mut ci = ci(&ColourParams::default());

@@ -970,3 +970,179 @@ impl Controller for Conar {
         self.try_step(frame).unwrap_or_default()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brain() -> Conar {
+        Conar::new(ConarParams::default(), 0).expect("the default parameters are valid")
+    }
+
+    /// Sets a repertoire's outputs to `outputs` through eq. (5) with α = 1, β = 0: each PI
+    /// input s in [0, 1) comes out as 1·(s − 0) = s, exactly.
+    fn set_outputs(repertoire: &mut AssociationRepertoire, outputs: &[f64]) {
+        repertoire.reason(Some(outputs), None, 1.0, 0.0);
+        assert_eq!(repertoire.outputs(), outputs);
+    }
+
+    /// Without an extension enabled there are no extension counts at all, and neither memory
+    /// nor evolved control.
+    #[test]
+    fn extension_counts_exist_only_with_an_extension() {
+        assert!(!ConarParams::default().extensions.any());
+        let brain = brain();
+        assert_eq!(brain.diagnostics().extensions, None);
+        assert!(brain.memory().is_none());
+        assert!(brain.evolved_control().is_none());
+    }
+
+    /// `steps` counts the iterations stepped: three frames, 3.
+    #[test]
+    fn steps_count_the_iterations() {
+        let mut brain = brain();
+        let frame = SensorFrame::empty(brain.params.sensors);
+        for _ in 0..3 {
+            brain.try_step(&frame).expect("a frame of the right shape");
+        }
+        assert_eq!(brain.steps(), 3);
+    }
+
+    /// Changing one colour reading, or two, reaches CI's input vectors: the readings are
+    /// gathered again, as a controller that never saw the first frame gathers them.
+    #[test]
+    fn a_changed_colour_reading_is_gathered_again() {
+        let sensors = ConarParams::default().sensors;
+        for changed in 1..=2 {
+            let mut brain = brain();
+            let mut colours = vec![0.5; sensors];
+            brain.gather_colours(&colours);
+            for c in &mut colours[sensors / 2..sensors / 2 + changed] {
+                *c = 0.25;
+            }
+            brain.gather_colours(&colours);
+            let mut fresh = self::brain();
+            fresh.gather_colours(&colours);
+            assert_eq!(brain.ci_inputs, fresh.ci_inputs, "{changed} changed");
+        }
+    }
+
+    /// A neuron fires when its output is above κ (0.001), not at it: AR outputs of exactly κ
+    /// are not an active iteration; one output of 0.002 is.
+    #[test]
+    fn an_output_at_kappa_is_not_a_firing() {
+        let mut brain = brain();
+        let q = brain.params.columns;
+        let kappa = brain.params.repulsion_activity.kappa;
+        assert_eq!(kappa, 0.001);
+        set_outputs(&mut brain.ar, &vec![kappa; q]);
+        brain.record_firings();
+        assert_eq!(brain.diagnostics.ar_active_iterations, 0);
+        let mut outputs = vec![0.0; q];
+        outputs[3] = 0.002;
+        set_outputs(&mut brain.ar, &outputs);
+        brain.record_firings();
+        assert_eq!(brain.diagnostics.ar_active_iterations, 1);
+    }
+
+    /// A repulsive contact at column 0 is recognised when RR neuron 0 fires (output 0.5 > κ);
+    /// RR firing on both halves of the columns (0..q/2 and q/2..q) needs a neuron above κ in
+    /// each: neuron 0 alone is one half, neurons 0 and q − 1 are both.
+    #[test]
+    fn a_repulsive_contact_counts_what_rr_fired() {
+        let mut brain = brain();
+        let q = brain.params.columns;
+        let mut outputs = vec![0.0; q];
+        outputs[0] = 0.5;
+        set_outputs(&mut brain.rr, &outputs);
+        brain.record_contact(ContactKind::Repulsive, 0, 0);
+        let c = &brain.diagnostics.contacts;
+        assert_eq!(c.repulsive_with_rr_firing, 1);
+        assert_eq!(c.repulsive_with_rr_firing_both_sides, 0);
+        outputs[q - 1] = 0.5;
+        set_outputs(&mut brain.rr, &outputs);
+        brain.record_contact(ContactKind::Repulsive, 0, 0);
+        let c = &brain.diagnostics.contacts;
+        assert_eq!(c.repulsive_with_rr_firing, 2);
+        assert_eq!(c.repulsive_with_rr_firing_both_sides, 1);
+        // A contact at column 1, whose RR neuron is silent, is not recognised.
+        brain.record_contact(ContactKind::Repulsive, 0, 1);
+        assert_eq!(brain.diagnostics.contacts.repulsive_with_rr_firing, 2);
+    }
+
+    /// An attractive contact at column 2 is recognised when AR neuron 2 fires: 0.5 > κ counts,
+    /// an output of exactly κ does not.
+    #[test]
+    fn an_attractive_contact_counts_whether_ar_fired() {
+        let mut brain = brain();
+        let q = brain.params.columns;
+        let mut outputs = vec![0.0; q];
+        outputs[2] = 0.5;
+        set_outputs(&mut brain.ar, &outputs);
+        brain.record_contact(ContactKind::Attractive, 0, 2);
+        assert_eq!(brain.diagnostics.contacts.attractive_with_ar_firing, 1);
+        outputs[2] = brain.params.repulsion_activity.kappa;
+        set_outputs(&mut brain.ar, &outputs);
+        brain.record_contact(ContactKind::Attractive, 0, 2);
+        assert_eq!(brain.diagnostics.contacts.attractive_with_ar_firing, 1);
+    }
+
+    /// A raised β0 raises RR's threshold at once: β(n) = 1.01 (§4.7's β0, where the default
+    /// starts) becomes 1.3. A lowered β0 leaves β(n) where it is, to come down as the recovery
+    /// of ch. 4.6 brings it (1.3 stays 1.3 under β0 = 1.0).
+    #[test]
+    fn a_raised_beta0_raises_the_threshold_and_a_lowered_one_waits() {
+        let mut brain = brain();
+        assert_eq!(brain.repulsion_beta(), 1.01);
+        let mut params = brain.params.clone();
+        params.repulsion.beta = 1.3;
+        brain.set_params(params.clone()).expect("valid");
+        assert_eq!(brain.repulsion_beta(), 1.3);
+        params.repulsion.beta = 1.0;
+        brain.set_params(params).expect("valid");
+        assert_eq!(brain.repulsion_beta(), 1.3);
+    }
+
+    /// A monotony the declarative memory finds is counted as the memory's. Looking at every
+    /// iteration (period 1), with one revisit making a cycle and no minimum age, the views A, B,
+    /// A store A and B, then arrive at A again: a revisit, so a monotony at the third
+    /// iteration, by the memory (the timer is not kept beside it).
+    #[test]
+    fn a_monotony_the_memory_finds_is_counted_as_the_memorys() {
+        let mut params = ConarParams::default();
+        let memory = &mut params.extensions.monotony_memory;
+        memory.enabled = true;
+        memory.period = 1;
+        memory.revisits_for_cycle = 1;
+        memory.min_age = 0;
+        let mut brain = Conar::new(params, 0).expect("valid");
+        let sensors = brain.params.sensors;
+        let view = |distance: f64, colour: f64| {
+            let mut frame = SensorFrame::empty(sensors);
+            frame.distances.fill(distance);
+            frame.colours.fill(colour);
+            frame
+        };
+        // Per ray, A codes as (+1, +1, +1, −1) and B as (−1, −1, +1, −1): overlap 0.
+        let (a, b) = (view(0.2, 0.6), view(0.9, 0.5));
+        let monotonies: Vec<bool> = [&a, &b, &a]
+            .into_iter()
+            .map(|frame| {
+                brain
+                    .try_step(frame)
+                    .expect("a frame of the right shape")
+                    .monotony
+            })
+            .collect();
+        assert_eq!(monotonies, [false, false, true]);
+        let counts = brain
+            .diagnostics
+            .extensions
+            .as_ref()
+            .expect("an extension is on");
+        assert_eq!(
+            (counts.monotonies_by_memory, counts.monotonies_by_timer),
+            (1, 0)
+        );
+    }
+}

@@ -334,6 +334,29 @@ mod tests {
         assert_eq!(Diagnostics::colour_only_share(&f), Some(0.5));
     }
 
+    /// Each learning event adds one to its outcome's count: 1 refinement, 2 recruitments, 3
+    /// full-column fallbacks and 1 event that learned nothing give (1, 2, 3, 1).
+    #[test]
+    fn learning_counts_add_one_per_outcome() {
+        use LearningOutcome::{FullColumn, Recruited, Refined};
+        let mut c = LearningCounts::default();
+        for outcome in [
+            Some(FullColumn),
+            Some(Recruited),
+            Some(Refined),
+            Some(FullColumn),
+            None,
+            Some(Recruited),
+            Some(FullColumn),
+        ] {
+            c.record(outcome);
+        }
+        assert_eq!(
+            (c.refinements, c.recruitments, c.full_column, c.none),
+            (1, 2, 3, 1)
+        );
+    }
+
     #[test]
     fn pi_activity_bins_outputs_and_counts() {
         let mut a = PiActivity::sized(3);

@@ -408,6 +408,23 @@ mod tests {
         );
     }
 
+    /// A generation ends when all 6 individuals have their fitness (4 iterations each), and
+    /// the next one has 6 again: the elite and as many children as make up the rest.
+    #[test]
+    fn a_new_generation_is_as_large_as_the_last() {
+        let rc = ReasoningControlParams::default();
+        let p = params();
+        let mut e = EvolvedControl::new(2, &rc, &p, 7);
+        let mut ended = 0;
+        for i in 0..6 * 4 {
+            e.update(ControlBranch::ManyActive, &rc);
+            ended += usize::from(e.observe(1.0, i, &p));
+        }
+        assert_eq!((ended, e.generation), (1, 1));
+        assert_eq!(e.population.len(), 6);
+        assert_eq!(e.fitness, vec![None; 6]);
+    }
+
     #[test]
     fn the_same_seed_evolves_the_same_population() {
         let rc = ReasoningControlParams::default();

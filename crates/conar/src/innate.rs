@@ -104,6 +104,17 @@ mod tests {
         assert!(front.abs() < 1.5, "{front}");
     }
 
+    /// With an even number of sensors (66), sensor 33 is at s/m = 1/2 exactly, which is not
+    /// the right half (s/m < 1/2): the reflex's side is the left half's, as v's rule is
+    /// (v = 33·30/66 − 30/2 = 15 − 15 = 0, a turn to the right).
+    #[test]
+    fn the_middle_sensor_of_an_even_count_is_on_the_left() {
+        assert_eq!(innate_neuron(ContactKind::Repulsive, 33, 66, 30), 0.0);
+        assert_eq!(reflex_side(ContactKind::Repulsive, 33, 66), -1.0);
+        assert_eq!(reflex_side(ContactKind::Attractive, 33, 66), 1.0);
+        assert_eq!(reflex_side(ContactKind::Repulsive, 32, 66), 1.0);
+    }
+
     #[test]
     fn the_random_extra_goes_the_reflexes_way() {
         assert_eq!(reflex_side(ContactKind::Repulsive, 10, 67), 1.0);

@@ -539,6 +539,59 @@ mod tests {
         assert_eq!(out, [1, 1, 1, -1, -1, -1, -1, -1]);
     }
 
+    /// A colour exactly at a threshold is not above it: with 2 colour units the thresholds are
+    /// 1/3 and 2/3, and blue's hue, 240/360, is the double nearest 2/3, as 2/3 is: its second
+    /// unit stays off, as for any colour not above 2/3.
+    #[test]
+    fn a_colour_at_a_threshold_is_not_above_it() {
+        let p = params();
+        let mut out = vec![0; p.units(1)];
+        assert_eq!(240.0f64 / 360.0, 2.0 / 3.0);
+        encode(&[0.9], &[240.0 / 360.0], &p, &mut out);
+        assert_eq!(out, [-1, -1, 1, -1]);
+        encode(&[0.9], &[(2.0f64 / 3.0).next_up()], &p, &mut out);
+        assert_eq!(out, [-1, -1, 1, 1]);
+    }
+
+    /// The inverse of A = [[4, 2], [2, 3]] (det 4·3 − 2·2 = 8) is [[3, −2], [−2, 4]]/8, and the
+    /// Cholesky route gives it to rounding: L = [[2, 0], [1, √2]].
+    #[test]
+    fn the_inverse_of_a_2x2_matrix_is_its_adjugate_over_its_determinant() {
+        let a = [4.0, 2.0, 2.0, 3.0];
+        let (mut factor, mut solve, mut inverse) = (Vec::new(), Vec::new(), Vec::new());
+        symmetric_inverse(
+            |i, j| a[i * 2 + j],
+            2,
+            &mut factor,
+            &mut solve,
+            &mut inverse,
+        );
+        for (got, want) in inverse.iter().zip([0.375, -0.25, -0.25, 0.5]) {
+            assert!((got - want).abs() < 1e-15, "{inverse:?}");
+        }
+    }
+
+    /// A memory made for 2 patterns and then looked with room for 4 grows its buffers: four
+    /// different frames are four patterns.
+    #[test]
+    fn a_larger_capacity_takes_effect_on_the_next_look() {
+        let small = MonotonyMemoryParams {
+            capacity: 2,
+            ..params()
+        };
+        let large = MonotonyMemoryParams {
+            capacity: 4,
+            ..params()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut memory = DeclarativeMemory::new(small.units(RAYS), &small);
+        for i in 0..4 {
+            let (d, c) = random_frame(&mut rng);
+            memory.look(&d, &c, i, &large);
+        }
+        assert_eq!(memory.patterns.len(), 4);
+    }
+
     #[test]
     fn a_recall_corrects_flipped_units() {
         let p = params();

@@ -1033,6 +1033,37 @@ mod tests {
         }
     }
 
+    /// Ch. 3's PI has no proud neurons and learns from every contact (§3.5); ch. 4's has proud
+    /// neurons and learns from repulsive contacts only (§4.3). The other PI numbers are shared.
+    #[test]
+    fn the_original_variant_has_chapter_3s_proximity_identifier() {
+        let original = ConarParams::printed(Variant::Original).proximity;
+        assert_eq!(original.model, ProximityModel::Chapter3);
+        assert!(!original.proud_neurons);
+        assert!(original.learn_from_attractive);
+        let punishment = ConarParams::printed(Variant::Punishment).proximity;
+        assert_eq!(punishment.model, ProximityModel::Chapter4);
+        assert!(punishment.proud_neurons);
+        assert!(!punishment.learn_from_attractive);
+        assert_eq!(original.learning_rate, punishment.learning_rate);
+    }
+
+    /// A column of no neurons is refused, by its own message; one neuron is enough.
+    #[test]
+    fn columns_of_no_neurons_are_refused() {
+        let mut p = ConarParams {
+            neurons_per_column: 0,
+            ..ConarParams::default()
+        };
+        let problems = p.validate().expect_err("no neurons");
+        assert!(
+            problems.contains("neurons_per_column must be at least 1"),
+            "{problems}"
+        );
+        p.neurons_per_column = 1;
+        assert_eq!(p.validate(), Ok(()));
+    }
+
     #[test]
     fn the_study_readings_differ_from_the_printed_exactly_where_chosen() {
         for v in Variant::ALL {

@@ -553,6 +553,45 @@ mod tests {
         assert!(pi.activities(0).iter().all(|&e| e == 1.0));
     }
 
+    /// Eq. (2) / (8) in chapter 3: the nearest of the l = 3 neurons wins and learns, whichever
+    /// it is. At x = (0.1, 0.1) neuron 0 is √0.02 away, neuron 1 √0.32, neuron 2 √1.62: neuron
+    /// 0; at (0.9, 0.9), neuron 2.
+    #[test]
+    fn chapter3_the_nearest_neuron_wins_at_either_end() {
+        let params = ProximityParams {
+            model: ProximityModel::Chapter3,
+            ..ProximityParams::default()
+        };
+        for (x, nearest) in [([0.1, 0.1], 0), ([0.9, 0.9], 2)] {
+            let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+            assert_eq!(pi.neurons(), 3, "l");
+            pi.reason(&x, &params, 0.63, 0.5, true);
+            assert_eq!(pi.winners(), &[Some(nearest)]);
+            assert_eq!(pi.learn(0, &x, &params), Some(nearest));
+        }
+    }
+
+    /// Eq. (18)'s outcomes: a neuron learning for the first time is recruited (it becomes
+    /// proud); a proud neuron within O = 0.26 of the pattern is refined (0.6, 0.55 is √0.0074
+    /// ≈ 0.086 from neuron 1's 0.57, 0.57).
+    #[test]
+    fn chapter4_a_proud_winner_is_refined_and_a_new_one_recruited() {
+        let params = ProximityParams::default();
+        let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        let x = [0.6, 0.6];
+        pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(
+            pi.learn_outcome(0, &x, &params),
+            Some((1, LearningOutcome::Recruited))
+        );
+        let near = [0.6, 0.55];
+        pi.reason(&near, &params, 0.63, 0.5, true);
+        assert_eq!(
+            pi.learn_outcome(0, &near, &params),
+            Some((1, LearningOutcome::Refined))
+        );
+    }
+
     #[test]
     fn chapter4_winner_without_proud_neurons_is_the_nearest() {
         let params = ProximityParams::default();

@@ -300,3 +300,37 @@ impl ExtensionParams {
         problems
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The memory's period and revisit count must be at least 1, the evolved control's elite
+    /// below its population: each 0 (or an elite of the whole population, 6 of 6) is refused by
+    /// its own message, and 1 (an elite of 5) is not.
+    #[test]
+    fn counts_of_zero_and_an_elite_of_everyone_are_refused() {
+        let refused = |x: &ExtensionParams, what: &str| {
+            let problems = x.problems(true, true);
+            assert!(
+                problems.iter().any(|p| p.contains(what)),
+                "{what}: {problems:?}"
+            );
+        };
+        let mut x = ExtensionParams::default();
+        x.monotony_memory.enabled = true;
+        x.evolved_control.enabled = true;
+        x.evolved_control.population = 6;
+        assert_eq!(x.problems(true, true), Vec::<String>::new());
+        x.monotony_memory.period = 0;
+        refused(&x, "period must be at least 1");
+        x.monotony_memory.period = 1;
+        x.monotony_memory.revisits_for_cycle = 0;
+        refused(&x, "revisits_for_cycle must be at least 1");
+        x.monotony_memory.revisits_for_cycle = 1;
+        x.evolved_control.elite = 6;
+        refused(&x, "elite must be below population");
+        x.evolved_control.elite = 5;
+        assert_eq!(x.problems(true, true), Vec::<String>::new());
+    }
+}
