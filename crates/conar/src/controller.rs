@@ -1103,6 +1103,40 @@ mod tests {
         assert_eq!(brain.repulsion_beta(), 1.3);
     }
 
+    /// With the memory on and the timer kept beside it (`keep_timer`), a monotony the timer
+    /// finds is counted as the timer's. λ(0) = 3: a robot that touches nothing fires the timer
+    /// after 3 quiet iterations (ch. 4.2), while the memory, looking only every 1,000th
+    /// iteration, has seen one frame and found no cycle. So after the firing the counts are
+    /// (by the memory, by the timer) = (0, 1), and a second firing makes them (0, 2).
+    #[test]
+    fn a_monotony_the_timer_finds_beside_the_memory_is_counted_as_the_timers() {
+        let mut params = ConarParams::default();
+        params.monotony.lambda_initial = 3.0;
+        params.monotony.lambda_bounds = [3.0, 8000.0];
+        params.monotony.lambda_growth = 0.0;
+        let memory = &mut params.extensions.monotony_memory;
+        memory.enabled = true;
+        memory.keep_timer = true;
+        memory.period = 1000;
+        let mut brain = Conar::new(params, 0).expect("valid");
+        let quiet = SensorFrame::empty(brain.params.sensors);
+        let mut firings = Vec::new();
+        for step in 0..8 {
+            let out = brain.try_step(&quiet).expect("a frame of the right shape");
+            if out.monotony {
+                firings.push(step);
+            }
+        }
+        assert!(firings.len() >= 2, "the timer fired at {firings:?}");
+        let counts = brain
+            .diagnostics
+            .extensions
+            .as_ref()
+            .expect("an extension is on");
+        assert_eq!(counts.monotonies_by_memory, 0);
+        assert_eq!(counts.monotonies_by_timer, firings.len() as u64);
+    }
+
     /// A monotony the declarative memory finds is counted as the memory's. Looking at every
     /// iteration (period 1), with one revisit making a cycle and no minimum age, the views A, B,
     /// A store A and B, then arrive at A again: a revisit, so a monotony at the third

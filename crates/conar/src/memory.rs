@@ -619,6 +619,71 @@ mod tests {
         ));
     }
 
+    /// The projection rule's coefficients are c = (C + rI)⁻¹ m (C the patterns' Gram matrix,
+    /// C_μν = ξ^μ·ξ^ν, r = N/100 its ridge, m the overlaps ξ^μ·s), and a recall keeps them so
+    /// as it flips units: each flip of s_i by 2s_i changes m by 2s_i ξ_i and c by
+    /// 2s_i (C + rI)⁻¹ ξ_i. So after a recall that flipped units, (C + rI)·c equals m to
+    /// rounding (m, c and the entries of C are sums of ±1 over N = 268 units, whole numbers of
+    /// at most N), and the inverse times (C + rI) is the identity.
+    #[test]
+    fn the_projection_rules_coefficients_stay_the_inverse_gram_times_the_overlaps() {
+        let p = params();
+        assert_eq!(p.learning_rule, MemoryRule::Projection);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let units = p.units(RAYS);
+        let mut memory = DeclarativeMemory::new(units, &p);
+        let frames: Vec<_> = (0..6).map(|_| random_frame(&mut rng)).collect();
+        for (i, (d, c)) in frames.iter().enumerate() {
+            memory.look(d, c, i as u64, &p);
+        }
+        let count = memory.patterns.len();
+        assert_eq!(count, 6, "six different frames, six patterns");
+        // Frame 2 with a few rays misread, so that the recall flips units back.
+        let (mut d, c) = frames[2].clone();
+        for ray in [5, 30, 60] {
+            d[ray] = 1.0 - d[ray];
+        }
+        encode(&d, &c, &p, &mut memory.scratch.0.probe);
+        memory.recall(&p).expect("recognised");
+        let s = &memory.scratch.0;
+        assert_ne!(s.state, s.probe, "the recall flipped units");
+        let ridge = units as f64 / 100.0;
+        let regularised = |i: usize, j: usize| {
+            let g = memory.patterns[i]
+                .units
+                .iter()
+                .zip(&memory.patterns[j].units)
+                .map(|(a, b)| f64::from(*a) * f64::from(*b))
+                .sum::<f64>();
+            if i == j { g + ridge } else { g }
+        };
+        for i in 0..count {
+            let m_i: f64 = memory.patterns[i]
+                .units
+                .iter()
+                .zip(&s.state)
+                .map(|(a, b)| f64::from(*a) * f64::from(*b))
+                .sum();
+            let c_times: f64 = (0..count)
+                .map(|j| regularised(i, j) * s.coefficients[j])
+                .sum();
+            assert!(
+                (c_times - m_i).abs() < 1e-6,
+                "row {i}: (C + rI)c = {c_times}, m = {m_i}"
+            );
+            for j in 0..count {
+                let unit: f64 = (0..count)
+                    .map(|k| s.inverse[i * count + k] * regularised(k, j))
+                    .sum();
+                let identity = if i == j { 1.0 } else { 0.0 };
+                assert!(
+                    (unit - identity).abs() < 1e-9,
+                    "(C + rI)⁻¹(C + rI) at ({i}, {j}) is {unit}"
+                );
+            }
+        }
+    }
+
     /// A scripted cycle: eight places visited in turn, each seen for 100 iterations, looked at
     /// every 25 as the controller does. A lap takes 800 iterations.
     #[test]
