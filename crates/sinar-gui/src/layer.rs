@@ -579,11 +579,26 @@ struct Capsule {
     a: (f32, f32),
     b: (f32, f32),
     radius: f32,
+    /// The segment's vector `b − a`.
+    d: (f32, f32),
+    /// Its squared length; a band only above `1e-12` (a shorter segment is its end discs).
+    len2: f32,
+    /// `radius · |b − a|`: the band's half-width in the units of the cross product.
+    reach: f32,
 }
 
 impl Capsule {
     fn new(a: (f32, f32), b: (f32, f32), radius: f32) -> Self {
-        Self { a, b, radius }
+        let d = (b.0 - a.0, b.1 - a.1);
+        let len2 = d.0 * d.0 + d.1 * d.1;
+        Self {
+            a,
+            b,
+            radius,
+            d,
+            len2,
+            reach: radius * len2.sqrt(),
+        }
     }
 
     /// The stretch `[lo, hi]` of the row at height `y` within the capsule, if any: the union
@@ -611,17 +626,15 @@ impl Capsule {
     /// The row's stretch in the band: between the lines through the ends perpendicular to the
     /// segment, and within `radius` of its line. Each condition is linear in `x` along a row.
     fn band_row(&self, y: f32) -> Option<[f32; 2]> {
-        let (dx, dy) = (self.b.0 - self.a.0, self.b.1 - self.a.1);
-        let len2 = dx * dx + dy * dy;
-        if len2 < 1e-12 {
+        if self.len2 < 1e-12 {
             return None;
         }
+        let (dx, dy) = self.d;
         let ry = y - self.a.1;
         // 0 ≤ (x − a.x)·dx + ry·dy ≤ len²: the foot of the perpendicular on the segment.
-        let along = linear_range(dx, -ry * dy, len2 - ry * dy)?;
+        let along = linear_range(dx, -ry * dy, self.len2 - ry * dy)?;
         // |(x − a.x)·dy − ry·dx| ≤ radius·len: the distance from the segment's line.
-        let reach = self.radius * len2.sqrt();
-        let across = linear_range(dy, ry * dx - reach, ry * dx + reach)?;
+        let across = linear_range(dy, ry * dx - self.reach, ry * dx + self.reach)?;
         let lo = along[0].max(across[0]);
         let hi = along[1].min(across[1]);
         (lo <= hi).then_some([self.a.0 + lo, self.a.0 + hi])
