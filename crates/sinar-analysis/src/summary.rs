@@ -390,40 +390,30 @@ impl ExperimentSummary {
         let mut csv =
             String::from("phase,metric,n,mean,sd,max,min,median,ref_mean,ref_sd,ref_max,ref_min\n");
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+        // n, mean, sd, max, min, median: the columns a metric and a diagnostic share.
+        let described = |d: &Describe| {
+            let cells = [d.mean, d.sd, d.max, d.min, d.median].map(cell);
+            format!("{},{}", d.n, cells.join(","))
+        };
         for phase in &self.phases {
             for m in &phase.metrics {
-                let d = &m.describe;
                 let r = m.reference.clone().unwrap_or_default();
+                let reference = [r.mean, r.sd, r.max, r.min].map(cell).join(",");
                 let _ = writeln!(
                     csv,
-                    "{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{reference}",
                     phase.phase,
                     m.metric,
-                    d.n,
-                    cell(d.mean),
-                    cell(d.sd),
-                    cell(d.max),
-                    cell(d.min),
-                    cell(d.median),
-                    cell(r.mean),
-                    cell(r.sd),
-                    cell(r.max),
-                    cell(r.min)
+                    described(&m.describe)
                 );
             }
             for m in &phase.diagnostics {
-                let d = &m.describe;
                 let _ = writeln!(
                     csv,
-                    "{},diagnostic.{},{},{},{},{},{},{},,,,",
+                    "{},diagnostic.{},{},,,,",
                     phase.phase,
                     m.metric,
-                    d.n,
-                    cell(d.mean),
-                    cell(d.sd),
-                    cell(d.max),
-                    cell(d.min),
-                    cell(d.median)
+                    described(&m.describe)
                 );
             }
             for (name, share, reference) in [
