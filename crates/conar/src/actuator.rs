@@ -455,6 +455,70 @@ mod tests {
         }
     }
 
+    /// The sparse reasoning steps aside when AR's and RR's outputs do not fill the 2q weights
+    /// a neuron reads: one RR output too many (its index, 4, has no weights in a network of 4
+    /// inputs), or outputs of one each for a network of 4 inputs (q = 1, 2q = 2 ≠ 4). The
+    /// dense eq. (6) then reads w[..q] with AR and w[q..] with RR, as many as both have; the
+    /// sparse learning steps aside for the same lengths.
+    #[test]
+    fn the_sparse_reasoning_steps_aside_when_the_lengths_do_not_match_the_weights() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams {
+            neurons: 3,
+            ..ActuatorParams::default()
+        };
+        let mut net = ActuatorNetwork::new(4, &params, &mut rng);
+        net.weights = vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 0.5, 0.25];
+        assert!(net.reason_sparse(&[0.5, 0.5], &[0.5, 0.5], 1.0));
+        assert!(!net.reason_sparse(&[0.5, 0.5], &[0.5, 0.5, 0.5], 1.0));
+        assert!(!net.reason_sparse(&[0.5], &[0.5], 1.0));
+        // Neuron 0 with AR [1], RR [1] and q = 1: w[0]·1 + w[1]·1 = 0.1 + 0.2 = 0.3 (w[2] and
+        // w[3] have no input to multiply).
+        net.reason(&[1.0], &[1.0], 1.0);
+        assert!((net.activation()[0] - 0.3f64.tanh()).abs() < 1e-15);
+        // Neuron 2 with AR [1, 0], RR [0, 1, 1]: w[8]·1 + w[11]·1 = 0.9 + 0.25 (RR's third
+        // output has no weight).
+        net.reason(&[1.0, 0.0], &[0.0, 1.0, 1.0], 1.0);
+        assert!((net.activation()[2] - 1.15f64.tanh()).abs() < 1e-15);
+        // Learning steps aside the same way: RR's third output has no weight to teach, and
+        // eq. (14) on every weight leaves it out.
+        net.reason(&[0.5, 0.5], &[0.5, 0.5], 1.0);
+        net.drive_innate(2.0, 1.0);
+        let mut every_weight = net.clone();
+        every_weight.learn_dense(&[0.5, 0.5], &[0.5, 0.5, 0.5], 0.5, None);
+        net.learn(&[0.5, 0.5], &[0.5, 0.5, 0.5], 0.5, None);
+        assert_eq!(net.weights, every_weight.weights);
+        // A network of 6 inputs (q = 3) given outputs of 4 each: 2q = 8 inputs, two too many.
+        let mut net = ActuatorNetwork::new(6, &params, &mut rng);
+        net.reason(&[0.5; 3], &[0.5; 3], 1.0);
+        net.drive_innate(2.0, 1.0);
+        let mut every_weight = net.clone();
+        every_weight.learn_dense(&[0.5; 4], &[0.5; 4], 0.5, None);
+        net.learn(&[0.5; 4], &[0.5; 4], 0.5, None);
+        assert_eq!(net.weights, every_weight.weights);
+    }
+
+    /// The sparse learning skips the inputs that are 0, which leaves a clear weight as it was;
+    /// a weight of −0 is not clear, and eq. (14) with x_i = +0 turns it into +0:
+    /// −0 + (0.5 · y · 0)·(1 − (−0)) = −0 + (+0) = +0 for y > 0. The reasoning before it has
+    /// built the transposed copy and found a weight that is not clear, so learning must take
+    /// every weight.
+    #[test]
+    fn a_weight_that_is_not_clear_learns_by_the_dense_rule() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams {
+            neurons: 2,
+            ..ActuatorParams::default()
+        };
+        let mut net = ActuatorNetwork::new(2, &params, &mut rng);
+        net.weights = vec![-0.0, 0.5, 0.5, 0.5];
+        net.reason(&[0.0], &[0.5], 1.0);
+        net.drive_innate(1.0, 1.0);
+        assert!(net.activation().iter().all(|&y| y > 0.0));
+        net.learn(&[0.0], &[0.5], 0.5, None);
+        assert_eq!(net.weights_of(0)[0].to_bits(), 0.0f64.to_bits());
+    }
+
     /// The saturation diagnostics: the mean of the r·2q weights, and the share strictly above
     /// the threshold.
     #[test]

@@ -208,12 +208,13 @@ mod tests {
     /// With a sensor group per neuron (`own_inputs`), column k's winner is still the nearest
     /// of its l neurons, and it changes when the inputs do: neuron j reads input j here, the
     /// weights 0.1, 0.5, 0.9 are nearest to 0.66 at neuron 1 (0.16 away) and to 0.8 at neuron 2
-    /// (0.1 away), in each of the two columns.
+    /// (0.1 away), in each of the two columns; a change of one neuron's input alone is seen.
     #[test]
     fn a_column_of_own_inputs_finds_its_nearest_neuron() {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let params = ColourParams::default();
         let mut ci = ColourIdentifier::new(2, 3, 1, true, &params, &mut rng);
+        assert_eq!(ci.neurons(), 3, "l");
         for column in 0..2 {
             ci.set_weights(column, 0, &[0.1]);
             ci.set_weights(column, 1, &[0.5]);
@@ -223,6 +224,10 @@ mod tests {
         assert_eq!(ci.winners(), &[1, 1]);
         ci.reason(&[0.8, 0.8, 0.8, 0.66, 0.66, 0.66]);
         assert_eq!(ci.winners(), &[2, 1]);
+        // Only the last neuron's own input changes: neuron 2 of column 1 reads 0.9, its own
+        // weight (0 away), while neurons 0 and 1 still read 0.66 (0.56 and 0.16 away).
+        ci.reason(&[0.8, 0.8, 0.8, 0.66, 0.66, 0.9]);
+        assert_eq!(ci.winners(), &[2, 2]);
         ci.reason(&[0.8; 6]);
         assert_eq!(ci.winners(), &[2, 2]);
     }

@@ -997,6 +997,20 @@ mod tests {
         assert!(brain.evolved_control().is_none());
     }
 
+    /// `params` answers the parameters the controller was made with or last given, not the
+    /// defaults: the punishment variant's β0 and a changed column count.
+    #[test]
+    fn params_are_the_ones_in_force() {
+        let mut p = ConarParams::punishment();
+        p.columns = 11;
+        let mut brain = Conar::new(p.clone(), 1).expect("valid");
+        assert_eq!(brain.params(), &p);
+        p.repulsion.beta = 1.3;
+        brain.set_params(p.clone()).expect("valid");
+        assert_eq!(brain.params(), &p);
+        assert_ne!(brain.params(), &ConarParams::default());
+    }
+
     /// `steps` counts the iterations stepped: three frames, 3.
     #[test]
     fn steps_count_the_iterations() {
@@ -1008,8 +1022,8 @@ mod tests {
         assert_eq!(brain.steps(), 3);
     }
 
-    /// Changing one colour reading, or two, reaches CI's input vectors: the readings are
-    /// gathered again, as a controller that never saw the first frame gathers them.
+    /// Changing one colour reading, or two, or every one, reaches CI's input vectors: the
+    /// readings are gathered again, as a controller that never saw the first frame gathers them.
     #[test]
     fn a_changed_colour_reading_is_gathered_again() {
         let sensors = ConarParams::default().sensors;
@@ -1025,10 +1039,16 @@ mod tests {
             fresh.gather_colours(&colours);
             assert_eq!(brain.ci_inputs, fresh.ci_inputs, "{changed} changed");
         }
+        let mut brain = brain();
+        brain.gather_colours(&vec![0.5; sensors]);
+        brain.gather_colours(&vec![0.25; sensors]);
+        let mut fresh = self::brain();
+        fresh.gather_colours(&vec![0.25; sensors]);
+        assert_eq!(brain.ci_inputs, fresh.ci_inputs, "every reading changed");
     }
 
-    /// A neuron fires when its output is above κ (0.001), not at it: AR outputs of exactly κ
-    /// are not an active iteration; one output of 0.002 is.
+    /// A neuron fires when its output is above κ (0.001), not at it: AR (or RR) outputs of
+    /// exactly κ are not an active iteration; one output of 0.002 is.
     #[test]
     fn an_output_at_kappa_is_not_a_firing() {
         let mut brain = brain();
@@ -1043,9 +1063,17 @@ mod tests {
         set_outputs(&mut brain.ar, &outputs);
         brain.record_firings();
         assert_eq!(brain.diagnostics.ar_active_iterations, 1);
+        // The same for RR.
+        set_outputs(&mut brain.rr, &vec![kappa; q]);
+        brain.record_firings();
+        assert_eq!(brain.diagnostics.rr_active_iterations, 0);
+        set_outputs(&mut brain.rr, &outputs);
+        brain.record_firings();
+        assert_eq!(brain.diagnostics.rr_active_iterations, 1);
     }
 
-    /// A repulsive contact at column 0 is recognised when RR neuron 0 fires (output 0.5 > κ);
+    /// A repulsive contact at column 0 is recognised when RR neuron 0 fires (output 0.5 > κ,
+    /// not an output of exactly κ);
     /// RR firing on both halves of the columns (0..q/2 and q/2..q) needs a neuron above κ in
     /// each: neuron 0 alone is one half, neurons 0 and q − 1 are both.
     #[test]
@@ -1065,9 +1093,53 @@ mod tests {
         let c = &brain.diagnostics.contacts;
         assert_eq!(c.repulsive_with_rr_firing, 2);
         assert_eq!(c.repulsive_with_rr_firing_both_sides, 1);
-        // A contact at column 1, whose RR neuron is silent, is not recognised.
+        // A contact at column 1, whose RR neuron is silent, is not recognised; nor is one at
+        // column 2, whose neuron's output is exactly κ.
         brain.record_contact(ContactKind::Repulsive, 0, 1);
         assert_eq!(brain.diagnostics.contacts.repulsive_with_rr_firing, 2);
+        outputs[2] = brain.params.repulsion_activity.kappa;
+        set_outputs(&mut brain.rr, &outputs);
+        brain.record_contact(ContactKind::Repulsive, 0, 2);
+        assert_eq!(brain.diagnostics.contacts.repulsive_with_rr_firing, 2);
+    }
+
+    /// A contact counts as already turned when the learned direction (eq. 7) goes the reflex's
+    /// way by more than a degree: a repulsive contact at sensor 0 (on the right) turns left,
+    /// +1; an attractive one there turns right, −1. Directions of 5° that way count, 1° and 5°
+    /// the other way do not. RR neurons firing at exactly κ on both halves are not "both sides".
+    #[test]
+    fn a_contact_counts_whether_the_learned_direction_already_turned() {
+        let mut brain = brain();
+        let q = brain.params.columns;
+        for (direction, counted) in [(5.0, 1), (1.0, 0), (-5.0, 0)] {
+            let mut brain = self::brain();
+            brain.learned_direction = direction;
+            brain.record_contact(ContactKind::Repulsive, 0, 0);
+            brain.learned_direction = -direction;
+            brain.record_contact(ContactKind::Attractive, 0, 0);
+            let c = &brain.diagnostics.contacts;
+            assert_eq!(
+                c.repulsive_with_turn_away, counted,
+                "repulsive at {direction}"
+            );
+            assert_eq!(
+                c.attractive_with_turn_towards, counted,
+                "attractive at {direction}"
+            );
+        }
+        let kappa = brain.params.repulsion_activity.kappa;
+        let mut outputs = vec![0.0; q];
+        outputs[0] = kappa;
+        outputs[q - 1] = kappa;
+        set_outputs(&mut brain.rr, &outputs);
+        brain.record_contact(ContactKind::Repulsive, 0, 0);
+        assert_eq!(
+            brain
+                .diagnostics
+                .contacts
+                .repulsive_with_rr_firing_both_sides,
+            0
+        );
     }
 
     /// An attractive contact at column 2 is recognised when AR neuron 2 fires: 0.5 > κ counts,

@@ -332,6 +332,27 @@ mod tests {
         assert_eq!(f.colour_only, 1);
         assert_eq!(f.per_column, vec![0, 1, 0, 1]);
         assert_eq!(Diagnostics::colour_only_share(&f), Some(0.5));
+        // Counts start from nothing and size themselves to the outputs: three neurons above κ,
+        // two of them without a proud PI winner.
+        let mut g = Firings::default();
+        g.record(&[0.5, 0.5, 0.5], 0.001, &[false, false, true]);
+        assert_eq!((g.firings, g.colour_only), (3, 2));
+        assert_eq!(g.per_column, vec![1, 1, 1]);
+    }
+
+    /// The count of contacts without learning is saved when there are some, and left out of
+    /// the state when there are none (a controller without that reading saves what it saved
+    /// before the count existed); either way it loads back as it was.
+    #[test]
+    fn contacts_without_learning_are_saved_only_when_there_are_some() {
+        let mut d = Diagnostics::default();
+        let saved = serde_json::to_value(&d).unwrap();
+        assert!(saved.get("contacts_without_learning").is_none());
+        assert_eq!(serde_json::from_value::<Diagnostics>(saved).unwrap(), d);
+        d.contacts_without_learning = 3;
+        let saved = serde_json::to_value(&d).unwrap();
+        assert_eq!(saved["contacts_without_learning"], 3);
+        assert_eq!(serde_json::from_value::<Diagnostics>(saved).unwrap(), d);
     }
 
     /// Each learning event adds one to its outcome's count: 1 refinement, 2 recruitments, 3

@@ -277,6 +277,43 @@ mod tests {
         }
     }
 
+    /// A tournament draws `size` individuals (with replacement) and keeps the fittest, the first
+    /// drawn of equals: with fitness 0, 1, ..., 5 (individual j has fitness j) the winner is the
+    /// largest index drawn; with equal fitness, the first drawn. The draws are read from a copy
+    /// of the generator.
+    #[test]
+    fn a_tournament_keeps_the_fittest_drawn_and_the_first_of_equals() {
+        let mut e = EvolvedControl::new(2, &ReasoningControlParams::default(), &params(), 9);
+        let rising = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        for size in [1, 3] {
+            let mut copy = e.rng.clone();
+            let drawn: Vec<usize> = (0..size).map(|_| copy.random_range(0..6)).collect();
+            let best = *drawn.iter().max().unwrap();
+            assert_ne!(best, 0, "{drawn:?}");
+            assert_eq!(e.tournament(&rising, size), best, "{drawn:?}");
+        }
+        let mut copy = e.rng.clone();
+        let first = copy.random_range(0..6usize);
+        assert_eq!(e.tournament(&[1.0; 6], 3), first);
+    }
+
+    /// A gene's mutation adds the stream's Gaussian step, N(0, scale·(hi − lo)), and keeps the
+    /// result within [lo, hi]: with scale 0.1 on [0, 10], sd = 1; the stream's next draws are
+    /// read from a copy of the generator, so the steps are known before they are taken.
+    #[test]
+    fn a_mutation_adds_the_streams_gaussian_step_within_the_range() {
+        let mut e = EvolvedControl::new(2, &ReasoningControlParams::default(), &params(), 5);
+        let mut copy = e.rng.clone();
+        let normal = Normal::new(0.0, 1.0).unwrap();
+        let steps: Vec<f64> = (0..3).map(|_| normal.sample(&mut copy)).collect();
+        assert!(steps.iter().all(|s| s.abs() < 5.0));
+        assert_eq!(e.mutated(5.0, 0.0, 10.0, 0.1), 5.0 + steps[0]);
+        assert_eq!(e.mutated(2.5, 0.0, 10.0, 0.1), 2.5 + steps[1]);
+        // From the top of the range, a step up is held at hi.
+        let top = e.mutated(10.0, 0.0, 10.0, 0.1);
+        assert_eq!(top, (10.0 + steps[2]).min(10.0));
+    }
+
     #[test]
     fn the_first_generation_is_random_within_the_ranges() {
         let p = params();

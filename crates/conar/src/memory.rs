@@ -539,6 +539,53 @@ mod tests {
         assert_eq!(out, [1, 1, 1, -1, -1, -1, -1, -1]);
     }
 
+    /// Other unit counts: 3 distance units (on below 1/4, 2/4, 3/4) and 1 colour unit (on
+    /// above 1/2), 4 units a ray. Ray 0, distance 0.3 and colour 0.6: off, on, on; on. Ray 1,
+    /// 0.8 and 0.2: every unit off. Ray 2, distance 0.5, exactly the second threshold (2/4 is
+    /// exact in binary), is not below it: off, off, on; colour 0.5 is not above 1/2: off.
+    #[test]
+    fn each_ray_gets_its_own_distance_and_colour_units() {
+        let p = MonotonyMemoryParams {
+            distance_units: 3,
+            colour_units: 1,
+            ..params()
+        };
+        let mut out = vec![0; p.units(3)];
+        encode(&[0.3, 0.8, 0.5], &[0.6, 0.2, 0.5], &p, &mut out);
+        assert_eq!(out, [-1, 1, 1, 1, -1, -1, -1, -1, -1, -1, 1, -1]);
+    }
+
+    /// The Gram matrix grown a store at a time, the oldest pattern's row and column dropped once
+    /// the memory is full, is the matrix of the patterns kept: C_μν = ξ^μ · ξ^ν, rebuilt here
+    /// from the patterns after every look (capacity 4, seven different frames).
+    #[test]
+    fn the_grown_gram_matrix_is_that_of_the_patterns_kept() {
+        let p = MonotonyMemoryParams {
+            capacity: 4,
+            ..params()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut memory = DeclarativeMemory::new(p.units(RAYS), &p);
+        for i in 0..7u64 {
+            let (d, c) = random_frame(&mut rng);
+            memory.look(&d, &c, 25 * i, &p);
+            assert_eq!(memory.patterns.len(), (i as usize + 1).min(4));
+            assert_eq!(
+                memory.scratch.0.gram,
+                gram(&memory.patterns),
+                "after look {i}"
+            );
+        }
+    }
+
+    /// Of equal overlaps the first wins.
+    #[test]
+    fn argmax_takes_the_first_of_equals() {
+        assert_eq!(argmax(&[1.0, 3.0, 3.0, 2.0]), 1);
+        assert_eq!(argmax(&[2.0, 2.0]), 0);
+        assert_eq!(argmax(&[-1.0, 4.0]), 1);
+    }
+
     /// A colour exactly at a threshold is not above it: with 2 colour units the thresholds are
     /// 1/3 and 2/3, and blue's hue, 240/360, is the double nearest 2/3, as 2/3 is: its second
     /// unit stays off, as for any colour not above 2/3.

@@ -292,6 +292,26 @@ mod tests {
         }
     }
 
+    /// Columns longer than the 64 neurons a candidate set holds take the plain scan, with the
+    /// same answer: 70 neurons, the nearest at index 66 (square 0.25, distance 0.5), ties after
+    /// it at index 69; half of them proud, the proud ones all beyond Θ = 0.1.
+    #[test]
+    fn columns_of_more_than_64_neurons_are_searched_whole() {
+        let mut squares = vec![1.0; 70];
+        squares[66] = 0.25;
+        squares[69] = 0.25;
+        assert_eq!(first_nearest_of_all(&squares), Some((66, 0.5)));
+        let proud: Vec<bool> = (0..70).map(|j| j % 2 == 1).collect();
+        assert_eq!(masked(&squares, &proud, 0.1), Some((66, 0.5)));
+        assert_eq!(
+            bits(masked(&squares, &proud, 0.1)),
+            bits(proud_or_free_reference(&squares, &proud, 0.1))
+        );
+        // Θ = 0.6 admits proud neuron 69 (0.5 < 0.6), which then wins over free neuron 66.
+        let proud: Vec<bool> = (0..70).map(|j| j == 69).collect();
+        assert_eq!(masked(&squares, &proud, 0.6), Some((69, 0.5)));
+    }
+
     #[test]
     fn a_larger_square_with_the_same_root_and_a_lower_index_wins() {
         // Two squares one ulp apart whose roots round to the same double.

@@ -1133,6 +1133,105 @@ mod tests {
         );
     }
 
+    /// Each of `validate`'s checks refuses its parameter just outside the allowed values and
+    /// names it, and accepts the value on the allowed side of the bound: counts of 0 where at
+    /// least 1 is needed (and the actuator's 1 where 2 are), 0 where a positive number is, a
+    /// range [0.6, 0.5] turned round (and [0.5, 0.5] allowed), and non-finite numbers alone
+    /// or in a list.
+    #[test]
+    fn each_check_of_validate_sits_at_its_bound() {
+        type Change = fn(&mut ConarParams);
+        let base = ConarParams::default();
+        assert_eq!(base.validate(), Ok(()));
+        let refused: [(Change, &str); 20] = [
+            (|p| p.sensors = 0, "sensors must be at least 1"),
+            (|p| p.columns = 0, "columns must be at least 1"),
+            (
+                |p| p.neurons_per_column = 0,
+                "neurons_per_column must be at least 1",
+            ),
+            (
+                |p| p.wiring.sensors_per_column = 0,
+                "wiring.sensors_per_column must be",
+            ),
+            (
+                |p| p.wiring.sensors_per_column = p.sensors + 1,
+                "wiring.sensors_per_column must be",
+            ),
+            (|p| p.wiring.spread = 0.0, "wiring.spread must be positive"),
+            (
+                |p| p.actuator.neurons = 1,
+                "actuator.neurons must be at least 2",
+            ),
+            (
+                |p| p.actuator.slope = 0.0,
+                "actuator.slope must be positive",
+            ),
+            (
+                |p| p.proximity.dispersion = 0.0,
+                "proximity.dispersion must be",
+            ),
+            (
+                |p| p.reasoning_control.period = 0,
+                "reasoning_control.period must be",
+            ),
+            (
+                |p| p.reasoning_control.dispersion_low = 0.0,
+                "reasoning_control.dispersion_low must be positive",
+            ),
+            (
+                |p| p.monotony.lambda_bounds = [5.0, 4.0],
+                "monotony.lambda_bounds must be",
+            ),
+            (|p| p.attraction.alpha = 0.0, "alpha must be positive"),
+            (|p| p.repulsion.alpha = 0.0, "alpha must be positive"),
+            (
+                |p| p.proximity.weight_init = [0.6, 0.5],
+                "proximity.weight_init must be",
+            ),
+            (
+                |p| p.colour.weight_init = [0.6, 0.5],
+                "colour.weight_init must be",
+            ),
+            (
+                |p| p.proximity.activity_bounds = [0.6, 0.5],
+                "proximity.activity_bounds must be",
+            ),
+            (
+                |p| p.repulsion_activity.bounds = [0.6, 0.5],
+                "repulsion_activity.bounds must be",
+            ),
+            (
+                |p| p.wiring.spread = f64::NAN,
+                "wiring.spread must be a finite number",
+            ),
+            (
+                |p| p.colour.weight_init = [0.0, f64::INFINITY],
+                "colour.weight_init must hold finite numbers",
+            ),
+        ];
+        for (change, message) in refused {
+            let mut p = base.clone();
+            change(&mut p);
+            let err = p.validate().expect_err(message);
+            assert!(err.contains(message), "{message}: {err}");
+        }
+        let allowed: [Change; 7] = [
+            |p| p.wiring.sensors_per_column = p.sensors,
+            |p| p.wiring.sensors_per_column = 1,
+            |p| p.actuator.neurons = 2,
+            |p| p.monotony.lambda_bounds = [5.0, 5.0],
+            |p| p.proximity.weight_init = [0.5, 0.5],
+            |p| p.proximity.activity_bounds = [0.5, 0.5],
+            |p| p.repulsion_activity.bounds = [0.5, 0.5],
+        ];
+        for (n, change) in allowed.into_iter().enumerate() {
+            let mut p = base.clone();
+            change(&mut p);
+            assert_eq!(p.validate(), Ok(()), "allowed change {n}");
+        }
+    }
+
     #[test]
     fn validate_lists_problems() {
         let mut p = ConarParams::full();

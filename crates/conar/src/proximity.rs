@@ -592,6 +592,64 @@ mod tests {
         );
     }
 
+    /// Eq. (18)'s learning winner is chosen among column k's own proud neurons: in column 1,
+    /// neuron 2 (w = (0.7, 0.7)) is proud and within O = 0.26 of x = (0.55, 0.55)
+    /// (||x − w_2|| = √0.045 = 0.212), so it is refined although free neuron 1 (w = (0.5, 0.5),
+    /// √0.005 = 0.071 away) is nearer; column 0, seeing the same input, has no proud neuron.
+    #[test]
+    fn chapter4_learning_reads_the_columns_own_proud_neurons() {
+        let params = ProximityParams::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut pi = ProximityIdentifier::new(2, 3, 2, false, &params, &mut rng);
+        for k in 0..2 {
+            for (j, w) in [[0.0, 0.0], [0.5, 0.5], [0.7, 0.7]].iter().enumerate() {
+                pi.set_weights(k, j, w);
+            }
+        }
+        pi.set_proud(1, 2, true);
+        let x = [0.55, 0.55, 0.55, 0.55];
+        pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(1), Some(2)]);
+        assert_eq!(
+            pi.learn_outcome(1, &x, &params),
+            Some((2, LearningOutcome::Refined))
+        );
+    }
+
+    /// Eq. (3) in every column at once (ch. 3): each column's winner grows by φ = 0.028, the
+    /// others decay by σ = 0.013, from e(0) = 1: 1.028 and 0.987 after one reasoning, 1.028² =
+    /// 1.056784 and 0.987² = 0.974169 after two. Three columns of two neurons, w = 0 and 1, all
+    /// seeing 0.2 (neuron 0 nearest) but column 2, seeing 0.9 (neuron 1).
+    #[test]
+    fn chapter3_activity_follows_eq3_in_every_column() {
+        let params = ProximityParams {
+            model: ProximityModel::Chapter3,
+            ..ProximityParams::default()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut pi = ProximityIdentifier::new(3, 2, 1, false, &params, &mut rng);
+        for k in 0..3 {
+            pi.set_weights(k, 0, &[0.0]);
+            pi.set_weights(k, 1, &[1.0]);
+        }
+        let x = [0.2, 0.2, 0.9];
+        let expected = [(1.028, 0.987), (1.056784, 0.974169)];
+        for (round, (grown, decayed)) in expected.into_iter().enumerate() {
+            pi.reason(&x, &params, 0.63, 0.5, true);
+            for (k, winner) in [(0, 0), (1, 0), (2, 1)] {
+                let e = pi.activities(k);
+                assert!(
+                    (e[winner] - grown).abs() < 1e-12,
+                    "round {round} column {k}: {e:?}"
+                );
+                assert!(
+                    (e[1 - winner] - decayed).abs() < 1e-12,
+                    "round {round} column {k}: {e:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn chapter4_winner_without_proud_neurons_is_the_nearest() {
         let params = ProximityParams::default();

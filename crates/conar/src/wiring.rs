@@ -173,6 +173,37 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    /// A generator that always gives the same 64 bits.
+    struct Constant(u64);
+
+    impl rand::RngCore for Constant {
+        fn next_u32(&mut self) -> u32 {
+            (self.0 >> 32) as u32
+        }
+        fn next_u64(&mut self) -> u64 {
+            self.0
+        }
+        fn fill_bytes(&mut self, dest: &mut [u8]) {
+            for (b, s) in dest.iter_mut().zip(self.0.to_le_bytes().iter().cycle()) {
+                *b = *s;
+            }
+        }
+    }
+
+    /// Sensor i is picked when the draw u·Σw falls in [w_0 + … + w_(i−1), w_0 + … + w_i):
+    /// with weights 1, 1 (Σ = 2), u = 1/2 (the top bit alone) lands exactly on the boundary 1,
+    /// which belongs to the second; u = 0 picks the first, and a weight of 0 is never picked.
+    #[test]
+    fn a_draw_on_a_boundary_picks_the_next_sensor() {
+        use rand::Rng;
+        assert_eq!(Constant(1 << 63).random::<f64>(), 0.5);
+        assert_eq!(weighted_pick(&[1.0, 1.0], &mut Constant(1 << 63)), 1);
+        assert_eq!(weighted_pick(&[1.0, 1.0], &mut Constant(0)), 0);
+        assert_eq!(weighted_pick(&[0.0, 1.0, 1.0], &mut Constant(0)), 1);
+        // u just below 1 with a last weight of 0: the last sensor with a weight.
+        assert_eq!(weighted_pick(&[1.0, 1.0, 0.0], &mut Constant(u64::MAX)), 1);
+    }
+
     #[test]
     fn centres_cover_the_field_symmetrically() {
         assert!((column_centre(0, 67, 22) - 1.022_727).abs() < 1e-5);

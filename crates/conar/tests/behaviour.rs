@@ -70,6 +70,8 @@ fn left_contacts_teach_a_right_turn(readings: Readings) {
         "turns right, away: {}",
         command.direction_deg
     );
+    // Without a contact the command is eq. (7)'s learned direction itself.
+    assert_eq!(brain.learned_direction(), command.direction_deg);
     let rr = brain.repulsion().outputs();
     let left_columns = brain.pi_wiring().contact_column(LEFT.start)
         ..=brain.pi_wiring().contact_column(LEFT.end - 1);
@@ -282,6 +284,11 @@ fn disabled_outputs_are_zero_and_learning_goes_on() {
     let mut switches = brain.switches();
     switches.repulsion = false;
     brain.set_switches(switches);
+    assert_eq!(
+        brain.switches(),
+        switches,
+        "the switches in force are the ones set"
+    );
     let command = brain.step(&object_frame(LEFT, 0.05, BLUE));
     assert!(brain.repulsion().outputs().iter().all(|&y| y == 0.0));
     assert_eq!(command.direction_deg, 0.0);

@@ -32,6 +32,29 @@ fn changed(before: &[f64], after: &[f64]) -> Vec<(usize, f64, f64)> {
         .collect()
 }
 
+/// The frontal sensor, m − 1 − s = s at s = 33 of 67, is its own mirror image: a contact there
+/// is counted and not mirrored. Its neighbour 34 is mirrored, at 66 − 34 = 32, which is on the
+/// other side of the front and learns as a contact there would.
+#[test]
+fn only_the_frontal_sensors_contacts_are_not_mirrored() {
+    let touch = |sensor| {
+        let mut brain = Conar::new(symmetric(), 3).unwrap();
+        brain.step(&with_contact(
+            object_frame(28..40, 0.05, BLUE),
+            ContactKind::Repulsive,
+            sensor,
+        ));
+        let counts = brain.diagnostics().extensions.clone().unwrap();
+        (
+            counts.frontal_contacts_not_mirrored,
+            counts.symmetric_events,
+        )
+    };
+    assert_eq!(touch(33), (1, 0), "frontal");
+    assert_eq!(touch(34), (0, 1), "mirrored at 32");
+    assert_eq!(touch(32), (0, 1), "mirrored at 34");
+}
+
 #[test]
 fn a_left_collision_teaches_the_mirrored_right_column() {
     // Sensor 56 is on the robot's left; its mirror image is sensor 66 − 56 = 10, on the right.
@@ -240,6 +263,62 @@ fn the_memory_stays_quiet_on_an_exploring_path_where_the_timer_fires() {
     assert_eq!(by_either, by_timer);
 }
 
+/// The memory's counts in the diagnostics are its looks' own. A controller with the memory on
+/// is shown jittered views of 8 places (each distance moved by up to ±0.15, no contact); a
+/// memory alone is shown the frames the controller looked at (every 25th iteration) and told
+/// of the controller's monotonies, as the controller tells its own. Both count the same looks,
+/// stored patterns, recognitions, revisits and recalls that settled on another pattern than
+/// the probe's nearest, and each count is above 0.
+#[test]
+fn the_memorys_counts_are_those_of_its_looks() {
+    use conar::memory::DeclarativeMemory;
+    let params = memory_only();
+    let memory_params = &params.extensions.monotony_memory;
+    let mut brain = Conar::new(params.clone(), 5).unwrap();
+    let mut alone = DeclarativeMemory::new(memory_params.units(SENSORS), memory_params);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let places: Vec<SensorFrame> = (0..8).map(|_| place(&mut rng)).collect();
+    let mut expected = [0u64; 5];
+    for n in 1..=4000u64 {
+        let mut frame = places[(n as usize / 100) % 8].clone();
+        for d in &mut frame.distances {
+            *d = (*d + rng.random_range(-0.15..0.15)).clamp(0.0, 1.0);
+        }
+        frame.iteration = n;
+        let monotony = brain.step(&frame).monotony;
+        if n.is_multiple_of(u64::from(memory_params.period)) {
+            let (look, _) = alone.look(&frame.distances, &frame.colours, n, memory_params);
+            let found = [
+                true,
+                look.stored,
+                look.recognised,
+                look.revisit,
+                look.recall_moved,
+            ];
+            for (count, found) in expected.iter_mut().zip(found) {
+                *count += u64::from(found);
+            }
+        }
+        if monotony {
+            alone.contact();
+        }
+    }
+    let c = brain.diagnostics().extensions.clone().unwrap();
+    let counted = [
+        c.memory_looks,
+        c.memory_stored,
+        c.memory_recognitions,
+        c.memory_revisits,
+        c.memory_recall_moved,
+    ];
+    assert_eq!(
+        counted, expected,
+        "looks, stored, recognised, revisits, moved"
+    );
+    assert_eq!(expected[0], 4000 / 25);
+    assert!(expected.iter().all(|&n| n > 0), "{expected:?}");
+}
+
 #[test]
 fn the_evolved_control_sets_each_column_apart() {
     let mut params = ConarParams::full();
@@ -248,6 +327,17 @@ fn the_evolved_control_sets_each_column_apart() {
     let evolved = brain.evolved_control().unwrap();
     assert_eq!(evolved.population.len(), 20);
     assert_eq!(evolved.acceptance, vec![0.63; 22]);
+    // Θ(n) and ϕ(n) reported are the means over the columns: Θ̂ = 0.63 and ϕ̂ = 0.4 in each.
+    assert!(
+        (brain.acceptance() - 0.63).abs() < 1e-12,
+        "{}",
+        brain.acceptance()
+    );
+    assert!(
+        (brain.dispersion() - 0.4).abs() < 1e-12,
+        "{}",
+        brain.dispersion()
+    );
     // Drive PI into the risky branch: train RR on near walls all round, then show them.
     let mut frames = RandomFrames::new(4);
     for _ in 0..20_000 {
@@ -257,6 +347,20 @@ fn the_evolved_control_sets_each_column_apart() {
     let risky = brain.diagnostics().control_branches[0];
     assert!(risky > 0, "the random frames reach ψ > ψ̄");
     assert!(counts.evaluations > 0, "{counts:?}");
+    // Each individual is evaluated over 30 iterations; when all 20 have a fitness the
+    // generation ends, is recorded, and is counted. So the evaluations started are 20 per
+    // generation ended, plus those of the generation under way: the ones with a fitness and
+    // the one being evaluated.
+    let evolved = brain.evolved_control().unwrap();
+    assert!(counts.generations > 0, "{counts:?}");
+    assert_eq!(evolved.history.len() as u64, counts.generations);
+    assert_eq!(evolved.generation, counts.generations);
+    let under_way =
+        evolved.fitness.iter().flatten().count() + usize::from(evolved.evaluation.is_some());
+    assert_eq!(
+        counts.evaluations,
+        20 * counts.generations + under_way as u64
+    );
     // Without the extension, the same seed's population stream is not drawn: the reflexes'
     // random extras are those of the plain controller until the genes change PI.
     let plain = Conar::new(ConarParams::full(), 8).unwrap();

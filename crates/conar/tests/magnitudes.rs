@@ -222,6 +222,71 @@ fn eq14_actuator_learns_the_innate_activation() {
     });
 }
 
+/// Eq. (14) with AR's and RR's outputs as its inputs (`learning_inputs = "contact_column"`): a
+/// repulsive contact at sensor 0 teaches only input i = q + 0 = 22, w_ji ← w_ji + η y_j x_i
+/// (1 − w_ji), η = 0.4, at the innate peak j = 15 (index 14, y = 1). x_i is RR column 0's
+/// output either before the contact's learning (`learning_outputs = "before_learning"`) or
+/// after it (the default).
+///   Before: at the first contact RR's weights are all 0, so RR is silent: x = 0 and w_15,22
+///   stays 0. At the second, x is what the quiet look in between showed, x₀ (the same view,
+///   nothing learned since): w_15,22 = 0 + 0.4·x₀.
+///   After: RR w_0[0] = 0.65 has been learned and RR column 0 outputs x₁ > 0: w_15,22 =
+///   0.4·x₁; at the second contact, with the output x₂ after its learning, w₁ + 0.4·x₂·(1 − w₁).
+#[test]
+fn eq14_learns_from_the_outputs_before_or_after_the_contacts_learning() {
+    use conar::params::{ActuatorLearningInputs, ActuatorLearningOutputs};
+    for when in [
+        ActuatorLearningOutputs::BeforeLearning,
+        ActuatorLearningOutputs::AfterLearning,
+    ] {
+        let mut p = even_start(Variant::Punishment);
+        p.actuator.learning_inputs = ActuatorLearningInputs::ContactColumn;
+        p.actuator.learning_outputs = when;
+        let mut brain = Conar::new(p, 3).unwrap();
+        let peak = |b: &Conar| b.actuator().weights_of(14)[22];
+        brain.step(&touching(0.2, BLUE, ContactKind::Repulsive));
+        let (x1, w1) = (brain.repulsion().outputs()[0], peak(&brain));
+        brain.step(&everywhere(0.2, BLUE));
+        let x0 = brain.repulsion().outputs()[0];
+        brain.step(&touching(0.2, BLUE, ContactKind::Repulsive));
+        let (x2, w2) = (brain.repulsion().outputs()[0], peak(&brain));
+        assert!(
+            x0 > 0.0 && x1 > 0.0,
+            "RR column 0 fires once it has learned"
+        );
+        match when {
+            ActuatorLearningOutputs::BeforeLearning => {
+                assert_eq!(w1, 0.0, "w_15,22 after the first: RR was silent");
+                close(w2, 0.4 * x0, "w_15,22 after the second");
+            }
+            ActuatorLearningOutputs::AfterLearning => {
+                close(w1, 0.4 * x1, "w_15,22 after the first");
+                close(w2, w1 + 0.4 * x2 * (1.0 - w1), "w_15,22 after the second");
+            }
+        }
+        // Every other input of every neuron stays at 0.
+        let a = brain.actuator();
+        for j in 0..a.neurons() {
+            let w = a.weights_of(j);
+            assert!(w[..22].iter().chain(&w[23..]).all(|&x| x == 0.0));
+        }
+    }
+}
+
+/// Eqs. (11)-(12) on the colours of the contact's own frame: after a look at a blue object,
+/// every colour reading changes to yellow (1/6) and a contact follows. CI's winner, all
+/// weights 0.5 (the tie goes to neuron 0), moves by η_j(0) = 0.9 towards yellow: 0.5 + 0.9 ·
+/// (1/6 − 0.5) = 0.2 (towards the blue seen before it would be 0.5 + 0.9·(1/6) = 0.65).
+#[test]
+fn eq12_learns_the_colour_of_the_contacts_frame_when_every_reading_changed() {
+    let mut brain = Conar::new(even_start(Variant::Punishment), 3).unwrap();
+    brain.step(&everywhere(0.2, BLUE));
+    brain.step(&touching(0.2, YELLOW, ContactKind::Attractive));
+    for &w in brain.colour().weights_of(0, 0) {
+        close(w, 0.2, "CI w_0 of column 0");
+    }
+}
+
 /// Eq. (21), an RR neuron that never fires: e ← e − σ e, σ = 0.0005, from e(0) = 1:
 /// 0.9995 after one iteration, 0.9995^10 = 0.995011235 after ten. (Nothing in view: s_k is at
 /// most 0.06 + 0.07 < β0 = 1.01.)
@@ -357,6 +422,7 @@ fn punishment_rate_is_eta_times_activity_over_five() {
         0.024672696404301225,
         0.26728754437992996,
     );
+    assert_eq!(brain.diagnostics().monotonies, 2, "two monotonies counted");
 }
 
 /// Punishment's strict threshold: neurons at e_k = τ = 0.1 (the floor of eq. 21) are not

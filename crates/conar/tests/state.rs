@@ -203,6 +203,20 @@ fn frames_of_the_wrong_shape_are_errors_not_panics() {
         })
     ));
     assert_eq!(brain.step(&short), sensorimotor::Command::default());
+    // One list of the right length is not enough: 67 distances with 66 colours, and the
+    // other way round (the count reported is the shorter).
+    for (distances, colours) in [(67, 66), (66, 67)] {
+        let mut frame = sensorimotor::SensorFrame::empty(67);
+        frame.distances.truncate(distances);
+        frame.colours.truncate(colours);
+        assert_eq!(
+            brain.try_step(&frame),
+            Err(conar::ConarError::SensorCount {
+                expected: 67,
+                got: 66
+            })
+        );
+    }
     let mut bad = sensorimotor::SensorFrame::empty(67);
     bad.contact = Some(sensorimotor::Contact {
         kind: sensorimotor::ContactKind::Repulsive,
