@@ -299,7 +299,8 @@ mod tests {
 
     /// A gene's mutation adds the stream's Gaussian step, N(0, scale·(hi − lo)), and keeps the
     /// result within [lo, hi]: with scale 0.1 on [0, 10], sd = 1; the stream's next draws are
-    /// read from a copy of the generator, so the steps are known before they are taken.
+    /// read from a copy of the generator, so the steps are known before they are taken. A
+    /// normal draw of sd 2 is twice the same draw of sd 1 (rand_distr scales a standard one).
     #[test]
     fn a_mutation_adds_the_streams_gaussian_step_within_the_range() {
         let mut e = EvolvedControl::new(2, &ReasoningControlParams::default(), &params(), 5);
@@ -312,6 +313,9 @@ mod tests {
         // From the top of the range, a step up is held at hi.
         let top = e.mutated(10.0, 0.0, 10.0, 0.1);
         assert_eq!(top, (10.0 + steps[2]).min(10.0));
+        // The width is hi − lo: scale 0.1 on [10, 30] is sd = 2, twice the stream's N(0, 1).
+        let step = normal.sample(&mut copy);
+        assert_eq!(e.mutated(20.0, 10.0, 30.0, 0.1), 20.0 + 2.0 * step);
     }
 
     #[test]

@@ -1143,7 +1143,7 @@ mod tests {
         type Change = fn(&mut ConarParams);
         let base = ConarParams::default();
         assert_eq!(base.validate(), Ok(()));
-        let refused: [(Change, &str); 20] = [
+        let refused: [(Change, &str); 21] = [
             (|p| p.sensors = 0, "sensors must be at least 1"),
             (|p| p.columns = 0, "columns must be at least 1"),
             (
@@ -1209,6 +1209,13 @@ mod tests {
                 |p| p.colour.weight_init = [0.0, f64::INFINITY],
                 "colour.weight_init must hold finite numbers",
             ),
+            (
+                |p| {
+                    let m = &mut p.extensions.monotony_memory;
+                    (m.enabled, m.distance_units, m.colour_units) = (true, 0, 0);
+                },
+                "extensions.monotony_memory needs distance_units or colour_units",
+            ),
         ];
         for (change, message) in refused {
             let mut p = base.clone();
@@ -1216,7 +1223,7 @@ mod tests {
             let err = p.validate().expect_err(message);
             assert!(err.contains(message), "{message}: {err}");
         }
-        let allowed: [Change; 7] = [
+        let allowed: [Change; 8] = [
             |p| p.wiring.sensors_per_column = p.sensors,
             |p| p.wiring.sensors_per_column = 1,
             |p| p.actuator.neurons = 2,
@@ -1224,6 +1231,10 @@ mod tests {
             |p| p.proximity.weight_init = [0.5, 0.5],
             |p| p.proximity.activity_bounds = [0.5, 0.5],
             |p| p.repulsion_activity.bounds = [0.5, 0.5],
+            |p| {
+                let m = &mut p.extensions.monotony_memory;
+                (m.enabled, m.distance_units, m.colour_units) = (true, 0, 1);
+            },
         ];
         for (n, change) in allowed.into_iter().enumerate() {
             let mut p = base.clone();

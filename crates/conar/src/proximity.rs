@@ -607,6 +607,8 @@ mod tests {
             }
         }
         pi.set_proud(1, 2, true);
+        assert_eq!(pi.proud(0), &[false, false, false]);
+        assert_eq!(pi.proud(1), &[false, false, true]);
         let x = [0.55, 0.55, 0.55, 0.55];
         pi.reason(&x, &params, 0.63, 0.5, true);
         assert_eq!(pi.winners(), &[Some(1), Some(2)]);
@@ -614,6 +616,11 @@ mod tests {
             pi.learn_outcome(1, &x, &params),
             Some((2, LearningOutcome::Refined))
         );
+        // Eq. (19): only the neuron that learned has its rate decayed, η_j ← 0.6·η_j from
+        // η_j(0) = 0.7: 0.42 (0.7·0.6 rounds to the double nearest 0.42).
+        assert_eq!(pi.learning_rates(0), &[0.7, 0.7, 0.7]);
+        assert_eq!(pi.learning_rates(1), &[0.7, 0.7, 0.7 * 0.6]);
+        assert!((pi.learning_rates(1)[2] - 0.42).abs() < 1e-15);
     }
 
     /// Eq. (3) in every column at once (ch. 3): each column's winner grows by φ = 0.028, the

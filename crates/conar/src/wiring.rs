@@ -190,6 +190,23 @@ mod tests {
         }
     }
 
+    /// A column's sensors are drawn with weights exp(−d²/(2s²)), d the distance to the column's
+    /// centre and s = spread·m/q. Three sensors, one column (centre 1, s = 3, 2s² = 18): the
+    /// weights are e^(−1/18), 1, e^(−1/18), so sensor 0's share is e^(−1/18)/(1 + 2e^(−1/18))
+    /// = 0.32710. A draw u = 0.325 picks sensor 0, u = 0.33 sensor 1. (With 2s + s = 9 in the
+    /// exponent's denominator the share would be 0.32077, and u = 0.325 would pick sensor 1.)
+    #[test]
+    fn sensors_are_drawn_by_their_gaussian_weights() {
+        let draw = |u: f64| {
+            let bits = ((u * (1u64 << 53) as f64) as u64) << 11;
+            ColumnWiring::draw(3, 1, 1, 1.0, &mut Constant(bits))
+                .group(0)
+                .to_vec()
+        };
+        assert_eq!(draw(0.325), [0]);
+        assert_eq!(draw(0.33), [1]);
+    }
+
     /// Sensor i is picked when the draw u·Σw falls in [w_0 + … + w_(i−1), w_0 + … + w_i):
     /// with weights 1, 1 (Σ = 2), u = 1/2 (the top bit alone) lands exactly on the boundary 1,
     /// which belongs to the second; u = 0 picks the first, and a weight of 0 is never picked.
