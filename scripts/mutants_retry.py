@@ -7,8 +7,8 @@ runs the crate's tests in stages (the next stage only when every test of the one
 passed), takes the change back, and records what happened:
 
     python3 scripts/mutants_retry.py -p conar --out retried.json \
-        --stage "--lib --test behaviour --test magnitudes --test extensions" \
-        --stage "--test state --test no_alloc" \
+        --stage="--lib --test behaviour --test magnitudes --test extensions" \
+        --stage="--test state --test no_alloc" \
         mutants.out [more mutants.out folders ...]
 
 Each mutant gets one of: "caught: <failing tests>", "missed" (every stage passed),
@@ -72,7 +72,8 @@ def main():
     parser.add_argument("-p", "--package", required=True)
     parser.add_argument("--out", required=True, help="the JSON of results, read and extended")
     parser.add_argument("--stage", action="append", required=True,
-                        help="cargo test arguments of one stage (repeatable, run in order)")
+                        help="cargo test arguments of one stage, as --stage=\"--lib ...\" "
+                             "(repeatable, run in order)")
     parser.add_argument("--timeout", type=float, default=400)
     parser.add_argument("--optimised", action="store_true",
                         help="build the crate as the test profile says (default: unoptimised)")

@@ -645,6 +645,7 @@ mod tests {
             pi.reason(&x, &params, 0.63, 0.5, true);
             for (k, winner) in [(0, 0), (1, 0), (2, 1)] {
                 let e = pi.activities(k);
+                assert_eq!(e.len(), 2, "column {k}'s own neurons");
                 assert!(
                     (e[winner] - grown).abs() < 1e-12,
                     "round {round} column {k}: {e:?}"

@@ -333,4 +333,102 @@ mod tests {
         x.evolved_control.elite = 5;
         assert_eq!(x.problems(true, true), Vec::<String>::new());
     }
+
+    /// Each check of the extensions refuses its value just outside the allowed ones, by its
+    /// own message, and allows the value at the bound: the memory and the evolved control on
+    /// (population 6), each change made alone.
+    #[test]
+    fn each_check_of_the_extensions_sits_at_its_bound() {
+        type Change = fn(&mut ExtensionParams);
+        let base = {
+            let mut x = ExtensionParams::default();
+            x.monotony_memory.enabled = true;
+            x.evolved_control.enabled = true;
+            x.evolved_control.population = 6;
+            x
+        };
+        assert_eq!(base.problems(true, true), Vec::<String>::new());
+        assert!(base.problems(true, false)[0].contains("needs monotony.enabled"));
+        assert!(base.problems(false, true)[0].contains("needs reasoning_control.enabled"));
+        let refused: [(Change, &str); 12] = [
+            (
+                |x| x.monotony_memory.capacity = 0,
+                "capacity must be at least 1",
+            ),
+            (
+                |x| x.monotony_memory.match_overlap = -0.01,
+                "match_overlap must lie in [0, 1]",
+            ),
+            (
+                |x| x.monotony_memory.match_overlap = 1.01,
+                "match_overlap must lie in [0, 1]",
+            ),
+            (
+                |x| x.evolved_control.population = 1,
+                "population must be at least 2",
+            ),
+            (
+                |x| x.evolved_control.evaluation_iterations = 0,
+                "evaluation_iterations must be",
+            ),
+            (
+                |x| x.evolved_control.tournament = 0,
+                "tournament must be between",
+            ),
+            (
+                |x| x.evolved_control.tournament = 7,
+                "tournament must be between",
+            ),
+            (
+                |x| x.evolved_control.mutation_rate = 1.01,
+                "mutation_rate must lie in [0, 1]",
+            ),
+            (
+                |x| x.evolved_control.mutation_scale = -0.01,
+                "mutation_scale must not be",
+            ),
+            (
+                |x| x.evolved_control.acceptance_range = [0.6, 0.5],
+                "acceptance_range must be",
+            ),
+            (
+                |x| x.evolved_control.dispersion_range = [0.0, 0.4],
+                "dispersion_range must be",
+            ),
+            (
+                |x| x.evolved_control.dispersion_range = [0.5, 0.4],
+                "dispersion_range must be",
+            ),
+        ];
+        for (change, message) in refused {
+            let mut x = base.clone();
+            change(&mut x);
+            let problems = x.problems(true, true);
+            assert!(
+                problems.iter().any(|p| p.contains(message)),
+                "{message}: {problems:?}"
+            );
+        }
+        let allowed: [Change; 10] = [
+            |x| x.monotony_memory.capacity = 1,
+            |x| x.monotony_memory.match_overlap = 0.0,
+            |x| x.monotony_memory.match_overlap = 1.0,
+            |x| x.evolved_control.population = 2,
+            |x| x.evolved_control.tournament = 1,
+            |x| x.evolved_control.tournament = 6,
+            |x| x.evolved_control.mutation_rate = 1.0,
+            |x| x.evolved_control.mutation_scale = 0.0,
+            |x| x.evolved_control.acceptance_range = [0.5, 0.5],
+            |x| x.evolved_control.dispersion_range = [0.4, 0.4],
+        ];
+        for (n, change) in allowed.into_iter().enumerate() {
+            let mut x = base.clone();
+            change(&mut x);
+            assert_eq!(
+                x.problems(true, true),
+                Vec::<String>::new(),
+                "allowed change {n}"
+            );
+        }
+    }
 }
