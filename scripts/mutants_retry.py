@@ -15,7 +15,7 @@ Each mutant gets one of: "caught: <failing tests>", "missed" (every stage passed
 "timeout" (a stage ran over --timeout seconds), "unviable" (the tests did not build) or
 "patch failed" (the code moved under the diff). The JSON is written after every mutant, and
 mutants already in it are skipped, so a killed run goes on where it stopped; delete an entry
-to re-try it. Nothing else may build in the working tree meanwhile, and the tree must be
+to re-try it (also while the script runs: it reads the file before each mutant). Nothing else may build in the working tree meanwhile, and the tree must be
 clean where the mutants are (the change is taken back with `patch -R`, and with
 `git checkout` if that fails).
 """
@@ -61,7 +61,14 @@ def run_stage(package, stage, config, timeout):
     return "caught: " + " ".join(failed)
 
 
-def save(results, path):
+def load(path):
+    return json.load(open(path)) if os.path.exists(path) else {}
+
+
+def save(name, result, path):
+    """Adds one result to the file as it is now (an entry deleted meanwhile stays deleted)."""
+    results = load(path)
+    results[name] = result
     with open(path + ".tmp", "w") as out:
         json.dump(results, out, indent=1, sort_keys=True)
     os.replace(path + ".tmp", path)
@@ -81,17 +88,16 @@ def main():
     args = parser.parse_args()
     config = [] if args.optimised else [
         f"--config=profile.test.package.{args.package}.opt-level=0"]
-    results = json.load(open(args.out)) if os.path.exists(args.out) else {}
     for folder in args.folders:
         for name, file, diff in missed_mutants(folder):
-            if name in results:
+            if name in load(args.out):
                 continue
             patch = as_patch(file, diff)
             applied = subprocess.run(["patch", "-p1", "-s", "--no-backup-if-mismatch"],
                                      input=patch, text=True, capture_output=True)
             if applied.returncode != 0:
                 subprocess.run(["git", "checkout", "-q", "--", file])
-                results[name] = "patch failed"
+                result = "patch failed"
             else:
                 try:
                     result = None
@@ -99,14 +105,14 @@ def main():
                         result = run_stage(args.package, stage, config, args.timeout)
                         if result is not None:
                             break
-                    results[name] = result or "missed"
+                    result = result or "missed"
                 finally:
                     undone = subprocess.run(["patch", "-R", "-p1", "-s", "--no-backup-if-mismatch"],
                                             input=patch, text=True, capture_output=True)
                     if undone.returncode != 0:
                         subprocess.run(["git", "checkout", "-q", "--", file])
-            print(f"{results[name][:90]} | {name}", flush=True)
-            save(results, args.out)
+            print(f"{result[:90]} | {name}", flush=True)
+            save(name, result, args.out)
     return 0
 
 

@@ -144,6 +144,39 @@ fn an_edge_ahead_gets_only_the_rays_of_its_arc() {
     assert_eq!(fan.rays_within(-1.0 / 11.0, 1.0 / 11.0), 31..36);
 }
 
+/// A disc's tangent segment: through the centre, perpendicular to the line of sight, half as
+/// long as D·tan(asin(r/D)) = r·D/√(D² − r²), widened by 10⁻⁶ of itself and 10⁻⁹. A disc of
+/// radius 3 at (10, 0): 3·10/√91 = 3.1448545 either side, from (10, −3.14486) to (10, 3.14486).
+#[test]
+fn a_discs_tangent_segment_subtends_the_disc() {
+    let (a, b) = super::discs::tangent_segment(Vec2::new(10.0, 0.0), 100.0, 3.0);
+    let half = 30.0 / 91f64.sqrt();
+    assert!((half - 3.1448545).abs() < 1e-7);
+    for (end, y) in [(a, -half), (b, half)] {
+        assert!((end.x - 10.0).abs() < 1e-12, "{end:?}");
+        assert!(
+            (end.y - y).abs() < 1e-5 && end.y.abs() > half.abs(),
+            "{end:?}"
+        );
+    }
+}
+
+/// The slack reaches back across a bin's boundary: an edge whose lower end lies 10⁻⁷ above the
+/// top of ray 31's bin (bin 489, as ray 31, at −5.45°, has the pseudo-angle −0.08717 and
+/// (2 − 0.08717)·256 = 489.7; the bin ends at −2 + 490/256 = −0.0859375) starts its range
+/// with ray 31: the bottom of the arc, less twice the slack of 10⁻⁷, falls in bin 489. (Grown
+/// by the slack instead, it would fall in bin 490, and the range would start at ray 32.)
+#[test]
+fn the_slack_widens_an_arc_below_its_lower_end() {
+    let fan = even_fan(180.0, 67);
+    let lo = -2.0 + 490.0 / 256.0 + 1e-7;
+    // The point (1, y) with y < 0 has the pseudo-angle y / (1 − y) = lo when y = lo / (1 + lo).
+    let a = Vec2::new(1.0, lo / (1.0 + lo));
+    assert!((a.y / (a.x + a.y.abs()) - lo).abs() < 1e-15);
+    let b = Vec2::new(10.0, 1.0);
+    assert_eq!(fan.rays_between(a, b), [31..36, 0..0]);
+}
+
 /// An edge with an end straight behind, at the top of the pseudo-angles (2), gets every ray up
 /// to the last: the top of the arc falls in the table's last bin, not one past it.
 #[test]
