@@ -224,6 +224,22 @@ fn same_hits(w: &World, robot: usize) -> bool {
     })
 }
 
+/// A robot set down far from where it last looked (40 units, beyond the 5.3 it may move before
+/// its nearby edges are gathered again) sees the walls of its new place: facing the right wall
+/// from (10, 50) it sees nothing within its reach of 53 straight ahead; from (90, 50) it sees
+/// the wall 10 from its centre, as the per-ray casts do.
+#[test]
+fn a_robot_set_down_far_away_sees_its_new_place() {
+    let env = empty_room("", "");
+    let mut w = World::new(&env, &[Pose::new(10.0, 50.0, 0.0)], 0).unwrap();
+    let ahead = |w: &World| w.scan(0).unwrap()[w.robot_params().rays / 2];
+    assert!(ahead(&w).is_none(), "the right wall is 90 away");
+    w.set_robot_pose(0, Pose::new(90.0, 50.0, 0.0)).unwrap();
+    let hit = ahead(&w).expect("the right wall, 10 away");
+    assert!((hit.distance - 10.0).abs() < 1e-9, "{hit:?}");
+    assert!(same_hits(&w, 0));
+}
+
 /// A robot straight behind another whose rays cover 358°: its arc of directions passes the
 /// wrap of the pseudo-angle at 180°, and the rays on both sides of it see the robot.
 #[test]
