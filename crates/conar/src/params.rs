@@ -1243,6 +1243,23 @@ mod tests {
         }
     }
 
+    /// The named constructors are their chapter's variant under the default readings: ch. 3
+    /// without monotony, ch. 4 with it and without the reasoning control, ch. 5 with both.
+    #[test]
+    fn each_named_variant_is_its_chapters() {
+        for (named, variant) in [
+            (ConarParams::original(), Variant::Original),
+            (ConarParams::punishment(), Variant::Punishment),
+            (ConarParams::full(), Variant::Full),
+        ] {
+            assert_eq!(named, ConarParams::for_variant(variant), "{variant:?}");
+        }
+        let punishment = ConarParams::punishment();
+        assert!(punishment.monotony.enabled && !punishment.reasoning_control.enabled);
+        assert!(!ConarParams::original().monotony.enabled);
+        assert!(ConarParams::full().reasoning_control.enabled);
+    }
+
     #[test]
     fn validate_lists_problems() {
         let mut p = ConarParams::full();
