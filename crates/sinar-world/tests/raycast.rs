@@ -224,6 +224,23 @@ fn same_hits(w: &World, robot: usize) -> bool {
     })
 }
 
+/// An edge that ends just ahead of a robot's lateral axis is not "wholly behind" it: the
+/// bottom of a box from (45, 60) to (50 + 5·10⁻⁷, 60), seen from (50, 50) facing +x, ends
+/// 5·10⁻⁷ ahead of the robot, and the ray abeam (+90°, the last of 67 over 180°) meets it 10
+/// from the robot's centre.
+#[test]
+fn an_edge_ending_just_ahead_of_the_lateral_axis_is_seen_abeam() {
+    let env = empty_room(
+        "",
+        "[[object]]\nshape = \"polygon\"\n\
+         vertices = [[45, 60], [50.0000005, 60], [50.0000005, 62], [45, 62]]\n",
+    );
+    let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
+    let hit = w.scan(0).unwrap()[66].expect("the box's bottom");
+    assert!((hit.distance - 10.0).abs() < 1e-9, "{hit:?}");
+    assert!(same_hits(&w, 0));
+}
+
 /// A robot set down far from where it last looked (40 units, beyond the 5.3 it may move before
 /// its nearby edges are gathered again) sees the walls of its new place: facing the right wall
 /// from (10, 50) it sees nothing within its reach of 53 straight ahead; from (90, 50) it sees

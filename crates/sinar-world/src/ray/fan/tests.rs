@@ -175,6 +175,8 @@ fn the_slack_widens_an_arc_below_its_lower_end() {
     assert!((a.y / (a.x + a.y.abs()) - lo).abs() < 1e-15);
     let b = Vec2::new(10.0, 1.0);
     assert_eq!(fan.rays_between(a, b), [31..36, 0..0]);
+    // A disc's bounds, the same way.
+    assert_eq!(fan.rays_within(lo, 1.0 / 11.0), 31..36);
 }
 
 /// An edge with an end straight behind, at the top of the pseudo-angles (2), gets every ray up
