@@ -7,12 +7,21 @@ static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 #[test]
 fn step_does_not_allocate() {
+    use conar::params::ActuatorLearningOutputs;
     use conar::{Conar, ConarParams, Variant};
     use sensorimotor::Controller;
-    for variant in Variant::ALL {
+    // Each variant, and the full one with eq. (14) learning from the outputs before the
+    // contact's learning (a buffer of its own, kept from step to step).
+    let mut before_learning = ConarParams::full();
+    before_learning.actuator.learning_outputs = ActuatorLearningOutputs::BeforeLearning;
+    let cases = Variant::ALL
+        .map(|v| (v.to_string(), ConarParams::for_variant(v)))
+        .into_iter()
+        .chain([("full, before_learning".to_string(), before_learning)]);
+    for (variant, params) in cases {
         let mut frames = common::RandomFrames::new(4);
         let prepared: Vec<_> = (0..20_000).map(|_| frames.next_frame()).collect();
-        let mut brain = Conar::new(ConarParams::for_variant(variant), 8).unwrap();
+        let mut brain = Conar::new(params, 8).unwrap();
         let before = counting_alloc::allocations();
         let mut monotonies = 0;
         for frame in &prepared {
