@@ -241,6 +241,30 @@ fn an_edge_ending_just_ahead_of_the_lateral_axis_is_seen_abeam() {
     assert!(same_hits(&w, 0));
 }
 
+/// Each robot's true ranges are its own: of two robots facing +x along y = 50, after a step
+/// straight on the one that started at (80, 50) has the right wall 100 − x from its centre
+/// straight ahead (its ray 33 of 67), and the one that started at (20, 50) has nothing within
+/// its reach of 53 there (the other robot's body is about 57 away). Its ray report agrees.
+#[test]
+fn each_robot_has_its_own_true_ranges() {
+    let env = empty_room("", "");
+    let poses = [Pose::new(20.0, 50.0, 0.0), Pose::new(80.0, 50.0, 0.0)];
+    let mut w = World::new(&env, &poses, 0).unwrap();
+    w.step(&[sinar_world::MotorCommand::turn(0.0); 2]);
+    let x = w.robots()[1].pose.x;
+    assert!(x > 80.0 && x < 85.0, "{x}");
+    assert_eq!(w.true_ranges(0)[33], f64::INFINITY);
+    let ahead = w.true_ranges(1)[33];
+    assert!((ahead - (100.0 - x)).abs() < 1e-9, "{ahead} with x = {x}");
+    // The report of its rays says the same, with the frame's readings: the distance reading
+    // is what lies beyond the radius, as a share of the range, (ahead − 3)/50.
+    let report = w.ray_report(1).unwrap();
+    assert_eq!(report.len(), 67);
+    assert_eq!(report[33].range, Some(ahead));
+    assert!((report[33].distance_reading - (ahead - 3.0) / 50.0).abs() < 1e-12);
+    assert_eq!(report[33].distance_reading, w.frames()[1].distances[33]);
+}
+
 /// A robot set down far from where it last looked (40 units, beyond the 5.3 it may move before
 /// its nearby edges are gathered again) sees the walls of its new place: facing the right wall
 /// from (10, 50) it sees nothing within its reach of 53 straight ahead; from (90, 50) it sees
