@@ -224,20 +224,26 @@ fn same_hits(w: &World, robot: usize) -> bool {
     })
 }
 
-/// An edge that ends just ahead of a robot's lateral axis is not "wholly behind" it: the
-/// bottom of a box from (45, 60) to (50 + 5·10⁻⁷, 60), seen from (50, 50) facing +x, ends
-/// 5·10⁻⁷ ahead of the robot, and the ray abeam (+90°, the last of 67 over 180°) meets it 10
-/// from the robot's centre.
+/// An edge that ends just ahead of a robot's lateral axis is not "wholly behind" it, whichever
+/// of its ends that is: seen from (50, 50) facing +x, the bottom of a box from (45, 60) to
+/// (50 + 5·10⁻⁷, 60) and the top of one from (45, 40) to (50 + 5·10⁻⁷, 40) end 5·10⁻⁷ ahead of
+/// the robot, and the rays abeam (+90° and −90°, the last and the first of 67 over 180°) meet
+/// them 10 from the robot's centre. (A polygon's edges run round it one way, so the near end
+/// is the first of one edge and the last of the other.)
 #[test]
 fn an_edge_ending_just_ahead_of_the_lateral_axis_is_seen_abeam() {
     let env = empty_room(
         "",
         "[[object]]\nshape = \"polygon\"\n\
-         vertices = [[45, 60], [50.0000005, 60], [50.0000005, 62], [45, 62]]\n",
+         vertices = [[45, 60], [50.0000005, 60], [50.0000005, 62], [45, 62]]\n\
+         [[object]]\nshape = \"polygon\"\n\
+         vertices = [[45, 38], [50.0000005, 38], [50.0000005, 40], [45, 40]]\n",
     );
     let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
-    let hit = w.scan(0).unwrap()[66].expect("the box's bottom");
-    assert!((hit.distance - 10.0).abs() < 1e-9, "{hit:?}");
+    for (ray, what) in [(66, "the upper box's bottom"), (0, "the lower box's top")] {
+        let hit = w.scan(0).unwrap()[ray].expect(what);
+        assert!((hit.distance - 10.0).abs() < 1e-9, "{what}: {hit:?}");
+    }
     assert!(same_hits(&w, 0));
 }
 
