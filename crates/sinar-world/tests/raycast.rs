@@ -126,6 +126,7 @@ proptest! {
             for robot in 0..poses.len() {
                 let fan = w.scan(robot).unwrap();
                 let reference = w.scan_per_ray(robot).unwrap();
+                prop_assert_eq!((fan.len(), reference.len()), (rays, rays));
                 for (k, (a, b)) in fan.iter().zip(&reference).enumerate() {
                     let same = match (a, b) {
                         (None, None) => true,
@@ -217,11 +218,15 @@ fn empty_room(robot: &str, objects: &str) -> Environment {
 /// Whether the fan's hits are the per-ray casts' to the bit.
 fn same_hits(w: &World, robot: usize) -> bool {
     let (fan, reference) = (w.scan(robot).unwrap(), w.scan_per_ray(robot).unwrap());
-    fan.iter().zip(&reference).all(|(a, b)| match (a, b) {
-        (None, None) => true,
-        (Some(a), Some(b)) => a.distance.to_bits() == b.distance.to_bits() && a.object == b.object,
-        _ => false,
-    })
+    fan.len() == w.robot_params().rays
+        && fan.len() == reference.len()
+        && fan.iter().zip(&reference).all(|(a, b)| match (a, b) {
+            (None, None) => true,
+            (Some(a), Some(b)) => {
+                a.distance.to_bits() == b.distance.to_bits() && a.object == b.object
+            }
+            _ => false,
+        })
 }
 
 /// An edge that ends just ahead of a robot's lateral axis is not "wholly behind" it, whichever
