@@ -276,6 +276,21 @@ fn each_robot_has_its_own_true_ranges() {
     assert_eq!(report[33].distance_reading, w.frames()[1].distances[33]);
 }
 
+/// A small disc far ahead is not culled: radius 0.5, centre 40 ahead of a robot whose rays
+/// reach 53, is seen 39.5 from the robot's centre (no ray reaches a disc whose centre lies
+/// beyond 53 + 0.5 + 1, the reach plus its radius plus a unit of margin; 40 is well within).
+#[test]
+fn a_small_disc_far_ahead_is_seen() {
+    let env = empty_room(
+        "",
+        "[[object]]\nshape = \"disc\"\ncentre = [90, 50]\nradius = 0.5\n",
+    );
+    let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
+    let hit = w.scan(0).unwrap()[33].expect("the small disc");
+    assert!((hit.distance - 39.5).abs() < 1e-9, "{hit:?}");
+    assert!(same_hits(&w, 0));
+}
+
 /// A robot set down far from where it last looked (40 units, beyond the 5.3 it may move before
 /// its nearby edges are gathered again) sees the walls of its new place: facing the right wall
 /// from (10, 50) it sees nothing within its reach of 53 straight ahead; from (90, 50) it sees
