@@ -274,6 +274,11 @@ fn each_robot_has_its_own_true_ranges() {
     assert_eq!(report[33].range, Some(ahead));
     assert!((report[33].distance_reading - (ahead - 3.0) / 50.0).abs() < 1e-12);
     assert_eq!(report[33].distance_reading, w.frames()[1].distances[33]);
+    // Ray 66 looks 90° left of the heading (0°): at 90° in the world.
+    let last = &report[66];
+    assert_eq!((last.index, last.angle_deg), (66, 90.0));
+    assert!((last.world_angle_deg - (w.robots()[1].pose.heading_deg + 90.0)).abs() < 1e-12);
+    assert!((last.world_angle_deg - 90.0).abs() < 1e-9, "{last:?}");
 }
 
 /// A small disc far ahead is not culled: radius 0.5, centre 40 ahead of a robot whose rays
