@@ -296,6 +296,23 @@ fn a_small_disc_far_ahead_is_seen() {
     assert!(same_hits(&w, 0));
 }
 
+/// A fan whose rays reach round to straight behind (360°, rays at ±180°) is cast ray by ray,
+/// as its table of pseudo-angles cannot wrap there: a robot straight behind, 7 away, and the
+/// walls are seen as the per-ray casts see them, on both outermost rays.
+#[test]
+fn a_fan_all_the_way_round_sees_what_one_cast_per_ray_sees() {
+    let env = empty_room("rays = 361\nfov_deg = 360", "");
+    let poses = [Pose::new(50.0, 50.0, 0.0), Pose::new(43.0, 50.0, 0.0)];
+    let w = World::new(&env, &poses, 0).unwrap();
+    let scan = w.scan(0).unwrap();
+    for ray in [0, 360] {
+        let hit = scan[ray].expect("the robot behind");
+        assert_eq!(hit.object, ObjectRef::Robot(1), "ray {ray}");
+        assert!((hit.distance - 4.0).abs() < 1e-9, "ray {ray}: {hit:?}");
+    }
+    assert!(same_hits(&w, 0));
+}
+
 /// A robot set down far from where it last looked (40 units, beyond the 5.3 it may move before
 /// its nearby edges are gathered again) sees the walls of its new place: facing the right wall
 /// from (10, 50) it sees nothing within its reach of 53 straight ahead; from (90, 50) it sees
