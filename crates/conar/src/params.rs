@@ -995,6 +995,36 @@ fn non_finite(table: &toml::Table, prefix: &str, problems: &mut Vec<String>) {
     }
 }
 
+/// A change made to parameters of type `T`, in a test of their checks.
+#[cfg(test)]
+pub(crate) type Change<T> = fn(&mut T);
+
+/// Checks a parameter check at its bound: each change in `refused`, made alone to `base`, makes
+/// `problems` name its message, and each change in `allowed` leaves no problem.
+#[cfg(test)]
+pub(crate) fn assert_checks_at_their_bounds<T: Clone>(
+    base: &T,
+    problems: impl Fn(&T) -> Vec<String>,
+    refused: &[(Change<T>, &str)],
+    allowed: &[Change<T>],
+) {
+    assert_eq!(problems(base), Vec::<String>::new(), "the base is valid");
+    for (change, message) in refused {
+        let mut p = base.clone();
+        change(&mut p);
+        let found = problems(&p);
+        assert!(
+            found.iter().any(|f| f.contains(message)),
+            "{message}: {found:?}"
+        );
+    }
+    for (n, change) in allowed.iter().enumerate() {
+        let mut p = base.clone();
+        change(&mut p);
+        assert_eq!(problems(&p), Vec::<String>::new(), "allowed change {n}");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1140,9 +1170,8 @@ mod tests {
     /// or in a list.
     #[test]
     fn each_check_of_validate_sits_at_its_bound() {
-        type Change = fn(&mut ConarParams);
+        type Change = super::Change<ConarParams>;
         let base = ConarParams::default();
-        assert_eq!(base.validate(), Ok(()));
         let refused: [(Change, &str); 21] = [
             (|p| p.sensors = 0, "sensors must be at least 1"),
             (|p| p.columns = 0, "columns must be at least 1"),
@@ -1217,12 +1246,6 @@ mod tests {
                 "extensions.monotony_memory needs distance_units or colour_units",
             ),
         ];
-        for (change, message) in refused {
-            let mut p = base.clone();
-            change(&mut p);
-            let err = p.validate().expect_err(message);
-            assert!(err.contains(message), "{message}: {err}");
-        }
         let allowed: [Change; 8] = [
             |p| p.wiring.sensors_per_column = p.sensors,
             |p| p.wiring.sensors_per_column = 1,
@@ -1236,11 +1259,11 @@ mod tests {
                 (m.enabled, m.distance_units, m.colour_units) = (true, 0, 1);
             },
         ];
-        for (n, change) in allowed.into_iter().enumerate() {
-            let mut p = base.clone();
-            change(&mut p);
-            assert_eq!(p.validate(), Ok(()), "allowed change {n}");
-        }
+        let problems = |p: &ConarParams| match p.validate() {
+            Ok(()) => Vec::new(),
+            Err(all) => all.split("; ").map(String::from).collect(),
+        };
+        super::assert_checks_at_their_bounds(&base, problems, &refused, &allowed);
     }
 
     /// The named constructors are their chapter's variant under the default readings: ch. 3

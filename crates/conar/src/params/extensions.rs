@@ -339,7 +339,7 @@ mod tests {
     /// (population 6), each change made alone.
     #[test]
     fn each_check_of_the_extensions_sits_at_its_bound() {
-        type Change = fn(&mut ExtensionParams);
+        type Change = crate::params::Change<ExtensionParams>;
         let base = {
             let mut x = ExtensionParams::default();
             x.monotony_memory.enabled = true;
@@ -347,7 +347,6 @@ mod tests {
             x.evolved_control.population = 6;
             x
         };
-        assert_eq!(base.problems(true, true), Vec::<String>::new());
         assert!(base.problems(true, false)[0].contains("needs monotony.enabled"));
         assert!(base.problems(false, true)[0].contains("needs reasoning_control.enabled"));
         let refused: [(Change, &str); 12] = [
@@ -400,15 +399,6 @@ mod tests {
                 "dispersion_range must be",
             ),
         ];
-        for (change, message) in refused {
-            let mut x = base.clone();
-            change(&mut x);
-            let problems = x.problems(true, true);
-            assert!(
-                problems.iter().any(|p| p.contains(message)),
-                "{message}: {problems:?}"
-            );
-        }
         let allowed: [Change; 10] = [
             |x| x.monotony_memory.capacity = 1,
             |x| x.monotony_memory.match_overlap = 0.0,
@@ -421,14 +411,7 @@ mod tests {
             |x| x.evolved_control.acceptance_range = [0.5, 0.5],
             |x| x.evolved_control.dispersion_range = [0.4, 0.4],
         ];
-        for (n, change) in allowed.into_iter().enumerate() {
-            let mut x = base.clone();
-            change(&mut x);
-            assert_eq!(
-                x.problems(true, true),
-                Vec::<String>::new(),
-                "allowed change {n}"
-            );
-        }
+        let problems = |x: &ExtensionParams| x.problems(true, true);
+        crate::params::assert_checks_at_their_bounds(&base, problems, &refused, &allowed);
     }
 }
