@@ -24,6 +24,7 @@ import argparse
 import json
 import os
 import shlex
+import signal
 import subprocess
 import sys
 
@@ -48,15 +49,20 @@ def as_patch(file, diff):
 def run_stage(package, stage, config, timeout):
     """None when every test passed, else what happened."""
     command = ["cargo", "test", "-p", package, *config, *shlex.split(stage)]
-    try:
-        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return "timeout"
-    if done.returncode == 0:
+    # A session of its own, so that a hung test binary goes with cargo on a timeout.
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          start_new_session=True) as run:
+        try:
+            stdout, stderr = run.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(run.pid, signal.SIGKILL)
+            run.communicate()
+            return "timeout"
+    if run.returncode == 0:
         return None
-    lines = (done.stdout + done.stderr).splitlines()
+    lines = (stdout + stderr).splitlines()
     failed = [l.split()[1] for l in lines if l.startswith("test ") and l.endswith("FAILED")]
-    if not failed and "error[" in done.stderr:
+    if not failed and "error[" in stderr:
         return "unviable"
     return "caught: " + " ".join(failed)
 

@@ -381,6 +381,17 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    /// A network of `neurons` first-layer neurons reading `inputs` values, its weights drawn
+    /// from seed 0 (the tests that need known weights set them).
+    fn network(inputs: usize, neurons: usize) -> ActuatorNetwork {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let params = ActuatorParams {
+            neurons,
+            ..ActuatorParams::default()
+        };
+        ActuatorNetwork::new(inputs, &params, &mut rng)
+    }
+
     proptest::proptest! {
         /// The sparse path (transposed weights, zero inputs skipped, sums advanced together)
         /// gives the dense eq. (6)'s bits, before and after a learning event. Half the cases
@@ -437,12 +448,7 @@ mod tests {
     /// clear, and steps aside (false) otherwise; the dense eq. (6) then keeps its own bits.
     #[test]
     fn the_sparse_reasoning_takes_only_clear_inputs() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let params = ActuatorParams {
-            neurons: 3,
-            ..ActuatorParams::default()
-        };
-        let mut net = ActuatorNetwork::new(4, &params, &mut rng);
+        let mut net = network(4, 3);
         assert!(net.reason_sparse(&[0.0, 0.5], &[0.0, 1.0], 2.5));
         assert!(!net.reason_sparse(&[-0.0, 0.5], &[0.0, 1.0], 2.5));
         assert!(!net.reason_sparse(&[0.5, 0.5], &[0.5, f64::INFINITY], 2.5));
@@ -462,12 +468,7 @@ mod tests {
     /// sparse learning steps aside for the same lengths.
     #[test]
     fn the_sparse_reasoning_steps_aside_when_the_lengths_do_not_match_the_weights() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let params = ActuatorParams {
-            neurons: 3,
-            ..ActuatorParams::default()
-        };
-        let mut net = ActuatorNetwork::new(4, &params, &mut rng);
+        let mut net = network(4, 3);
         net.weights = vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 0.5, 0.25];
         assert!(net.reason_sparse(&[0.5, 0.5], &[0.5, 0.5], 1.0));
         assert!(!net.reason_sparse(&[0.5, 0.5], &[0.5, 0.5, 0.5], 1.0));
@@ -489,7 +490,7 @@ mod tests {
         net.learn(&[0.5, 0.5], &[0.5, 0.5, 0.5], 0.5, None);
         assert_eq!(net.weights, every_weight.weights);
         // A network of 6 inputs (q = 3) given outputs of 4 each: 2q = 8 inputs, two too many.
-        let mut net = ActuatorNetwork::new(6, &params, &mut rng);
+        let mut net = network(6, 3);
         net.reason(&[0.5; 3], &[0.5; 3], 1.0);
         net.drive_innate(2.0, 1.0);
         let mut every_weight = net.clone();
@@ -505,12 +506,7 @@ mod tests {
     /// every weight.
     #[test]
     fn a_weight_that_is_not_clear_learns_by_the_dense_rule() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let params = ActuatorParams {
-            neurons: 2,
-            ..ActuatorParams::default()
-        };
-        let mut net = ActuatorNetwork::new(2, &params, &mut rng);
+        let mut net = network(2, 2);
         net.weights = vec![-0.0, 0.5, 0.5, 0.5];
         net.reason(&[0.0], &[0.5], 1.0);
         net.drive_innate(1.0, 1.0);
@@ -523,12 +519,7 @@ mod tests {
     /// the threshold.
     #[test]
     fn the_weight_summary_is_the_mean_and_the_share_above_the_threshold() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let params = ActuatorParams {
-            neurons: 2,
-            ..ActuatorParams::default()
-        };
-        let mut net = ActuatorNetwork::new(2, &params, &mut rng);
+        let mut net = network(2, 2);
         net.weights = vec![0.2, 0.4, 0.6, 0.8];
         // (0.2 + 0.4 + 0.6 + 0.8) / 4 = 0.5; above 0.7: 0.8 only, 1 of 4; above 0.6: still 0.8
         // only (0.6 is not above itself).
@@ -563,12 +554,7 @@ mod tests {
 
     #[test]
     fn eq6_is_tanh_with_slope() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let params = ActuatorParams {
-            neurons: 3,
-            ..ActuatorParams::default()
-        };
-        let mut net = ActuatorNetwork::new(4, &params, &mut rng);
+        let mut net = network(4, 3);
         assert_eq!(net.reason(&[0.0, 0.0], &[0.0, 0.0], 2.5), 0.0);
         let a: f64 = net.weights_of(1)[1] * 0.5 + net.weights_of(1)[3] * 1.0;
         net.reason(&[0.0, 0.5], &[0.0, 1.0], 2.5);
@@ -577,8 +563,7 @@ mod tests {
 
     #[test]
     fn learning_can_be_limited_to_the_contact_columns_input() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut net = ActuatorNetwork::new(4, &ActuatorParams::default(), &mut rng);
+        let mut net = network(4, ActuatorParams::default().neurons);
         net.drive_innate(10.0, 6.0);
         let before: Vec<Vec<f64>> = (0..30).map(|j| net.weights_of(j).to_vec()).collect();
         // AR outputs [0.5, 0.5], RR outputs [0.5, 0.5]; only RR neuron 1 (input 3) learns.
@@ -592,9 +577,7 @@ mod tests {
 
     #[test]
     fn innate_activation_peaks_at_v_and_learning_follows_eq14() {
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let params = ActuatorParams::default();
-        let mut net = ActuatorNetwork::new(2, &params, &mut rng);
+        let mut net = network(2, ActuatorParams::default().neurons);
         let turn = net.drive_innate(30.0, 6.0);
         assert_eq!(net.activation()[29], 1.0);
         assert!((net.activation()[23] - (-36.0f64 / 72.0).exp()).abs() < 1e-15);

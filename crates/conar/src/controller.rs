@@ -1073,9 +1073,9 @@ mod tests {
     }
 
     /// A repulsive contact at column 0 is recognised when RR neuron 0 fires (output 0.5 > κ,
-    /// not an output of exactly κ);
-    /// RR firing on both halves of the columns (0..q/2 and q/2..q) needs a neuron above κ in
-    /// each: neuron 0 alone is one half, neurons 0 and q − 1 are both.
+    /// not an output of exactly κ); RR firing on both halves of the columns (0..q/2 and
+    /// q/2..q) needs a neuron above κ in each: neuron 0 alone is one half, neurons 0 and q − 1
+    /// are both, and the two at exactly κ are neither.
     #[test]
     fn a_repulsive_contact_counts_what_rr_fired() {
         let mut brain = brain();
@@ -1101,16 +1101,29 @@ mod tests {
         set_outputs(&mut brain.rr, &outputs);
         brain.record_contact(ContactKind::Repulsive, 0, 2);
         assert_eq!(brain.diagnostics.contacts.repulsive_with_rr_firing, 2);
+        // The contacts at columns 1 and 2 saw neurons 0 and q − 1 firing too: 3 on both sides.
+        assert_eq!(
+            brain
+                .diagnostics
+                .contacts
+                .repulsive_with_rr_firing_both_sides,
+            3
+        );
+        let kappa = brain.params.repulsion_activity.kappa;
+        let mut at_kappa = vec![0.0; q];
+        (at_kappa[0], at_kappa[q - 1]) = (kappa, kappa);
+        set_outputs(&mut brain.rr, &at_kappa);
+        brain.record_contact(ContactKind::Repulsive, 0, 0);
+        let c = &brain.diagnostics.contacts;
+        assert_eq!(c.repulsive_with_rr_firing_both_sides, 3);
     }
 
     /// A contact counts as already turned when the learned direction (eq. 7) goes the reflex's
     /// way by more than a degree: a repulsive contact at sensor 0 (on the right) turns left,
     /// +1; an attractive one there turns right, −1. Directions of 5° that way count, 1° and 5°
-    /// the other way do not. RR neurons firing at exactly κ on both halves are not "both sides".
+    /// the other way do not.
     #[test]
     fn a_contact_counts_whether_the_learned_direction_already_turned() {
-        let mut brain = brain();
-        let q = brain.params.columns;
         for (direction, counted) in [(5.0, 1), (1.0, 0), (-5.0, 0)] {
             let mut brain = self::brain();
             brain.learned_direction = direction;
@@ -1127,19 +1140,6 @@ mod tests {
                 "attractive at {direction}"
             );
         }
-        let kappa = brain.params.repulsion_activity.kappa;
-        let mut outputs = vec![0.0; q];
-        outputs[0] = kappa;
-        outputs[q - 1] = kappa;
-        set_outputs(&mut brain.rr, &outputs);
-        brain.record_contact(ContactKind::Repulsive, 0, 0);
-        assert_eq!(
-            brain
-                .diagnostics
-                .contacts
-                .repulsive_with_rr_firing_both_sides,
-            0
-        );
     }
 
     /// An attractive contact at column 2 is recognised when AR neuron 2 fires: 0.5 > κ counts,

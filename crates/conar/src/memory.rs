@@ -695,22 +695,13 @@ mod tests {
         let s = &memory.scratch.0;
         assert_ne!(s.state, s.probe, "the recall flipped units");
         let ridge = units as f64 / 100.0;
+        let units_of = |i: usize| &memory.patterns[i].units;
         let regularised = |i: usize, j: usize| {
-            let g = memory.patterns[i]
-                .units
-                .iter()
-                .zip(&memory.patterns[j].units)
-                .map(|(a, b)| f64::from(*a) * f64::from(*b))
-                .sum::<f64>();
+            let g = dot(units_of(i), units_of(j)) as f64;
             if i == j { g + ridge } else { g }
         };
         for i in 0..count {
-            let m_i: f64 = memory.patterns[i]
-                .units
-                .iter()
-                .zip(&s.state)
-                .map(|(a, b)| f64::from(*a) * f64::from(*b))
-                .sum();
+            let m_i = dot(units_of(i), &s.state) as f64;
             let c_times: f64 = (0..count)
                 .map(|j| regularised(i, j) * s.coefficients[j])
                 .sum();

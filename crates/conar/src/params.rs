@@ -799,8 +799,19 @@ impl ConarParams {
     }
 
     /// Checks the values a controller cannot work with: sizes of zero, numbers that are not
-    /// finite, learning rates outside [0, 1], bounds given high before low.
+    /// finite, learning rates outside [0, 1], bounds given high before low. The error lists
+    /// [`ConarParams::problems`], separated by "; ".
     pub fn validate(&self) -> Result<(), String> {
+        let problems = self.problems();
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems.join("; "))
+        }
+    }
+
+    /// What [`ConarParams::validate`] refuses, one message per problem, in the order checked.
+    pub fn problems(&self) -> Vec<String> {
         let mut problems = Vec::new();
         if let Ok(toml::Value::Table(table)) = toml::Value::try_from(self) {
             non_finite(&table, "", &mut problems);
@@ -861,11 +872,7 @@ impl ConarParams {
             self.extensions
                 .problems(self.reasoning_control.enabled, self.monotony.enabled),
         );
-        if problems.is_empty() {
-            Ok(())
-        } else {
-            Err(problems.join("; "))
-        }
+        problems
     }
 }
 
@@ -1078,22 +1085,6 @@ mod tests {
         assert_eq!(original.learning_rate, punishment.learning_rate);
     }
 
-    /// A column of no neurons is refused, by its own message; one neuron is enough.
-    #[test]
-    fn columns_of_no_neurons_are_refused() {
-        let mut p = ConarParams {
-            neurons_per_column: 0,
-            ..ConarParams::default()
-        };
-        let problems = p.validate().expect_err("no neurons");
-        assert!(
-            problems.contains("neurons_per_column must be at least 1"),
-            "{problems}"
-        );
-        p.neurons_per_column = 1;
-        assert_eq!(p.validate(), Ok(()));
-    }
-
     #[test]
     fn the_study_readings_differ_from_the_printed_exactly_where_chosen() {
         for v in Variant::ALL {
@@ -1246,7 +1237,8 @@ mod tests {
                 "extensions.monotony_memory needs distance_units or colour_units",
             ),
         ];
-        let allowed: [Change; 8] = [
+        let allowed: [Change; 9] = [
+            |p| p.neurons_per_column = 1,
             |p| p.wiring.sensors_per_column = p.sensors,
             |p| p.wiring.sensors_per_column = 1,
             |p| p.actuator.neurons = 2,
@@ -1259,11 +1251,7 @@ mod tests {
                 (m.enabled, m.distance_units, m.colour_units) = (true, 0, 1);
             },
         ];
-        let problems = |p: &ConarParams| match p.validate() {
-            Ok(()) => Vec::new(),
-            Err(all) => all.split("; ").map(String::from).collect(),
-        };
-        super::assert_checks_at_their_bounds(&base, problems, &refused, &allowed);
+        super::assert_checks_at_their_bounds(&base, ConarParams::problems, &refused, &allowed);
     }
 
     /// The named constructors are their chapter's variant under the default readings: ch. 3

@@ -471,11 +471,31 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    /// The default parameters with chapter 3's PI model.
+    fn chapter3() -> ProximityParams {
+        ProximityParams {
+            model: ProximityModel::Chapter3,
+            ..ProximityParams::default()
+        }
+    }
+
     fn column(params: &ProximityParams, weights: &[[f64; 2]]) -> ProximityIdentifier {
+        alike_columns(params, 1, weights)
+    }
+
+    /// `columns` columns whose neuron j has the weights `weights[j]` in every column, each
+    /// column reading its own group of G inputs.
+    fn alike_columns<const G: usize>(
+        params: &ProximityParams,
+        columns: usize,
+        weights: &[[f64; G]],
+    ) -> ProximityIdentifier {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut pi = ProximityIdentifier::new(1, weights.len(), 2, false, params, &mut rng);
-        for (j, w) in weights.iter().enumerate() {
-            pi.set_weights(0, j, w);
+        let mut pi = ProximityIdentifier::new(columns, weights.len(), G, false, params, &mut rng);
+        for k in 0..columns {
+            for (j, w) in weights.iter().enumerate() {
+                pi.set_weights(k, j, w);
+            }
         }
         pi
     }
@@ -520,10 +540,7 @@ mod tests {
 
     #[test]
     fn chapter3_winner_is_the_nearest_and_outputs_its_potential() {
-        let params = ProximityParams {
-            model: ProximityModel::Chapter3,
-            ..ProximityParams::default()
-        };
+        let params = chapter3();
         let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
         pi.reason(&[0.6, 0.6], &params, 0.63, 0.5, true);
         assert_eq!(pi.winners(), &[Some(1)]);
@@ -535,10 +552,7 @@ mod tests {
 
     #[test]
     fn chapter3_learning_uses_the_neighbourhood_and_resets_activity() {
-        let params = ProximityParams {
-            model: ProximityModel::Chapter3,
-            ..ProximityParams::default()
-        };
+        let params = chapter3();
         let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
         let x = [0.6, 0.6];
         pi.reason(&x, &params, 0.63, 0.5, true);
@@ -558,10 +572,7 @@ mod tests {
     /// 0; at (0.9, 0.9), neuron 2.
     #[test]
     fn chapter3_the_nearest_neuron_wins_at_either_end() {
-        let params = ProximityParams {
-            model: ProximityModel::Chapter3,
-            ..ProximityParams::default()
-        };
+        let params = chapter3();
         for (x, nearest) in [([0.1, 0.1], 0), ([0.9, 0.9], 2)] {
             let mut pi = column(&params, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
             assert_eq!(pi.neurons(), 3, "l");
@@ -599,13 +610,7 @@ mod tests {
     #[test]
     fn chapter4_learning_reads_the_columns_own_proud_neurons() {
         let params = ProximityParams::default();
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut pi = ProximityIdentifier::new(2, 3, 2, false, &params, &mut rng);
-        for k in 0..2 {
-            for (j, w) in [[0.0, 0.0], [0.5, 0.5], [0.7, 0.7]].iter().enumerate() {
-                pi.set_weights(k, j, w);
-            }
-        }
+        let mut pi = alike_columns(&params, 2, &[[0.0, 0.0], [0.5, 0.5], [0.7, 0.7]]);
         pi.set_proud(1, 2, true);
         assert_eq!(pi.proud(0), &[false, false, false]);
         assert_eq!(pi.proud(1), &[false, false, true]);
@@ -629,16 +634,8 @@ mod tests {
     /// seeing 0.2 (neuron 0 nearest) but column 2, seeing 0.9 (neuron 1).
     #[test]
     fn chapter3_activity_follows_eq3_in_every_column() {
-        let params = ProximityParams {
-            model: ProximityModel::Chapter3,
-            ..ProximityParams::default()
-        };
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut pi = ProximityIdentifier::new(3, 2, 1, false, &params, &mut rng);
-        for k in 0..3 {
-            pi.set_weights(k, 0, &[0.0]);
-            pi.set_weights(k, 1, &[1.0]);
-        }
+        let params = chapter3();
+        let mut pi = alike_columns(&params, 3, &[[0.0], [1.0]]);
         let x = [0.2, 0.2, 0.9];
         let expected = [(1.028, 0.987), (1.056784, 0.974169)];
         for (round, (grown, decayed)) in expected.into_iter().enumerate() {

@@ -305,38 +305,10 @@ impl ExtensionParams {
 mod tests {
     use super::*;
 
-    /// The memory's period and revisit count must be at least 1, the evolved control's elite
-    /// below its population: each 0 (or an elite of the whole population, 6 of 6) is refused by
-    /// its own message, and 1 (an elite of 5) is not.
-    #[test]
-    fn counts_of_zero_and_an_elite_of_everyone_are_refused() {
-        let refused = |x: &ExtensionParams, what: &str| {
-            let problems = x.problems(true, true);
-            assert!(
-                problems.iter().any(|p| p.contains(what)),
-                "{what}: {problems:?}"
-            );
-        };
-        let mut x = ExtensionParams::default();
-        x.monotony_memory.enabled = true;
-        x.evolved_control.enabled = true;
-        x.evolved_control.population = 6;
-        assert_eq!(x.problems(true, true), Vec::<String>::new());
-        x.monotony_memory.period = 0;
-        refused(&x, "period must be at least 1");
-        x.monotony_memory.period = 1;
-        x.monotony_memory.revisits_for_cycle = 0;
-        refused(&x, "revisits_for_cycle must be at least 1");
-        x.monotony_memory.revisits_for_cycle = 1;
-        x.evolved_control.elite = 6;
-        refused(&x, "elite must be below population");
-        x.evolved_control.elite = 5;
-        assert_eq!(x.problems(true, true), Vec::<String>::new());
-    }
-
     /// Each check of the extensions refuses its value just outside the allowed ones, by its
     /// own message, and allows the value at the bound: the memory and the evolved control on
-    /// (population 6), each change made alone.
+    /// (population 6), each change made alone. Counts of 0 where at least 1 is needed, an
+    /// elite of the whole population (6 of 6; 5 is allowed), rates and overlaps outside [0, 1].
     #[test]
     fn each_check_of_the_extensions_sits_at_its_bound() {
         type Change = crate::params::Change<ExtensionParams>;
@@ -349,7 +321,19 @@ mod tests {
         };
         assert!(base.problems(true, false)[0].contains("needs monotony.enabled"));
         assert!(base.problems(false, true)[0].contains("needs reasoning_control.enabled"));
-        let refused: [(Change, &str); 12] = [
+        let refused: [(Change, &str); 15] = [
+            (
+                |x| x.monotony_memory.period = 0,
+                "period must be at least 1",
+            ),
+            (
+                |x| x.monotony_memory.revisits_for_cycle = 0,
+                "revisits_for_cycle must be at least 1",
+            ),
+            (
+                |x| x.evolved_control.elite = 6,
+                "elite must be below population",
+            ),
             (
                 |x| x.monotony_memory.capacity = 0,
                 "capacity must be at least 1",
@@ -399,7 +383,10 @@ mod tests {
                 "dispersion_range must be",
             ),
         ];
-        let allowed: [Change; 10] = [
+        let allowed: [Change; 13] = [
+            |x| x.monotony_memory.period = 1,
+            |x| x.monotony_memory.revisits_for_cycle = 1,
+            |x| x.evolved_control.elite = 5,
             |x| x.monotony_memory.capacity = 1,
             |x| x.monotony_memory.match_overlap = 0.0,
             |x| x.monotony_memory.match_overlap = 1.0,

@@ -161,19 +161,24 @@ fn a_discs_tangent_segment_subtends_the_disc() {
     }
 }
 
+/// The point (1, y) ahead whose pseudo-angle y / (1 + |y|) is `v` (|v| < 1): y = v / (1 − |v|).
+fn ahead_at(v: f64) -> Vec2 {
+    let p = Vec2::new(1.0, v / (1.0 - v.abs()));
+    assert!((pseudo_angle(p) - v).abs() < 1e-15);
+    p
+}
+
 /// The slack reaches across a bin's boundary, below an arc and above it: an edge whose lower
-/// end lies 10⁻⁷ above the
-/// top of ray 31's bin (bin 489, as ray 31, at −5.45°, has the pseudo-angle −0.08717 and
-/// (2 − 0.08717)·256 = 489.7; the bin ends at −2 + 490/256 = −0.0859375) starts its range
-/// with ray 31: the bottom of the arc, less twice the slack of 10⁻⁷, falls in bin 489. (Grown
-/// by the slack instead, it would fall in bin 490, and the range would start at ray 32.)
+/// end lies 10⁻⁷ above the top of ray 31's bin (bin 489, as ray 31, at −5.45°, has the
+/// pseudo-angle −0.08717 and (2 − 0.08717)·256 = 489.7; the bin ends at −2 + 490/256 =
+/// −0.0859375) starts its range with ray 31: the bottom of the arc, less twice the slack of
+/// 10⁻⁷, falls in bin 489. (Grown by the slack instead, it would fall in bin 490, and the
+/// range would start at ray 32.)
 #[test]
 fn the_slack_widens_an_arc_across_a_bins_boundary() {
     let fan = even_fan(180.0, 67);
     let lo = -2.0 + 490.0 / 256.0 + 1e-7;
-    // The point (1, y) with y < 0 has the pseudo-angle y / (1 − y) = lo when y = lo / (1 + lo).
-    let a = Vec2::new(1.0, lo / (1.0 + lo));
-    assert!((a.y / (a.x + a.y.abs()) - lo).abs() < 1e-15);
+    let a = ahead_at(lo);
     let b = Vec2::new(10.0, 1.0);
     assert_eq!(fan.rays_between(a, b), [31..36, 0..0]);
     // A disc's bounds, the same way.
@@ -182,9 +187,10 @@ fn the_slack_widens_an_arc_across_a_bins_boundary() {
     // which begins at −2 + 534/256 = 0.0859375), the top of the arc plus twice the slack falls
     // in bin 534, whose last ray is 35.
     let hi = -2.0 + 534.0 / 256.0 - 1e-7;
-    let b = Vec2::new(1.0, hi / (1.0 - hi));
-    assert!((b.y / (b.x + b.y.abs()) - hi).abs() < 1e-15);
-    assert_eq!(fan.rays_between(Vec2::new(10.0, -1.0), b), [31..36, 0..0]);
+    assert_eq!(
+        fan.rays_between(Vec2::new(10.0, -1.0), ahead_at(hi)),
+        [31..36, 0..0]
+    );
     assert_eq!(fan.rays_within(-1.0 / 11.0, hi), 31..36);
 }
 
