@@ -414,6 +414,24 @@ fn of_two_bodies_hit_at_the_same_distance_the_first_wins() {
     assert_eq!((h.distance, h.object), first);
 }
 
+/// The same for edges: two equal boxes, one on the other, are hit at the same distance through
+/// the same grid cell, and the grid's cast keeps the first edge it met, the lower body's.
+#[test]
+fn of_two_boxes_hit_at_the_same_distance_the_first_wins() {
+    let square = "[[object]]\nshape = \"rectangle\"\ncentre = [80, 50]\nsize = [10, 10]\n";
+    let env = empty_room("", &format!("{square}{square}"));
+    let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
+    let o = Vec2::new(50.0, 50.0);
+    // From (50, 50) along +x, both boxes' near face x = 75: 25 away.
+    let first = (25.0, ObjectRef::Object(0));
+    let h = w.cast_ray(o, 0.0, 53.0, Some(0)).unwrap();
+    assert_eq!((h.distance, h.object), first);
+    let h = w.cast_brute_force(o, 0.0, 53.0, Some(0)).unwrap();
+    assert_eq!((h.distance, h.object), first);
+    let h = w.scan(0).unwrap()[33].unwrap();
+    assert_eq!((h.distance, h.object), first);
+}
+
 /// Step cost of one robot in `diverse` (release: `cargo test --release -p sinar-world --test
 /// raycast -- --ignored --nocapture`).
 #[test]

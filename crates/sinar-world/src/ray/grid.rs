@@ -15,11 +15,21 @@ pub struct GridEdge {
     pub owner: u32,
 }
 
-/// The box an edge covers, for the cells.
-fn edge_box(e: &GridEdge) -> (Vec2, Vec2) {
+/// How much an edge's box is grown on every side, relative to the largest coordinate of the
+/// grid's box (plus one): far above the rounding of the traversal's boundary times and the
+/// exact test's slack beyond a segment's ends ([`crate::geometry::SEGMENT_SLACK`] of its length),
+/// far below a cell.
+const BOX_GROWTH: f64 = 1e-9;
+
+/// The box an edge covers, for the cells, grown by `pad` on every side. A hit can lie a hair
+/// outside the edge's own box (the exact test's slack at its ends), the traversal's times are
+/// rounded, and a ray through a corner of the cells visits only one of the two cells beside the
+/// corner (which one depends on its direction); grown, an edge that reaches the corner lies in
+/// all four cells around it, so the traversal meets it whichever it visits.
+fn edge_box(e: &GridEdge, pad: f64) -> (Vec2, Vec2) {
     (
-        Vec2::new(e.a.x.min(e.b.x), e.a.y.min(e.b.y)),
-        Vec2::new(e.a.x.max(e.b.x), e.a.y.max(e.b.y)),
+        Vec2::new(e.a.x.min(e.b.x) - pad, e.a.y.min(e.b.y) - pad),
+        Vec2::new(e.a.x.max(e.b.x) + pad, e.a.y.max(e.b.y) + pad),
     )
 }
 
@@ -54,11 +64,15 @@ impl EdgeGrid {
                 max: Vec2::new(1.0, 1.0),
             };
         }
+        let largest = [bounds.min.x, bounds.min.y, bounds.max.x, bounds.max.y]
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        let pad = BOX_GROWTH * (1.0 + largest);
         EdgeGrid {
-            fine: CellLists::build(edges.len(), |i| edge_box(&edges[i]), bounds, cell_size),
+            fine: CellLists::build(edges.len(), |i| edge_box(&edges[i], pad), bounds, cell_size),
             coarse: CellLists::build(
                 edges.len(),
-                |i| edge_box(&edges[i]),
+                |i| edge_box(&edges[i], pad),
                 bounds,
                 gather_cell_size.max(cell_size),
             ),
@@ -202,6 +216,51 @@ impl EdgeGrid {
                 cy = ny as usize;
                 t_max_y += t_delta_y;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edge(a: (f64, f64), b: (f64, f64), owner: u32) -> GridEdge {
+        GridEdge {
+            a: Vec2::new(a.0, a.1),
+            b: Vec2::new(b.0, b.1),
+            owner,
+        }
+    }
+
+    /// A ray through a corner of the cells meets an edge that starts at that corner, from
+    /// whichever side it comes. Cells of 8 from (0, 0) (an edge from the origin sets the grid's
+    /// box); the edge from (56, 48) to (60, 49) lies in the one cell whose lower left corner is
+    /// (56, 48). Each ray starts 6 along both axes from the corner and heads for it, along
+    /// (±s, ±s) with the same s in both components, so it reaches the corner's x and y lines at
+    /// the same t = 6/s (the same operands on both axes): a tie of the traversal's two next
+    /// boundaries. The edge is met at its first end: a − o = (±6, ±6) is parallel to the
+    /// direction, so its cross product with it (the edge parameter's numerator) is 0 exactly,
+    /// and the hit is at t = 6/s = 6·√2.
+    #[test]
+    fn a_ray_through_a_cells_corner_meets_an_edge_that_starts_there() {
+        let grid = EdgeGrid::build(
+            vec![
+                edge((0.0, 0.0), (0.0, 1.0), 0),
+                edge((56.0, 48.0), (60.0, 49.0), 1),
+            ],
+            8.0,
+            8.0,
+        );
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+            let origin = Vec2::new(56.0 - 6.0 * sx, 48.0 - 6.0 * sy);
+            let dir = Vec2::new(sx * s, sy * s);
+            let hit = grid.cast(origin, dir, 20.0, |_| true);
+            let (t, owner) = hit.unwrap_or_else(|| panic!("from {origin:?} along {dir:?}"));
+            assert!(
+                (t - 6.0 * 2f64.sqrt()).abs() < 1e-12 && owner == 1,
+                "{t} {owner}"
+            );
         }
     }
 }
