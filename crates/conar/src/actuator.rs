@@ -440,6 +440,14 @@ mod tests {
                     proptest::prop_assert_eq!(bits(net.weights_of(j)),
                         bits(every_weight.weights_of(j)), "round {} neuron {}", round, j);
                 }
+                // The dense learning keeps the transposed copy up to date: the next reasoning
+                // of the network that learnt by it (sparse, from that copy) has the same bits.
+                let (ar, rr) = (input(&mut rng), input(&mut rng));
+                net.reason(&ar, &rr, 2.5);
+                every_weight.reason(&ar, &rr, 2.5);
+                let bits = |y: &[f64]| y.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+                proptest::prop_assert_eq!(bits(net.activation()), bits(every_weight.activation()),
+                    "round {}", round);
             }
         }
     }
@@ -471,6 +479,10 @@ mod tests {
         let mut net = network(4, 3);
         net.weights = vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 0.5, 0.25];
         assert!(net.reason_sparse(&[0.5, 0.5], &[0.5, 0.5], 1.0));
+        // Every q whose 2q inputs the network has, not only q = 2; and not q = 3 with 5 inputs
+        // (2 + q = 5, but 2q = 6).
+        assert!(network(6, 3).reason_sparse(&[0.5; 3], &[0.5; 3], 1.0));
+        assert!(!network(5, 3).reason_sparse(&[0.5; 3], &[0.5; 3], 1.0));
         assert!(!net.reason_sparse(&[0.5, 0.5], &[0.5, 0.5, 0.5], 1.0));
         assert!(!net.reason_sparse(&[0.5], &[0.5], 1.0));
         // Neuron 0 with AR [1], RR [1] and q = 1: w[0]·1 + w[1]·1 = 0.1 + 0.2 = 0.3 (w[2] and
@@ -497,6 +509,10 @@ mod tests {
         every_weight.learn_dense(&[0.5; 4], &[0.5; 4], 0.5, None);
         net.learn(&[0.5; 4], &[0.5; 4], 0.5, None);
         assert_eq!(net.weights, every_weight.weights);
+        // Given 3 + 3 outputs, which fill its 6 inputs, the sparse learning applies (the
+        // reasoning before it has built the transposed copy).
+        net.reason(&[0.5; 3], &[0.5; 3], 1.0);
+        assert!(net.learn_sparse(&[0.5; 3], &[0.5; 3], 0.5, None));
     }
 
     /// The sparse learning skips the inputs that are 0, which leaves a clear weight as it was;
@@ -540,6 +556,20 @@ mod tests {
         assert_eq!(symmetric[0], -15.0);
         assert_eq!(symmetric[29], 15.0);
         assert!(symmetric.iter().sum::<f64>().abs() < 1e-12);
+        // A network's own: 4 neurons turning at most 10°, the symmetric reading,
+        // w_j = 10·(2j − 5)/3 for j = 1..4: −10, −10/3, 10/3, 10.
+        let params = ActuatorParams {
+            neurons: 4,
+            max_turn_deg: 10.0,
+            output_weights: OutputWeights::Symmetric,
+            ..ActuatorParams::default()
+        };
+        let net = ActuatorNetwork::new(2, &params, &mut ChaCha8Rng::seed_from_u64(0));
+        let expected = [-10.0, -10.0 / 3.0, 10.0 / 3.0, 10.0];
+        assert_eq!(net.directions().len(), 4);
+        for (w, e) in net.directions().iter().zip(expected) {
+            assert!((w - e).abs() < 1e-12, "{w} {e}");
+        }
     }
 
     #[test]

@@ -154,6 +154,12 @@ mod tests {
         assert_eq!(ramp(top, alpha, beta), 1.0);
         assert_eq!(ramp(3.0, alpha, beta), 1.0);
         assert!((ramp(top - 1e-9, alpha, beta) - 1.0).abs() < 1e-8);
+        // At s = β + 1/α exactly the third case holds: 1, where the middle case's α(s − β)
+        // rounds to 1 − 2⁻⁵² for α = 1.3, β = 0.9 (0.9 + 1/1.3 − 0.9 is not 1/1.3 to the bit).
+        let (alpha, beta) = (1.3, 0.9);
+        let top = beta + 1.0 / alpha;
+        assert_ne!(alpha * (top - beta), 1.0);
+        assert_eq!(ramp(top, alpha, beta), 1.0);
     }
 
     #[test]
@@ -195,5 +201,9 @@ mod tests {
         assert!((e[1] - 0.9995).abs() < 1e-15);
         assert_eq!(e[2], 5.0);
         assert_eq!(e[3], 0.1);
+        // An output of exactly κ is not above it: the activity decays, 1 − σ·1 = 0.9995.
+        let mut e = vec![1.0];
+        update_repulsion_activity(&mut e, &[params.kappa], &params);
+        assert!((e[0] - 0.9995).abs() < 1e-15);
     }
 }

@@ -284,6 +284,20 @@ mod tests {
         ci.reason(&[0.36]);
         assert_eq!(ci.winners(), &[1]);
         assert_eq!(ci.learn(0, &[0.36], &params), Some(0));
+        // Neuron 0 had never learnt (its acceptance was the initial one): a recruitment. The
+        // same pattern again goes to it, now with an acceptance of its own: a refinement.
+        let mut again = ci.clone();
+        again.reason(&[0.36]);
+        assert_eq!(
+            again.learn_outcome(0, &[0.36], &params),
+            Some((0, LearningOutcome::Refined))
+        );
+        let mut fresh = self::ci(&params);
+        fresh.reason(&[0.66]);
+        assert_eq!(
+            fresh.learn_outcome(0, &[0.66], &params),
+            Some((1, LearningOutcome::Recruited))
+        );
     }
 
     #[test]

@@ -1011,6 +1011,30 @@ mod tests {
         assert_ne!(brain.params(), &ConarParams::default());
     }
 
+    /// A contact behind the robot (no contact sensor) is counted, and restarts the monotony
+    /// count when `monotony.rear_contacts_reset` is on (a reading: docs/model.md, section
+    /// 10.3); off, the iteration counts as one without contact. Two quiet iterations, then a rear
+    /// contact: since the last contact 0 with the reset, 3 without.
+    #[test]
+    fn a_rear_contact_is_counted_and_restarts_the_monotony_count_if_told() {
+        for reset in [true, false] {
+            let mut params = ConarParams::default();
+            params.monotony.rear_contacts_reset = reset;
+            let mut brain = Conar::new(params, 0).expect("valid");
+            let quiet = SensorFrame::empty(brain.params.sensors);
+            let mut behind = quiet.clone();
+            behind.contact = Some(Contact {
+                kind: ContactKind::Repulsive,
+                sensor: None,
+            });
+            for frame in [&quiet, &quiet, &behind] {
+                brain.try_step(frame).expect("a frame of the right shape");
+            }
+            assert_eq!(brain.diagnostics().rear_contacts, 1);
+            assert_eq!(brain.monotony().since_contact(), if reset { 0 } else { 3 });
+        }
+    }
+
     /// `steps` counts the iterations stepped: three frames, 3.
     #[test]
     fn steps_count_the_iterations() {
