@@ -452,6 +452,23 @@ mod tests {
         }
     }
 
+    /// The sparse path at its largest, 256 inputs (q = 128), every one non-zero: it applies,
+    /// and gives the dense eq. (6)'s sums (each y_j = tanh(Σ w_ji·0.5) with both halves
+    /// summed in input order).
+    #[test]
+    fn the_sparse_reasoning_takes_up_to_256_inputs() {
+        let mut net = network(256, 3);
+        let (ar, rr) = (vec![0.5; 128], vec![0.5; 128]);
+        assert!(net.reason_sparse(&ar, &rr, 1.0));
+        for j in 0..3 {
+            let w = net.weights_of(j);
+            let sum = |w: &[f64]| w.iter().map(|w| w * 0.5).sum::<f64>();
+            let dense = tanh(sum(&w[..128]) + sum(&w[128..]));
+            assert_eq!(net.activation()[j].to_bits(), dense.to_bits(), "neuron {j}");
+        }
+        assert!(!network(258, 3).reason_sparse(&[0.5; 129], &[0.5; 129], 1.0));
+    }
+
     /// The sparse reasoning takes only inputs and weights that are finite with the sign bit
     /// clear, and steps aside (false) otherwise; the dense eq. (6) then keeps its own bits.
     #[test]

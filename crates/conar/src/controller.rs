@@ -1031,8 +1031,41 @@ mod tests {
                 brain.try_step(frame).expect("a frame of the right shape");
             }
             assert_eq!(brain.diagnostics().rear_contacts, 1);
+            assert_eq!(brain.diagnostics().repulsive_contacts, 0);
+            assert_eq!(brain.diagnostics().attractive_contacts, 0);
             assert_eq!(brain.monotony().since_contact(), if reset { 0 } else { 3 });
         }
+    }
+
+    /// Contacts are counted by kind: two repulsive ones (on different sensors, so each is a
+    /// new contact) and an attractive one.
+    #[test]
+    fn contacts_are_counted_by_kind() {
+        let mut brain = brain();
+        let quiet = SensorFrame::empty(brain.params.sensors);
+        let touching = |kind, sensor| {
+            let mut frame = quiet.clone();
+            frame.contact = Some(Contact {
+                kind,
+                sensor: Some(sensor),
+            });
+            frame
+        };
+        let frames = [
+            touching(ContactKind::Repulsive, 0),
+            quiet.clone(),
+            touching(ContactKind::Repulsive, 3),
+            quiet.clone(),
+            touching(ContactKind::Attractive, 5),
+        ];
+        for frame in &frames {
+            brain.try_step(frame).expect("a frame of the right shape");
+        }
+        let d = brain.diagnostics();
+        assert_eq!(
+            (d.repulsive_contacts, d.attractive_contacts, d.rear_contacts),
+            (2, 1, 0)
+        );
     }
 
     /// `steps` counts the iterations stepped: three frames, 3.

@@ -386,6 +386,13 @@ mod tests {
         assert_eq!(a.v, vec![0, 0, 1, 0]);
         assert_eq!(a.outputs[0], 2);
         assert_eq!(a.outputs[PiActivity::OUTPUT_BINS - 1], 1);
+        // Four columns where there were three: the counts start again in the new shape (the
+        // output bins, whose number does not change, start again too).
+        a.record(&[0.0; 4], 4, 3);
+        assert_eq!(a.psi, vec![0, 0, 0, 0, 1]);
+        assert_eq!(a.v, vec![0, 0, 0, 1, 0]);
+        assert_eq!(a.outputs[0], 4);
+        assert_eq!(a.outputs.iter().sum::<u64>(), 4);
     }
 
     #[test]
