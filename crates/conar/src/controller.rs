@@ -1068,6 +1068,30 @@ mod tests {
         );
     }
 
+    /// A change of the largest turn alone, or of the output weights' reading alone, gives the
+    /// actuator eq. (7)'s directions for the new parameters.
+    #[test]
+    fn the_directions_follow_a_changed_largest_turn_or_reading() {
+        use crate::actuator::direction_weights;
+        use crate::params::OutputWeights;
+        let mut brain = brain();
+        let mut p = brain.params().clone();
+        p.actuator.max_turn_deg = 10.0;
+        brain.set_params(p.clone()).expect("valid");
+        let expected = |p: &ConarParams| {
+            let a = &p.actuator;
+            direction_weights(a.neurons, a.max_turn_deg, a.output_weights)
+        };
+        assert_eq!(brain.actuator().directions(), &expected(&p)[..]);
+        p.actuator.output_weights = match p.actuator.output_weights {
+            OutputWeights::Printed => OutputWeights::Symmetric,
+            OutputWeights::Symmetric => OutputWeights::Printed,
+        };
+        brain.set_params(p.clone()).expect("valid");
+        assert_eq!(brain.actuator().directions(), &expected(&p)[..]);
+        assert_ne!(expected(&p), expected(&ConarParams::default()));
+    }
+
     /// `steps` counts the iterations stepped: three frames, 3.
     #[test]
     fn steps_count_the_iterations() {
@@ -1077,6 +1101,7 @@ mod tests {
             brain.try_step(&frame).expect("a frame of the right shape");
         }
         assert_eq!(brain.steps(), 3);
+        assert_eq!(brain.diagnostics().iterations, 3);
     }
 
     /// Changing one colour reading, or two, or every one, reaches CI's input vectors: the

@@ -9,7 +9,7 @@
 mod common;
 
 use common::*;
-use conar::{Conar, ConarParams, Variant};
+use conar::{Conar, ConarParams, LearningEvent, Variant};
 use sensorimotor::{ContactKind, Controller, SensorFrame};
 
 /// Every sensor sees one object at `distance` with `colour`.
@@ -378,6 +378,14 @@ fn punishment_rate_is_eta_times_activity_over_five() {
     for &e in brain.repulsion_activity() {
         close(e, 3.990009995001251, "e_k at the monotony");
     }
+    // Every e_k is above τ: all 22 columns are punished.
+    assert!(matches!(
+        brain.last_event(),
+        Some(LearningEvent::Monotony {
+            punished_columns: 22,
+            ..
+        })
+    ));
     let check = |b: &Conar, u0: f64, u: f64, w0: f64| {
         close(b.proximity().potentials(0)[0], u0, "PI u_0 of column 0");
         for (k, column) in (0..22).map(|k| (k, b.proximity().potentials(k))) {
