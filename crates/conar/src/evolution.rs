@@ -316,6 +316,12 @@ mod tests {
         // The width is hi − lo: scale 0.1 on [10, 30] is sd = 2, twice the stream's N(0, 1).
         let step = normal.sample(&mut copy);
         assert_eq!(e.mutated(20.0, 10.0, 30.0, 0.1), 20.0 + 2.0 * step);
+        // No step at all (scale 0, or a range of no width) leaves the gene and takes nothing
+        // from the stream: the next mutation gets the next draw.
+        assert_eq!(e.mutated(5.0, 0.0, 10.0, 0.0), 5.0);
+        assert_eq!(e.mutated(4.0, 4.0, 4.0, 0.1), 4.0);
+        let step = normal.sample(&mut copy);
+        assert_eq!(e.mutated(5.0, 0.0, 10.0, 0.1), 5.0 + step);
     }
 
     #[test]

@@ -578,6 +578,34 @@ mod tests {
         }
     }
 
+    /// Hebb's rule: a unit whose local field is exactly 0 keeps its sign. With the patterns
+    /// ξ¹ = (+, +, +, −) and ξ² = (+, +, +, +) and the probe ξ¹, the overlaps are m = (4, 2);
+    /// the fourth unit's field is ξ¹₄m₁ + ξ²₄m₂ − P·s₄ = −4 + 2 + 2 = 0, the others'
+    /// 4 + 2 − 2 = 4. So ξ¹ is a fixed point, recalled as itself: pattern 0, overlap 1, the
+    /// recall not moved. (Were a zero field to set the unit on, the state would become ξ².)
+    #[test]
+    fn a_unit_at_zero_field_keeps_its_sign() {
+        let p = MonotonyMemoryParams {
+            learning_rule: MemoryRule::Hebb,
+            ..params()
+        };
+        let mut memory = DeclarativeMemory::new(4, &p);
+        for (id, units) in [vec![1, 1, 1, -1], vec![1, 1, 1, 1]]
+            .into_iter()
+            .enumerate()
+        {
+            memory.patterns.push(StoredPattern {
+                id: id as u64,
+                units,
+                stored_at: 0,
+                recognitions: 0,
+            });
+        }
+        memory.scratch.0.probe = vec![1, 1, 1, -1];
+        assert_eq!(memory.recall(&p), Some((0, 1.0, false)));
+        assert_eq!(memory.scratch.0.state, [1, 1, 1, -1]);
+    }
+
     /// Of equal overlaps the first wins.
     #[test]
     fn argmax_takes_the_first_of_equals() {
