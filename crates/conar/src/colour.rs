@@ -248,6 +248,17 @@ mod tests {
 
     /// Neuron j of column k is cell k·l + j: with l = 3, neuron 0 of column 1 is cell 3, not
     /// column 0's neuron 0.
+    /// Of two neurons equally near the input the lower wins: weights 0.25 and 0.75 are both
+    /// 0.25 from 0.5 (all exact in binary).
+    #[test]
+    fn of_equally_near_neurons_the_first_wins() {
+        let mut ci = ci(&ColourParams::default());
+        ci.set_weights(0, 0, &[0.25]);
+        ci.set_weights(0, 1, &[0.75]);
+        ci.reason(&[0.5]);
+        assert_eq!(ci.winners(), &[0]);
+    }
+
     #[test]
     fn weights_are_read_per_column_and_neuron() {
         let mut rng = ChaCha8Rng::seed_from_u64(0);

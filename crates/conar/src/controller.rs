@@ -1092,6 +1092,28 @@ mod tests {
         assert_ne!(expected(&p), expected(&ConarParams::default()));
     }
 
+    /// Under β(0) = 1.1 (the `value` reading of §4.7's "φ(0) = 1.1"), β stays 1.1 until the
+    /// first punishment, then recovers from β1 = 2.5 as under β(0) = β0: by η_β·β0 =
+    /// 0.002·1.01 = 0.00202 an iteration. With λ held at 3 and nothing in view, the timer
+    /// counts 1, 2, 3, then 4 > λ: a monotony at the fourth iteration.
+    #[test]
+    fn beta_recovers_after_the_first_punishment_from_either_start() {
+        let mut p = ConarParams::punishment();
+        p.repulsion.initial_beta = InitialBeta::Value { value: 1.1 };
+        p.monotony.lambda_initial = 3.0;
+        p.monotony.lambda_bounds = [3.0, 3.0];
+        let mut brain = Conar::new(p, 0).expect("valid");
+        let quiet = SensorFrame::empty(brain.params.sensors);
+        for _ in 0..3 {
+            assert!(!brain.try_step(&quiet).expect("a frame").monotony);
+            assert_eq!(brain.repulsion_beta(), 1.1);
+        }
+        assert!(brain.try_step(&quiet).expect("a frame").monotony);
+        assert_eq!(brain.repulsion_beta(), 2.5);
+        brain.try_step(&quiet).expect("a frame");
+        assert!((brain.repulsion_beta() - 2.49798).abs() < 1e-12);
+    }
+
     /// `steps` counts the iterations stepped: three frames, 3.
     #[test]
     fn steps_count_the_iterations() {
@@ -1169,6 +1191,9 @@ mod tests {
         let c = &brain.diagnostics.contacts;
         assert_eq!(c.repulsive_with_rr_firing, 1);
         assert_eq!(c.repulsive_with_rr_firing_both_sides, 0);
+        // Recognised, and the learned direction (0 at the start) within a degree of straight
+        // ahead: recognised without a turn.
+        assert_eq!(c.repulsive_recognised_without_turn, 1);
         outputs[q - 1] = 0.5;
         set_outputs(&mut brain.rr, &outputs);
         brain.record_contact(ContactKind::Repulsive, 0, 0);
@@ -1179,6 +1204,23 @@ mod tests {
         // column 2, whose neuron's output is exactly κ.
         brain.record_contact(ContactKind::Repulsive, 0, 1);
         assert_eq!(brain.diagnostics.contacts.repulsive_with_rr_firing, 2);
+        // Not recognised: the two recognised without a turn so far stay the count; nor is one
+        // recognised with the learned direction 5° away.
+        assert_eq!(
+            brain.diagnostics.contacts.repulsive_recognised_without_turn,
+            2
+        );
+        let mut turned = brain.clone();
+        turned.learned_direction = 5.0;
+        turned.record_contact(ContactKind::Repulsive, 0, 0);
+        assert_eq!(turned.diagnostics.contacts.repulsive_with_rr_firing, 3);
+        assert_eq!(
+            turned
+                .diagnostics
+                .contacts
+                .repulsive_recognised_without_turn,
+            2
+        );
         outputs[2] = brain.params.repulsion_activity.kappa;
         set_outputs(&mut brain.rr, &outputs);
         brain.record_contact(ContactKind::Repulsive, 0, 2);
