@@ -548,6 +548,23 @@ mod tests {
         assert_eq!(net.weights_of(0)[0].to_bits(), 0.0f64.to_bits());
     }
 
+    /// A weight the sparse learning makes negative (not clear) voids the transposed copy, so
+    /// that the next reasoning rebuilds it and, finding the weight, takes the dense path. A
+    /// negative activation does it: w = 0.1 + 1·(−1)·1·(1 − 0.1) = −0.8 (an activation the
+    /// model does not reach, whose sums of clear weights and inputs are ≥ 0, but the network's
+    /// API allows).
+    #[test]
+    fn a_weight_turned_negative_voids_the_transposed_copy() {
+        let mut net = network(2, 1);
+        net.weights = vec![0.1, 0.1];
+        assert!(net.reason_sparse(&[1.0], &[1.0], 1.0));
+        net.activation = vec![-1.0];
+        assert!(net.learn_sparse(&[1.0], &[0.0], 1.0, None));
+        assert!((net.weights[0] + 0.8).abs() < 1e-15);
+        assert!(!net.derived.0.valid);
+        assert!(!net.reason_sparse(&[1.0], &[1.0], 1.0));
+    }
+
     /// The saturation diagnostics: the mean of the r·2q weights, and the share strictly above
     /// the threshold.
     #[test]
@@ -583,7 +600,7 @@ mod tests {
         };
         let net = ActuatorNetwork::new(2, &params, &mut ChaCha8Rng::seed_from_u64(0));
         let expected = [-10.0, -10.0 / 3.0, 10.0 / 3.0, 10.0];
-        assert_eq!(net.directions().len(), 4);
+        assert_eq!((net.directions().len(), net.neurons()), (4, 4));
         for (w, e) in net.directions().iter().zip(expected) {
             assert!((w - e).abs() < 1e-12, "{w} {e}");
         }

@@ -269,6 +269,14 @@ mod tests {
         assert_eq!(ci.weights_of(0, 0), &[0.1]);
         assert_eq!(ci.weights_of(1, 0), &[0.4]);
         assert_eq!(ci.weights_of(1, 2), &[0.6]);
+        // Column 1's acceptances are its own: a pattern learnt there (0.45, nearest to neuron
+        // 0's 0.4, 0.05 away) sets neuron 0's of column 1, not column 0's.
+        let params = ColourParams::default();
+        ci.reason(&[0.0, 0.45]);
+        assert_eq!(ci.learn(1, &[0.0, 0.45], &params), Some(0));
+        assert!((ci.acceptances(1)[0] - 0.05).abs() < 1e-12);
+        assert_eq!(ci.acceptances(0)[0], params.initial_acceptance);
+        assert_eq!(ci.acceptances(1).len(), 3);
     }
 
     #[test]

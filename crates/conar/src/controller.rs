@@ -1114,7 +1114,7 @@ mod tests {
         assert!((brain.repulsion_beta() - 2.49798).abs() < 1e-12);
     }
 
-    /// `steps` counts the iterations stepped: three frames, 3.
+    /// `steps` counts the iterations stepped: three frames, 3; the diagnostics count them too.
     #[test]
     fn steps_count_the_iterations() {
         let mut brain = brain();
@@ -1124,6 +1124,18 @@ mod tests {
         }
         assert_eq!(brain.steps(), 3);
         assert_eq!(brain.diagnostics().iterations, 3);
+        // The direction sent is the one `direction` answers: a contact's reflex, here, which
+        // is not straight ahead.
+        let mut touching = frame.clone();
+        touching.contact = Some(Contact {
+            kind: ContactKind::Repulsive,
+            sensor: Some(0),
+        });
+        let command = brain
+            .try_step(&touching)
+            .expect("a frame of the right shape");
+        assert_ne!(command.direction_deg, 0.0);
+        assert_eq!(brain.direction(), command.direction_deg);
     }
 
     /// Changing one colour reading, or two, or every one, reaches CI's input vectors: the
