@@ -1114,6 +1114,28 @@ mod tests {
         assert!((brain.repulsion_beta() - 2.49798).abs() < 1e-12);
     }
 
+    /// Which contacts symmetric learning mirrors: every one under `contacts = "all"`, the
+    /// repulsive ones only under `"repulsive"`, none while it is off.
+    #[test]
+    fn symmetric_learning_mirrors_the_contacts_it_is_told_to() {
+        use ContactKind::{Attractive, Repulsive};
+        for (enabled, contacts, repulsive, attractive) in [
+            (true, MirroredContacts::All, true, true),
+            (true, MirroredContacts::Repulsive, true, false),
+            (false, MirroredContacts::All, false, false),
+        ] {
+            let mut p = ConarParams::default();
+            p.extensions.symmetric_learning.enabled = enabled;
+            p.extensions.symmetric_learning.contacts = contacts;
+            let brain = Conar::new(p, 0).expect("valid");
+            assert_eq!(
+                (brain.mirrors(Repulsive), brain.mirrors(Attractive)),
+                (repulsive, attractive),
+                "{enabled} {contacts:?}"
+            );
+        }
+    }
+
     /// `steps` counts the iterations stepped: three frames, 3; the diagnostics count them too.
     #[test]
     fn steps_count_the_iterations() {
