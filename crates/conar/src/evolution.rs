@@ -456,7 +456,8 @@ mod tests {
     }
 
     /// A generation ends when all 6 individuals have their fitness (4 iterations each), and
-    /// the next one has 6 again: the elite and as many children as make up the rest.
+    /// the next one has 6 again: the elite and as many children as make up the rest. The
+    /// history records the generation's best and mean fitness.
     #[test]
     fn a_new_generation_is_as_large_as_the_last() {
         let rc = ReasoningControlParams::default();
@@ -465,11 +466,16 @@ mod tests {
         let mut ended = 0;
         for i in 0..6 * 4 {
             e.update(ControlBranch::ManyActive, &rc);
-            ended += usize::from(e.observe(1.0, i, &p));
+            // Individual k turns k + 1 degrees at every iteration: its fitness is k + 1.
+            let turn = (e.in_force().unwrap() + 1) as f64;
+            ended += usize::from(e.observe(turn, i, &p));
         }
         assert_eq!((ended, e.generation), (1, 1));
         assert_eq!(e.population.len(), 6);
         assert_eq!(e.fitness, vec![None; 6]);
+        // The generation's record: the best 6, the mean (1 + 2 + ... + 6)/6 = 3.5.
+        let record = &e.history[0];
+        assert_eq!((record.best_fitness, record.mean_fitness), (6.0, 3.5));
     }
 
     #[test]
