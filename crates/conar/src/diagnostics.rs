@@ -338,6 +338,8 @@ mod tests {
         g.record(&[0.5, 0.5, 0.5], 0.001, &[false, false, true]);
         assert_eq!((g.firings, g.colour_only), (3, 2));
         assert_eq!(g.per_column, vec![1, 1, 1]);
+        // Before any firing there is no share (not 0/0).
+        assert_eq!(Diagnostics::colour_only_share(&Firings::default()), None);
     }
 
     /// The count of contacts without learning is saved when there are some, and left out of
