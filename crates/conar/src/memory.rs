@@ -578,13 +578,14 @@ mod tests {
         }
     }
 
-    /// Hebb's rule: a unit whose local field is exactly 0 keeps its sign. With the patterns
+    /// Hebb's rule, h_i = Σ_μ ξ_i^μ m_μ − P·s_i: a unit whose local field is exactly 0 keeps
+    /// its sign. With the patterns
     /// ξ¹ = (+, +, +, −) and ξ² = (+, +, +, +) and the probe ξ¹, the overlaps are m = (4, 2);
     /// the fourth unit's field is ξ¹₄m₁ + ξ²₄m₂ − P·s₄ = −4 + 2 + 2 = 0, the others'
     /// 4 + 2 − 2 = 4. So ξ¹ is a fixed point, recalled as itself: pattern 0, overlap 1, the
     /// recall not moved. (Were a zero field to set the unit on, the state would become ξ².)
     #[test]
-    fn a_unit_at_zero_field_keeps_its_sign() {
+    fn a_unit_at_zero_field_keeps_its_sign_and_a_wrong_one_is_corrected() {
         let p = MonotonyMemoryParams {
             learning_rule: MemoryRule::Hebb,
             ..params()
@@ -604,6 +605,14 @@ mod tests {
         memory.scratch.0.probe = vec![1, 1, 1, -1];
         assert_eq!(memory.recall(&p), Some((0, 1.0, false)));
         assert_eq!(memory.scratch.0.state, [1, 1, 1, -1]);
+        // ξ² with its third unit wrong, (+, +, −, +): m = (0, 2). The first two units' fields
+        // are 0 + 2 − 2 = 0 (kept); the third's 0 + 2 − 2·(−1) = 4, so it turns on (m becomes
+        // (2, 4)); the fourth's −2 + 4 − 2 = 0 (kept). The recall corrects the probe to ξ²,
+        // which the self-coupling −P·s_i leaves stable; a self-coupling of the other sign
+        // would hold the wrong unit (field 0 + 2 + 2·(−1) = 0).
+        memory.scratch.0.probe = vec![1, 1, -1, 1];
+        memory.recall(&p);
+        assert_eq!(memory.scratch.0.state, [1, 1, 1, 1]);
     }
 
     /// Of equal overlaps the first wins.

@@ -254,6 +254,22 @@ mod tests {
         assert_eq!(p.repulsion.beta, 1.01);
     }
 
+    /// A file on disk reads as its text does; a missing one is an error naming its path.
+    #[test]
+    fn a_file_loads_as_its_text_and_a_missing_one_is_named() {
+        let dir = std::env::temp_dir().join(format!("conar-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p.toml");
+        std::fs::write(&path, "variant = \"punishment\"\ncolumns = 20\n").unwrap();
+        let p = ConarParams::load(&path).unwrap();
+        assert_eq!((p.variant, p.columns), (Variant::Punishment, 20));
+        let missing = dir.join("missing.toml");
+        let error = ConarParams::load(&missing).unwrap_err();
+        assert!(matches!(error, ParamError::Io { .. }), "{error}");
+        assert!(error.to_string().contains("missing.toml"), "{error}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     #[test]
     fn readings_pick_the_base_set_and_bad_names_are_refused() {
         let p = ConarParams::from_toml_str("readings = \"printed\"\nvariant = \"punishment\"", "p")

@@ -626,6 +626,11 @@ mod tests {
         assert_eq!(pi.learning_rates(0), &[0.7, 0.7, 0.7]);
         assert_eq!(pi.learning_rates(1), &[0.7, 0.7, 0.7 * 0.6]);
         assert!((pi.learning_rates(1)[2] - 0.42).abs() < 1e-15);
+        // Only column 1's neuron 2 moved, towards x: 0.7 + 0.7·(0.55 − 0.7) = 0.595.
+        assert_eq!(pi.weights_of(0, 2), &[0.7, 0.7]);
+        for w in pi.weights_of(1, 2) {
+            assert!((w - 0.595).abs() < 1e-12, "{w}");
+        }
     }
 
     /// Eq. (3) in every column at once (ch. 3): each column's winner grows by φ = 0.028, the
