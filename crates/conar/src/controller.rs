@@ -1186,7 +1186,7 @@ mod tests {
     }
 
     /// A neuron fires when its output is above κ (0.001), not at it: AR (or RR) outputs of
-    /// exactly κ are not an active iteration; one output of 0.002 is.
+    /// exactly κ are not an active iteration, nor are outputs of 0; one output of 0.002 is.
     #[test]
     fn an_output_at_kappa_is_not_a_firing() {
         let mut brain = brain();
@@ -1208,6 +1208,12 @@ mod tests {
         set_outputs(&mut brain.rr, &outputs);
         brain.record_firings();
         assert_eq!(brain.diagnostics.rr_active_iterations, 1);
+        // Silent repertoires, every output 0 (below κ), are no active iteration either.
+        set_outputs(&mut brain.ar, &vec![0.0; q]);
+        set_outputs(&mut brain.rr, &vec![0.0; q]);
+        brain.record_firings();
+        let d = &brain.diagnostics;
+        assert_eq!((d.ar_active_iterations, d.rr_active_iterations), (1, 1));
     }
 
     /// A repulsive contact at column 0 is recognised when RR neuron 0 fires (output 0.5 > κ,
