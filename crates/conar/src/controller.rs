@@ -1209,11 +1209,13 @@ mod tests {
         brain.record_firings();
         assert_eq!(brain.diagnostics.rr_active_iterations, 1);
         // Silent repertoires, every output 0 (below κ), are no active iteration either.
+        let d = &brain.diagnostics;
+        let before = (d.ar_active_iterations, d.rr_active_iterations);
         set_outputs(&mut brain.ar, &vec![0.0; q]);
         set_outputs(&mut brain.rr, &vec![0.0; q]);
         brain.record_firings();
         let d = &brain.diagnostics;
-        assert_eq!((d.ar_active_iterations, d.rr_active_iterations), (1, 1));
+        assert_eq!((d.ar_active_iterations, d.rr_active_iterations), before);
     }
 
     /// A repulsive contact at column 0 is recognised when RR neuron 0 fires (output 0.5 > κ,
