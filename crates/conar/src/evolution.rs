@@ -324,6 +324,15 @@ mod tests {
         assert_eq!(e.mutated(5.0, 0.0, 10.0, 0.1), 5.0 + step);
     }
 
+    /// A gene's range of no width gives its one value and takes nothing from the stream.
+    #[test]
+    fn a_range_of_no_width_draws_nothing() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut copy = rng.clone();
+        assert_eq!(uniform(&mut rng, 0.4, 0.4), 0.4);
+        assert_eq!(rng.random::<u64>(), copy.random::<u64>());
+    }
+
     #[test]
     fn the_first_generation_is_random_within_the_ranges() {
         let p = params();

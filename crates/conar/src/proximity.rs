@@ -567,6 +567,28 @@ mod tests {
         assert!(pi.activities(0).iter().all(|&e| e == 1.0));
     }
 
+    /// Chapter 3's learning and output in a column other than the first: two alike columns
+    /// see x = (0.6, 0.6); column 1 learns as the column above does (its neuron 1 to
+    /// w = 0.54, u = 0.06 + 0.4·0.94·1.028/3), column 0 keeps its weights and potentials, and
+    /// the next reasoning outputs each column's own winner's potential.
+    #[test]
+    fn chapter3_learning_and_output_are_the_columns_own() {
+        let params = chapter3();
+        let mut pi = alike_columns(&params, 2, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
+        let x = [0.6, 0.6, 0.6, 0.6];
+        pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(pi.learn(1, &x, &params), Some(1));
+        let learned = 0.06 + 0.4 * 0.94 * 1.028 / 3.0;
+        assert_eq!(pi.weights_of(0, 1), &[0.5, 0.5]);
+        assert_eq!(pi.potentials(0)[1], 0.06);
+        assert!((pi.weights_of(1, 1)[0] - 0.54).abs() < 1e-12);
+        assert!((pi.potentials(1)[1] - learned).abs() < 1e-12);
+        pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(pi.winners(), &[Some(1), Some(1)]);
+        assert_eq!(pi.outputs()[0], 0.06);
+        assert!((pi.outputs()[1] - learned).abs() < 1e-12);
+    }
+
     /// Eq. (2) / (8) in chapter 3: the nearest of the l = 3 neurons wins and learns, whichever
     /// it is. At x = (0.1, 0.1) neuron 0 is √0.02 away, neuron 1 √0.32, neuron 2 √1.62: neuron
     /// 0; at (0.9, 0.9), neuron 2.
