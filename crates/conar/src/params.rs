@@ -1036,6 +1036,19 @@ pub(crate) fn assert_checks_at_their_bounds<T: Clone>(
 mod tests {
     use super::*;
 
+    /// A variant is written as the name it is read by.
+    #[test]
+    fn variants_are_written_as_their_names() {
+        for (variant, name) in [
+            (Variant::Original, "original"),
+            (Variant::Punishment, "punishment"),
+            (Variant::Full, "full"),
+        ] {
+            assert_eq!(variant.to_string(), name);
+            assert_eq!(name.parse::<Variant>(), Ok(variant));
+        }
+    }
+
     #[test]
     fn variants_carry_the_thesis_numbers() {
         let original = ConarParams::printed(Variant::Original);

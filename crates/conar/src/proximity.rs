@@ -577,6 +577,12 @@ mod tests {
         let mut pi = alike_columns(&params, 2, &[[0.0, 0.0], [0.5, 0.5], [1.0, 1.0]]);
         let x = [0.6, 0.6, 0.6, 0.6];
         pi.reason(&x, &params, 0.63, 0.5, true);
+        assert_eq!(pi.columns(), 2);
+        // ||x − w_j|| per neuron: √0.72, √0.02, √0.32.
+        for (d, e) in pi.distances(1).iter().zip([0.72f64, 0.02, 0.32]) {
+            assert!((d - e.sqrt()).abs() < 1e-12, "{d}");
+        }
+        assert_eq!(pi.distances(1).len(), 3);
         assert_eq!(pi.learn(1, &x, &params), Some(1));
         let learned = 0.06 + 0.4 * 0.94 * 1.028 / 3.0;
         assert_eq!(pi.weights_of(0, 1), &[0.5, 0.5]);
