@@ -219,6 +219,9 @@ mod tests {
         assert_eq!(weighted_pick(&[0.0, 1.0, 1.0], &mut Constant(0)), 1);
         // u just below 1 with a last weight of 0: the last sensor with a weight.
         assert_eq!(weighted_pick(&[1.0, 1.0, 0.0], &mut Constant(u64::MAX)), 1);
+        // Also when rounding carries the draw past every weight: (1 − 2⁻⁵³)·1 − 0.3 rounds to
+        // 0.7, not below the second weight, and the last sensor, of weight 0, is still not it.
+        assert_eq!(weighted_pick(&[0.3, 0.7, 0.0], &mut Constant(u64::MAX)), 1);
     }
 
     #[test]
@@ -277,11 +280,35 @@ mod tests {
     fn contact_sensors_map_to_columns() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let wiring = ColumnWiring::draw(67, 22, 7, 1.0, &mut rng);
+        assert_eq!(wiring.columns(), 22);
         assert_eq!(wiring.contact_column(0), 0);
         assert_eq!(wiring.contact_column(33), 10);
         assert_eq!(wiring.contact_column(66), 21);
         let wiring = ColumnWiring::draw(67, 25, 7, 1.0, &mut rng);
         assert_eq!(wiring.contact_column(66), 24);
+    }
+
+    /// With one group per column, every neuron of a column reads the column's group; a state
+    /// saved before groups could be per neuron (no `groups_per_column`) loads as one per
+    /// column.
+    #[test]
+    fn a_shared_group_is_every_neurons() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let wiring = ColumnWiring::draw(67, 22, 7, 1.0, &mut rng);
+        assert_eq!(wiring.groups_per_column(), 1);
+        for k in [0, 5, 21] {
+            for j in 0..3 {
+                assert_eq!(
+                    wiring.neuron_group(k, j),
+                    wiring.group(k),
+                    "column {k} neuron {j}"
+                );
+            }
+        }
+        let mut saved = serde_json::to_value(&wiring).unwrap();
+        saved.as_object_mut().unwrap().remove("groups_per_column");
+        let loaded: ColumnWiring = serde_json::from_value(saved).unwrap();
+        assert_eq!(loaded, wiring);
     }
 
     #[test]
