@@ -396,40 +396,27 @@ fn a_robot_by_the_worlds_origin_sees_the_walls_on_its_first_cast() {
     assert!(same_hits(&w, 0));
 }
 
-/// Two bodies hit at exactly the same distance (two equal discs, one on the other): the lower
-/// index wins, in the grid's cast, the reference and the fan alike.
+/// Two bodies hit at exactly the same distance, one on the other: the lower index wins, in the
+/// grid's cast, the reference and the fan alike. Two equal discs (the discs' path), and two
+/// equal boxes, whose near faces the grid meets in the same cell, where it keeps the first
+/// edge it met.
 #[test]
 fn of_two_bodies_hit_at_the_same_distance_the_first_wins() {
     let disc = "[[object]]\nshape = \"disc\"\ncentre = [80, 50]\nradius = 5\n";
-    let env = empty_room("", &format!("{disc}{disc}"));
-    // From (50, 50) along +x, both discs' near point x = 75: 25 away.
-    let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
-    let o = Vec2::new(50.0, 50.0);
-    let first = (25.0, ObjectRef::Object(0));
-    let h = w.cast_ray(o, 0.0, 53.0, Some(0)).unwrap();
-    assert_eq!((h.distance, h.object), first);
-    let h = w.cast_brute_force(o, 0.0, 53.0, Some(0)).unwrap();
-    assert_eq!((h.distance, h.object), first);
-    let h = w.scan(0).unwrap()[33].unwrap();
-    assert_eq!((h.distance, h.object), first);
-}
-
-/// The same for edges: two equal boxes, one on the other, are hit at the same distance through
-/// the same grid cell, and the grid's cast keeps the first edge it met, the lower body's.
-#[test]
-fn of_two_boxes_hit_at_the_same_distance_the_first_wins() {
     let square = "[[object]]\nshape = \"rectangle\"\ncentre = [80, 50]\nsize = [10, 10]\n";
-    let env = empty_room("", &format!("{square}{square}"));
-    let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
-    let o = Vec2::new(50.0, 50.0);
-    // From (50, 50) along +x, both boxes' near face x = 75: 25 away.
-    let first = (25.0, ObjectRef::Object(0));
-    let h = w.cast_ray(o, 0.0, 53.0, Some(0)).unwrap();
-    assert_eq!((h.distance, h.object), first);
-    let h = w.cast_brute_force(o, 0.0, 53.0, Some(0)).unwrap();
-    assert_eq!((h.distance, h.object), first);
-    let h = w.scan(0).unwrap()[33].unwrap();
-    assert_eq!((h.distance, h.object), first);
+    for body in [disc, square] {
+        let env = empty_room("", &format!("{body}{body}"));
+        // From (50, 50) along +x, both bodies' near point or face x = 75: 25 away.
+        let w = World::new(&env, &[Pose::new(50.0, 50.0, 0.0)], 0).unwrap();
+        let o = Vec2::new(50.0, 50.0);
+        let first = (25.0, ObjectRef::Object(0));
+        let h = w.cast_ray(o, 0.0, 53.0, Some(0)).unwrap();
+        assert_eq!((h.distance, h.object), first, "{body}");
+        let h = w.cast_brute_force(o, 0.0, 53.0, Some(0)).unwrap();
+        assert_eq!((h.distance, h.object), first, "{body}");
+        let h = w.scan(0).unwrap()[33].unwrap();
+        assert_eq!((h.distance, h.object), first, "{body}");
+    }
 }
 
 /// Step cost of one robot in `diverse` (release: `cargo test --release -p sinar-world --test
